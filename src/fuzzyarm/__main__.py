@@ -1,0 +1,5 @@
+import sys
+
+from fuzzyarm.cli import main
+
+sys.exit(main())

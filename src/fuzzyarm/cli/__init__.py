@@ -1,0 +1,110 @@
+"""The ``fuzzyarm`` command.
+
+Each sub-command lives in its own module of this package and declares::
+
+    COMMAND = ("ik", "simulate")          # path of words after `fuzzyarm`
+    HELP = "one-line description"
+    def register(parser: argparse.ArgumentParser) -> None: ...   # add its options
+    def run(args: argparse.Namespace) -> int | None: ...          # do the work
+
+Modules are discovered at start-up; they must import only the standard library at module
+level (heavy imports go inside ``run``) so that ``fuzzyarm --help`` starts fast.
+A ``FuzzyarmError`` raised by ``run`` is printed as one line, exit status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import pkgutil
+import re
+import sys
+from collections.abc import Sequence
+
+from fuzzyarm import __version__
+from fuzzyarm.errors import FuzzyarmError
+
+
+def _command_modules():
+    for info in sorted(pkgutil.iter_modules(__path__), key=lambda m: m.name):
+        if not info.name.startswith("_"):
+            module = importlib.import_module(f"{__name__}.{info.name}")
+            if hasattr(module, "COMMAND"):
+                yield module
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """Build the full argument parser from the discovered command modules."""
+    parser = argparse.ArgumentParser(
+        prog="fuzzyarm",
+        description="Fuzzy-logic control of robot manipulators (SM² report, made software).",
+    )
+    parser.add_argument("--version", action="version", version=f"fuzzyarm {__version__}")
+    groups: dict[tuple[str, ...], argparse._SubParsersAction] = {
+        (): parser.add_subparsers(dest="command", metavar="COMMAND")
+    }
+    parsers: dict[tuple[str, ...], argparse.ArgumentParser] = {(): parser}
+    for module in _command_modules():
+        path = tuple(module.COMMAND)
+        for depth in range(1, len(path)):
+            prefix = path[:depth]
+            if prefix not in parsers:
+                sub = groups[prefix[:-1]].add_parser(prefix[-1], help=f"{prefix[-1]} commands")
+                parsers[prefix] = sub
+            if prefix not in groups:
+                groups[prefix] = parsers[prefix].add_subparsers(
+                    dest="_".join(prefix) + "_command", metavar="COMMAND"
+                )
+        leaf = groups[path[:-1]].add_parser(
+            path[-1], help=module.HELP, description=module.HELP
+        )
+        module.register(leaf)
+        leaf.set_defaults(_run=module.run)
+        parsers[path] = leaf
+    return parser
+
+
+_NEGATIVE_VALUE = re.compile(r"^-\.?\d[\d.eE+\-]*(,[\d.eE+\-]*)*$")
+
+
+def _join_negative_values(argv: Sequence[str]) -> list[str]:
+    """Let vector options take negative values in both forms: ``--q0 -2,2.2`` = ``--q0=-2,2.2``.
+
+    argparse would read ``-2,2.2`` as an unknown option; a token that looks like a negative
+    number (or comma list) right after a ``--long`` option without ``=`` is joined to it.
+    """
+    out: list[str] = []
+    for token in argv:
+        previous = out[-1] if out else ""
+        if (
+            _NEGATIVE_VALUE.match(token)
+            and previous.startswith("--")
+            and "=" not in previous
+            and len(previous) > 2
+        ):
+            out[-1] = f"{previous}={token}"
+        else:
+            out.append(token)
+    return out
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``fuzzyarm`` console script."""
+    parser = build_parser()
+    args = parser.parse_args(_join_negative_values(sys.argv[1:] if argv is None else argv))
+    run = getattr(args, "_run", None)
+    if run is None:
+        parser.print_help()
+        return 0 if args.command is None else 2
+    try:
+        return int(run(args) or 0)
+    except FuzzyarmError as exc:
+        print(f"fuzzyarm: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("fuzzyarm: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())
