@@ -16,31 +16,40 @@ from fuzzyarm.errors import DefinitionError
 
 EXAMPLES = Path(__file__).resolve().parents[3] / "examples"
 
-#: (example file, kind, inputs, expected value, tolerance, source)
-VECTORS: list[tuple[str, str, dict[str, float], float, float, str]] = [
-    ("speed.fcl", "membership:speed:slow", {"speed": 70.0}, 0.0, 1e-12, "SPEC 2.6 / EQ A 1-1"),
-    ("speed.fcl", "membership:speed:medium", {"speed": 70.0}, 0.25, 1e-12, "SPEC 2.6"),
-    ("speed.fcl", "membership:speed:fast", {"speed": 70.0}, 0.75, 1e-12, "SPEC 2.6"),
-    ("speed.fcl", "membership:speed:medium", {"speed": 55.0}, 1.0, 1e-12, "SPEC 2.6"),
-    ("speed.fcl", "membership:speed:slow", {"speed": 47.5}, 0.5, 1e-12, "SPEC 2.6"),
-    ("speed.fcl", "membership:speed:fast", {"speed": 80.0}, 1.0, 1e-12, "SPEC 2.6"),
-    ("joint1_error_only.fcl", "output:u", {"e": 0.0026}, 0.333, 1e-9, "SPEC 3.3.1"),
-    ("joint1_error_only.fcl", "output:u", {"e": 0.001}, 0.12808, 5e-6, "SPEC 3.3.1"),
-    ("joint1_error_only.fcl", "output:u", {"e": 0.01}, 0.49888, 5e-6, "SPEC 3.3.1"),
-    ("joint1_error_only.fcl", "output:u", {"e": -0.05}, -0.82205, 5e-6, "SPEC 3.3.1"),
-    ("joint1_error_only.fcl", "output:u", {"e": 0.2}, 1.0, 1e-12, "SPEC 3.3.1"),
-    ("fikm_element.fcl", "output:dtheta", {"c": -0.3, "dx": 0.01}, -0.0291667, 5e-7, "SPEC 4.3.3"),
-    ("fikm_element.fcl", "output:dtheta", {"c": 0.8, "dx": 0.005}, 0.00625, 5e-7, "SPEC 4.3.3"),
-    ("fikm_element.fcl", "output:dtheta", {"c": 0.55, "dx": 0.015}, 0.0328125, 5e-7, "SPEC 4.3.3"),
-    ("fikm_element.fcl", "output:dtheta", {"c": -1.0, "dx": 0.01}, -0.0145833, 5e-7, "SPEC 4.3.3"),
-    ("fikm_element.fcl", "output:dtheta", {"c": 0.15, "dx": 0.01}, 0.0145833, 5e-7, "SPEC 4.3.3"),
-    ("amplification.fcl", "output:rho", {"error": 0.001, "oscillation": 0}, 1.0, 1e-9, "SPEC 4.6.3"),
-    ("amplification.fcl", "output:rho", {"error": 0.0125, "oscillation": 0}, 2.6, 1e-9, "SPEC 4.6.3"),
-    ("amplification.fcl", "output:rho", {"error": 0.03, "oscillation": 0}, 1.76, 1e-9, "SPEC 4.6.3"),
-    ("amplification.fcl", "output:rho", {"error": 0.1, "oscillation": 0}, 0.8, 1e-9, "SPEC 4.6.3"),
-    ("amplification.fcl", "output:rho", {"error": 0.0125, "oscillation": 5}, 0.4, 1e-9, "SPEC 4.6.3"),
-    ("amplification.fcl", "output:rho", {"error": 0.001, "oscillation": 4}, 0.1, 1e-9, "SPEC 4.6.3"),
-]
+#: example file -> (source in the SPEC, [(quantity, inputs, expected value, tolerance), ...]);
+#: quantity is "output:NAME" or "membership:VARIABLE:TERM".
+VECTORS: dict[str, tuple[str, list[tuple[str, dict[str, float], float, float]]]] = {
+    "speed.fcl": ("SPEC 2.6", [
+        ("membership:speed:slow", {"speed": 70.0}, 0.0, 1e-12),
+        ("membership:speed:medium", {"speed": 70.0}, 0.25, 1e-12),
+        ("membership:speed:fast", {"speed": 70.0}, 0.75, 1e-12),
+        ("membership:speed:medium", {"speed": 55.0}, 1.0, 1e-12),
+        ("membership:speed:slow", {"speed": 47.5}, 0.5, 1e-12),
+        ("membership:speed:fast", {"speed": 80.0}, 1.0, 1e-12),
+    ]),
+    "joint1_error_only.fcl": ("SPEC 3.3.1", [
+        ("output:u", {"e": 0.0026}, 0.333, 1e-9),
+        ("output:u", {"e": 0.001}, 0.12808, 5e-6),
+        ("output:u", {"e": 0.01}, 0.49888, 5e-6),
+        ("output:u", {"e": -0.05}, -0.82205, 5e-6),
+        ("output:u", {"e": 0.2}, 1.0, 1e-12),
+    ]),
+    "fikm_element.fcl": ("SPEC 4.3.3", [
+        ("output:dtheta", {"c": -0.3, "dx": 0.01}, -0.0291667, 5e-7),
+        ("output:dtheta", {"c": 0.8, "dx": 0.005}, 0.00625, 5e-7),
+        ("output:dtheta", {"c": 0.55, "dx": 0.015}, 0.0328125, 5e-7),
+        ("output:dtheta", {"c": -1.0, "dx": 0.01}, -0.0145833, 5e-7),
+        ("output:dtheta", {"c": 0.15, "dx": 0.01}, 0.0145833, 5e-7),
+    ]),
+    "amplification.fcl": ("SPEC 4.6.3", [
+        ("output:rho", {"error": 0.001, "oscillation": 0}, 1.0, 1e-9),
+        ("output:rho", {"error": 0.0125, "oscillation": 0}, 2.6, 1e-9),
+        ("output:rho", {"error": 0.03, "oscillation": 0}, 1.76, 1e-9),
+        ("output:rho", {"error": 0.1, "oscillation": 0}, 0.8, 1e-9),
+        ("output:rho", {"error": 0.0125, "oscillation": 5}, 0.4, 1e-9),
+        ("output:rho", {"error": 0.001, "oscillation": 4}, 0.1, 1e-9),
+    ]),
+}  # fmt: skip
 
 
 def check_vectors(examples_dir: str | Path = EXAMPLES) -> list[dict]:
@@ -50,36 +59,36 @@ def check_vectors(examples_dir: str | Path = EXAMPLES) -> list[dict]:
     examples_dir = Path(examples_dir)
     if not examples_dir.is_dir():
         raise DefinitionError(f"examples folder not found: {examples_dir}")
-    controllers: dict = {}
     rows = []
-    for file, kind, inputs, expected, tol, source in VECTORS:
-        if file not in controllers:
-            ctl = load(examples_dir / file)
-            controllers[file] = (ctl, ctl.compile())
-        ctl, compiled = controllers[file]
-        what, *names = kind.split(":")
-        if what == "membership":
-            variable, term = names
-            var = next(v for v in ctl.inputs if v.name == variable)
-            mf = next(t.mf for t in var.terms if t.name == term)
-            value = compiled_value = float(mf(inputs[variable]))
-        else:
-            value = float(ctl.evaluate(inputs)[names[0]])
-            compiled_value = float(compiled.evaluate(inputs)[names[0]])
-        rows.append(
-            {
-                "file": file,
-                "quantity": kind,
-                "inputs": json.dumps(inputs),
-                "expected": expected,
-                "interpreted": value,
-                "compiled": compiled_value,
-                "tolerance": tol,
-                "ok": abs(value - expected) <= tol and abs(compiled_value - expected) <= tol,
-                "source": source,
-            }
-        )
+    for file, (source, vectors) in VECTORS.items():
+        ctl = load(examples_dir / file)
+        compiled = ctl.compile()
+        rows += [_check(ctl, compiled, file, source, *vector) for vector in vectors]
     return rows
+
+
+def _check(ctl, compiled, file, source, kind, inputs, expected, tol) -> dict:
+    """One vector: interpreted and compiled values against the expected one."""
+    what, *names = kind.split(":")
+    if what == "membership":
+        variable, term = names
+        var = next(v for v in ctl.inputs if v.name == variable)
+        mf = next(t.mf for t in var.terms if t.name == term)
+        value = compiled_value = float(mf(inputs[variable]))
+    else:
+        value = float(ctl.evaluate(inputs)[names[0]])
+        compiled_value = float(compiled.evaluate(inputs)[names[0]])
+    return {
+        "file": file,
+        "quantity": kind,
+        "inputs": json.dumps(inputs),
+        "expected": expected,
+        "interpreted": value,
+        "compiled": compiled_value,
+        "tolerance": tol,
+        "ok": abs(value - expected) <= tol and abs(compiled_value - expected) <= tol,
+        "source": source,
+    }
 
 
 def run_all(out_dir: str | Path, quick: bool = False, progress: bool = True) -> dict:

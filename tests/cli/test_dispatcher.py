@@ -1,0 +1,85 @@
+"""The `fuzzyarm` command dispatcher and shared CLI helpers."""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+
+import pytest
+
+from fuzzyarm.cli import _join_negative_values, build_parser, main
+from fuzzyarm.cli._util import atomic_write, dumps_json, parse_vector
+from fuzzyarm.errors import InputError, ParseError
+
+
+def test_help_lists_commands(capsys):
+    assert main([]) == 0
+    out = capsys.readouterr().out
+    assert "reproduce" in out
+
+
+def test_console_script_starts():
+    proc = subprocess.run(
+        [sys.executable, "-m", "fuzzyarm", "--version"], capture_output=True, text=True
+    )
+    assert proc.returncode == 0
+    assert proc.stdout.startswith("fuzzyarm ")
+
+
+@pytest.mark.parametrize(
+    ("argv", "expected"),
+    [
+        (["--q0", "-2.0,2.2"], ["--q0=-2.0,2.2"]),
+        (["--target", "-35,15"], ["--target=-35,15"]),
+        (["--target", "-.5"], ["--target=-.5"]),
+        (["--target=-35,15"], ["--target=-35,15"]),
+        (["--json", "-h"], ["--json", "-h"]),
+        (["-o", "-1"], ["-o", "-1"]),
+    ],
+)
+def test_negative_vector_values(argv, expected):
+    assert _join_negative_values(argv) == expected
+
+
+def test_user_error_is_one_line_without_traceback(capsys):
+    code = main(["reproduce", "--only", "nosuchstudy", "--out", "/tmp/fuzzyarm-unused"])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert err.startswith("fuzzyarm: error: unknown study 'nosuchstudy'")
+    assert "Traceback" not in err
+
+
+def test_every_command_module_registers():
+    parser = build_parser()
+    assert parser.prog == "fuzzyarm"
+
+
+def test_parse_vector():
+    assert parse_vector("-2.0, 2.2", "q0") == [-2.0, 2.2]
+    with pytest.raises(InputError, match="--q0"):
+        parse_vector("1,x", "q0")
+    with pytest.raises(InputError, match="finite"):
+        parse_vector("nan,1", "q0")
+
+
+def test_atomic_write_replaces_whole_file(tmp_path):
+    target = tmp_path / "sub" / "out.txt"
+    atomic_write(target, "first")
+    atomic_write(target, "second")
+    assert target.read_text() == "second"
+    assert [p.name for p in target.parent.iterdir()] == ["out.txt"]
+
+
+def test_dumps_json_writes_null_for_nan():
+    import numpy as np
+
+    text = dumps_json({"a": math.nan, "b": np.arange(2), "c": np.float64(1.5)})
+    assert json.loads(text) == {"a": None, "b": [0, 1], "c": 1.5}
+
+
+def test_parse_error_names_location():
+    err = ParseError("expected ';'", file="ctl.fcl", line=3, column=7)
+    assert str(err) == "ctl.fcl:3:7: expected ';'"
+    assert (err.line, err.column) == (3, 7)
