@@ -1,0 +1,342 @@
+"""Membership functions and TSK consequent functions.
+
+Every membership function is a small frozen dataclass, validated at construction and callable on
+a scalar (returns a ``float``) or an array (returns an ``ndarray`` of the same shape). Degrees
+are always in [0, 1]. Piecewise-linear functions expose their corner points through
+``.points()``; beyond the first and last point they hold the end values. Where two points share
+an x (a vertical edge, e.g. a rectangle), the degree *at* that x is the larger of the two values,
+so rectangles and shoulders are closed sets.
+
+Errors raise ``DefinitionError`` with the reason only; ``Term``/``Variable`` (and the file
+readers) prefix it with the variable and term names.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+
+from fuzzyarm.errors import DefinitionError
+
+__all__ = [
+    "Bell",
+    "Constant",
+    "Gaussian",
+    "LeftShoulder",
+    "Linear",
+    "MembershipFunction",
+    "PiecewiseLinear",
+    "Rectangle",
+    "RightShoulder",
+    "Sigmoid",
+    "Singleton",
+    "Trapezoid",
+    "Triangle",
+]
+
+
+def _finite(name: str, values: tuple[float, ...]) -> tuple[float, ...]:
+    try:
+        out = tuple(float(v) for v in values)
+    except (TypeError, ValueError):
+        raise DefinitionError(f"{name} parameters must be numbers, got {values!r}") from None
+    if not all(math.isfinite(v) for v in out):
+        raise DefinitionError(f"{name} parameters must be finite, got {out}")
+    return out
+
+
+def _ordered(labels: str, values: tuple[float, ...]) -> None:
+    if any(values[i] > values[i + 1] for i in range(len(values) - 1)):
+        raise DefinitionError(f"breakpoints must be ordered ({labels}), got {values}")
+
+
+def _result(x, y: np.ndarray):
+    """Return a float for scalar input, an ndarray otherwise."""
+    return float(y) if np.ndim(x) == 0 and not isinstance(x, np.ndarray) else y
+
+
+class MembershipFunction:
+    """Base class: ``mf(x)`` gives degrees in [0, 1] (x in the variable's unit)."""
+
+    piecewise_linear: ClassVar[bool] = False
+
+    def __call__(self, x):
+        xa = np.asarray(x, dtype=float)
+        return _result(x, self.degrees(xa))
+
+    def degrees(self, x: np.ndarray) -> np.ndarray:
+        """Degrees for a float ndarray ``x`` (always returns an ndarray)."""
+        raise NotImplementedError
+
+    def points(self) -> tuple[tuple[float, float], ...]:
+        """Corner points ``((x, y), ...)`` of a piecewise-linear function."""
+        raise DefinitionError(f"{type(self).__name__} is not piecewise linear")
+
+
+class _PiecewiseLinearBase(MembershipFunction):
+    """Shared evaluation for functions defined by corner points."""
+
+    piecewise_linear: ClassVar[bool] = True
+
+    def _arrays(self) -> tuple[np.ndarray, np.ndarray, tuple[tuple[float, float], ...]]:
+        cached = self.__dict__.get("_cache")
+        if cached is None:
+            pts = self.points()
+            xs = np.array([p[0] for p in pts], dtype=float)
+            ys = np.array([p[1] for p in pts], dtype=float)
+            jumps = tuple(
+                (pts[i][0], max(pts[i][1], pts[i + 1][1]))
+                for i in range(len(pts) - 1)
+                if pts[i][0] == pts[i + 1][0]
+            )
+            cached = (xs, ys, jumps)
+            object.__setattr__(self, "_cache", cached)
+        return cached
+
+    def degrees(self, x: np.ndarray) -> np.ndarray:
+        xs, ys, jumps = self._arrays()
+        y = np.interp(x, xs, ys)
+        for xj, yj in jumps:
+            y = np.where(x == xj, yj, y)
+        return y
+
+    def is_continuous(self) -> bool:
+        """True unless two corner points share an x with different degrees (a jump)."""
+        pts = self.points()
+        return all(
+            not (pts[i][0] == pts[i + 1][0] and pts[i][1] != pts[i + 1][1])
+            for i in range(len(pts) - 1)
+        )
+
+
+@dataclass(frozen=True)
+class Triangle(_PiecewiseLinearBase):
+    """0 outside (a, c), rising to 1 at b, falling to 0 at c (a ≤ b ≤ c, a < c)."""
+
+    a: float
+    b: float
+    c: float
+
+    def __post_init__(self):
+        v = _finite("triangle", (self.a, self.b, self.c))
+        _ordered("a ≤ b ≤ c", v)
+        if v[0] == v[2]:
+            raise DefinitionError(f"triangle needs a < c, got {v}")
+        object.__setattr__(self, "a", v[0])
+        object.__setattr__(self, "b", v[1])
+        object.__setattr__(self, "c", v[2])
+
+    def points(self):
+        return ((self.a, 0.0), (self.b, 1.0), (self.c, 0.0))
+
+
+@dataclass(frozen=True)
+class Trapezoid(_PiecewiseLinearBase):
+    """0 outside (a, d), rising on [a, b], 1 on [b, c], falling on [c, d] (a ≤ b ≤ c ≤ d)."""
+
+    a: float
+    b: float
+    c: float
+    d: float
+
+    def __post_init__(self):
+        v = _finite("trapezoid", (self.a, self.b, self.c, self.d))
+        _ordered("a ≤ b ≤ c ≤ d", v)
+        if v[0] == v[3]:
+            raise DefinitionError(f"trapezoid needs a < d, got {v}")
+        for name, val in zip("abcd", v, strict=True):
+            object.__setattr__(self, name, val)
+
+    def points(self):
+        return ((self.a, 0.0), (self.b, 1.0), (self.c, 1.0), (self.d, 0.0))
+
+
+@dataclass(frozen=True)
+class LeftShoulder(_PiecewiseLinearBase):
+    """1 for x ≤ a, linear down to 0 at b, 0 for x ≥ b (a ≤ b; a "Z" shape)."""
+
+    a: float
+    b: float
+
+    def __post_init__(self):
+        v = _finite("left shoulder", (self.a, self.b))
+        _ordered("a ≤ b", v)
+        object.__setattr__(self, "a", v[0])
+        object.__setattr__(self, "b", v[1])
+
+    def points(self):
+        return ((self.a, 1.0), (self.b, 0.0))
+
+
+@dataclass(frozen=True)
+class RightShoulder(_PiecewiseLinearBase):
+    """0 for x ≤ a, linear up to 1 at b, 1 for x ≥ b (a ≤ b; an "S" shape)."""
+
+    a: float
+    b: float
+
+    def __post_init__(self):
+        v = _finite("right shoulder", (self.a, self.b))
+        _ordered("a ≤ b", v)
+        object.__setattr__(self, "a", v[0])
+        object.__setattr__(self, "b", v[1])
+
+    def points(self):
+        return ((self.a, 0.0), (self.b, 1.0))
+
+
+@dataclass(frozen=True)
+class Rectangle(_PiecewiseLinearBase):
+    """1 on the closed interval [a, b], 0 elsewhere (a crisp interval, a ≤ b)."""
+
+    a: float
+    b: float
+
+    def __post_init__(self):
+        v = _finite("rectangle", (self.a, self.b))
+        _ordered("a ≤ b", v)
+        object.__setattr__(self, "a", v[0])
+        object.__setattr__(self, "b", v[1])
+
+    def points(self):
+        return ((self.a, 0.0), (self.a, 1.0), (self.b, 1.0), (self.b, 0.0))
+
+
+@dataclass(frozen=True)
+class PiecewiseLinear(_PiecewiseLinearBase):
+    """Linear between ``points`` ((x, y), ...), x non-decreasing, y in [0, 1]; holds end values."""
+
+    points_: tuple[tuple[float, float], ...]
+
+    def __init__(self, points):
+        try:
+            pts = tuple((float(px), float(py)) for px, py in points)
+        except (TypeError, ValueError):
+            raise DefinitionError(f"points must be (x, y) pairs, got {points!r}") from None
+        if not pts:
+            raise DefinitionError("a point list needs at least one point")
+        if not all(math.isfinite(px) and math.isfinite(py) for px, py in pts):
+            raise DefinitionError(f"points must be finite, got {pts}")
+        xs = tuple(p[0] for p in pts)
+        if any(xs[i] > xs[i + 1] for i in range(len(xs) - 1)):
+            raise DefinitionError(f"point x values must be non-decreasing, got {xs}")
+        if any(xs[i] == xs[i + 2] for i in range(len(xs) - 2)):
+            raise DefinitionError(f"at most two points may share an x, got {xs}")
+        if not all(0.0 <= p[1] <= 1.0 for p in pts):
+            raise DefinitionError(f"degrees must be in [0, 1], got {tuple(p[1] for p in pts)}")
+        object.__setattr__(self, "points_", pts)
+
+    def points(self):
+        return self.points_
+
+    def __repr__(self) -> str:
+        return f"PiecewiseLinear(points={self.points_!r})"
+
+
+@dataclass(frozen=True)
+class Singleton(MembershipFunction):
+    """1 exactly at ``value``, 0 elsewhere (crisp consequents)."""
+
+    value: float
+
+    def __post_init__(self):
+        object.__setattr__(self, "value", _finite("singleton", (self.value,))[0])
+
+    def degrees(self, x):
+        return (x == self.value).astype(float)
+
+
+@dataclass(frozen=True)
+class Gaussian(MembershipFunction):
+    """exp(−(x − mean)² / (2 sigma²)), sigma > 0."""
+
+    mean: float
+    sigma: float
+
+    def __post_init__(self):
+        m, s = _finite("gaussian", (self.mean, self.sigma))
+        if s <= 0:
+            raise DefinitionError(f"gaussian sigma must be > 0, got {s}")
+        object.__setattr__(self, "mean", m)
+        object.__setattr__(self, "sigma", s)
+
+    def degrees(self, x):
+        return np.exp(-0.5 * ((x - self.mean) / self.sigma) ** 2)
+
+
+@dataclass(frozen=True)
+class Bell(MembershipFunction):
+    """Generalised bell 1 / (1 + |(x − c)/a|^(2b)), a ≠ 0, b > 0."""
+
+    a: float
+    b: float
+    c: float
+
+    def __post_init__(self):
+        a, b, c = _finite("bell", (self.a, self.b, self.c))
+        if a == 0 or b <= 0:
+            raise DefinitionError(f"bell needs a ≠ 0 and b > 0, got (a={a}, b={b}, c={c})")
+        object.__setattr__(self, "a", a)
+        object.__setattr__(self, "b", b)
+        object.__setattr__(self, "c", c)
+
+    def degrees(self, x):
+        return 1.0 / (1.0 + np.abs((x - self.c) / self.a) ** (2.0 * self.b))
+
+
+@dataclass(frozen=True)
+class Sigmoid(MembershipFunction):
+    """1 / (1 + exp(−slope (x − center)))."""
+
+    slope: float
+    center: float
+
+    def __post_init__(self):
+        s, c = _finite("sigmoid", (self.slope, self.center))
+        object.__setattr__(self, "slope", s)
+        object.__setattr__(self, "center", c)
+
+    def degrees(self, x):
+        z = np.clip(-self.slope * (x - self.center), -700.0, 700.0)
+        return 1.0 / (1.0 + np.exp(z))
+
+
+@dataclass(frozen=True)
+class Constant:
+    """TSK zero-order consequent: the output value ``value`` (output unit)."""
+
+    value: float
+
+    def __post_init__(self):
+        object.__setattr__(self, "value", _finite("constant", (self.value,))[0])
+
+
+@dataclass(frozen=True)
+class Linear:
+    """TSK first-order consequent: ``coefficients · inputs + constant``.
+
+    ``coefficients`` are in the controller's input order (one per input variable).
+    """
+
+    coefficients: tuple[float, ...]
+    constant: float = 0.0
+
+    def __post_init__(self):
+        coefs = _finite("linear", tuple(np.atleast_1d(self.coefficients).tolist()))
+        object.__setattr__(self, "coefficients", coefs)
+        object.__setattr__(self, "constant", _finite("linear", (self.constant,))[0])
+
+    def value(self, inputs: np.ndarray) -> np.ndarray:
+        """Evaluate for ``inputs`` of shape (n_inputs, ...) (each in its input's unit)."""
+        if len(inputs) != len(self.coefficients):
+            raise DefinitionError(
+                f"linear consequent has {len(self.coefficients)} coefficients "
+                f"but the controller has {len(inputs)} inputs"
+            )
+        out = np.full(np.shape(inputs[0]), self.constant)
+        for c, x in zip(self.coefficients, inputs, strict=True):
+            out = out + c * x
+        return out

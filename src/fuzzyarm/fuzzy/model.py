@@ -1,0 +1,479 @@
+"""The controller definition: terms, variables, the rule AST, rule blocks and ``Controller``.
+
+Everything here is an immutable (frozen) dataclass validated at construction. A ``Controller``
+evaluates itself through :mod:`fuzzyarm.fuzzy.inference` (the plan is built once, on first use)
+and compiles itself to a fast interpolating evaluator through :mod:`fuzzyarm.fuzzy.compile`.
+
+Operator names (and their IEC 61131-7 FCL spelling):
+
+==============  =====================================================================
+``and_op``      ``"prod"`` (PROD), ``"min"`` (MIN)
+``or_op``       ``"max"`` (MAX), ``"probor"`` (ASUM: a + b − ab), ``"bsum"`` (BSUM)
+``activation``  ``"prod"`` (PROD, scale), ``"min"`` (MIN, clip)
+``accumulation`` ``"sum"`` (plain sum, the report's Σ over rules), ``"max"`` (MAX),
+                ``"bsum"`` (BSUM: min(1, sum)), ``"nsum"`` (NSUM: sum / max(1, max sum))
+==============  =====================================================================
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from typing import Any, Union
+
+from fuzzyarm.errors import DefinitionError
+from fuzzyarm.fuzzy.membership import Constant, Linear, MembershipFunction, Singleton
+
+__all__ = [
+    "ACCUMULATIONS",
+    "ACTIVATIONS",
+    "AND_OPS",
+    "DEFUZZIFIERS",
+    "OR_OPS",
+    "And",
+    "Controller",
+    "InputVariable",
+    "Is",
+    "Not",
+    "Or",
+    "OutputVariable",
+    "Rule",
+    "RuleBlock",
+    "Term",
+    "named",
+]
+
+AND_OPS = ("prod", "min")
+OR_OPS = ("max", "probor", "bsum")
+ACTIVATIONS = ("prod", "min")
+ACCUMULATIONS = ("sum", "max", "bsum", "nsum")
+DEFUZZIFIERS = ("wa", "cog", "bisector", "mom", "som", "lom", "tsk")
+OUT_OF_RANGE = ("clamp", "raise")
+
+
+@contextmanager
+def named(variable: str, term: str | None = None) -> Iterator[None]:
+    """Prefix any ``DefinitionError`` raised inside with ``variable 'v', term 't': ``.
+
+    For file readers: ``with named("e", "NS"): mf = Triangle(a, b, c)``.
+    """
+    try:
+        yield
+    except DefinitionError as exc:
+        where = f"variable {variable!r}" + (f", term {term!r}" if term is not None else "")
+        message = str(exc)
+        if message.startswith(where):
+            raise
+        raise DefinitionError(f"{where}: {message}") from None
+
+
+def _check_name(kind: str, name: Any) -> str:
+    if not isinstance(name, str) or not name.strip() or any(ch.isspace() for ch in name):
+        raise DefinitionError(f"{kind} name must be a non-empty word, got {name!r}")
+    return name
+
+
+@dataclass(frozen=True)
+class Term:
+    """A linguistic value: ``name`` and its membership (or TSK consequent) function ``mf``."""
+
+    name: str
+    mf: MembershipFunction | Constant | Linear
+
+    def __post_init__(self):
+        _check_name("term", self.name)
+        if not isinstance(self.mf, MembershipFunction | Constant | Linear):
+            raise DefinitionError(
+                f"term {self.name!r}: expected a membership function, got {self.mf!r}"
+            )
+
+
+def _check_variable(var, kind: str) -> None:
+    _check_name(f"{kind} variable", var.name)
+    with named(var.name):
+        try:
+            lo, hi = (float(v) for v in var.range)
+        except (TypeError, ValueError):
+            raise DefinitionError(f"range must be (lo, hi), got {var.range!r}") from None
+        if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+            raise DefinitionError(f"range must be finite with lo < hi, got ({lo}, {hi})")
+        object.__setattr__(var, "range", (lo, hi))
+        terms = tuple(var.terms)
+        if not terms:
+            raise DefinitionError("needs at least one term")
+        seen = set()
+        for t in terms:
+            if not isinstance(t, Term):
+                raise DefinitionError(f"terms must be Term objects, got {t!r}")
+            if t.name in seen:
+                raise DefinitionError(f"duplicate term {t.name!r}")
+            seen.add(t.name)
+        object.__setattr__(var, "terms", terms)
+
+
+@dataclass(frozen=True)
+class InputVariable:
+    """An input: ``name``, universe ``range=(lo, hi)`` (input unit) and its ``terms``."""
+
+    name: str
+    range: tuple[float, float]
+    terms: tuple[Term, ...]
+
+    def __post_init__(self):
+        _check_variable(self, "input")
+        for t in self.terms:
+            if not isinstance(t.mf, MembershipFunction):
+                raise DefinitionError(
+                    f"variable {self.name!r}, term {t.name!r}: inputs need membership "
+                    f"functions, got {type(t.mf).__name__}"
+                )
+
+    def term(self, name: str) -> Term:
+        """The term called ``name`` (``DefinitionError`` listing the terms otherwise)."""
+        return _term(self, name)
+
+    @property
+    def term_names(self) -> tuple[str, ...]:
+        return tuple(t.name for t in self.terms)
+
+
+@dataclass(frozen=True)
+class OutputVariable:
+    """An output with its terms, defuzzifier and the value used when no rule fires.
+
+    ``defuzzifier``: ``"wa"`` weighted average of singleton values / term centroids (FCL COGS),
+    ``"cog"`` centroid (COG), ``"bisector"`` (COA), ``"mom"``/``"som"``/``"lom"`` mean/smallest/
+    largest of maximum (MM/LM/RM), ``"tsk"`` Takagi–Sugeno (``Constant``/``Linear`` terms).
+    ``resolution``: number of points on ``range`` used by the integrating defuzzifiers.
+    """
+
+    name: str
+    range: tuple[float, float]
+    terms: tuple[Term, ...]
+    defuzzifier: str = "wa"
+    default: float = 0.0
+    resolution: int = 1001
+
+    def __post_init__(self):
+        _check_variable(self, "output")
+        with named(self.name):
+            if self.defuzzifier not in DEFUZZIFIERS:
+                raise DefinitionError(
+                    f"unknown defuzzifier {self.defuzzifier!r} (valid: {', '.join(DEFUZZIFIERS)})"
+                )
+            try:
+                default = float(self.default)
+            except (TypeError, ValueError):
+                raise DefinitionError(f"default must be a number, got {self.default!r}") from None
+            if math.isinf(default):
+                raise DefinitionError("default must be finite (or NaN, explicitly)")
+            object.__setattr__(self, "default", default)
+            if not isinstance(self.resolution, int) or self.resolution < 3:
+                raise DefinitionError(f"resolution must be an integer ≥ 3, got {self.resolution!r}")
+            self._check_terms()
+
+    def _check_terms(self) -> None:
+        crisp = (Singleton, Constant)
+        for t in self.terms:
+            if isinstance(t.mf, Linear) and self.defuzzifier not in ("wa", "tsk"):
+                raise DefinitionError(
+                    f"term {t.name!r}: linear consequents need defuzzifier 'tsk' or 'wa'"
+                )
+            if self.defuzzifier == "tsk" and not isinstance(t.mf, (*crisp, Linear)):
+                raise DefinitionError(
+                    f"term {t.name!r}: defuzzifier 'tsk' needs Constant/Linear/Singleton terms"
+                )
+        if self.defuzzifier in ("cog", "bisector", "mom", "som", "lom"):
+            point = [isinstance(t.mf, crisp) for t in self.terms]
+            if any(point) and not all(point):
+                raise DefinitionError(
+                    f"defuzzifier {self.defuzzifier!r} cannot mix singletons with fuzzy sets"
+                )
+            if all(point) and self.defuzzifier == "bisector":
+                raise DefinitionError("defuzzifier 'bisector' needs fuzzy sets, not singletons")
+
+    def term(self, name: str) -> Term:
+        """The term called ``name`` (``DefinitionError`` listing the terms otherwise)."""
+        return _term(self, name)
+
+    @property
+    def term_names(self) -> tuple[str, ...]:
+        return tuple(t.name for t in self.terms)
+
+
+def _term(var, name: str) -> Term:
+    for t in var.terms:
+        if t.name == name:
+            return t
+    raise DefinitionError(
+        f"variable {var.name!r} has no term {name!r} (terms: {', '.join(var.term_names)})"
+    )
+
+
+# ----------------------------------------------------------------------------- rule AST
+
+
+@dataclass(frozen=True)
+class Is:
+    """Atom ``variable IS term``."""
+
+    variable: str
+    term: str
+
+    def __str__(self) -> str:
+        return f"{self.variable} IS {self.term}"
+
+
+@dataclass(frozen=True)
+class Not:
+    """Complement ``NOT x`` (degree 1 − x)."""
+
+    arg: Expr
+
+    def __str__(self) -> str:
+        if isinstance(self.arg, Is):
+            return f"{self.arg.variable} IS NOT {self.arg.term}"
+        return f"NOT ({self.arg})"
+
+
+@dataclass(frozen=True, init=False)
+class And:
+    """Conjunction of two or more expressions (the block's ``and_op``)."""
+
+    args: tuple[Expr, ...]
+
+    def __init__(self, *args: Expr):
+        object.__setattr__(self, "args", _args("And", args))
+
+    def __str__(self) -> str:
+        return " AND ".join(f"({a})" if isinstance(a, Or) else str(a) for a in self.args)
+
+
+@dataclass(frozen=True, init=False)
+class Or:
+    """Disjunction of two or more expressions (the block's ``or_op``)."""
+
+    args: tuple[Expr, ...]
+
+    def __init__(self, *args: Expr):
+        object.__setattr__(self, "args", _args("Or", args))
+
+    def __str__(self) -> str:
+        return " OR ".join(f"({a})" if isinstance(a, And) else str(a) for a in self.args)
+
+
+Expr = Union[Is, Not, And, Or]  # noqa: UP007 (needed at runtime for isinstance-free typing)
+
+
+def _args(kind: str, args: tuple) -> tuple:
+    if len(args) < 2:
+        raise DefinitionError(f"{kind} needs at least two operands, got {len(args)}")
+    for a in args:
+        if not isinstance(a, Is | Not | And | Or):
+            raise DefinitionError(f"{kind} operands must be rule expressions, got {a!r}")
+    return tuple(args)
+
+
+def atoms(expr: Expr) -> Iterator[Is]:
+    """All ``Is`` atoms of an expression, left to right."""
+    if isinstance(expr, Is):
+        yield expr
+    elif isinstance(expr, Not):
+        yield from atoms(expr.arg)
+    else:
+        for a in expr.args:
+            yield from atoms(a)
+
+
+@dataclass(frozen=True)
+class Rule:
+    """``IF antecedent THEN var IS term [AND …] WITH weight`` (weight in [0, 1])."""
+
+    antecedent: Expr
+    consequents: tuple[tuple[str, str], ...]
+    weight: float = 1.0
+
+    def __post_init__(self):
+        if not isinstance(self.antecedent, Is | Not | And | Or):
+            raise DefinitionError(f"rule antecedent must be an expression, got {self.antecedent!r}")
+        try:
+            cons = tuple((str(v), str(t)) for v, t in self.consequents)
+        except (TypeError, ValueError):
+            raise DefinitionError(
+                f"rule consequents must be (variable, term) pairs, got {self.consequents!r}"
+            ) from None
+        if not cons:
+            raise DefinitionError(f"rule 'IF {self.antecedent}' has no consequent")
+        object.__setattr__(self, "consequents", cons)
+        w = float(self.weight)
+        if not (0.0 <= w <= 1.0):
+            raise DefinitionError(f"rule '{self}': weight must be in [0, 1], got {w}")
+        object.__setattr__(self, "weight", w)
+
+    def __str__(self) -> str:
+        then = " AND ".join(f"{v} IS {t}" for v, t in self.consequents)
+        text = f"IF {self.antecedent} THEN {then}"
+        return text if self.weight == 1.0 else f"{text} WITH {self.weight:g}"
+
+
+@dataclass(frozen=True)
+class RuleBlock:
+    """A set of rules sharing their operators (see the module docstring for the names)."""
+
+    name: str
+    rules: tuple[Rule, ...]
+    and_op: str = "prod"
+    or_op: str = "max"
+    activation: str = "prod"
+    accumulation: str = "sum"
+
+    def __post_init__(self):
+        _check_name("rule block", self.name)
+        rules = tuple(self.rules)
+        for r in rules:
+            if not isinstance(r, Rule):
+                raise DefinitionError(f"rule block {self.name!r}: expected Rule, got {r!r}")
+        object.__setattr__(self, "rules", rules)
+        for attr, valid in (
+            ("and_op", AND_OPS),
+            ("or_op", OR_OPS),
+            ("activation", ACTIVATIONS),
+            ("accumulation", ACCUMULATIONS),
+        ):
+            if getattr(self, attr) not in valid:
+                raise DefinitionError(
+                    f"rule block {self.name!r}: unknown {attr} {getattr(self, attr)!r} "
+                    f"(valid: {', '.join(valid)})"
+                )
+
+
+@dataclass(frozen=True)
+class Controller:
+    """A fuzzy logic controller: inputs, outputs and rule blocks.
+
+    ``out_of_range``: ``"clamp"`` (inputs are clamped to their range) or ``"raise"``
+    (``InputError``). NaN/inf inputs always raise ``InputError``.
+    """
+
+    name: str
+    inputs: tuple[InputVariable, ...]
+    outputs: tuple[OutputVariable, ...]
+    blocks: tuple[RuleBlock, ...]
+    out_of_range: str = "clamp"
+    _plan: Any = field(default=None, init=False, repr=False, compare=False)
+
+    def __post_init__(self):
+        _check_name("controller", self.name)
+        for attr, cls in (
+            ("inputs", InputVariable),
+            ("outputs", OutputVariable),
+            ("blocks", RuleBlock),
+        ):
+            items = tuple(getattr(self, attr))
+            for it in items:
+                if not isinstance(it, cls):
+                    raise DefinitionError(f"{attr} must be {cls.__name__} objects, got {it!r}")
+            object.__setattr__(self, attr, items)
+        if not self.inputs or not self.outputs:
+            raise DefinitionError(f"controller {self.name!r} needs at least one input and output")
+        names = [v.name for v in self.inputs + self.outputs]
+        dup = sorted({n for n in names if names.count(n) > 1})
+        if dup:
+            raise DefinitionError(f"controller {self.name!r}: duplicate variable {dup[0]!r}")
+        if self.out_of_range not in OUT_OF_RANGE:
+            raise DefinitionError(
+                f"out_of_range must be one of {', '.join(OUT_OF_RANGE)}, got {self.out_of_range!r}"
+            )
+        self._check_rules()
+
+    def _check_rules(self) -> None:
+        ins = {v.name: v for v in self.inputs}
+        outs = {v.name: v for v in self.outputs}
+        accumulation: dict[str, str] = {}
+        for block in self.blocks:
+            for i, rule in enumerate(block.rules, start=1):
+                where = f"rule {i} of block {block.name!r} ({rule})"
+                for atom in atoms(rule.antecedent):
+                    var = ins.get(atom.variable)
+                    if var is None:
+                        raise DefinitionError(
+                            f"{where}: unknown input variable {atom.variable!r} "
+                            f"(inputs: {', '.join(ins)})"
+                        )
+                    if atom.term not in var.term_names:
+                        raise DefinitionError(f"{where}: {_unknown_term(var, atom.term)}")
+                for vname, tname in rule.consequents:
+                    var = outs.get(vname)
+                    if var is None:
+                        raise DefinitionError(
+                            f"{where}: unknown output variable {vname!r} "
+                            f"(outputs: {', '.join(outs)})"
+                        )
+                    if tname not in var.term_names:
+                        raise DefinitionError(f"{where}: {_unknown_term(var, tname)}")
+                    previous = accumulation.setdefault(vname, block.accumulation)
+                    if previous != block.accumulation:
+                        raise DefinitionError(
+                            f"output {vname!r} is accumulated with both {previous!r} and "
+                            f"{block.accumulation!r} (block {block.name!r})"
+                        )
+        for var in self.outputs:
+            for t in var.terms:
+                if isinstance(t.mf, Linear) and len(t.mf.coefficients) != len(self.inputs):
+                    raise DefinitionError(
+                        f"variable {var.name!r}, term {t.name!r}: linear consequent has "
+                        f"{len(t.mf.coefficients)} coefficients for {len(self.inputs)} inputs"
+                    )
+
+    @property
+    def input_names(self) -> tuple[str, ...]:
+        return tuple(v.name for v in self.inputs)
+
+    @property
+    def output_names(self) -> tuple[str, ...]:
+        return tuple(v.name for v in self.outputs)
+
+    @property
+    def rules(self) -> tuple[Rule, ...]:
+        """All rules of all blocks, in order."""
+        return tuple(r for b in self.blocks for r in b.rules)
+
+    def variable(self, name: str) -> InputVariable | OutputVariable:
+        """The input or output variable called ``name``."""
+        for v in self.inputs + self.outputs:
+            if v.name == name:
+                return v
+        raise DefinitionError(
+            f"controller {self.name!r} has no variable {name!r} "
+            f"(variables: {', '.join(self.input_names + self.output_names)})"
+        )
+
+    def plan(self):
+        """The precomputed evaluation plan (built once, on first use)."""
+        if self._plan is None:
+            from fuzzyarm.fuzzy.inference import Plan
+
+            object.__setattr__(self, "_plan", Plan(self))
+        return self._plan
+
+    def evaluate(self, inputs: Mapping[str, Any]) -> dict[str, Any]:
+        """Crisp outputs for ``inputs`` {name: value or array} (units of each variable).
+
+        Scalars give floats, arrays give ndarrays of the broadcast shape.
+        """
+        return self.plan().evaluate(inputs)
+
+    def compile(self, resolution: int = 201, check_points: int = 20000):
+        """A fast ``CompiledController`` (exact multilinear, or a lookup table).
+
+        See :func:`fuzzyarm.fuzzy.compile.compile_controller`.
+        """
+        from fuzzyarm.fuzzy.compile import compile_controller
+
+        return compile_controller(self, resolution=resolution, check_points=check_points)
+
+
+def _unknown_term(var, term: str) -> str:
+    return f"variable {var.name!r} has no term {term!r} (terms: {', '.join(var.term_names)})"
