@@ -1,0 +1,22 @@
+"""Robot models: planar n-link and DH/URDF serial chains, FK and Jacobians (inches, radians).
+
+``preset("planar2" | "planar3" | "sm2-planar3" | "sm2")``, ``planar(lengths)``,
+``from_dh(table, convention)``, ``load_robot(path)``; every model is a ``Robot``.
+"""
+
+from fuzzyarm.kinematics.description import load_robot, robot_from_mapping
+from fuzzyarm.kinematics.presets import PRESETS, preset, sm2_arm
+from fuzzyarm.kinematics.robot import DH_COLUMNS, Robot, chain, from_dh, planar
+
+__all__ = [
+    "DH_COLUMNS",
+    "PRESETS",
+    "Robot",
+    "chain",
+    "from_dh",
+    "load_robot",
+    "planar",
+    "preset",
+    "robot_from_mapping",
+    "sm2_arm",
+]

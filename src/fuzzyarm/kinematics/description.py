@@ -1,0 +1,142 @@
+"""Robot description files: YAML/JSON (planar or DH) and URDF (via the optional yourdfpy).
+
+YAML/JSON keys::
+
+    name: my-arm
+    type: planar                 # or: dh
+    lengths: [40, 40]            # planar: link lengths (robot unit, e.g. inches)
+    offsets: [0, 0]              # planar, optional: joint offsets [rad]
+    convention: standard         # dh: standard | modified
+    dh: [[0, 0, 40, 0], ...]     # dh: rows θ_off, d, a, α (or mappings with these keys)
+    cartesian: [0, 1, 2]         # dh, optional: TCP components used as task rows
+    linear: [[...]]              # dh, optional: extra task rows c·q + c_0 (n+1 columns)
+    q_min: [...]  q_max: [...]  q_home: [...]  l_max: 40   # optional, radians / robot unit
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from fuzzyarm.errors import DefinitionError, InputError, ParseError
+from fuzzyarm.kinematics.robot import Robot, chain, from_dh, planar
+
+_COMMON = {"name", "type", "q_min", "q_max", "q_home", "l_max"}
+_KEYS = {
+    "planar": _COMMON | {"lengths", "offsets"},
+    "dh": _COMMON | {"convention", "dh", "cartesian", "linear"},
+}
+
+
+def robot_from_mapping(data: Any, source: str = "<mapping>") -> Robot:
+    """Build a ``Robot`` from a parsed description (see the module docstring)."""
+    if not isinstance(data, dict):
+        raise DefinitionError(f"{source}: a robot description must be a mapping of keys")
+    kind = data.get("type", "dh" if "dh" in data else "planar")
+    if kind not in _KEYS:
+        raise DefinitionError(f"{source}: type must be 'planar' or 'dh', got {kind!r}")
+    unknown = set(data) - _KEYS[kind]
+    if unknown:
+        raise DefinitionError(f"{source}: unknown key(s) {sorted(unknown)} for type {kind!r}; "
+                              f"valid: {sorted(_KEYS[kind])}")
+    name = str(data.get("name", Path(source).stem))
+    limits = {k: data.get(k) for k in ("q_min", "q_max", "q_home", "l_max")}
+    try:
+        if kind == "planar":
+            if "lengths" not in data:
+                raise DefinitionError("missing key 'lengths'")
+            return planar(data["lengths"], data.get("offsets"), name=name, **limits)
+        if "dh" not in data:
+            raise DefinitionError("missing key 'dh'")
+        return from_dh(data["dh"], data.get("convention", "standard"), name=name,
+                       cartesian=data.get("cartesian", (0, 1, 2)), linear=data.get("linear"),
+                       **limits)
+    except (TypeError, ValueError) as exc:
+        raise DefinitionError(f"{source}: {exc}") from None
+
+
+def load_robot(path: str | Path, tip: str | None = None) -> Robot:
+    """Load a robot from a ``.yaml``/``.yml``/``.json`` description or a ``.urdf`` file.
+
+    For URDF, the chain runs from the root link to ``tip`` (default: the only leaf link);
+    revolute and continuous joints become the robot's joints, fixed joints are folded in.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(f"robot file not found: {path}")
+    suffix = path.suffix.lower()
+    if suffix == ".urdf":
+        return _load_urdf(path, tip)
+    text = path.read_text(encoding="utf-8")
+    if suffix in (".yaml", ".yml"):
+        import yaml
+
+        try:
+            data = yaml.safe_load(text)
+        except yaml.MarkedYAMLError as exc:
+            mark = exc.problem_mark
+            raise ParseError(str(exc.problem), str(path), mark.line + 1 if mark else 0,
+                             mark.column + 1 if mark else 0) from None
+    elif suffix == ".json":
+        try:
+            data = json.loads(text)
+        except json.JSONDecodeError as exc:
+            raise ParseError(exc.msg, str(path), exc.lineno, exc.colno) from None
+    else:
+        raise InputError(f"robot file {path}: unknown extension {suffix!r}; "
+                         "use .yaml, .yml, .json or .urdf")
+    return robot_from_mapping(data, str(path))
+
+
+def _load_urdf(path: Path, tip: str | None) -> Robot:
+    try:
+        import yourdfpy
+    except ImportError:
+        raise InputError("loading URDF needs the optional dependency yourdfpy: "
+                         "pip install 'fuzzyarm[urdf]'") from None
+    try:
+        model = yourdfpy.URDF.load(str(path), build_scene_graph=False, load_meshes=False)
+    except Exception as exc:  # yourdfpy raises assorted XML/parse errors
+        raise ParseError(f"cannot read URDF: {exc}", str(path)) from None
+    joints = {j.child: j for j in model.robot.joints}
+    links = [link.name for link in model.robot.links]
+    parents = {j.parent for j in model.robot.joints}
+    if tip is None:
+        leaves = [name for name in links if name not in parents and name in joints]
+        if len(leaves) != 1:
+            raise DefinitionError(f"{path}: the URDF has leaf links {leaves}; choose a tip link")
+        tip = leaves[0]
+    if tip not in links:
+        raise DefinitionError(f"{path}: tip link {tip!r} not found; links: {links}")
+    path_joints = []
+    link = tip
+    while link in joints:
+        path_joints.append(joints[link])
+        link = joints[link].parent
+    path_joints.reverse()
+
+    frames, axes, lo, hi = [], [], [], []
+    F = np.eye(4)
+    for joint in path_joints:
+        origin = np.eye(4) if joint.origin is None else np.asarray(joint.origin, float)
+        F = F @ origin
+        if joint.type == "fixed":
+            continue
+        if joint.type not in ("revolute", "continuous"):
+            raise DefinitionError(f"{path}: joint {joint.name!r} has unsupported type "
+                                  f"{joint.type!r} (revolute, continuous and fixed only)")
+        frames.append(F)
+        axes.append(np.array([1.0, 0.0, 0.0]) if joint.axis is None else joint.axis)
+        limit = joint.limit if joint.type == "revolute" else None
+        lo.append(-np.inf if limit is None or limit.lower is None else limit.lower)
+        hi.append(np.inf if limit is None or limit.upper is None else limit.upper)
+        F = np.eye(4)
+    frames.append(F)
+    if not axes:
+        raise DefinitionError(f"{path}: no revolute joint between the root and {tip!r}")
+    home = np.clip(np.zeros(len(axes)), lo, hi)
+    return chain(frames, axes, name=model.robot.name or path.stem, q_min=lo, q_max=hi,
+                 q_home=home)

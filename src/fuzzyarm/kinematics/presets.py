@@ -1,0 +1,84 @@
+"""The report's robots, in inches and radians (SPEC §5.2, §6.3, §6.4, §6.6).
+
+- ``planar2``: 2-link planar arm, l = (40, 40) in.
+- ``planar3``: 3-link planar arm with the SM² dimensions (38.23, 38.23, 4.55) in.
+- ``sm2-planar3``: the 3-link teleoperation model of SM² joints 2–4, with the fixed chain
+  4–7 as one effective link l̃4 = 16.548 in at the offset θ̃4 = θ4 − δ, δ = 0.19645 rad.
+- ``sm2``: the PROPOSED 7-DOF standard-DH model of SPEC §6.6, task [x, y, z, α, β, γ] with
+  α = 3π/2 − (θ2+θ3+θ4+θ6), β = θ1 + θ5, γ = θ7 (SPEC §6.4).
+"""
+
+from __future__ import annotations
+
+import math
+
+from fuzzyarm.errors import InputError
+from fuzzyarm.kinematics.robot import Robot, from_dh, planar
+
+SM2_L2 = 38.23
+"""SM² link 2 (flexible boom) [in]."""
+SM2_L3 = 38.23
+"""SM² link 3 (flexible boom) [in]."""
+SM2_L4 = 4.55
+"""SM² link 4 proper [in]."""
+SM2_L4_EFFECTIVE = 16.548
+"""Effective link of the fixed chain 4–7 [in] (SPEC §6.3)."""
+SM2_DELTA = 0.19645
+"""Offset angle of the effective link [rad] (SPEC §6.3, EQ 3-43)."""
+SM2_L5 = SM2_L4_EFFECTIVE * math.sin(SM2_DELTA)
+"""Joint-5 offset derived from l̃4 and δ [in] (≈ 3.230)."""
+SM2_L67 = SM2_L4_EFFECTIVE * math.cos(SM2_DELTA) - SM2_L4
+"""l6 + l7 derived from l̃4 and δ [in] (≈ 11.680)."""
+
+
+def sm2_arm(base_height: float = 0.0, q_min=None, q_max=None, q_home=None) -> Robot:
+    """The SM² 7-DOF arm of SPEC §6.6 (standard DH, inches); unknowns are parameters.
+
+    ``base_height`` is d_1 [in]; joint limits [rad] default to unlimited.
+    """
+    half = math.pi / 2
+    table = [
+        (0.0, base_height, 0.0, half),   # 1 yaw, vertical axis
+        (0.0, 0.0, SM2_L2, 0.0),         # 2 shoulder pitch
+        (0.0, 0.0, SM2_L3, 0.0),         # 3 middle pitch
+        (0.0, 0.0, SM2_L4, -half),       # 4 wrist pitch
+        (0.0, -SM2_L5, 0.0, half),       # 5 yaw-type
+        (half, 0.0, 0.0, half),          # 6 pitch
+        (0.0, SM2_L67, 0.0, 0.0),        # 7 roll about the tool axis
+    ]
+    linear = [
+        [0, -1, -1, -1, 0, -1, 0, 3 * math.pi / 2],  # α (EQ 3-50)
+        [1, 0, 0, 0, 1, 0, 0, 0.0],                  # β (EQ 3-51)
+        [0, 0, 0, 0, 0, 0, 1, 0.0],                  # γ (EQ 3-52)
+    ]
+    home = (0.0, 0.6, -1.4, 0.5, 0.0, 0.0, 0.0) if q_home is None else q_home
+    return from_dh(table, "standard", name="sm2", cartesian=(0, 1, 2), linear=linear,
+                   q_min=q_min, q_max=q_max, q_home=home, l_max=SM2_L2)
+
+
+def _planar2() -> Robot:
+    return planar((40.0, 40.0), name="planar2", q_home=(-2.0, 2.2), l_max=40.0)
+
+
+def _planar3() -> Robot:
+    return planar((SM2_L2, SM2_L3, SM2_L4), name="planar3", q_home=(-1.6, 2.4, 0.6),
+                  l_max=SM2_L2)
+
+
+def _sm2_planar3() -> Robot:
+    return planar((SM2_L2, SM2_L3, SM2_L4_EFFECTIVE), (0.0, 0.0, -SM2_DELTA),
+                  name="sm2-planar3", q_home=(0.6, -1.4, 0.5), l_max=SM2_L2)
+
+
+PRESETS = {"planar2": _planar2, "planar3": _planar3, "sm2-planar3": _sm2_planar3,
+           "sm2": sm2_arm}
+"""Preset name → constructor."""
+
+
+def preset(name: str) -> Robot:
+    """One of the report's robots by name (see ``PRESETS``)."""
+    try:
+        return PRESETS[name]()
+    except KeyError:
+        raise InputError(f"unknown robot preset {name!r}; valid: {', '.join(PRESETS)}") from None
+
