@@ -1,0 +1,719 @@
+"""Read and write IEC 61131-7 Fuzzy Control Language (FCL).
+
+``loads_fcl(text, file=...)`` parses one ``FUNCTION_BLOCK`` into a :class:`Controller`;
+``dumps_fcl(ctl)`` writes standard FCL that reads back into an equal controller.
+
+Reading accepts the standard syntax plus the dialects written by jFuzzyLogic and fuzzylite:
+keywords in any case; comments ``(* … *)``, ``/* … */`` and ``// …``; ``RANGE := (lo .. hi);``
+in ``VAR_INPUT``/``VAR_OUTPUT`` (after the declaration), ``FUZZIFY`` or ``DEFUZZIFY``; terms as
+point lists ``(x, y) (x, y) …`` (end values held beyond the first/last point), singletons
+``TERM a := 0.5;`` and named shapes (``TRIAN``/``Triangle``, ``TRAPE``/``Trapezoid``,
+``Ramp``, ``Rectangle``, ``GAUSS``/``Gaussian``, ``GBELL``/``Bell``, ``SIGM``/``Sigmoid``,
+``Discrete``, ``Constant``, ``Linear``); ``ACCU`` in the rule block or in ``DEFUZZIFY``.
+In rule conditions ``NOT`` binds tightest, then ``AND``, then ``OR``.
+
+Writing uses only standard constructs for piecewise-linear terms (point lists) and singletons;
+Gaussian, bell and sigmoid terms are written as jFuzzyLogic's ``GAUSS``/``GBELL``/``SIGM``, TSK
+consequents as fuzzylite's ``Constant``/``Linear``. FCL has no place for an output's integration
+``resolution`` or the controller's ``out_of_range`` policy: the reader uses the defaults.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass
+
+from fuzzyarm.errors import DefinitionError, ParseError
+from fuzzyarm.fuzzy.membership import (
+    Bell,
+    Constant,
+    Gaussian,
+    LeftShoulder,
+    Linear,
+    MembershipFunction,
+    PiecewiseLinear,
+    Rectangle,
+    RightShoulder,
+    Sigmoid,
+    Singleton,
+    Trapezoid,
+    Triangle,
+)
+from fuzzyarm.fuzzy.model import (
+    And,
+    Controller,
+    InputVariable,
+    Is,
+    Not,
+    Or,
+    OutputVariable,
+    Rule,
+    RuleBlock,
+    Term,
+)
+
+__all__ = ["dumps_fcl", "loads_fcl", "mf_from_points"]
+
+# FCL keyword ↔ engine name
+_METHODS = {"COGS": "wa", "COG": "cog", "COA": "bisector", "MM": "mom", "LM": "som", "RM": "lom"}
+_METHOD_ALIASES = {"BIS": "bisector", "MOM": "mom", "SOM": "som", "LOM": "lom"}  # fuzzylite
+_AND = {"PROD": "prod", "MIN": "min"}
+_OR = {"MAX": "max", "ASUM": "probor", "BSUM": "bsum"}
+_ACT = {"PROD": "prod", "MIN": "min"}
+_ACCU = {"MAX": "max", "SUM": "sum", "BSUM": "bsum", "NSUM": "nsum"}
+_DE_MORGAN = {"min": "max", "prod": "probor", "max": "min", "probor": "prod", "bsum": None}
+
+
+# ----------------------------------------------------------------------------- lexer
+
+
+@dataclass(frozen=True)
+class Token:
+    """One lexical token: ``kind`` is "name", "number", "sym" or "eof"; 1-based position."""
+
+    kind: str
+    text: str
+    line: int
+    column: int
+
+    def describe(self) -> str:
+        return "end of file" if self.kind == "eof" else repr(self.text)
+
+
+_TOKEN = re.compile(
+    r"""
+    (?P<space>[ \t\r\f\v\n]+)
+  | (?P<comment>\(\*.*?\*\)|/\*.*?\*/|//[^\n]*)
+  | (?P<open_comment>\(\*|/\*)
+  | (?P<sym>:=|\.\.|[:;,()|])
+  | (?P<number>[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?)
+  | (?P<name>[A-Za-z_][A-Za-z0-9_]*)
+    """,
+    re.VERBOSE | re.DOTALL,
+)
+
+
+def tokenize(text: str, file: str = "<string>") -> list[Token]:
+    """Split FCL ``text`` into tokens (comments and white space dropped)."""
+    tokens: list[Token] = []
+    pos, line, line_start = 0, 1, 0
+    while pos < len(text):
+        m = _TOKEN.match(text, pos)
+        column = pos - line_start + 1
+        if m is None:
+            raise ParseError(f"unexpected character {text[pos]!r}", file, line, column)
+        kind = m.lastgroup
+        if kind == "open_comment":
+            raise ParseError("unterminated comment", file, line, column)
+        if kind == "number" and text[m.end() - 1] == "." and text.startswith("..", m.end() - 1):
+            m = re.compile(r"[+-]?\d+").match(text, pos)  # "0..1": the dots are a range
+        if kind in ("sym", "number", "name"):
+            tokens.append(Token(kind, m.group(), line, column))
+        chunk = m.group()
+        newlines = chunk.count("\n")
+        if newlines:
+            line += newlines
+            line_start = pos + chunk.rindex("\n") + 1
+        pos = m.end()
+    tokens.append(Token("eof", "", line, pos - line_start + 1))
+    return tokens
+
+
+# ----------------------------------------------------------------------------- shapes
+
+
+def mf_from_points(points) -> MembershipFunction:
+    """The simplest named shape whose corner points are exactly ``points``.
+
+    ``(a,0) (b,1) (c,0)`` is a ``Triangle``, ``(a,1) (b,0)`` a ``LeftShoulder`` and so on;
+    anything else stays a ``PiecewiseLinear``. The result evaluates identically either way.
+    """
+    pts = tuple((float(x), float(y)) for x, y in points)
+    xs = [p[0] for p in pts]
+    candidates = {
+        2: (LeftShoulder, RightShoulder),
+        3: (Triangle,),
+        4: (Rectangle, Trapezoid),
+    }.get(len(pts), ())
+    for cls in candidates:
+        args = (xs[0], xs[-1]) if cls is Rectangle else tuple(xs)
+        try:
+            mf = cls(*args)
+        except DefinitionError:
+            continue
+        if mf.points() == pts:
+            return mf
+    return PiecewiseLinear(pts)
+
+
+# name (upper case) → (constructor from the numbers, arity or None for "any")
+def _ramp(start: float, end: float) -> MembershipFunction:
+    return RightShoulder(start, end) if start <= end else LeftShoulder(end, start)
+
+
+def _discrete(*v: float) -> MembershipFunction:
+    if len(v) % 2:
+        raise DefinitionError(f"Discrete needs x y pairs, got {len(v)} numbers")
+    return mf_from_points(zip(v[0::2], v[1::2], strict=True))
+
+
+_SHAPES = {
+    "TRIAN": (Triangle, 3),
+    "TRIANGLE": (Triangle, 3),
+    "TRAPE": (Trapezoid, 4),
+    "TRAPEZOID": (Trapezoid, 4),
+    "RAMP": (_ramp, 2),
+    "RECTANGLE": (Rectangle, 2),
+    "GAUSS": (Gaussian, 2),  # jFuzzyLogic: mean, sigma
+    "GAUSSIAN": (Gaussian, 2),  # fuzzylite: mean, sigma
+    "GBELL": (Bell, 3),  # jFuzzyLogic: width a, slope b, centre c
+    "BELL": (lambda c, a, b: Bell(a, b, c), 3),  # fuzzylite: centre, width, slope
+    "SIGM": (Sigmoid, 2),  # jFuzzyLogic: slope, centre
+    "SIGMOID": (lambda c, s: Sigmoid(s, c), 2),  # fuzzylite: inflection, slope
+    "DISCRETE": (_discrete, None),
+    "SINGLETON": (Singleton, 1),
+    "CONSTANT": (Constant, 1),
+    "LINEAR": (lambda *v: Linear(v[:-1], v[-1]), None),
+}
+
+
+# ----------------------------------------------------------------------------- parser
+
+
+@dataclass
+class _Var:
+    name: Token
+    output: bool
+    range: tuple[float, float] | None = None
+    terms: list | None = None  # [(Token, mf)]
+    block: Token | None = None  # the FUZZIFY/DEFUZZIFY name token
+    method: str | None = None
+    default: float = 0.0
+    accumulation: str | None = None
+
+
+class _Parser:
+    def __init__(self, text: str, file: str):
+        self.file = file
+        self.tokens = tokenize(text, file)
+        self.pos = 0
+        self.vars: dict[str, _Var] = {}
+        self.blocks: list[tuple[Token, dict[str, str], list]] = []
+
+    # -- token helpers
+    def peek(self, ahead: int = 0) -> Token:
+        return self.tokens[min(self.pos + ahead, len(self.tokens) - 1)]
+
+    def next(self) -> Token:
+        tok = self.peek()
+        self.pos += 1
+        return tok
+
+    def error(self, message: str, tok: Token | None = None) -> ParseError:
+        tok = tok or self.peek()
+        return ParseError(message, self.file, tok.line, tok.column)
+
+    def expected(self, what: str, tok: Token | None = None) -> ParseError:
+        tok = tok or self.peek()
+        return self.error(f"expected {what}, got {tok.describe()}", tok)
+
+    def at(self, *keywords: str) -> bool:
+        tok = self.peek()
+        return tok.kind == "name" and tok.text.upper() in keywords
+
+    def keyword(self, keyword: str, context: str) -> Token:
+        if not self.at(keyword):
+            raise self.expected(f"{keyword!r} {context}")
+        return self.next()
+
+    def sym(self, symbol: str, context: str) -> Token:
+        tok = self.peek()
+        if tok.kind != "sym" or tok.text != symbol:
+            raise self.expected(f"{symbol!r} {context}")
+        return self.next()
+
+    def name(self, what: str) -> Token:
+        if self.peek().kind != "name":
+            raise self.expected(what)
+        return self.next()
+
+    def number(self, what: str) -> float:
+        tok = self.peek()
+        if tok.kind == "number" or (tok.kind == "name" and tok.text.lower() in ("nan", "inf")):
+            self.next()
+            return float(tok.text)
+        raise self.expected(what)
+
+    def choice(self, table: dict[str, str], what: str) -> str:
+        tok = self.name(what)
+        try:
+            return table[tok.text.upper()]
+        except KeyError:
+            raise self.error(
+                f"unsupported {what} {tok.text!r} (supported: {', '.join(table)})", tok
+            ) from None
+
+    # -- grammar
+    def parse(self) -> Controller:
+        self.keyword("FUNCTION_BLOCK", "at the start of an FCL file")
+        name_tok = self.next() if self.peek().kind == "name" and not self._at_section() else None
+        while not self.at("END_FUNCTION_BLOCK"):
+            if self.at("VAR_INPUT", "VAR_OUTPUT"):
+                self.var_block()
+            elif self.at("FUZZIFY", "DEFUZZIFY"):
+                self.term_block()
+            elif self.at("RULEBLOCK"):
+                self.rule_block()
+            else:
+                raise self.expected(
+                    "VAR_INPUT, VAR_OUTPUT, FUZZIFY, DEFUZZIFY, RULEBLOCK or END_FUNCTION_BLOCK"
+                )
+        self.next()
+        if self.peek().kind != "eof":
+            raise self.expected("end of file after END_FUNCTION_BLOCK (one block per file)")
+        return self.build(name_tok.text if name_tok else "fcl")
+
+    def _at_section(self) -> bool:
+        return self.at("VAR_INPUT", "VAR_OUTPUT", "FUZZIFY", "DEFUZZIFY", "RULEBLOCK")
+
+    def range_spec(self) -> tuple[float, float]:
+        """``RANGE := (lo .. hi)`` or ``RANGE (lo .. hi)``, the keyword already consumed."""
+        if self.peek().text == ":=":
+            self.next()
+        self.sym("(", "to open RANGE")
+        lo = self.number("the lower RANGE limit")
+        self.sym("..", "between the RANGE limits")
+        hi = self.number("the upper RANGE limit")
+        self.sym(")", "to close RANGE")
+        return lo, hi
+
+    def var_block(self) -> None:
+        output = self.next().text.upper() == "VAR_OUTPUT"
+        last: _Var | None = None
+        while not self.at("END_VAR"):
+            if self.at("RANGE") and last is not None:  # jFuzzyLogic: after the declaration
+                tok = self.next()
+                last.range = self._checked_range(self.range_spec(), tok)
+                self.sym(";", "after RANGE")
+                continue
+            tok = self.name("a variable name or END_VAR")
+            if tok.text in self.vars:
+                raise self.error(f"variable {tok.text!r} is declared twice", tok)
+            self.sym(":", f"after variable name {tok.text!r}")
+            kind = self.name("a type (REAL)")
+            if kind.text.upper() != "REAL":
+                raise self.error(f"unsupported type {kind.text!r} (only REAL)", kind)
+            last = self.vars[tok.text] = _Var(tok, output)
+            if self.at("RANGE"):
+                rtok = self.next()
+                last.range = self._checked_range(self.range_spec(), rtok)
+            self.sym(";", f"after the declaration of {tok.text!r}")
+        self.next()
+
+    def _checked_range(self, rng: tuple[float, float], tok: Token) -> tuple[float, float]:
+        lo, hi = rng
+        if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+            raise self.error(f"RANGE needs finite limits with lo < hi, got ({lo} .. {hi})", tok)
+        return rng
+
+    def term_block(self) -> None:
+        head = self.next()
+        output = head.text.upper() == "DEFUZZIFY"
+        end = "END_DEFUZZIFY" if output else "END_FUZZIFY"
+        tok = self.name(f"a variable name after {head.text.upper()}")
+        var = self.vars.get(tok.text)
+        if var is None or var.output != output:
+            section = "VAR_OUTPUT" if output else "VAR_INPUT"
+            raise self.error(f"variable {tok.text!r} is not declared in {section}", tok)
+        if var.block is not None:
+            raise self.error(f"variable {tok.text!r} has a second {head.text.upper()} block", tok)
+        var.block, var.terms = tok, []
+        while not self.at(end):
+            item = self.peek()
+            if self.at("TERM"):
+                self.next()
+                var.terms.append(self.term(var))
+            elif self.at("RANGE"):
+                self.next()
+                var.range = self._checked_range(self.range_spec(), item)
+                self.sym(";", "after RANGE")
+            elif output and self.at("METHOD"):
+                self.next()
+                self.sym(":", "after METHOD")
+                var.method = self.choice({**_METHODS, **_METHOD_ALIASES}, "defuzzification METHOD")
+                self.sym(";", "after METHOD")
+            elif output and self.at("DEFAULT"):
+                self.next()
+                self.sym(":=", "after DEFAULT")
+                if self.at("NC"):
+                    raise self.error(
+                        "DEFAULT := NC (hold the previous output) is not supported: "
+                        "controllers are stateless, give a number"
+                    )
+                var.default = self.number("a number after DEFAULT :=")
+                if self.peek().text == "|":
+                    raise self.error("DEFAULT ... | NC (hold the previous output) is not supported")
+                self.sym(";", "after DEFAULT")
+            elif output and self.at("ACCU"):  # fuzzylite writes ACCU here
+                self.next()
+                self.sym(":", "after ACCU")
+                var.accumulation = self.choice(_ACCU, "accumulation (ACCU)")
+                self.sym(";", "after ACCU")
+            else:
+                allowed = "TERM, RANGE, METHOD, DEFAULT, ACCU" if output else "TERM, RANGE"
+                raise self.expected(f"{allowed} or {end}")
+        self.next()
+
+    def term(self, var: _Var) -> tuple[Token, MembershipFunction]:
+        tok = self.name("a term name after TERM")
+        if any(t.text == tok.text for t, _ in var.terms):
+            raise self.error(f"term {tok.text!r} of {var.name.text!r} is defined twice", tok)
+        self.sym(":=", "after TERM name")
+        start = self.peek()
+        try:
+            if start.text == "(":
+                points = []
+                while self.peek().text == "(":
+                    self.next()
+                    x = self.number("a point's x value")
+                    self.sym(",", "between a point's x and y")
+                    y = self.number("a point's y value (degree)")
+                    self.sym(")", "to close a point")
+                    points.append((x, y))
+                mf = mf_from_points(points)
+            elif start.kind == "number":
+                mf = Singleton(self.number("a singleton value"))
+            elif start.kind == "name" and start.text.upper() in _SHAPES:
+                self.next()
+                make, arity = _SHAPES[start.text.upper()]
+                values = []
+                while self.peek().kind == "number" or self.peek().text.lower() in ("nan", "inf"):
+                    values.append(self.number("a number"))
+                if arity is not None and len(values) != arity:
+                    raise self.error(
+                        f"{start.text} takes {arity} numbers, got {len(values)}", start
+                    )
+                mf = make(*values)
+            elif start.kind == "name":
+                raise self.error(
+                    f"unknown membership function {start.text!r} "
+                    f"(supported: point list, number, {', '.join(sorted(_SHAPES))})",
+                    start,
+                )
+            else:
+                raise self.expected("a point list, a number or a shape name after ':='")
+        except DefinitionError as exc:
+            raise self.error(f"variable {var.name.text!r}, term {tok.text!r}: {exc}", start) from None
+        self.sym(";", f"after the definition of term {tok.text!r}")
+        return tok, mf
+
+    def rule_block(self) -> None:
+        self.next()
+        name = self.next() if self.peek().kind == "name" and not self._at_rb_item() else None
+        ops: dict[str, str] = {}
+        rules: list = []
+        while not self.at("END_RULEBLOCK"):
+            tok = self.peek()
+            key = tok.text.upper() if tok.kind == "name" else ""
+            if key in ("AND", "OR", "ACT", "ACCU") and self.peek(1).text == ":":
+                self.next()
+                self.next()
+                table = {"AND": _AND, "OR": _OR, "ACT": _ACT, "ACCU": _ACCU}[key]
+                label = {"ACT": "activation (ACT)", "ACCU": "accumulation (ACCU)"}.get(key, key)
+                if key in ("AND", "OR") and self.at("NONE"):  # fuzzylite: operator unused
+                    self.next()
+                else:
+                    ops[key] = self.choice(table, label)
+                self.sym(";", f"after {key}")
+            elif key == "RULE":
+                self.next()
+                rules.append(self.rule())
+            else:
+                raise self.expected("AND, OR, ACT, ACCU, RULE or END_RULEBLOCK")
+        self.next()
+        self.blocks.append((name, ops, rules))
+
+    def _at_rb_item(self) -> bool:
+        return self.at("AND", "OR", "ACT", "ACCU", "RULE", "END_RULEBLOCK")
+
+    def rule(self):
+        label = self.peek()
+        if label.kind not in ("name", "number"):
+            raise self.expected("a rule number after RULE")
+        self.next()
+        self.sym(":", f"after RULE {label.text}")
+        self.keyword("IF", f"to start rule {label.text}")
+        antecedent = self.condition()
+        self.keyword("THEN", f"after the condition of rule {label.text}")
+        consequents = [self.conclusion()]
+        while self.peek().text == "," or self.at("AND"):
+            self.next()
+            consequents.append(self.conclusion())
+        weight, wtok = 1.0, None
+        if self.at("WITH"):
+            wtok = self.next()
+            weight = self.number("a weight after WITH")
+        # fuzzylite omits the ';' after a rule
+        if self.peek().text == ";" or not (self.at("RULE", "END_RULEBLOCK")):
+            self.sym(";", f"at the end of rule {label.text}")
+        return label, antecedent, consequents, weight, wtok
+
+    def condition(self):
+        args = [self.conjunction()]
+        while self.at("OR"):
+            self.next()
+            args.append(self.conjunction())
+        return args[0] if len(args) == 1 else ("or", args)
+
+    def conjunction(self):
+        args = [self.unary()]
+        while self.at("AND"):
+            self.next()
+            args.append(self.unary())
+        return args[0] if len(args) == 1 else ("and", args)
+
+    def unary(self):
+        if self.at("NOT"):
+            self.next()
+            return ("not", self.unary())
+        if self.peek().text == "(":
+            self.next()
+            inner = self.condition()
+            self.sym(")", "to close '('")
+            return inner
+        var = self.name("an input variable name, NOT or '('")
+        self.keyword("IS", f"after {var.text!r}")
+        negated = self.at("NOT")
+        if negated:
+            self.next()
+        term = self.name(f"a term name after '{var.text} IS'")
+        atom = ("is", var, term)
+        return ("not", atom) if negated else atom
+
+    def conclusion(self):
+        var = self.name("an output variable name")
+        self.keyword("IS", f"after {var.text!r}")
+        term = self.name(f"a term name after '{var.text} IS'")
+        return var, term
+
+    # -- semantic checks and construction
+    def resolve(self, var_tok: Token, term_tok: Token, output: bool) -> None:
+        var = self.vars.get(var_tok.text)
+        kind = "output" if output else "input"
+        if var is None or var.output != output:
+            names = ", ".join(n for n, v in self.vars.items() if v.output == output)
+            raise self.error(f"unknown {kind} variable {var_tok.text!r} ({kind}s: {names})", var_tok)
+        if not any(t.text == term_tok.text for t, _ in var.terms or ()):
+            terms = ", ".join(t.text for t, _ in var.terms or ())
+            raise self.error(
+                f"variable {var_tok.text!r} has no term {term_tok.text!r} (terms: {terms})",
+                term_tok,
+            )
+
+    def expr(self, node):
+        kind = node[0]
+        if kind == "is":
+            self.resolve(node[1], node[2], output=False)
+            return Is(node[1].text, node[2].text)
+        if kind == "not":
+            return Not(self.expr(node[1]))
+        args = [self.expr(a) for a in node[1]]
+        return And(*args) if kind == "and" else Or(*args)
+
+    def build(self, name: str) -> Controller:
+        for var in self.vars.values():
+            if var.block is None:
+                section = "DEFUZZIFY" if var.output else "FUZZIFY"
+                raise self.error(f"variable {var.name.text!r} has no {section} block", var.name)
+            if not var.terms:
+                raise self.error(f"variable {var.name.text!r} has no TERM", var.block)
+        inputs = [self.variable(v) for v in self.vars.values() if not v.output]
+        outputs = [self.variable(v) for v in self.vars.values() if v.output]
+        blocks = []
+        for number, (name_tok, ops, raw_rules) in enumerate(self.blocks, start=1):
+            rules = []
+            for label, antecedent, consequents, weight, wtok in raw_rules:
+                for var_tok, term_tok in consequents:
+                    self.resolve(var_tok, term_tok, output=True)
+                try:
+                    rules.append(
+                        Rule(
+                            self.expr(antecedent),
+                            tuple((v.text, t.text) for v, t in consequents),
+                            weight,
+                        )
+                    )
+                except DefinitionError as exc:
+                    raise self.error(f"rule {label.text}: {exc}", wtok or label) from None
+            accumulation = ops.get("ACCU") or self._output_accu(raw_rules, name_tok)
+            blocks.append(
+                self._block(name_tok.text if name_tok else f"block{number}", ops, rules,
+                            accumulation)
+            )
+        try:
+            return Controller(name, tuple(inputs), tuple(outputs), tuple(blocks))
+        except DefinitionError as exc:
+            raise self.error(str(exc), self.tokens[0]) from None
+
+    def _output_accu(self, raw_rules, name_tok) -> str:
+        found = {
+            self.vars[v.text].accumulation
+            for _, _, consequents, _, _ in raw_rules
+            for v, _ in consequents
+        } - {None}
+        if len(found) > 1:
+            raise self.error(
+                f"outputs of one rule block declare different ACCU ({', '.join(sorted(found))})",
+                name_tok or self.tokens[0],
+            )
+        return found.pop() if found else "max"
+
+    def _block(self, name, ops, rules, accumulation) -> RuleBlock:
+        and_op, or_op = ops.get("AND"), ops.get("OR")
+        if and_op is None and or_op is not None:
+            and_op = _DE_MORGAN[or_op] or "min"
+        if or_op is None:
+            or_op = _DE_MORGAN[and_op or "min"]
+        return RuleBlock(
+            name,
+            tuple(rules),
+            and_op=and_op or "min",
+            or_op=or_op,
+            activation=ops.get("ACT", "min"),
+            accumulation=accumulation,
+        )
+
+    def variable(self, var: _Var):
+        name = var.name.text
+        rng = var.range or _span(mf for _, mf in var.terms)
+        terms = []
+        for tok, mf in var.terms:
+            try:
+                terms.append(Term(tok.text, mf))
+            except DefinitionError as exc:
+                raise self.error(f"variable {name!r}: {exc}", tok) from None
+        try:
+            if not var.output:
+                return InputVariable(name, rng, tuple(terms))
+            tsk = any(isinstance(mf, Constant | Linear) for _, mf in var.terms)
+            method = var.method or "wa"
+            if tsk and method != "wa":
+                raise DefinitionError("Constant/Linear (TSK) terms need METHOD : COGS")
+            return OutputVariable(
+                name, rng, tuple(terms), defuzzifier="tsk" if tsk else method, default=var.default
+            )
+        except DefinitionError as exc:
+            raise self.error(str(exc), var.block) from None
+
+
+def _span(mfs) -> tuple[float, float]:
+    """A universe covering every term when the file gives no RANGE."""
+    lo, hi = math.inf, -math.inf
+    for mf in mfs:
+        if isinstance(mf, Singleton | Constant):
+            xs = (mf.value,)
+        elif isinstance(mf, Gaussian):
+            xs = (mf.mean - 3 * mf.sigma, mf.mean + 3 * mf.sigma)
+        elif isinstance(mf, Bell):
+            xs = (mf.c - 2 * abs(mf.a), mf.c + 2 * abs(mf.a))
+        elif isinstance(mf, Sigmoid):
+            width = 6.0 / abs(mf.slope) if mf.slope else 1.0
+            xs = (mf.center - width, mf.center + width)
+        elif isinstance(mf, Linear):
+            continue
+        else:
+            xs = tuple(x for x, _ in mf.points())
+        lo, hi = min(lo, *xs), max(hi, *xs)
+    if not math.isfinite(lo):
+        lo, hi = 0.0, 1.0
+    if lo == hi:
+        lo, hi = lo - 1.0, hi + 1.0
+    return lo, hi
+
+
+def loads_fcl(text: str, file: str = "<string>") -> Controller:
+    """Parse FCL ``text`` (one FUNCTION_BLOCK) into a :class:`Controller`.
+
+    Raises ``ParseError`` (with ``file``, line and column) for malformed text and for
+    definitions the engine rejects.
+    """
+    return _Parser(text, file).parse()
+
+
+# ----------------------------------------------------------------------------- writer
+
+
+def _num(x: float) -> str:
+    """Shortest text that reads back as exactly ``x``."""
+    text = repr(float(x))
+    return text[:-2] if text.endswith(".0") else text
+
+
+def _mf_text(mf) -> str:
+    if isinstance(mf, Singleton):
+        return _num(mf.value)
+    if isinstance(mf, Constant):
+        return f"Constant {_num(mf.value)}"
+    if isinstance(mf, Linear):
+        return "Linear " + " ".join(_num(v) for v in (*mf.coefficients, mf.constant))
+    if isinstance(mf, Gaussian):
+        return f"GAUSS {_num(mf.mean)} {_num(mf.sigma)}"
+    if isinstance(mf, Bell):
+        return f"GBELL {_num(mf.a)} {_num(mf.b)} {_num(mf.c)}"
+    if isinstance(mf, Sigmoid):
+        return f"SIGM {_num(mf.slope)} {_num(mf.center)}"
+    return " ".join(f"({_num(x)}, {_num(y)})" for x, y in mf.points())
+
+
+def _expr_text(expr, parent: str = "") -> str:
+    if isinstance(expr, Is):
+        return f"{expr.variable} IS {expr.term}"
+    if isinstance(expr, Not):
+        if isinstance(expr.arg, Is):
+            return f"{expr.arg.variable} IS NOT {expr.arg.term}"
+        return f"NOT ({_expr_text(expr.arg)})"
+    op = "AND" if isinstance(expr, And) else "OR"
+    text = f" {op} ".join(_expr_text(a, op) for a in expr.args)
+    return f"({text})" if parent else text
+
+
+def _key(table: dict[str, str], value: str) -> str:
+    return next(k for k, v in table.items() if v == value)
+
+
+def dumps_fcl(ctl: Controller) -> str:
+    """Write ``ctl`` as FCL text (one FUNCTION_BLOCK) that ``loads_fcl`` reads back equal."""
+    out = [f"FUNCTION_BLOCK {ctl.name}", ""]
+    for section, variables in (("VAR_INPUT", ctl.inputs), ("VAR_OUTPUT", ctl.outputs)):
+        out.append(section)
+        out += [f"    {v.name} : REAL;" for v in variables]
+        out += ["END_VAR", ""]
+    for var in ctl.inputs:
+        out.append(f"FUZZIFY {var.name}")
+        out.append(f"    RANGE := ({_num(var.range[0])} .. {_num(var.range[1])});")
+        out += [f"    TERM {t.name} := {_mf_text(t.mf)};" for t in var.terms]
+        out += ["END_FUZZIFY", ""]
+    for var in ctl.outputs:
+        out.append(f"DEFUZZIFY {var.name}")
+        out.append(f"    RANGE := ({_num(var.range[0])} .. {_num(var.range[1])});")
+        out += [f"    TERM {t.name} := {_mf_text(t.mf)};" for t in var.terms]
+        method = "wa" if var.defuzzifier == "tsk" else var.defuzzifier
+        out.append(f"    METHOD : {_key(_METHODS, method)};")
+        out.append(f"    DEFAULT := {_num(var.default)};")
+        out += ["END_DEFUZZIFY", ""]
+    for block in ctl.blocks:
+        out.append(f"RULEBLOCK {block.name}")
+        out.append(f"    AND : {_key(_AND, block.and_op)};")
+        out.append(f"    OR : {_key(_OR, block.or_op)};")
+        out.append(f"    ACT : {_key(_ACT, block.activation)};")
+        out.append(f"    ACCU : {_key(_ACCU, block.accumulation)};")
+        for i, rule in enumerate(block.rules, start=1):
+            then = ", ".join(f"{v} IS {t}" for v, t in rule.consequents)
+            text = f"    RULE {i} : IF {_expr_text(rule.antecedent)} THEN {then}"
+            if rule.weight != 1.0:
+                text += f" WITH {_num(rule.weight)}"
+            out.append(text + ";")
+        out += ["END_RULEBLOCK", ""]
+    out.append("END_FUNCTION_BLOCK")
+    return "\n".join(out) + "\n"
