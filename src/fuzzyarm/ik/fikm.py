@@ -35,7 +35,6 @@ from fuzzyarm.ik.fikm_flc import (
     default_tables,
     element_tables,
 )
-from fuzzyarm.ik.fikm_weights import fuzzy_combine
 from fuzzyarm.ik.oscillation import push_sign_flag
 from fuzzyarm.kinematics.kernels import chain_fk_jac, planar_fk_jac
 
@@ -124,6 +123,37 @@ def make_config(scheme: int = 3, **params) -> FIKMConfig:
         if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0.0):
             raise InputError(f"FIKM: {name} must be a finite number >= 0, got {value!r}")
     return cfg
+
+
+@njit(cache=True)
+def fuzzy_combine(C, dx, inv_scale, c_grid, dx_grid, table, row_sum, dq_out):
+    """EQ 3-11 + EQ 3-22 in one pass: dθ_j = Σ_i k_ij · FM(C_ij·s_j, dx_i·s_j).
+
+    ``C`` (m, n) coefficient matrix (Jacobian, inches), ``dx`` (m,) displacement (inches),
+    ``inv_scale`` (n,) per-column normalisation s_j (1/l_max, or 1/l_j with per-link
+    compensation), FM = clamped bilinear interpolation on the compiled element-mapping table
+    ``table`` (len(c_grid), len(dx_grid)) [rad]. ``row_sum`` (m,) is scratch. Writes
+    ``dq_out`` (n,) [rad].
+    """
+    m, n = C.shape
+    for i in range(m):
+        acc = 0.0
+        for j in range(n):
+            acc += abs(C[i, j])
+        row_sum[i] = acc
+    for j in range(n):
+        col = 0.0
+        for i in range(m):
+            col += abs(C[i, j])
+        acc = 0.0
+        if col > 0.0:
+            s = inv_scale[j]
+            for i in range(m):
+                w = abs(C[i, j])
+                if w > 0.0:  # implies row_sum[i] > 0
+                    fm = interp2(c_grid, dx_grid, table, C[i, j] * s, dx[i] * s)
+                    acc += w * w / (col * row_sum[i]) * fm
+        dq_out[j] = acc
 
 
 @njit(cache=True)

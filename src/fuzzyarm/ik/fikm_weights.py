@@ -14,9 +14,6 @@ of c, so raw (inch) or normalised Jacobians give the same weights.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
-
-from fuzzyarm.fuzzy.kernels import interp2
 
 
 def combination_weights(J: np.ndarray) -> np.ndarray:
@@ -37,34 +34,3 @@ def combination_weights(J: np.ndarray) -> np.ndarray:
 def combine(J: np.ndarray, dtheta_f: np.ndarray) -> np.ndarray:
     """Combine per-element joint steps ``dtheta_f`` (..., m, n) [rad] into dθ (..., n) [rad]."""
     return np.sum(combination_weights(J) * np.asarray(dtheta_f, dtype=float), axis=-2)
-
-
-@njit(cache=True)
-def fuzzy_combine(C, dx, inv_scale, c_grid, dx_grid, table, row_sum, dq_out):
-    """EQ 3-11 + EQ 3-22 in one pass: dθ_j = Σ_i k_ij · FM(C_ij·s_j, dx_i·s_j).
-
-    ``C`` (m, n) coefficient matrix (Jacobian, inches), ``dx`` (m,) displacement (inches),
-    ``inv_scale`` (n,) per-column normalisation s_j (1/l_max, or 1/l_j with per-link
-    compensation), FM = clamped bilinear interpolation on the compiled element-mapping table
-    ``table`` (len(c_grid), len(dx_grid)) [rad]. ``row_sum`` (m,) is scratch. Writes
-    ``dq_out`` (n,) [rad].
-    """
-    m, n = C.shape
-    for i in range(m):
-        acc = 0.0
-        for j in range(n):
-            acc += abs(C[i, j])
-        row_sum[i] = acc
-    for j in range(n):
-        col = 0.0
-        for i in range(m):
-            col += abs(C[i, j])
-        acc = 0.0
-        if col > 0.0:
-            s = inv_scale[j]
-            for i in range(m):
-                w = abs(C[i, j])
-                if w > 0.0:  # implies row_sum[i] > 0
-                    fm = interp2(c_grid, dx_grid, table, C[i, j] * s, dx[i] * s)
-                    acc += w * w / (col * row_sum[i]) * fm
-        dq_out[j] = acc
