@@ -116,6 +116,18 @@ class Robot:
         """Indices of the task rows that are positions (robot length unit)."""
         return tuple(range(len(self.cartesian)))
 
+    @property
+    def reach(self) -> float:
+        """Upper bound of the TCP distance from the first joint's origin (robot length unit):
+        the sum of the fixed translations after the first joint. Targets farther away are
+        certainly unreachable."""
+        return float(np.linalg.norm(self.frames[1:, :3, 3], axis=1).sum())
+
+    @property
+    def base_position(self) -> np.ndarray:
+        """Task position of the first joint's origin (the centre of ``reach``)."""
+        return self.frames[0, :3, 3][list(self.cartesian)]
+
     # ---- evaluation (batched over leading axes) ------------------------------------------
     def _q(self, q) -> np.ndarray:
         q = np.asarray(q, dtype=float)
