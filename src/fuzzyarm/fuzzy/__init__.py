@@ -1,5 +1,8 @@
 """The fuzzy logic controller (FLC) engine: membership functions, rules, inference, compilation."""
 
+from fuzzyarm.fuzzy.fcl import dumps_fcl, loads_fcl
+from fuzzyarm.fuzzy.fis import dumps_fis, loads_fis
+from fuzzyarm.fuzzy.io import load, save
 from fuzzyarm.fuzzy.membership import (
     Bell,
     Constant,
@@ -30,6 +33,12 @@ from fuzzyarm.fuzzy.model import (
 )
 
 __all__ = [
+    "dumps_fcl",
+    "dumps_fis",
+    "load",
+    "loads_fcl",
+    "loads_fis",
+    "save",
     "And",
     "Bell",
     "Constant",

@@ -404,7 +404,9 @@ class _Parser:
             else:
                 raise self.expected("a point list, a number or a shape name after ':='")
         except DefinitionError as exc:
-            raise self.error(f"variable {var.name.text!r}, term {tok.text!r}: {exc}", start) from None
+            raise self.error(
+                f"variable {var.name.text!r}, term {tok.text!r}: {exc}", start
+            ) from None
         self.sym(";", f"after the definition of term {tok.text!r}")
         return tok, mf
 
@@ -503,7 +505,9 @@ class _Parser:
         kind = "output" if output else "input"
         if var is None or var.output != output:
             names = ", ".join(n for n, v in self.vars.items() if v.output == output)
-            raise self.error(f"unknown {kind} variable {var_tok.text!r} ({kind}s: {names})", var_tok)
+            raise self.error(
+                f"unknown {kind} variable {var_tok.text!r} ({kind}s: {names})", var_tok
+            )
         if not any(t.text == term_tok.text for t, _ in var.terms or ()):
             terms = ", ".join(t.text for t, _ in var.terms or ())
             raise self.error(
@@ -548,8 +552,9 @@ class _Parser:
                     raise self.error(f"rule {label.text}: {exc}", wtok or label) from None
             accumulation = ops.get("ACCU") or self._output_accu(raw_rules, name_tok)
             blocks.append(
-                self._block(name_tok.text if name_tok else f"block{number}", ops, rules,
-                            accumulation)
+                self._block(
+                    name_tok.text if name_tok else f"block{number}", ops, rules, accumulation
+                )
             )
         try:
             return Controller(name, tuple(inputs), tuple(outputs), tuple(blocks))
