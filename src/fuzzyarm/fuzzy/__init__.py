@@ -33,12 +33,6 @@ from fuzzyarm.fuzzy.model import (
 )
 
 __all__ = [
-    "dumps_fcl",
-    "dumps_fis",
-    "load",
-    "loads_fcl",
-    "loads_fis",
-    "save",
     "And",
     "Bell",
     "Constant",
@@ -62,5 +56,11 @@ __all__ = [
     "Term",
     "Trapezoid",
     "Triangle",
+    "dumps_fcl",
+    "dumps_fis",
+    "load",
+    "loads_fcl",
+    "loads_fis",
     "named",
+    "save",
 ]
