@@ -1,4 +1,4 @@
-"""EQ 3-22 = EQ 3-25 under an ideal mapping, the p matrix (EQ 3-26) and the JDN (SPEC §4.5, §4.7.5)."""
+"""EQ 3-22 = EQ 3-25 under an ideal mapping, the p matrix (EQ 3-26) and the JDN (§4.5, §4.7.5)."""
 
 import numpy as np
 import pytest

@@ -106,6 +106,8 @@ _FIELDS = tuple(f.name for f in fields(FIKMConfig))
 
 def make_config(scheme: int = 3, **params) -> FIKMConfig:
     """``FIKMConfig`` of a scheme preset with keyword overrides; unknown names → InputError."""
+    if isinstance(scheme, str) and scheme.strip().isdigit():
+        scheme = int(scheme)
     if scheme not in SCHEMES:
         raise InputError(f"FIKM: unknown scheme {scheme!r}; valid: {', '.join(map(str, SCHEMES))}")
     unknown = sorted(set(params) - set(_FIELDS))
@@ -113,7 +115,7 @@ def make_config(scheme: int = 3, **params) -> FIKMConfig:
         raise InputError(
             f"FIKM: unknown option {unknown[0]!r}; valid: scheme, {', '.join(_FIELDS)}"
         )
-    cfg = replace(FIKMConfig(), **SCHEMES[scheme], **params)
+    cfg = replace(FIKMConfig(), **{**SCHEMES[scheme], **params})
     for name in ("c_dx", "c_rho"):
         value = getattr(cfg, name)
         if not (isinstance(value, (int, float)) and 0.0 < value <= 1.0):
@@ -350,7 +352,7 @@ class FIKM:
 
     def __init__(self, robot, scheme: int = 3, **params):
         cfg = make_config(scheme, **params)
-        self.robot, self.scheme, self.config = robot, scheme, cfg
+        self.robot, self.scheme, self.config = robot, int(scheme), cfg
         self.name = "fikm"
         n, m = robot.n, robot.m
         l_max = float(robot.l_max if cfg.l_max is None else cfg.l_max)
