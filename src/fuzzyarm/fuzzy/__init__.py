@@ -1,5 +1,6 @@
 """The fuzzy logic controller (FLC) engine: membership functions, rules, inference, compilation."""
 
+from fuzzyarm.fuzzy.compile import CompiledController
 from fuzzyarm.fuzzy.fcl import dumps_fcl, loads_fcl
 from fuzzyarm.fuzzy.fis import dumps_fis, loads_fis
 from fuzzyarm.fuzzy.io import load, save
@@ -31,10 +32,12 @@ from fuzzyarm.fuzzy.model import (
     Term,
     named,
 )
+from fuzzyarm.fuzzy.rules import parse_rule, rule_table
 
 __all__ = [
     "And",
     "Bell",
+    "CompiledController",
     "Constant",
     "Controller",
     "Gaussian",
@@ -62,5 +65,7 @@ __all__ = [
     "loads_fcl",
     "loads_fis",
     "named",
+    "parse_rule",
+    "rule_table",
     "save",
 ]
