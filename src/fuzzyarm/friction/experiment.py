@@ -1,0 +1,211 @@
+"""The report's standard experiment (SPEC §3.5) and its metrics.
+
+The SM² tip moves from truss node N1 to node N2 (and back) along a straight Cartesian line with
+constant orientation in 5 s or 10 s (trapezoidal speed profile, 1-s ramps), logged to 15 s.
+The joint references come from the ``sm2`` kinematic model (minimum-norm resolved-rate
+inverse kinematics along the path). Joints 1–3 are servoed by the controller under test.
+
+Metrics per joint and direction, in degrees: steady-state error |e(15 s)|, dynamic error
+∫|e| dt [deg·s], maximum error; plus hunting (limit cycle after the motion: amplitude [deg],
+period [s]), control effort ∫|τ| dt [N·m·s] and chattering (mean |Δτ| per control cycle
+[N·m]).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from fuzzyarm.errors import InputError
+
+DIRECTIONS = ("N1->N2", "N2->N1")
+#: node N1 and N2 joint configurations [rad] (SM² sm2 model; joint 1 makes the major motion,
+#: θ4 and θ5 keep the tool orientation α, β constant)
+Q_N1 = (-0.35, 0.60, -1.40, 0.50, 0.0, 0.0, 0.0)
+Q_N2 = (0.35, 0.65, -1.50, 0.55, -0.70, 0.0, 0.0)
+T_END = 15.0
+T_RAMP = 1.0
+#: tip speed profile and error window for the steady-state value [s]
+DRIVEN = (0, 1, 2)
+
+
+@dataclass(frozen=True)
+class Reference:
+    """Joint reference of one experiment run at the control rate.
+
+    t [s] (N,); q [rad], v [rad/s], a [rad/s²] of shape (N, 7); x tip path [in, rad] (N, 6).
+    """
+
+    direction: str
+    duration: float
+    t: np.ndarray
+    q: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    x: np.ndarray
+
+
+def _profile(t: np.ndarray, duration: float, ramp: float):
+    """Path parameter s ∈ [0, 1] with trapezoidal speed: s, ṡ [1/s], s̈ [1/s²]."""
+    ramp = min(ramp, duration / 2)
+    vmax = 1.0 / (duration - ramp)
+    acc = vmax / ramp
+    tc = np.clip(t, 0.0, duration)
+    s = np.where(tc < ramp, 0.5 * acc * tc**2,
+                 np.where(tc < duration - ramp, 0.5 * acc * ramp**2 + vmax * (tc - ramp),
+                          1.0 - 0.5 * acc * (duration - tc) ** 2))
+    sd = np.where(tc < ramp, acc * tc, np.where(tc < duration - ramp, vmax,
+                                                acc * (duration - tc)))
+    sdd = np.where(tc < ramp, acc, np.where(tc < duration - ramp, 0.0, -acc))
+    inside = (t >= 0) & (t <= duration)
+    return s, np.where(inside, sd, 0.0), np.where(inside, sdd, 0.0)
+
+
+@lru_cache(maxsize=4)
+def _joint_path(direction: str, samples: int = 201):
+    """Joint configurations along the Cartesian line (s grid), by Newton-refined resolved rate."""
+    from fuzzyarm.kinematics import preset
+
+    robot = preset("sm2")
+    q1 = np.array(Q_N1, dtype=float)
+    x1, x2 = robot.fk(q1), robot.fk(np.array(Q_N2, dtype=float))
+    start = q1
+    if direction == "N2->N1":  # start where the forward move ends (redundancy is path-dependent)
+        start = _joint_path("N1->N2", samples)[1][-1]
+        x1, x2 = x2, x1
+    s = np.linspace(0.0, 1.0, samples)
+    qs = np.empty((samples, robot.n))
+    q = start.copy()
+    for i, si in enumerate(s):
+        target = x1 + si * (x2 - x1)
+        for _ in range(20):
+            x, jac = robot.fk_jacobian(q)
+            dx = target - x
+            if np.max(np.abs(dx)) < 1e-10:
+                break
+            q = q + np.linalg.lstsq(jac, dx, rcond=None)[0]
+        else:
+            raise InputError(f"experiment path {direction}: IK did not converge at s={si:.3f}")
+        qs[i] = q
+    return s, qs, x1, x2
+
+
+@lru_cache(maxsize=16)
+def reference(direction: str, duration: float, rate: float = 500.0,
+              t_end: float = T_END) -> Reference:
+    """Reference of one run (cached): samples at ``rate`` Hz from 0 to ``t_end`` s."""
+    from scipy.interpolate import CubicSpline
+
+    if direction not in DIRECTIONS:
+        raise InputError(f"direction {direction!r}; valid: {', '.join(DIRECTIONS)}")
+    if not (0 < duration < t_end):
+        raise InputError(f"duration must be in (0, {t_end}) s, got {duration}")
+    s_grid, qs, x1, x2 = _joint_path(direction)
+    spline = CubicSpline(s_grid, qs, axis=0)
+    t = np.arange(round(t_end * rate) + 1) / rate
+    s, sd, sdd = _profile(t, duration, T_RAMP)
+    dq, ddq = spline(s, 1), spline(s, 2)
+    q = spline(s)
+    v = dq * sd[:, None]
+    a = ddq * sd[:, None] ** 2 + dq * sdd[:, None]
+    x = x1 + s[:, None] * (x2 - x1)
+    return Reference(direction, float(duration), t, q, v, a, x)
+
+
+def peak_speeds(duration: float = 5.0) -> np.ndarray:
+    """Peak |v_ref| of each joint over both directions [rad/s] (FLC velocity normalisation)."""
+    return np.max([np.max(np.abs(reference(d, duration).v), axis=0) for d in DIRECTIONS],
+                  axis=0)
+
+
+def hunting(t: np.ndarray, e: np.ndarray, t_from: float, threshold: float) -> dict:
+    """Detect a limit cycle in e(t) [rad] after ``t_from`` [s].
+
+    Hunting = at least 4 crossings of the window mean with excursions beyond ``threshold``
+    [rad] on both sides (hysteresis). Returns hunting (bool), amplitude [rad] (half the
+    peak-to-peak), period [s] (NaN without hunting).
+    """
+    w = t >= t_from
+    tw, ew = t[w], e[w] - np.mean(e[w])
+    crossings, side = [], 0
+    for ti, ei in zip(tw, ew, strict=True):
+        new = 1 if ei > threshold else (-1 if ei < -threshold else side)
+        if side != 0 and new != side:
+            crossings.append(ti)
+        side = new
+    amplitude = 0.5 * float(np.ptp(ew)) if len(ew) else 0.0
+    if len(crossings) >= 4:
+        return {"hunting": True, "amplitude": amplitude,
+                "period": float(2 * np.mean(np.diff(crossings)))}
+    return {"hunting": False, "amplitude": amplitude, "period": float("nan")}
+
+
+def joint_metrics(t: np.ndarray, e: np.ndarray, tau: np.ndarray, duration: float,
+                  threshold: float = 1e-4) -> dict:
+    """Metrics of one joint's run: e [rad], tau [N·m] sampled at t [s]. Output in degrees."""
+    dt = float(t[1] - t[0])
+    ae = np.abs(e)
+    hunt = hunting(t, e, duration + 2.0, threshold)
+    tail = t >= t[-1] - 2.0
+    return {
+        "steady_state_error_deg": float(np.degrees(ae[-1])),
+        "steady_rms_deg": float(np.degrees(np.sqrt(np.mean(e[tail] ** 2)))),
+        "dynamic_error": float(np.degrees(np.trapezoid(ae, t))),
+        "max_error_deg": float(np.degrees(ae.max())),
+        "hunting": bool(hunt["hunting"]),
+        "hunting_amplitude_deg": float(np.degrees(hunt["amplitude"])),
+        "hunting_period_s": hunt["period"],
+        "effort": float(np.sum(np.abs(tau)) * dt),
+        "chattering": float(np.mean(np.abs(np.diff(tau)))),
+    }
+
+
+def initial_memory(ref: Reference, joint: int) -> float:
+    """GC direction memory at the start: the previous move went the other way."""
+    return float(-np.sign(ref.q[-1, joint] - ref.q[0, joint]))
+
+
+def run_joint(plant, joint: int, config, direction: str, duration: float,
+              keep_log: bool = False) -> dict:
+    """One joint (0-based) of one run on the joint plant: a :func:`joint_metrics` row plus
+    joint (1-based), direction and duration; ``keep_log`` adds arrays t, e [rad], tau [N·m]."""
+    from fuzzyarm.friction.controllers import JointController
+    from fuzzyarm.friction.plant import simulate_joint
+
+    ref = reference(direction, duration, plant.control_rate)
+    log = simulate_joint(plant, joint, JointController(config), ref.q[:, joint],
+                         ref.v[:, joint], ref.a[:, joint], hyst0=initial_memory(ref, joint))
+    e = ref.q[:, joint] - log["q"]
+    row = {"joint": joint + 1, "direction": direction, "duration": duration,
+           **joint_metrics(ref.t, e, log["tau"], duration)}
+    if keep_log:
+        row.update(t=ref.t, e=e, tau=log["tau"])
+    return row
+
+
+def run_direction(plant, configs, direction: str, duration: float,
+                  keep_log: bool = False) -> list[dict]:
+    """One direction on the joint plant, ``configs[j]`` the ControllerConfig of joint j."""
+    return [run_joint(plant, j, c, direction, duration, keep_log) for j, c in enumerate(configs)]
+
+
+def run_experiment(plant, configs, duration: float, keep_log: bool = False) -> list[dict]:
+    """Both directions of the standard experiment: rows of :func:`run_direction`."""
+    return [row for d in DIRECTIONS for row in run_direction(plant, configs, d, duration,
+                                                             keep_log)]
+
+
+def average_directions(rows: list[dict]) -> list[dict]:
+    """Per joint: the mean over both directions of every numeric metric (hunting: any)."""
+    out = []
+    for joint in sorted({r["joint"] for r in rows}):
+        mine = [r for r in rows if r["joint"] == joint]
+        avg = {"joint": joint}
+        for key in ("steady_state_error_deg", "steady_rms_deg", "dynamic_error",
+                    "max_error_deg", "hunting_amplitude_deg", "effort", "chattering"):
+            avg[key] = float(np.mean([r[key] for r in mine]))
+        avg["hunting"] = any(r["hunting"] for r in mine)
+        out.append(avg)
+    return out

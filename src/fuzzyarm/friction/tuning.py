@@ -1,0 +1,182 @@
+"""Automatic tuning: the same procedure and evaluation budget for every controller.
+
+The report tuned each controller by hand "for best performance". Here each controller's
+parameters (``TUNABLE``) are tuned per joint on the nominal plant and the 5-s experiment (both
+directions) by one seeded procedure: ``sobol`` scrambled-Sobol samples of the (log-scaled)
+search box, then Nelder–Mead from the best sample until the budget of ``budget`` plant
+evaluations is spent. Every controller gets exactly the same budget.
+
+Cost of one evaluation (both directions averaged), in degrees:
+    rms(e) over the last 2 s  +  0.05·∫|e| dt [deg·s]  +  0.05·max|e|
+i.e. mainly steady-state accuracy (the report's criterion), with dynamic and maximum error as
+tie-breakers. The search box honours the flexible SM² structure: the linear PD part's
+closed-loop natural frequency √(kp/J) is limited to 2π·``bandwidth_hz`` (PROPOSED 1.5 Hz,
+well below the light booms' first modes), the same limit for every controller.
+
+Regenerate the committed gains with ``python -m fuzzyarm.friction.tuning``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from fuzzyarm.errors import InputError
+from fuzzyarm.friction.controllers import CONTROLLERS, TUNABLE, ControllerConfig
+from fuzzyarm.friction.experiment import DIRECTIONS, peak_speeds, run_joint
+from fuzzyarm.friction.plant import JointPlant
+
+TUNED_PATH = Path(__file__).with_name("tuned.json")
+JOINTS = (0, 1, 2)
+
+
+@dataclass(frozen=True)
+class TuningSetup:
+    """Tuning procedure: evaluations per (controller, joint), Sobol share, seed, bandwidth [Hz]."""
+
+    budget: int = 64
+    sobol: int = 32
+    seed: int = 1995
+    bandwidth_hz: float = 1.5
+    duration: float = 5.0
+
+
+def search_space(name: str, joint: int, plant: JointPlant,
+                 bandwidth_hz: float = 1.5) -> list[tuple[str, float, float]]:
+    """(parameter, low, high) in physical units; every range is searched log-uniformly."""
+    inertia = plant.joint_inertia(joint)
+    w = 2 * math.pi * bandwidth_hz
+    peak = float(plant.peak_torque[joint])
+    c_v = ControllerConfig(name).c_v
+    box = {
+        "kp": (0.02 * inertia * w**2, inertia * w**2),          # N·m/rad
+        "kd": (0.05 * inertia * w, 2.0 * inertia * w),          # N·m·s/rad
+        "ki": (0.002 * inertia * w**3, 0.5 * inertia * w**3),    # N·m/(rad·s)
+        "tau0": (0.005 * peak, 0.6 * peak),                     # N·m
+        "eps": (1e-4, 0.02),                                    # rad
+        "k_scale": (0.1, 4.0),                                  # × K_j
+        "kv": (0.01 * peak / c_v, 1.0 * peak / c_v),            # N·m·s/rad
+    }
+    return [(p, *box[p]) for p in TUNABLE[name]]
+
+
+def make_config(name: str, joint: int, plant: JointPlant, gains: dict,
+                v_max: np.ndarray | None = None) -> ControllerConfig:
+    """The controller of joint ``joint`` with nominal inertia, K_j = peak torque and the FLC
+    velocity normalisation from the nominal 5-s experiment."""
+    v_max = peak_speeds() if v_max is None else v_max
+    return ControllerConfig(name, dict(gains), inertia=plant.joint_inertia(joint),
+                            k_fuzzy=float(plant.peak_torque[joint]), v_max=float(v_max[joint]))
+
+
+def cost(rows: list[dict]) -> float:
+    """Tuning cost of a set of runs (degrees; see the module docstring)."""
+    return float(np.mean([r["steady_rms_deg"] + 0.05 * r["dynamic_error"]
+                          + 0.05 * r["max_error_deg"] for r in rows]))
+
+
+def tune_joint(name: str, joint: int, plant: JointPlant | None = None,
+               setup: TuningSetup = TuningSetup()) -> dict:
+    """Tune one controller on one joint; returns gains, cost and the evaluation count."""
+    from scipy.optimize import minimize
+    from scipy.stats import qmc
+
+    plant = JointPlant() if plant is None else plant
+    space = search_space(name, joint, plant, setup.bandwidth_hz)
+    lo = np.log([s[1] for s in space])
+    hi = np.log([s[2] for s in space])
+    v_max = peak_speeds(setup.duration)
+    evaluations: list[float] = []
+
+    def gains_of(u):
+        x = np.exp(lo + np.clip(u, 0.0, 1.0) * (hi - lo))
+        return {p: float(v) for (p, _, _), v in zip(space, x, strict=True)}
+
+    def objective(u):
+        if len(evaluations) >= setup.budget:
+            return 1e9  # budget spent: refuse further evaluations
+        config = make_config(name, joint, plant, gains_of(u), v_max)
+        rows = [run_joint(plant, joint, config, d, setup.duration) for d in DIRECTIONS]
+        value = cost(rows)
+        evaluations.append(value)
+        return value
+
+    sampler = qmc.Sobol(d=len(space), scramble=True, seed=setup.seed + 101 * joint)
+    samples = sampler.random(setup.sobol)
+    values = [objective(u) for u in samples]
+    best = samples[int(np.argmin(values))]
+    remaining = setup.budget - len(evaluations)
+    if remaining > 0:
+        result = minimize(objective, best, method="Nelder-Mead",
+                          options={"maxfev": remaining, "xatol": 1e-3, "fatol": 1e-5,
+                                   "initial_simplex": _simplex(best, 0.1)})
+        if result.fun < min(values):
+            best = np.clip(result.x, 0.0, 1.0)
+    return {"gains": gains_of(best), "cost": float(min(evaluations)),
+            "evaluations": len(evaluations)}
+
+
+def _simplex(center: np.ndarray, size: float) -> np.ndarray:
+    """Initial Nelder–Mead simplex around ``center`` in the unit cube (steps toward the middle)."""
+    points = [center]
+    for i in range(len(center)):
+        p = center.copy()
+        p[i] += size if p[i] < 0.5 else -size
+        points.append(p)
+    return np.array(points)
+
+
+def tune_all(controllers=CONTROLLERS, plant: JointPlant | None = None,
+             setup: TuningSetup = TuningSetup(), progress=None) -> dict:
+    """Tune every controller on joints 1–3; returns the data stored in ``tuned.json``."""
+    plant = JointPlant() if plant is None else plant
+    out = {"setup": setup.__dict__, "controllers": {}}
+    for name in controllers:
+        joints = []
+        for j in JOINTS:
+            joints.append(tune_joint(name, j, plant, setup))
+            if progress is not None:
+                progress(name, j)
+        out["controllers"][name] = joints
+    return out
+
+
+def load_tuned(path: str | Path = TUNED_PATH) -> dict:
+    """The stored tuning (``tuned.json``): controllers → list of per-joint {gains, cost, …}."""
+    path = Path(path)
+    if not path.exists():
+        raise InputError(f"{path}: no tuned gains; run `python -m fuzzyarm.friction.tuning`")
+    data = json.loads(path.read_text())
+    if "controllers" not in data:
+        raise InputError(f"{path}: not a tuning file (no 'controllers')")
+    return data
+
+
+def tuned_configs(name: str, plant: JointPlant | None = None, tuned: dict | None = None,
+                  nominal: JointPlant | None = None) -> list[ControllerConfig]:
+    """Per-joint configs of a tuned controller. ``nominal`` (default: the default plant) fixes
+    the controller's model (inertia), so a perturbed ``plant`` does not retune it."""
+    tuned = load_tuned() if tuned is None else tuned
+    if name not in tuned["controllers"]:
+        raise InputError(f"controller {name!r} not in the tuning file; valid: "
+                         f"{', '.join(tuned['controllers'])}")
+    nominal = JointPlant() if nominal is None else nominal
+    return [make_config(name, j, nominal, entry["gains"])
+            for j, entry in enumerate(tuned["controllers"][name])]
+
+
+def main() -> None:
+    """Regenerate ``tuned.json`` next to this module (``python -m fuzzyarm.friction.tuning``)."""
+    from fuzzyarm.cli._util import atomic_write
+
+    data = tune_all(progress=lambda name, j: print(f"tuned {name} joint {j + 1}", flush=True))
+    atomic_write(TUNED_PATH, json.dumps(data, indent=1) + "\n")
+    print(f"wrote {TUNED_PATH}")
+
+
+if __name__ == "__main__":
+    main()
