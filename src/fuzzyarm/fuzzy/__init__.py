@@ -3,6 +3,7 @@
 from fuzzyarm.fuzzy.compile import CompiledController
 from fuzzyarm.fuzzy.fcl import dumps_fcl, loads_fcl
 from fuzzyarm.fuzzy.fis import dumps_fis, loads_fis
+from fuzzyarm.fuzzy.fit import fit_consequents
 from fuzzyarm.fuzzy.io import load, save
 from fuzzyarm.fuzzy.membership import (
     Bell,
@@ -32,6 +33,7 @@ from fuzzyarm.fuzzy.model import (
     Term,
     named,
 )
+from fuzzyarm.fuzzy.plot import plot_memberships, plot_surface
 from fuzzyarm.fuzzy.rules import parse_rule, rule_table
 
 __all__ = [
@@ -61,11 +63,14 @@ __all__ = [
     "Triangle",
     "dumps_fcl",
     "dumps_fis",
+    "fit_consequents",
     "load",
     "loads_fcl",
     "loads_fis",
     "named",
     "parse_rule",
+    "plot_memberships",
+    "plot_surface",
     "rule_table",
     "save",
 ]

@@ -26,7 +26,6 @@ from typing import Any
 import numpy as np
 
 from fuzzyarm.errors import DefinitionError, InputError
-from fuzzyarm.fuzzy import kernels
 from fuzzyarm.fuzzy.inference import _literals
 from fuzzyarm.fuzzy.membership import Constant, Singleton
 
@@ -116,6 +115,8 @@ class CompiledController:
         return [v] if len(self._outs) == 1 else v.tolist()
 
     def _batch(self, cols: list[np.ndarray]) -> list[np.ndarray]:
+        from fuzzyarm.fuzzy import kernels  # numba is imported on first evaluation only
+
         g = self.grids
         outs = []
         for t in self._tabs:
@@ -199,6 +200,8 @@ class CompiledController:
 def _make_kernel(compiled: CompiledController):
     """Generate the scalar numba kernel with grids, tables and ranges as constants."""
     from numba import njit
+
+    from fuzzyarm.fuzzy import kernels
 
     interp1, interp2 = kernels.interp1, kernels.interp2
     clamp = compiled._clamp
