@@ -89,6 +89,7 @@ _TOKEN = re.compile(
   | (?P<sym>:=|\.\.|[:;,()|])
   | (?P<number>[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?)
   | (?P<name>[A-Za-z_][A-Za-z0-9_]*)
+  | (?P<other>\S)
     """,
     re.VERBOSE | re.DOTALL,
 )
@@ -101,15 +102,13 @@ def tokenize(text: str, file: str = "<string>") -> list[Token]:
     while pos < len(text):
         m = _TOKEN.match(text, pos)
         column = pos - line_start + 1
-        if m is None:
-            raise ParseError(f"unexpected character {text[pos]!r}", file, line, column)
         kind = m.lastgroup
         if kind == "open_comment":
             raise ParseError("unterminated comment", file, line, column)
         if kind == "number" and text[m.end() - 1] == "." and text.startswith("..", m.end() - 1):
             m = re.compile(r"[+-]?\d+").match(text, pos)  # "0..1": the dots are a range
-        if kind in ("sym", "number", "name"):
-            tokens.append(Token(kind, m.group(), line, column))
+        if kind != "space" and kind != "comment":  # "other": reported by the parser in context
+            tokens.append(Token("sym" if kind == "other" else kind, m.group(), line, column))
         chunk = m.group()
         newlines = chunk.count("\n")
         if newlines:
@@ -126,10 +125,16 @@ def tokenize(text: str, file: str = "<string>") -> list[Token]:
 def mf_from_points(points) -> MembershipFunction:
     """The simplest named shape whose corner points are exactly ``points``.
 
-    ``(a,0) (b,1) (c,0)`` is a ``Triangle``, ``(a,1) (b,0)`` a ``LeftShoulder`` and so on;
-    anything else stays a ``PiecewiseLinear``. The result evaluates identically either way.
+    ``(a,0) (b,1) (c,0)`` is a ``Triangle``, ``(a,1) (b,0)`` a ``LeftShoulder`` and so on
+    (flat end segments are dropped first: end values are held anyway); anything else stays a
+    ``PiecewiseLinear``. The result evaluates identically either way.
     """
-    pts = tuple((float(x), float(y)) for x, y in points)
+    pts = [(float(x), float(y)) for x, y in points]
+    while len(pts) > 2 and pts[0][1] == pts[1][1]:  # a flat start is held anyway
+        pts.pop(0)
+    while len(pts) > 2 and pts[-1][1] == pts[-2][1]:
+        pts.pop()
+    pts = tuple(pts)
     xs = [p[0] for p in pts]
     candidates = {
         2: (LeftShoulder, RightShoulder),
@@ -191,6 +196,7 @@ class _Var:
     method: str | None = None
     default: float = 0.0
     accumulation: str | None = None
+    extent: list | None = None  # x values of point lists as written (before simplification)
 
 
 class _Parser:
@@ -381,6 +387,7 @@ class _Parser:
                     y = self.number("a point's y value (degree)")
                     self.sym(")", "to close a point")
                     points.append((x, y))
+                var.extent = (var.extent or []) + [p[0] for p in points]
                 mf = mf_from_points(points)
             elif start.kind == "number":
                 mf = Singleton(self.number("a singleton value"))
@@ -562,11 +569,10 @@ class _Parser:
             raise self.error(str(exc), self.tokens[0]) from None
 
     def _output_accu(self, raw_rules, name_tok) -> str:
-        found = {
-            self.vars[v.text].accumulation
-            for _, _, consequents, _, _ in raw_rules
-            for v, _ in consequents
-        } - {None}
+        concluded = {v.text for _, _, consequents, _, _ in raw_rules for v, _ in consequents}
+        if not concluded:  # a block without rules: take what the outputs declare
+            concluded = {n for n, v in self.vars.items() if v.output}
+        found = {self.vars[n].accumulation for n in concluded} - {None}
         if len(found) > 1:
             raise self.error(
                 f"outputs of one rule block declare different ACCU ({', '.join(sorted(found))})",
@@ -591,7 +597,7 @@ class _Parser:
 
     def variable(self, var: _Var):
         name = var.name.text
-        rng = var.range or _span(mf for _, mf in var.terms)
+        rng = var.range or _span([mf for _, mf in var.terms], var.extent or [])
         terms = []
         for tok, mf in var.terms:
             try:
@@ -612,9 +618,9 @@ class _Parser:
             raise self.error(str(exc), var.block) from None
 
 
-def _span(mfs) -> tuple[float, float]:
-    """A universe covering every term when the file gives no RANGE."""
-    lo, hi = math.inf, -math.inf
+def _span(mfs, xs_written) -> tuple[float, float]:
+    """A universe covering every term (and every point written) when the file gives no RANGE."""
+    lo, hi = min(xs_written, default=math.inf), max(xs_written, default=-math.inf)
     for mf in mfs:
         if isinstance(mf, Singleton | Constant):
             xs = (mf.value,)

@@ -30,12 +30,14 @@ import re
 from dataclasses import dataclass
 
 from fuzzyarm.errors import DefinitionError, ParseError
+from fuzzyarm.fuzzy.fcl import mf_from_points
 from fuzzyarm.fuzzy.membership import (
     Bell,
     Constant,
     Gaussian,
     LeftShoulder,
     Linear,
+    PiecewiseLinear,
     Rectangle,
     RightShoulder,
     Sigmoid,
@@ -342,7 +344,7 @@ class _Reader:
             raise self.error(
                 f"expected connective 1 (AND) or 2 (OR) after ':', got {connective!r}",
                 line,
-                column + raw.strip().rindex(":") + 1,
+                column + m.start("conn"),
             )
         weight = self.vector(m.group("weight"), "rule weight", line, column)
         if len(weight) != 1:
@@ -424,6 +426,8 @@ def _vec(values) -> str:
 
 def _mf_fis(var, term) -> tuple[str, list[float]]:
     mf, (lo, hi) = term.mf, var.range
+    if isinstance(mf, PiecewiseLinear):
+        mf = mf_from_points(mf.points())
     if isinstance(mf, Singleton | Constant):
         return "constant", [mf.value]
     if isinstance(mf, Linear):

@@ -1,0 +1,183 @@
+"""MATLAB .fis reading and writing: MATLAB conventions, round trip, and what .fis cannot hold."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from fuzzyarm.errors import DefinitionError
+from fuzzyarm.fuzzy import (
+    And,
+    Bell,
+    Constant,
+    Controller,
+    Gaussian,
+    InputVariable,
+    Is,
+    LeftShoulder,
+    Linear,
+    Not,
+    Or,
+    OutputVariable,
+    PiecewiseLinear,
+    RightShoulder,
+    Rule,
+    RuleBlock,
+    Sigmoid,
+    Singleton,
+    Term,
+    Triangle,
+    dumps_fis,
+    load,
+    loads_fis,
+)
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+DATA = Path(__file__).parent / "data"
+
+
+def test_mamdani_file_with_or_dont_care_negation_and_weights():
+    ctl = load(DATA / "tipper_matlab.fis")
+    assert ctl.name == "tipper" and ctl.input_names == ("service", "food")
+    block = ctl.blocks[0]
+    assert (block.and_op, block.or_op, block.activation, block.accumulation) == (
+        "min",
+        "max",
+        "min",
+        "max",
+    )
+    assert ctl.outputs[0].defuzzifier == "cog"
+    assert ctl.inputs[0].terms[0].mf == Gaussian(0.0, 1.5)  # gaussmf is [sigma c]
+    # trapmf [0 0 1 3] starts flat at the range's lower end: a left shoulder on the range
+    assert ctl.inputs[1].terms[0].mf == LeftShoulder(1.0, 3.0)
+    assert ctl.inputs[1].terms[1].mf == RightShoulder(7.0, 9.0)
+    s, f = "service", "food"
+    assert ctl.rules == (
+        Rule(Or(Is(s, "poor"), Is(f, "rancid")), (("tip", "cheap"),)),
+        Rule(Is(s, "good"), (("tip", "average"),)),
+        Rule(Or(Is(s, "excellent"), Is(f, "delicious")), (("tip", "generous"),)),
+        Rule(And(Not(Is(s, "poor")), Not(Is(f, "rancid"))), (("tip", "average"),), 0.5),
+    )
+    # no rule fires nowhere here; MATLAB's no-firing value is the middle of the range
+    assert ctl.outputs[0].default == 15.0
+
+
+def test_sugeno_file_with_linear_and_constant_outputs():
+    ctl = load(DATA / "sugeno_matlab.fis")
+    out = ctl.outputs[0]
+    assert out.defuzzifier == "tsk"
+    assert [t.mf for t in out.terms] == [
+        Linear((-1.0, 2.0), 0.5),
+        Constant(0.0),
+        Linear((1.0, 1.0), -0.5),
+    ]
+    assert ctl.inputs[0].terms[0].mf == Sigmoid(-2.0, 0.0)
+    assert ctl.inputs[1].terms[1].mf == Bell(1.5, 2.0, 4.0)
+    # MATLAB: z = Σ w_r z_r / Σ w_r over rules, computed here by hand
+    x, y = 1.0, 3.0
+    neg, pos = 1 / (1 + np.exp(2 * x)), 1 / (1 + np.exp(-2 * x))
+    small, large = 1 / (1 + abs(y / 1) ** 4), 1 / (1 + abs((y - 4) / 1.5) ** 4)
+    w = [neg * small, pos * large, 0.7 * (neg + large - neg * large)]
+    z = [-x + 2 * y + 0.5, x + y - 0.5, 0.0]  # rules conclude down, up, level
+    expected = sum(wi * zi for wi, zi in zip(w, z, strict=True)) / sum(w)
+    assert ctl.evaluate({"x": x, "y": y})["z"] == pytest.approx(expected, rel=1e-12)
+
+
+def test_sugeno_with_constants_only_is_the_singleton_weighted_average():
+    text = (DATA / "sugeno_matlab.fis").read_text()
+    text = text.replace("'linear',[-1 2 0.5]", "'constant',[-2]").replace(
+        "'linear',[1 1 -0.5]", "'constant',[3]"
+    )
+    out = loads_fis(text).outputs[0]
+    assert out.defuzzifier == "wa"
+    assert [t.mf for t in out.terms] == [Singleton(-2.0), Singleton(0.0), Singleton(3.0)]
+    assert loads_fis(text).blocks[0].accumulation == "sum"
+
+
+@pytest.mark.parametrize("path", sorted(DATA.glob("*.fis")), ids=lambda p: p.name)
+def test_fis_round_trip(path):
+    ctl = load(path)
+    text = dumps_fis(ctl)
+    assert loads_fis(text) == ctl
+    assert dumps_fis(loads_fis(text)) == text
+
+
+@pytest.mark.parametrize("stem", ["joint1_error_only", "fikm_element", "amplification", "speed"])
+def test_report_controllers_convert_to_fis_and_evaluate_identically(stem):
+    ctl = load(EXAMPLES / f"{stem}.fcl")
+    fis = loads_fis(dumps_fis(ctl))
+    rng = np.random.default_rng(1)
+    x = {v.name: rng.uniform(*v.range, size=200) for v in ctl.inputs}
+    for name in ctl.output_names:
+        np.testing.assert_allclose(fis.evaluate(x)[name], ctl.evaluate(x)[name], atol=1e-15)
+    # equal controllers apart from what the format has no field for (the rule block name)
+    assert fis.inputs == ctl.inputs and fis.outputs == ctl.outputs
+    assert fis.rules == ctl.rules
+
+
+def test_writer_output_is_matlab_shaped():
+    text = dumps_fis(load(EXAMPLES / "joint1_error_only.fcl"))
+    assert "Type='sugeno'" in text and "DefuzzMethod='wtaver'" in text
+    assert "MF1='NB':'trapmf',[-0.5 -0.5 -0.0873 -0.0175]" in text
+    assert "MF4='ZE':'trimf',[-0.0025 0 0.0026]" in text
+    assert "MF2='NM':'constant',[-0.667]" in text
+    assert "\n1, 1 (1) : 1\n" in text
+    assert "Default=" not in text  # 0 is the middle of [-1 1]: MATLAB's own no-firing value
+    assert "Default=1\n" in dumps_fis(load(EXAMPLES / "amplification.fcl"))
+
+
+def _one_input(mf=None, rules=None, accumulation="sum", defuzz="wa", out_terms=None):
+    x = InputVariable(
+        "x", (0, 1), (Term("a", mf or LeftShoulder(0, 1)), Term("b", RightShoulder(0, 1)))
+    )
+    terms = out_terms or (Term("lo", Singleton(0)), Term("hi", Singleton(1)))
+    y = OutputVariable("y", (0, 1), terms, defuzz)
+    rules = rules or (Rule(Is("x", "a"), (("y", "lo"),)), Rule(Is("x", "b"), (("y", "hi"),)))
+    return Controller("c", (x,), (y,), (RuleBlock("r", rules, accumulation=accumulation),))
+
+
+@pytest.mark.parametrize(
+    "ctl, message",
+    [
+        (
+            _one_input(mf=PiecewiseLinear(((0, 0), (0.5, 1), (0.7, 0.5), (1, 0)))),
+            "term 'a': PiecewiseLinear has no .fis equivalent",
+        ),
+        (
+            _one_input(
+                rules=(Rule(And(Or(Is("x", "a"), Is("x", "b")), Is("x", "a")), (("y", "lo"),)),)
+            ),
+            "only 'v IS t' and 'v IS NOT t' conditions fit a .fis rule",
+        ),
+        (
+            _one_input(rules=(Rule(And(Is("x", "a"), Is("x", "b")), (("y", "lo"),)),)),
+            "'x' appears twice",
+        ),
+        (
+            _one_input(
+                accumulation="max",
+                rules=(Rule(Is("x", "a"), (("y", "lo"),)), Rule(Is("x", "b"), (("y", "lo"),))),
+            ),
+            "MATLAB Sugeno systems sum over rules",
+        ),
+        (_one_input(defuzz="cog"), "Mamdani .fis outputs need fuzzy sets"),
+        (
+            _one_input(
+                out_terms=(Term("lo", Triangle(0, 0.2, 0.5)), Term("hi", Triangle(0.5, 0.8, 1)))
+            ),
+            "a weighted average of fuzzy sets has no .fis equivalent",
+        ),
+    ],
+)
+def test_what_fis_cannot_express_is_refused_with_a_reason(ctl, message):
+    with pytest.raises(DefinitionError, match=message.replace("(", r"\(").replace(")", r"\)")):
+        dumps_fis(ctl)
+
+
+def test_max_accumulation_converts_when_each_term_has_one_rule():
+    ctl = _one_input(accumulation="max")
+    again = loads_fis(dumps_fis(ctl))
+    x = {"x": np.linspace(0, 1, 11)}
+    np.testing.assert_allclose(again.evaluate(x)["y"], ctl.evaluate(x)["y"], atol=1e-15)
