@@ -58,10 +58,10 @@ def path_deviation_and_lag(t, x_ref, x, rows, t_set: float) -> tuple[np.ndarray,
     return dist[k, j], t - t_closest
 
 
-def tip_reversals(x: np.ndarray, rows, floor: float) -> np.ndarray:
-    """Boolean per cycle k ≥ 1: the tip motion x_{k+1} − x_k reverses (angle > 90°) relative
-    to the previous cycle's motion, both moves longer than ``floor``."""
-    v = np.diff(x[:, list(rows)], axis=0)
+def reversals(signal: np.ndarray, floor: float) -> np.ndarray:
+    """Boolean per cycle k ≥ 1: the increment signal_{k+1} − signal_k reverses (angle > 90°)
+    relative to the previous increment, both longer than ``floor``."""
+    v = np.diff(signal, axis=0)
     if len(v) < 2:
         return np.zeros(0, dtype=bool)
     speed = np.linalg.norm(v, axis=1)
@@ -69,20 +69,25 @@ def tip_reversals(x: np.ndarray, rows, floor: float) -> np.ndarray:
     return (dots < 0) & (speed[1:] > floor) & (speed[:-1] > floor)
 
 
-def oscillation_flag(t, x, rows, t_set: float, floor: float, n_flags=None) -> tuple[str, int]:
-    """The report's result flag (SPEC §5.5) and the number of tip reversals.
+def oscillation_flag(t, x_ref, x, rows, t_set: float, floor: float,
+                     n_flags=None) -> tuple[str, int]:
+    """The report's result flag (SPEC §5.5) and the number of reversing cycles.
 
-    '*' oscillation: ≥ 4 reversals within 10 cycles, or the solver's oscillation-flag count
-    ``n_flags`` reached ≥ 4 while the tip reversed; '+' lighter reversals during the motion;
-    '-' reversals only after t_set (servoing to the target); '' none.
+    A cycle reverses when the tip motion or the error change turns back (> 90°) against the
+    previous cycle's, both moves longer than ``floor``. '*' oscillation: ≥ 4 reversals within
+    10 cycles, or the solver's oscillation-flag count ``n_flags`` reached ≥ 4 and the tip
+    path reversed;
+    '+' lighter reversals during the motion; '-' reversals only after t_set; '' none.
     """
-    rev = tip_reversals(x, rows, floor)
+    rows = list(rows)
+    tip = reversals(x[:, rows], floor)
+    rev = tip | reversals(x_ref[:, rows] - x[:, rows], floor)
     count = int(rev.sum())
     if count == 0:
         return "", 0
     window = np.convolve(rev.astype(int), np.ones(OSCILLATION_WINDOW, dtype=int), "valid")
     flagged = n_flags is not None and np.nanmax(np.asarray(n_flags, float), initial=0) >= 4
-    if flagged or (window.size and window.max() >= OSCILLATION_REVERSALS):
+    if (flagged and tip.any()) or (window.size and window.max() >= OSCILLATION_REVERSALS):
         return "*", count
     t_rev = t[1:-1][rev]
     return ("-" if np.all(t_rev > t_set) else "+"), count
@@ -98,7 +103,7 @@ def tracking_metrics(t, x_ref, x, position_rows, t_set: float, tol: float = 0.01
     dt = np.diff(t)
     dev, lag = path_deviation_and_lag(t, x_ref, x, position_rows, t_set)
     moving = t <= t_set + 1e-9
-    flag, reversals = oscillation_flag(t, x, position_rows, t_set, 1e-5 * l_max, n_flags)
+    flag, count = oscillation_flag(t, x_ref, x, position_rows, t_set, 1e-5 * l_max, n_flags)
     out = {
         "max_error": float(err.max()),
         "integral_error": float(np.sum(err[1:] * dt)),
@@ -107,7 +112,7 @@ def tracking_metrics(t, x_ref, x, position_rows, t_set: float, tol: float = 0.01
         "max_path_deviation": float(dev.max()),
         "max_time_lag": float(lag[moving].max()),
         "oscillation": flag,
-        "reversals": reversals,
+        "reversals": count,
     }
     other = [i for i in range(x.shape[1]) if i not in set(position_rows)]
     if other:

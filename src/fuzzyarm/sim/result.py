@@ -90,13 +90,13 @@ class SimResult:
             arrays = {k: getattr(self, k) for k in _ARRAYS}
             arrays |= {f"diag__{k}": v for k, v in self.diagnostics.items()}
             np.savez(buf, meta=np.array(json.dumps(self._meta())), **arrays)
-            return _atomic_write(path, buf.getvalue())
+            return write_atomic(path, buf.getvalue())
         if suffix == ".json":
             doc = self._meta() | {k: getattr(self, k) for k in _ARRAYS}
             doc["diagnostics"] = self.diagnostics
-            return _atomic_write(path, json.dumps(_plain(doc)))
+            return write_atomic(path, json.dumps(_plain(doc)))
         if suffix == ".csv":
-            return _atomic_write(path, self._csv())
+            return write_atomic(path, self._csv())
         raise InputError(f"cannot save a simulation result as {suffix!r}; use .csv, .json, .npz")
 
     def _csv(self) -> str:
@@ -190,7 +190,7 @@ def _plain(obj):
     return obj
 
 
-def _atomic_write(path: Path, data: str | bytes) -> Path:
+def write_atomic(path: Path, data: str | bytes) -> Path:
     """Write via a temporary file in the same folder, then rename (no partial files)."""
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)

@@ -1,0 +1,195 @@
+"""``fuzzyarm ik simulate``: closed-loop IK simulation of a robot along a reference path."""
+
+from __future__ import annotations
+
+import argparse
+
+COMMAND = ("ik", "simulate")
+HELP = "simulate an IK solver in closed loop along a trajectory and print tracking metrics"
+
+METHODS = ("pinv", "dls", "dls-adaptive", "sdls", "transpose", "fikm")
+TRAJECTORIES = ("linear", "linear-profile", "ellipse3")
+
+DEMOS = {
+    "planar2": {"q0": (-2.0, 2.2), "via": (60.0, 0.0), "target": (30.0, 30.0),
+                "trajectory": "ellipse3"},
+    "planar3": {"target": (55.0, 30.0), "trajectory": "linear-profile"},
+    "sm2-planar3": {"target": (50.0, 20.0), "trajectory": "linear-profile"},
+    "sm2": {"target": (55.0, 25.0, 15.0), "trajectory": "linear-profile"},
+}
+"""Default demo per preset (used for whatever --q0/--via/--target/--trajectory omit);
+the planar2 one is the report's Example 3 (SPEC §5.6.4). q0 defaults to the robot's q_home."""
+
+
+def register(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--robot", default="planar2", metavar="NAME|FILE",
+                        help="preset (planar2, planar3, sm2-planar3, sm2) or a YAML/JSON/URDF "
+                             "file (default: planar2)")
+    parser.add_argument("--q0", metavar="Q1,Q2,...",
+                        help="initial joint angles [rad] (default: the robot's home pose)")
+    parser.add_argument("--via", metavar="X,Y[,...]",
+                        help="intermediate position for --trajectory ellipse3 [in]")
+    parser.add_argument("--target", metavar="X,Y[,...]",
+                        help="final task position [in, rad]; with --interp joint: final joint "
+                             "angles [rad]. sm2 accepts 3 values (orientation held) or 6")
+    parser.add_argument("--trajectory", choices=TRAJECTORIES, default=None,
+                        help="reference path (default: the preset's demo, else linear-profile)")
+    parser.add_argument("--interp", choices=("cartesian", "joint"), default="cartesian",
+                        help="interpolate in Cartesian (default) or joint space")
+    parser.add_argument("--method", choices=METHODS, default="dls", help="IK solver")
+    parser.add_argument("--scheme", type=int, choices=(1, 2, 3), default=None,
+                        help="FIKM scheme (1 amplification, 2 + oscillation detection, "
+                             "3 + dx filter); --method fikm only")
+    parser.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
+                        help="solver option, repeatable (e.g. --option damping=0.5)")
+    parser.add_argument("--rate", type=float, default=40.0, help="controller rate f_c [Hz]")
+    parser.add_argument("--t-set", type=float, default=5.0, help="time to reach the target [s]")
+    parser.add_argument("--t-end", type=float, default=7.0, help="end of the simulation [s]")
+    parser.add_argument("--json", action="store_true", help="print one JSON object of metrics")
+    parser.add_argument("--plot", metavar="OUT.png", help="save a path/error/joint figure "
+                                                          "(.png or .svg)")
+    parser.add_argument("--save", metavar="OUT.csv", help="save the run (.csv, .json, .npz)")
+
+
+def parse_option(text: str) -> tuple[str, object]:
+    """``"damping=0.5"`` → ("damping", 0.5); values become int, float or bool when possible."""
+    from fuzzyarm.errors import InputError
+
+    key, sep, value = text.partition("=")
+    key = key.strip().replace("-", "_")
+    if not sep or not key.isidentifier():
+        raise InputError(f"--option: expected KEY=VALUE, got {text!r}")
+    value = value.strip()
+    lowered = value.lower()
+    if lowered in ("true", "yes", "on"):
+        return key, True
+    if lowered in ("false", "no", "off"):
+        return key, False
+    for kind in (int, float):
+        try:
+            return key, kind(value)
+        except ValueError:
+            pass
+    return key, value
+
+
+def _robot(spec: str):
+    from pathlib import Path
+
+    from fuzzyarm.errors import InputError
+    from fuzzyarm.kinematics import PRESETS, load_robot, preset
+
+    if spec in PRESETS:
+        return preset(spec)
+    if Path(spec).suffix:
+        return load_robot(spec)
+    raise InputError(f"--robot: {spec!r} is neither a preset ({', '.join(PRESETS)}) nor a "
+                     "robot file (.yaml, .yml, .json, .urdf)")
+
+
+def _task_target(robot, values, start, name):
+    """Full task vector from --target/--via values: m numbers, or the position rows only
+    (other rows held at the start value)."""
+    import numpy as np
+
+    from fuzzyarm.errors import InputError
+
+    values = np.asarray(values, dtype=float)
+    rows = list(robot.position_rows)
+    if values.size == robot.m:
+        return values
+    if values.size == len(rows):
+        out = np.array(start, dtype=float)
+        out[rows] = values
+        return out
+    sizes = sorted({robot.m, len(rows)})
+    raise InputError(f"--{name}: robot {robot.name!r} needs {' or '.join(map(str, sizes))} "
+                     f"values, got {values.size}")
+
+
+def build_trajectory(robot, args, demo: dict):
+    """(trajectory, q0 [rad], kind) from the options; demo values fill what they omit."""
+    import numpy as np
+
+    from fuzzyarm.cli._util import parse_vector
+    from fuzzyarm.errors import InputError
+    from fuzzyarm.sim import ellipse3, joint_linear, linear, linear_profile
+
+    q0 = parse_vector(args.q0, "q0") if args.q0 else demo.get("q0", robot.q_home)
+    q0 = np.asarray(q0, dtype=float)
+    if q0.shape != (robot.n,):
+        raise InputError(f"--q0: robot {robot.name!r} has {robot.n} joints, got {q0.size} "
+                         "values")
+    kind = args.trajectory or demo.get("trajectory", "linear-profile")
+    start = robot.fk(q0)
+    if args.interp == "joint":
+        if kind == "ellipse3":
+            raise InputError("--trajectory ellipse3 is Cartesian only; use --interp cartesian")
+        if not args.target:
+            raise InputError("--interp joint needs --target as final joint angles [rad]")
+        qf = parse_vector(args.target, "target")
+        if len(qf) != robot.n:
+            raise InputError(f"--target: with --interp joint, give {robot.n} joint angles")
+        return joint_linear(robot, q0, qf, args.t_set, profile=kind == "linear-profile"), q0, kind
+    if args.target:
+        target = parse_vector(args.target, "target")
+    elif "target" in demo:
+        target = demo["target"]
+    else:  # a file robot without a demo: move 10 % of the reach along the first axis
+        target = start[list(robot.position_rows)] + np.eye(len(robot.position_rows))[0] * (
+            0.1 * robot.reach)
+    xf = _task_target(robot, target, start, "target")
+    if kind == "linear":
+        return linear(start, xf, args.t_set), q0, kind
+    if kind == "linear-profile":
+        return linear_profile(start, xf, args.t_set), q0, kind
+    via = parse_vector(args.via, "via") if args.via else demo.get("via")
+    if via is None:
+        raise InputError("--trajectory ellipse3 needs --via X,Y[,...] (intermediate position)")
+    via = _task_target(robot, via, start, "via")[list(robot.position_rows)]
+    traj = ellipse3(start, via, xf, args.t_set, position_rows=robot.position_rows)
+    return traj, q0, kind
+
+
+def run(args: argparse.Namespace) -> int:
+    from fuzzyarm.cli._util import dumps_json
+    from fuzzyarm.errors import InputError
+    from fuzzyarm.ik import make_solver
+    from fuzzyarm.sim import simulate
+
+    robot = _robot(args.robot)
+    trajectory, q0, kind = build_trajectory(robot, args, DEMOS.get(args.robot, {}))
+    options = dict(parse_option(text) for text in args.option)
+    if args.scheme is not None:
+        if args.method != "fikm":
+            raise InputError("--scheme applies to --method fikm only")
+        options["scheme"] = args.scheme
+    solver = make_solver(args.method, robot, **options)
+    if args.t_end < args.t_set:
+        raise InputError(f"--t-end ({args.t_end} s) must not be before --t-set ({args.t_set} s)")
+    result = simulate(robot, solver, trajectory, q0, rate=args.rate, t_set=args.t_set,
+                      t_end=args.t_end)
+    metrics = result.metrics()
+    if args.save:
+        result.save(args.save)
+    if args.plot:
+        from fuzzyarm.report.sim_plots import plot_result
+
+        plot_result(result, args.plot, robot=robot)
+    summary = {"robot": robot.name, "method": args.method, "trajectory": kind,
+               "interp": args.interp, "rate": args.rate, "t_set": args.t_set,
+               "t_end": args.t_end, **metrics}
+    if args.json:
+        print(dumps_json(summary))
+        return 0
+    settle = metrics["settling_time"]
+    print(f"{robot.name} / {args.method} / {kind} ({args.interp}) at "
+          f"{args.rate:g} Hz, {metrics['cycles']} cycles: status {metrics['status']}")
+    print(f"  max error      {metrics['max_error']:.4f} in")
+    print(f"  integral error {metrics['integral_error']:.4f} in·s")
+    print(f"  final error    {metrics['final_error']:.4g} in")
+    print(f"  settling time  {'never' if settle is None else f'{settle:.3f} s after t_set'}")
+    print(f"  path deviation {metrics['max_path_deviation']:.4f} in, time lag "
+          f"{metrics['max_time_lag']:.3f} s, oscillation '{metrics['oscillation']}'")
+    print(f"  solver step    {metrics['step_us']:.1f} µs (median)")
+    return 0
