@@ -469,6 +469,12 @@ class FIKM:
         return dq
 
     @property
+    def applied_dx(self) -> np.ndarray:
+        """The last displacement fed to the mapping (after amplification and filter; in,
+        orientation rows × K)."""
+        return self._view("dxs").copy()
+
+    @property
     def diagnostics(self) -> dict[str, float]:
         """This step's diagnostic values (see the class docstring)."""
         return dict(zip(DIAGNOSTICS, self._view("diag").tolist(), strict=True))

@@ -1,0 +1,575 @@
+"""The report's FIKM simulation study (SPEC §5.6, §4.7), re-run on the reconstruction.
+
+Studies (each returns tidy rows, list of dicts; units: inches, in·s, seconds, rad/s):
+
+- ``tables_10_11``: max and integral error of schemes 1/2/3 on the fixed benchmark set
+  (``BENCHMARKS``: 8 trajectories per arm, 2-link and 3-link, 40 Hz, t_set 5 s, t_end 7 s),
+  with the oscillation marks ``*`` / ``+`` / ``-`` of SPEC §5.5.
+- ``tables_12_13``: the same at 40, 60, 80 Hz for scheme 2 (dx filter off) and 3 (on).
+- ``steady_state``: final error and settling time after t_set (scheme 3, 40 Hz).
+- ``parity``: 3-link / 2-link error ratios on the same Cartesian paths.
+- ``jdn_study``: error / Jacobian-difference-norm ratio over time on seeded random
+  trajectories (Figures 44–46) and how well the JDN predicts the error.
+- ``baselines``: FIKM against pseudo-inverse, DLS, SDLS and Jacobian transpose (tracking,
+  steady state, joint-speed peaks near singularities and for unreachable targets, µs/step).
+- ``link_compensation``: the per-link normalisation option against the default (§4.3.1).
+
+``verdicts(data)`` states for each claim of SPEC §5.6.3 / §4.7 whether this run reproduces it;
+``run(name, out_dir)`` / ``run_all(out_dir)`` write CSV/JSON/PNG atomically.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import itertools
+import json
+import math
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from fuzzyarm.errors import InputError
+
+T_SET, T_END, RATE = 5.0, 7.0, 40.0
+STEADY_TOL = 1e-3
+"""Zero steady-state acceptance: final error below 1e-3 in at t_end (SPEC §4.7.4)."""
+SETTLE_TOL = 0.01
+"""Error band [in] for the settling time after t_set."""
+
+
+@dataclass(frozen=True)
+class Benchmark:
+    """One benchmark run: robot preset, start joint angles q0 [rad], Cartesian target [in].
+
+    ``via`` set → three-point trajectory (two quarter ellipses, SPEC §5.3), else a straight
+    line with velocity profile. Both reach the target at t_set.
+    """
+
+    number: int
+    name: str
+    robot: str
+    q0: tuple[float, ...]
+    target: tuple[float, float]
+    via: tuple[float, float] | None = None
+
+    @property
+    def label(self) -> str:
+        return f"#{self.number} {self.name}"
+
+    def trajectory(self, robot, t_set: float = T_SET):
+        from fuzzyarm.sim import ellipse3, linear_profile
+
+        x0 = robot.fk(np.asarray(self.q0, dtype=float))
+        if self.via is None:
+            return linear_profile(x0, self.target, t_set)
+        return ellipse3(x0, self.via, self.target, t_set)
+
+
+# Start tips (30,-20), (45,10), (77,-12), (15,-10), (60,-40), (-50,-30) in; the 3-link wrist
+# link points 0.5 rad left of the radial direction. #7 is the report's legible Example 3,
+# #8 passes the fully stretched-out singularity (via point on the reach circle).
+_PATHS = (
+    ("easy", (20.0, 45.0), None),
+    ("short", (50.0, 25.0), None),
+    ("stretched pass", (77.0, 12.0), None),
+    ("near the base", (-10.0, 15.0), None),
+    ("long diagonal", (-30.0, 60.0), None),
+    ("sweep below", (50.0, -30.0), None),
+    ("example 3 (3-point)", (30.0, 30.0), (60.0, 0.0)),
+    ("through stretched-out", (30.0, 30.0), "reach"),
+)
+_Q0 = {
+    "planar2": ((-1.6913, 2.2065), (-0.738, 1.9134), (-0.3826, 0.456), (-1.9315, 2.687),
+                (-1.0358, 0.8957), (-3.3553, 1.5083), (-2.0, 2.2), (-2.0, 2.2)),
+    "planar3": ((-1.7929, 2.274, -0.5691), (-0.8198, 1.9735, -0.435), (-0.4401, 0.512, 0.2735),
+                (-2.1261, 2.7679, -0.7298), (-1.0905, 0.9409, 0.0615),
+                (-3.4212, 1.5599, -0.2398), (-2.0, 2.2, 0.0), (-2.0, 2.2, 0.0)),
+}
+_REACH = {"planar2": 80.0, "planar3": 81.01}
+BENCHMARKS: tuple[Benchmark, ...] = tuple(
+    Benchmark(k + 1, name, robot, q0, target,
+              (_REACH[robot], 0.0) if via == "reach" else via)
+    for robot, starts in _Q0.items()
+    for k, ((name, target, via), q0) in enumerate(zip(_PATHS, starts, strict=True))
+)
+ROBOTS = tuple(_Q0)
+
+
+def benchmarks(robot: str | None = None, quick: bool = False) -> list[Benchmark]:
+    """The fixed benchmark set (optionally one robot; ``quick``: #1, #3, #7, #8 only)."""
+    keep = {1, 3, 7, 8} if quick else None
+    return [b for b in BENCHMARKS
+            if (robot is None or b.robot == robot) and (keep is None or b.number in keep)]
+
+
+def simulate_benchmark(bench: Benchmark, method: str = "fikm", rate: float = RATE,
+                       t_end: float = T_END, **options):
+    """Run one benchmark with an IK method (``make_solver`` options) → ``SimResult``."""
+    from fuzzyarm.ik import make_solver
+    from fuzzyarm.kinematics import preset
+    from fuzzyarm.sim import simulate
+
+    robot = preset(bench.robot)
+    solver = make_solver(method, robot, **options)
+    return simulate(robot, solver, bench.trajectory(robot), np.asarray(bench.q0, float),
+                    rate=rate, t_set=T_SET, t_end=t_end)
+
+
+def _row(bench: Benchmark, result, **extra) -> dict:
+    m = result.metrics(tol=SETTLE_TOL)
+    rate = float(result.config["rate"])
+    peak = float(np.abs(result.dq).max() * rate) if len(result.dq) else 0.0
+    return {
+        "robot": bench.robot, "trajectory": bench.number, "name": bench.name, **extra,
+        "max_error": m["max_error"], "integral_error": m["integral_error"],
+        "final_error": m["final_error"], "settling_time": m["settling_time"],
+        "oscillation": m["oscillation"], "status": m["status"],
+        "peak_joint_speed": peak, "step_us": m["step_us"],
+    }
+
+
+def _tick(bar) -> None:
+    if bar is not None:
+        bar.update(1)
+
+
+# ---- studies ---------------------------------------------------------------------------------
+def tables_10_11(quick: bool = False, bar=None) -> list[dict]:
+    """Schemes 1/2/3 on every benchmark at 40 Hz (Tables 10 and 11)."""
+    rows = []
+    for bench in benchmarks(quick=quick):
+        for scheme in (1, 2, 3):
+            rows.append(_row(bench, simulate_benchmark(bench, scheme=scheme), scheme=scheme))
+            _tick(bar)
+    return rows
+
+
+def tables_12_13(quick: bool = False, bar=None, rates=(40.0, 60.0, 80.0)) -> list[dict]:
+    """Schemes 2 (dx filter off) and 3 (on) at 40/60/80 Hz (Tables 12 and 13)."""
+    rows = []
+    for bench in benchmarks(quick=quick):
+        for scheme in (2, 3):
+            for rate in rates:
+                result = simulate_benchmark(bench, rate=rate, scheme=scheme)
+                rows.append(_row(bench, result, scheme=scheme, rate=rate))
+                _tick(bar)
+    return rows
+
+
+def steady_state(rows_10_11: list[dict]) -> list[dict]:
+    """Scheme 3 rows: final error, zero-steady-state verdict and settling time after t_set."""
+    return [
+        {"robot": r["robot"], "trajectory": r["trajectory"], "name": r["name"],
+         "final_error": r["final_error"], "zero_steady_state": r["final_error"] < STEADY_TOL,
+         "settling_time": r["settling_time"]}
+        for r in rows_10_11 if r["scheme"] == 3
+    ]
+
+
+def parity(rows_10_11: list[dict]) -> list[dict]:
+    """3-link / 2-link error ratios per trajectory and scheme (same Cartesian paths)."""
+    two = {(r["trajectory"], r["scheme"]): r for r in rows_10_11 if r["robot"] == "planar2"}
+    out = []
+    for r in rows_10_11:
+        base = two.get((r["trajectory"], r["scheme"]))
+        if r["robot"] != "planar3" or base is None:
+            continue
+        out.append({
+            "trajectory": r["trajectory"], "name": r["name"], "scheme": r["scheme"],
+            "max_error_2link": base["max_error"], "max_error_3link": r["max_error"],
+            "integral_error_2link": base["integral_error"],
+            "integral_error_3link": r["integral_error"],
+            "max_ratio": r["max_error"] / base["max_error"],
+            "integral_ratio": r["integral_error"] / base["integral_error"],
+        })
+    return out
+
+
+class _Recorder:
+    """Pass-through solver that keeps the displacement each FIKM step actually mapped."""
+
+    def __init__(self, solver):
+        self.solver, self.name, self.applied = solver, solver.name, []
+
+    @property
+    def diagnostics(self):
+        return self.solver.diagnostics
+
+    def reset(self, q0):
+        self.applied = []
+        self.solver.reset(q0)
+
+    def step(self, q, dx):
+        dq = self.solver.step(q, dx)
+        self.applied.append(self.solver.applied_dx)
+        return dq
+
+
+def random_trajectories(count: int = 3, seed: int = 44) -> list[Benchmark]:
+    """Seeded random 2-link linear-with-profile trajectories (start and target radii 20–72 in)."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for k in range(count):
+        q0 = (float(rng.uniform(-np.pi, np.pi)), float(rng.uniform(0.4, 2.6)))
+        radius, angle = rng.uniform(20.0, 72.0), rng.uniform(-np.pi, np.pi)
+        target = (float(radius * np.cos(angle)), float(radius * np.sin(angle)))
+        out.append(Benchmark(k + 1, f"random {k + 1}", "planar2", q0, target))
+    return out
+
+
+def jdn_study(count: int = 3, seed: int = 44, bar=None) -> dict:
+    """Error / JDN over time on random trajectories (Figures 44–46), scheme 3 at 40 Hz.
+
+    Returns {"series": [per trajectory: t, error, jdn, ratio, q], "summary": {...}} with the
+    Pearson and Spearman correlation of error and JDN over all cycles and the R² of the best
+    linear predictor of the error from the JDN.
+    """
+    from fuzzyarm.ik.analysis import effective_inverse, effective_jacobian, jdn
+    from fuzzyarm.ik.fikm import FIKM
+    from fuzzyarm.kinematics import preset
+    from fuzzyarm.sim import simulate
+
+    robot = preset("planar2")
+    series, all_e, all_j = [], [], []
+    for bench in random_trajectories(count, seed):
+        rec = _Recorder(FIKM(robot, scheme=3))
+        res = simulate(robot, rec, bench.trajectory(robot), np.asarray(bench.q0), rate=RATE,
+                       t_set=T_SET, t_end=T_END)
+        q = res.q[:-1]
+        J = robot.jacobian(q)
+        F = effective_inverse(J, np.asarray(rec.applied), rec.solver.element_mapping,
+                              robot.l_max)
+        norms = jdn(J, effective_jacobian(F))
+        err = np.linalg.norm(res.error[:-1], axis=1)
+        ratio = np.divide(err, norms, out=np.full_like(err, np.nan), where=norms > 0)
+        series.append({"trajectory": bench.number, "q0": bench.q0, "target": bench.target,
+                       "t": res.t[:-1], "error": err, "jdn": norms, "ratio": ratio, "q": q})
+        all_e.append(err[1:])
+        all_j.append(norms[1:])
+        _tick(bar)
+    e, j = np.concatenate(all_e), np.concatenate(all_j)
+    pearson = float(np.corrcoef(e, j)[0, 1]) if e.std() > 0 and j.std() > 0 else 0.0
+    rank_e, rank_j = np.argsort(np.argsort(e)), np.argsort(np.argsort(j))
+    spearman = float(np.corrcoef(rank_e, rank_j)[0, 1])
+    worst = []
+    for s in series:
+        k_e, k_j = int(np.argmax(s["error"])), int(np.argmax(s["jdn"]))
+        worst.append({"trajectory": s["trajectory"], "t_max_error": float(s["t"][k_e]),
+                      "t_max_jdn": float(s["t"][k_j]),
+                      "q_max_error": s["q"][k_e].tolist(), "q_max_jdn": s["q"][k_j].tolist()})
+    ratio = e / np.where(j > 0, j, np.nan)
+    summary = {"cycles": int(e.size), "pearson": pearson, "spearman": spearman,
+               "r2": pearson**2, "median_ratio": float(np.nanmedian(ratio)), "worst": worst}
+    return {"series": series, "summary": summary}
+
+
+UNREACHABLE = {"planar2": (90.0, 10.0), "planar3": (90.0, 10.0)}
+"""Targets beyond reach [in] (reach 80 and 81.01 in) for the baseline comparison."""
+BASELINE_METHODS: dict[str, dict] = {
+    "fikm": {"scheme": 3}, "pinv": {}, "dls": {}, "sdls": {}, "transpose": {},
+}
+
+
+def baselines(quick: bool = False, bar=None) -> list[dict]:
+    """FIKM (scheme 3) against the baseline solvers on the benchmarks and unreachable targets."""
+    cases = list(benchmarks(quick=quick))
+    for robot, target in UNREACHABLE.items():
+        start = next(b for b in BENCHMARKS if b.robot == robot and b.number == 1)
+        cases.append(Benchmark(9, "unreachable target", robot, start.q0, target))
+    rows = []
+    for bench in cases:
+        for method, options in BASELINE_METHODS.items():
+            rows.append(_row(bench, simulate_benchmark(bench, method, **options), method=method))
+            _tick(bar)
+    return rows
+
+
+def link_compensation(quick: bool = False, bar=None) -> list[dict]:
+    """3-link benchmarks with the per-link normalisation (§4.3.1) against the default."""
+    rows = []
+    for bench in benchmarks("planar3", quick=quick):
+        for on in (False, True):
+            rows.append(_row(bench, simulate_benchmark(bench, scheme=3, compensate_links=on),
+                             compensate_links=on))
+            _tick(bar)
+    return rows
+
+
+# ---- verdicts ---------------------------------------------------------------------------------
+def _pairs(rows, key_a, key_b, field="scheme"):
+    """Per (robot, trajectory): rows with field == key_a and == key_b."""
+    table = {}
+    for r in rows:
+        table.setdefault((r["robot"], r["trajectory"]), {})[r[field]] = r
+    return [(v[key_a], v[key_b]) for v in table.values() if key_a in v and key_b in v]
+
+
+def _share(flags: Iterable[bool]) -> tuple[int, int]:
+    flags = list(flags)
+    return sum(flags), len(flags)
+
+
+def _verdict(claim: str, ok: bool, detail: str) -> dict:
+    return {"claim": claim, "reproduced": bool(ok), "detail": detail}
+
+
+def verdicts(data: dict) -> list[dict]:
+    """One verdict per report claim that the studies in ``data`` can judge."""
+    out = []
+    t10 = data.get("tables_10_11")
+    if t10:
+        s31 = _pairs(t10, 3, 1)
+        big = sorted(s31, key=lambda p: -p[0]["integral_error"])[: max(1, len(s31) // 2)]
+        k, n = _share(b["max_error"] < a["max_error"] and b["integral_error"]
+                      < a["integral_error"] for a, b in s31)
+        kb, nb = _share(b["integral_error"] < 0.5 * a["integral_error"] for a, b in big)
+        out.append(_verdict(
+            "Scheme 3 improves results considerably for most trajectories, especially those "
+            "with large error (§5.6.3)", k > n / 2 and kb > nb / 2,
+            f"scheme 3 lowers max and integral error vs scheme 1 on {k}/{n} runs; halves the "
+            f"integral error on {kb}/{nb} of the larger-error half"))
+        s21 = _pairs(t10, 1, 2)
+        k, n = _share(b["max_error"] > a["max_error"] for a, b in s21)
+        out.append(_verdict(
+            "Oscillation detection without the dx filter increases the maximum error (§5.6.3)",
+            k > n / 2, f"scheme 2 max error > scheme 1 on {k}/{n} runs"))
+        k, n = _share(b["integral_error"] < a["integral_error"] for a, b in s21)
+        out.append(_verdict(
+            "Oscillation detection decreases the integral error for most trajectories (§5.6.3)",
+            k > n / 2, f"scheme 2 integral error < scheme 1 on {k}/{n} runs"))
+        s32 = _pairs(t10, 2, 3)
+        k, n = _share(b["max_error"] < a["max_error"] and b["integral_error"]
+                      < a["integral_error"] for a, b in s32)
+        out.append(_verdict(
+            "dx low-pass filtering decreases both maximum and integral error for most "
+            "trajectories (§5.6.3)", k > n / 2,
+            f"scheme 3 < scheme 2 in both errors on {k}/{n} runs"))
+        k, n = _share(a["integral_error"] > b["integral_error"] > c["integral_error"]
+                      for (a, b), (_, c) in zip(_pairs(t10, 1, 2), _pairs(t10, 2, 3),
+                                                strict=True))
+        out.append(_verdict(
+            "Integral error ordering scheme 1 > 2 > 3 as in the legible Table 11 column "
+            "(26.88, 14.03, 5.26 in·s)", k > n / 2, f"ordering holds on {k}/{n} runs"))
+    ss = data.get("steady_state")
+    if ss:
+        bad = [f"{r['robot']} #{r['trajectory']}" for r in ss if not r["zero_steady_state"]]
+        out.append(_verdict(
+            "Zero steady-state error (final error < 1e-3 in at t_end = 7 s, §4.7.4)", not bad,
+            f"{len(ss) - len(bad)}/{len(ss)} scheme-3 runs below 1e-3 in"
+            + (f"; not: {', '.join(bad)}" if bad else "")
+            + f"; largest {max(r['final_error'] for r in ss):.2e} in"))
+        settle = [r["settling_time"] for r in ss if r["settling_time"] is not None]
+        med = float(np.median(settle)) if settle else math.inf
+        out.append(_verdict(
+            "Convergence takes about 0.5 s after t_set at 40 Hz (§4.7.4)", 0.25 <= med <= 1.0,
+            f"median settling time into {SETTLE_TOL} in: {med:.3f} s "
+            f"(range {min(settle):.3f}–{max(settle):.3f} s)" if settle else "never settled"))
+    t12 = data.get("tables_12_13")
+    if t12:
+        def rate_steps(scheme):
+            table = {}
+            for r in t12:
+                if r["scheme"] == scheme:
+                    table.setdefault((r["robot"], r["trajectory"]), {})[r["rate"]] = r
+            steps = []
+            for by_rate in table.values():
+                rates = sorted(by_rate)
+                steps += [(by_rate[a], by_rate[b]) for a, b in itertools.pairwise(rates)]
+            return steps
+        both = {s: [b["max_error"] < a["max_error"] and b["integral_error"] < a["integral_error"]
+                    for a, b in rate_steps(s)] for s in (2, 3)}
+        k3, n3 = _share(both[3])
+        out.append(_verdict(
+            "Full scheme: errors decrease with higher f_c (40 → 60 → 80 Hz) (§5.6.3)",
+            k3 >= 0.75 * n3, f"both errors fall on {k3}/{n3} frequency increases (scheme 3)"))
+        rise = [not (b["max_error"] <= a["max_error"] and b["integral_error"]
+                     <= a["integral_error"]) for a, b in rate_steps(2)]
+        kr, nr = _share(rise)
+        out.append(_verdict(
+            "Oscillation detection alone: at higher frequencies errors rise for some "
+            "trajectories (§5.6.3)", kr > 0,
+            f"max or integral error rises on {kr}/{nr} frequency increases (scheme 2)"))
+        k2, n2 = _share(both[2])
+        out.append(_verdict(
+            "Only the dx-filtered scheme improves both errors for almost every frequency "
+            "increase (§5.6.3)", k3 >= 0.75 * n3 and k3 / max(n3, 1) > k2 / max(n2, 1),
+            f"both errors fall on {k3}/{n3} increases with the filter, {k2}/{n2} without"))
+    par = data.get("parity")
+    if par:
+        ratios = np.array([[p["max_ratio"], p["integral_ratio"]] for p in par])
+        med = np.median(ratios, axis=0)
+        out.append(_verdict(
+            "2-link and 3-link errors are of the same magnitude (§5.6.3)",
+            bool(np.all((med > 0.5) & (med < 2.0))),
+            f"median 3-link/2-link ratio: max error {med[0]:.2f}, integral {med[1]:.2f} "
+            f"(range {ratios.min():.2f}–{ratios.max():.2f})"))
+    if t10:
+        s3 = [r for r in t10 if r["scheme"] == 3]
+        sing = [r for r in s3 if r["name"] == "through stretched-out"]
+        rest = float(np.median([r["max_error"] for r in s3 if r not in sing]))
+        ok = all(r["status"] != "nan" and r["final_error"] < STEADY_TOL
+                 and r["max_error"] > 3 * rest for r in sing)
+        out.append(_verdict(
+            "Near singular positions performance degrades (large errors locally) but there is "
+            "no total failure (§4.7.1)", ok,
+            "singular pass max error " + ", ".join(f"{r['max_error']:.2f}" for r in sing)
+            + f" in vs median {rest:.2f} in elsewhere; final errors "
+            + ", ".join(f"{r['final_error']:.1e}" for r in sing)))
+    aligned = data.get("aligned")
+    if aligned:
+        out.append(_verdict(
+            "All links aligned and dx along the links: no motion (§4.7.2)",
+            aligned["dq_norm"] == 0.0 and aligned["dq_norm_dither"] > 0.0,
+            f"|dq| = {aligned['dq_norm']:.1e} rad; with the dithering option "
+            f"{aligned['dq_norm_dither']:.1e} rad"))
+    comp = data.get("link_compensation")
+    if comp:
+        pairs = _pairs(comp, False, True, field="compensate_links")
+        change = np.array([b["integral_error"] / a["integral_error"] - 1 for a, b in pairs])
+        worse = int(np.sum(change > 0))
+        out.append(_verdict(
+            "Per-link compensation: no significant difference, sometimes worse (§4.3.1)",
+            bool(np.median(np.abs(change)) < 0.25 and worse > 0),
+            f"median |Δ integral error| {np.median(np.abs(change)):.0%}; worse on "
+            f"{worse}/{len(pairs)} 3-link runs"))
+    jd = data.get("jdn")
+    if jd:
+        s = jd["summary"]
+        out.append(_verdict(
+            "No significant relation between error and JDN that would predict the error "
+            "(§4.7.5)", s["r2"] < 0.25,
+            f"R² = {s['r2']:.3f} (Pearson {s['pearson']:.2f}, Spearman {s['spearman']:.2f}) "
+            f"over {s['cycles']} cycles"))
+    return out
+
+
+def aligned_links() -> dict:
+    """The aligned-links case (§4.7.2): stretched 2-link arm, dx along the links."""
+    from fuzzyarm.ik.fikm import FIKM
+    from fuzzyarm.kinematics import preset
+
+    robot = preset("planar2")
+    q, dx = np.zeros(2), np.array([-0.5, 0.0])
+    plain = FIKM(robot).step(q, dx)
+    dithered = FIKM(robot, dither=True).step(q, dx)
+    return {"dq_norm": float(np.linalg.norm(plain)),
+            "dq_norm_dither": float(np.linalg.norm(dithered))}
+
+
+# ---- output -----------------------------------------------------------------------------------
+def _csv(rows: list[dict]) -> str:
+    buf = io.StringIO()
+    if rows:
+        keys = list(dict.fromkeys(k for r in rows for k in r))
+        writer = csv.DictWriter(buf, fieldnames=keys, lineterminator="\n")
+        writer.writeheader()
+        for r in rows:
+            writer.writerow({k: ("" if r.get(k) is None else r.get(k)) for k in keys})
+    return buf.getvalue()
+
+
+def _write(out: Path, name: str, data) -> Path:
+    from fuzzyarm.cli._util import atomic_write, dumps_json
+
+    if name.endswith(".csv"):
+        return atomic_write(out / name, _csv(data))
+    return atomic_write(out / name, json.dumps(json.loads(dumps_json(data)), indent=2) + "\n")
+
+
+def _example_results(out: Path) -> list[Path]:
+    """Save the path/error runs drawn in the figures (2-link and 3-link Example 3, #8)."""
+    paths = []
+    for bench in (b for b in BENCHMARKS if b.number in (3, 7, 8)):
+        for scheme in (1, 3):
+            result = simulate_benchmark(bench, scheme=scheme)
+            paths.append(result.save(out / "runs" / f"{bench.robot}_{bench.number}_s{scheme}.npz"))
+    return paths
+
+
+STUDY_NAMES = ("tables-10-11", "tables-12-13", "steady-state", "parity", "jdn", "baselines",
+               "link-compensation", "all")
+_NEEDS = {
+    "tables-10-11": ("tables_10_11",), "steady-state": ("tables_10_11",),
+    "parity": ("tables_10_11",), "tables-12-13": ("tables_12_13",), "jdn": ("jdn",),
+    "baselines": ("baselines",), "link-compensation": ("link_compensation",),
+}
+
+
+def plan_size(name: str, quick: bool = False) -> int:
+    """Number of simulation runs a study performs (for a progress bar)."""
+    nb = len(benchmarks(quick=quick))
+    sizes = {"tables_10_11": 3 * nb, "tables_12_13": 6 * nb, "jdn": 2 if quick else 3,
+             "baselines": 5 * (nb + len(UNREACHABLE)),
+             "link_compensation": 2 * len(benchmarks("planar3", quick=quick))}
+    parts = set(sizes) if name == "all" else set(_NEEDS[name])
+    return sum(sizes[p] for p in parts)
+
+
+def run(name: str, out_dir, quick: bool = False, bar=None) -> dict:
+    """Run one study (or "all") into ``out_dir``; returns {"files": [...], "claims": [...]}."""
+    from fuzzyarm.report import fikm_figures as figs
+
+    if name not in STUDY_NAMES:
+        raise InputError(f"unknown FIKM study {name!r}; valid: {', '.join(STUDY_NAMES)}")
+    out = Path(out_dir)
+    parts = set(_NEEDS) if name == "all" else {name}
+    needs = {p for part in parts for p in _NEEDS[part]}
+    data: dict = {}
+    files: list[Path] = []
+    if "tables_10_11" in needs:
+        data["tables_10_11"] = tables_10_11(quick, bar)
+        data["steady_state"] = steady_state(data["tables_10_11"])
+        data["parity"] = parity(data["tables_10_11"])
+        if name in ("all", "tables-10-11"):
+            files += [_write(out, "tables_10_11.csv", data["tables_10_11"])]
+            files += figs.scheme_tables(data["tables_10_11"], out / "fikm_tables_10_11.png")
+            runs = _example_results(out)
+            files += runs + figs.example_figures(runs, out)
+        if name in ("all", "steady-state"):
+            files += [_write(out, "steady_state.csv", data["steady_state"])]
+        if name in ("all", "parity"):
+            files += [_write(out, "parity.csv", data["parity"])]
+        data["aligned"] = aligned_links()
+    if "tables_12_13" in needs:
+        data["tables_12_13"] = tables_12_13(quick, bar)
+        files += [_write(out, "tables_12_13.csv", data["tables_12_13"])]
+        files += figs.frequency_figure(data["tables_12_13"], out / "fikm_tables_12_13.png")
+    if "jdn" in needs:
+        data["jdn"] = jdn_study(count=2 if quick else 3, bar=bar)
+        rows = [{"trajectory": s["trajectory"], "t": t, "error": e, "jdn": j, "ratio": r}
+                for s in data["jdn"]["series"]
+                for t, e, j, r in zip(s["t"], s["error"], s["jdn"], s["ratio"], strict=True)]
+        files += [_write(out, "jdn.csv", rows), _write(out, "jdn_summary.json",
+                                                       data["jdn"]["summary"])]
+        files += figs.jdn_figure(data["jdn"]["series"], out / "fikm_jdn_ratio.png")
+    if "baselines" in needs:
+        data["baselines"] = baselines(quick, bar)
+        files += [_write(out, "baselines.csv", data["baselines"])]
+        files += figs.baseline_figure(data["baselines"], out / "fikm_baselines.png")
+    if "link_compensation" in needs:
+        data["link_compensation"] = link_compensation(quick, bar)
+        files += [_write(out, "link_compensation.csv", data["link_compensation"])]
+    claims = verdicts(data)
+    files.append(_write(out, "claims.json", claims))
+    return {"files": [str(f) for f in files], "claims": claims}
+
+
+def run_all(out_dir, quick: bool = False, progress: bool = True) -> dict:
+    """Every FIKM study into ``out_dir`` (CSV, JSON, PNG); returns files and claim verdicts."""
+    bar = _progress("fikm", plan_size("all", quick)) if progress else None
+    try:
+        result = run("all", out_dir, quick=quick, bar=bar)
+    finally:
+        if bar is not None:
+            bar.close()
+    _write(Path(out_dir), "summary.json", result)
+    return result
+
+
+def _progress(desc: str, total: int) -> Callable:
+    from tqdm import tqdm
+
+    return tqdm(total=total, desc=desc, unit="run")
