@@ -1,0 +1,25 @@
+"""``fuzzyarm flc convert``: translate a controller between FCL and MATLAB .fis."""
+
+from __future__ import annotations
+
+import argparse
+
+COMMAND = ("flc", "convert")
+HELP = "convert a controller file between FCL (.fcl) and MATLAB (.fis), either direction"
+
+
+def register(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("source", metavar="A", help="input controller file (.fcl or .fis)")
+    parser.add_argument("target", metavar="B", help="output controller file (.fcl or .fis)")
+
+
+def run(args: argparse.Namespace) -> int:
+    from fuzzyarm.fuzzy import load, save
+
+    ctl = load(args.source)
+    path = save(ctl, args.target)
+    print(
+        f"wrote {path}: {ctl.name} ({len(ctl.inputs)} in, {len(ctl.outputs)} out, "
+        f"{len(ctl.rules)} rules)"
+    )
+    return 0
