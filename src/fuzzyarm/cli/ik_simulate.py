@@ -120,7 +120,9 @@ def build_trajectory(robot, args, demo: dict):
     if q0.shape != (robot.n,):
         raise InputError(f"--q0: robot {robot.name!r} has {robot.n} joints, got {q0.size} "
                          "values")
-    kind = args.trajectory or demo.get("trajectory", "linear-profile")
+    default_kind = demo.get("trajectory", "linear-profile") if args.interp == "cartesian" \
+        else "linear-profile"
+    kind = args.trajectory or default_kind
     start = robot.fk(q0)
     if args.interp == "joint":
         if kind == "ellipse3":
@@ -135,9 +137,9 @@ def build_trajectory(robot, args, demo: dict):
         target = parse_vector(args.target, "target")
     elif "target" in demo:
         target = demo["target"]
-    else:  # a file robot without a demo: move 10 % of the reach along the first axis
-        target = start[list(robot.position_rows)] + np.eye(len(robot.position_rows))[0] * (
-            0.1 * robot.reach)
+    else:  # a file robot without a demo: go where the joints are 0.25 rad further (reachable)
+        q_goal = np.clip(q0 + 0.25, robot.q_min, robot.q_max)
+        target = robot.fk(q_goal)[list(robot.position_rows)]
     xf = _task_target(robot, target, start, "target")
     if kind == "linear":
         return linear(start, xf, args.t_set), q0, kind

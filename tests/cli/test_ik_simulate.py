@@ -1,0 +1,119 @@
+"""`fuzzyarm ik simulate`: the issue's example, JSON fields, defaults, files and errors."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from fuzzyarm.cli import main
+from fuzzyarm.cli.ik_simulate import parse_option
+from fuzzyarm.sim import SimResult
+
+EXAMPLE = ["ik", "simulate", "--robot", "planar2", "--q0=-2.0,2.2", "--via", "60,0",
+           "--target", "30,30", "--trajectory", "ellipse3", "--method", "dls", "--rate", "40",
+           "--t-set", "5", "--t-end", "7"]
+FIELDS = {"max_error", "integral_error", "final_error", "settling_time", "status", "step_us"}
+
+
+def run_json(capsys, argv):
+    assert main([*argv, "--json"]) == 0
+    out = capsys.readouterr().out.strip().splitlines()
+    assert len(out) == 1
+    return json.loads(out[0])
+
+
+def test_issue_example_with_plot_and_save(capsys, tmp_path):
+    plot, save = tmp_path / "run.png", tmp_path / "run.csv"
+    doc = run_json(capsys, [*EXAMPLE, "--plot", str(plot), "--save", str(save)])
+    assert FIELDS <= set(doc)
+    assert doc["status"] == "ok" and doc["cycles"] == 280
+    assert doc["final_error"] < 1e-3 and doc["settling_time"] == 0.0 and doc["step_us"] > 0
+    assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert SimResult.load(save).metrics()["max_error"] == pytest.approx(doc["max_error"])
+
+
+def test_negative_vectors_in_both_forms(capsys):
+    spaced = [a for a in EXAMPLE if not a.startswith("--q0")] + ["--q0", "-2.0,2.2"]
+    assert run_json(capsys, spaced)["max_error"] == run_json(capsys, EXAMPLE)["max_error"]
+    target = ["ik", "simulate", "--robot", "planar2", "--trajectory", "linear", "--target"]
+    a = run_json(capsys, [*target, "-35,15"])
+    b = run_json(capsys, [*target[:-1], "--target=-35,15"])
+    assert a["status"] == "ok" and a["final_error"] < 1e-3
+    assert a["max_error"] == b["max_error"] and a["integral_error"] == b["integral_error"]
+
+
+@pytest.mark.parametrize("robot", ["planar2", "planar3", "sm2-planar3", "sm2"])
+def test_every_preset_has_a_default_demo(capsys, robot):
+    doc = run_json(capsys, ["ik", "simulate", "--robot", robot, "--method", "dls"])
+    assert doc["status"] == "ok" and doc["final_error"] < 1e-3 and doc["robot"] == robot
+
+
+def test_sm2_targets_with_three_or_six_values(capsys):
+    base = ["ik", "simulate", "--robot", "sm2", "--trajectory", "linear-profile"]
+    three = run_json(capsys, [*base, "--target", "60,20,10"])
+    assert three["status"] == "ok" and three["final_orientation_error"] < 1e-6
+    six = run_json(capsys, [*base, "--target", "60,20,10,4.9,0.1,0.2"])
+    assert six["status"] == "ok" and six["final_orientation_error"] < 1e-6
+
+
+def test_unreachable_target_is_a_status(capsys):
+    doc = run_json(capsys, ["ik", "simulate", "--robot", "planar2", "--target", "90,10",
+                            "--trajectory", "linear", "--method", "pinv"])
+    assert doc["status"] == "unreachable" and doc["settling_time"] is None
+
+
+def test_joint_interpolation_and_options(capsys):
+    doc = run_json(capsys, ["ik", "simulate", "--robot", "planar2", "--interp", "joint",
+                            "--target", "-1.0,1.5", "--method", "dls", "--option",
+                            "damping=2"])
+    assert doc["status"] == "ok" and doc["interp"] == "joint"
+
+
+def test_fikm_scheme_runs_or_reports_clearly(capsys):
+    code = main(["ik", "simulate", "--robot", "planar2", "--method", "fikm", "--scheme", "3",
+                 "--json"])
+    captured = capsys.readouterr()
+    if code == 0:
+        assert json.loads(captured.out)["status"] in ("ok", "unreachable")
+    else:
+        assert code == 2 and "fikm" in captured.err
+
+
+def test_file_robot(capsys, tmp_path):
+    path = tmp_path / "arm.yaml"
+    path.write_text("type: planar\nlengths: [30, 20, 10]\nq_home: [0.3, 0.6, 0.4]\n")
+    doc = run_json(capsys, ["ik", "simulate", "--robot", str(path), "--method", "sdls"])
+    assert doc["status"] == "ok" and doc["robot"] == "arm"
+
+
+def test_human_readable_output(capsys):
+    assert main(["ik", "simulate", "--robot", "planar2", "--t-end", "6"]) == 0
+    out = capsys.readouterr().out
+    assert "max error" in out and "240 cycles" in out
+
+
+@pytest.mark.parametrize(("argv", "message"), [
+    (["--robot", "puma"], "neither a preset"),
+    (["--target", "1,2,3"], "needs 2 values"),
+    (["--q0", "1,2,3"], "has 2 joints"),
+    (["--robot", "planar3", "--trajectory", "ellipse3", "--target", "30,30"], "--via"),
+    (["--interp", "joint", "--trajectory", "ellipse3"], "Cartesian only"),
+    (["--scheme", "2"], "fikm only"),
+    (["--option", "damping"], "KEY=VALUE"),
+    (["--option", "dampnig=1"], "unknown option"),
+    (["--t-end", "3"], "--t-end"),
+])
+def test_user_errors_are_one_line(capsys, argv, message):
+    assert main(["ik", "simulate", *argv]) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1
+
+
+def test_parse_option_types():
+    assert parse_option("damping=0.5") == ("damping", 0.5)
+    assert parse_option("max-steps=3") == ("max_steps", 3)
+    assert parse_option("filter=off") == ("filter", False)
+    assert parse_option("name=abc") == ("name", "abc")
+    assert np.isinf(parse_option("x=inf")[1])
