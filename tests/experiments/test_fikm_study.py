@@ -1,0 +1,91 @@
+"""The FIKM study: the fixed benchmark set, zero steady-state error, verdicts and outputs."""
+
+import json
+
+import numpy as np
+import pytest
+
+from fuzzyarm.errors import InputError
+from fuzzyarm.experiments import fikm_study as study
+from fuzzyarm.kinematics import preset
+
+
+def test_benchmark_set_is_fixed_and_covers_the_report_cases():
+    for robot in study.ROBOTS:
+        set_ = study.benchmarks(robot)
+        assert len([b for b in set_ if b.via is None]) >= 6
+        example = next(b for b in set_ if b.number == 7)
+        assert example.q0[:2] == (-2.0, 2.2) and example.via == (60.0, 0.0)
+        assert example.target == (30.0, 30.0)
+        stretched = next(b for b in set_ if b.number == 8)
+        arm = preset(robot)
+        assert np.hypot(*stretched.via) == pytest.approx(np.sum(arm.dh[:, 2]))
+    # the 2-link starts are the documented tips
+    tips = [preset("planar2").fk(np.array(b.q0)) for b in study.benchmarks("planar2")[:6]]
+    np.testing.assert_allclose(tips[2], [77.0, -12.0], atol=1e-2)
+
+
+@pytest.mark.parametrize("bench", study.BENCHMARKS, ids=lambda b: f"{b.robot}-{b.number}")
+def test_scheme_3_has_zero_steady_state_error_on_every_benchmark(bench):
+    result = study.simulate_benchmark(bench, scheme=3)
+    assert result.status == "ok"
+    assert np.all(np.isfinite(result.q)) and np.all(np.isfinite(result.dq))
+    assert result.metrics()["final_error"] < study.STEADY_TOL
+
+
+def test_unreachable_target_stays_finite_and_is_reported():
+    start = study.benchmarks("planar2")[0]
+    bench = study.Benchmark(9, "unreachable", "planar2", start.q0, study.UNREACHABLE["planar2"])
+    result = study.simulate_benchmark(bench, scheme=3)
+    assert result.status == "unreachable"
+    assert np.all(np.isfinite(result.dq))
+    # the arm ends (nearly) stretched towards the target, at the reach circle
+    assert result.metrics()["final_error"] == pytest.approx(np.hypot(90, 10) - 80, abs=0.15)
+
+
+def _rows(values):
+    """Synthetic Tables 10/11 rows: values[scheme] = (max, integral) for 4 trajectories."""
+    return [{"robot": "planar2", "trajectory": t, "name": f"t{t}", "scheme": s,
+             "max_error": values[s][0] * (t + 1), "integral_error": values[s][1] * (t + 1),
+             "final_error": 0.0, "status": "ok", "settling_time": 0.5}
+            for t in range(4) for s in (1, 2, 3)]
+
+
+def _claim(verdicts, start):
+    return next(v for v in verdicts if v["claim"].startswith(start))
+
+
+def test_verdicts_follow_the_data():
+    report_like = study.verdicts({"tables_10_11": _rows({1: (2, 10), 2: (3, 5), 3: (1, 2)})})
+    assert _claim(report_like, "Oscillation detection without")["reproduced"]
+    assert _claim(report_like, "Oscillation detection decreases")["reproduced"]
+    assert _claim(report_like, "dx low-pass")["reproduced"]
+    assert _claim(report_like, "Integral error ordering")["reproduced"]
+    contrary = study.verdicts({"tables_10_11": _rows({1: (1, 2), 2: (1, 3), 3: (2, 4)})})
+    for start in ("Oscillation detection without", "Oscillation detection decreases",
+                  "dx low-pass", "Integral error ordering", "Scheme 3 improves"):
+        assert not _claim(contrary, start)["reproduced"]
+    ss = study.verdicts({"steady_state": [
+        {"robot": "planar2", "trajectory": 1, "final_error": 2e-3, "zero_steady_state": False,
+         "settling_time": None}]})
+    assert not _claim(ss, "Zero steady-state")["reproduced"]
+
+
+def test_unknown_study_name_is_an_input_error(tmp_path):
+    with pytest.raises(InputError, match="tables-10-11"):
+        study.run("table-10", tmp_path)
+
+
+def test_run_all_quick_writes_tables_figures_and_verdicts(tmp_path):
+    summary = study.run_all(tmp_path, quick=True, progress=False)
+    for name in ("tables_10_11.csv", "tables_12_13.csv", "steady_state.csv", "parity.csv",
+                 "jdn.csv", "jdn_summary.json", "baselines.csv", "claims.json",
+                 "summary.json", "fikm_tables_10_11.png", "fikm_baselines.png",
+                 "fikm_jdn_ratio.png", "fikm_planar2_7_s3_path.png"):
+        assert (tmp_path / name).stat().st_size > 0, name
+    claims = json.loads((tmp_path / "claims.json").read_text())
+    assert claims == summary["claims"] and len(claims) >= 12
+    assert all(set(c) == {"claim", "reproduced", "detail"} for c in claims)
+    assert _claim(claims, "Zero steady-state")["reproduced"]
+    header = (tmp_path / "tables_10_11.csv").read_text().splitlines()[0]
+    assert "max_error" in header and "oscillation" in header
