@@ -15,6 +15,10 @@ import numpy as np
 from numba import njit
 
 from fuzzyarm.errors import InputError
+from fuzzyarm.kinematics.kernels import chain_fk_jac, planar_fk_jac
+
+OK, BAD_INPUT, BAD_OUTPUT = 0, 1, 2
+"""Return codes of the fused DLS cycles."""
 
 
 @njit(cache=True)
@@ -59,6 +63,41 @@ def dls_solve(J, e, lam2, dq_out):
         dq_out[k] = acc
 
 
+@njit(cache=True)
+def _weighted_dls(q, dx, w, lam2, J, dq):
+    """Weighted DLS on a freshly evaluated J (overwritten by W·J); returns a status code."""
+    m, n = J.shape
+    e = np.empty(m)
+    for i in range(m):
+        if not np.isfinite(dx[i]):
+            return BAD_INPUT
+        e[i] = dx[i] * w[i]
+        for j in range(n):
+            J[i, j] *= w[i]
+    for j in range(n):
+        if not np.isfinite(q[j]):
+            return BAD_INPUT
+    dls_solve(J, e, lam2, dq)
+    for j in range(n):
+        if not np.isfinite(dq[j]):
+            return BAD_OUTPUT
+    return OK
+
+
+@njit(cache=True)
+def dls_cycle_planar(lengths, offsets, q, dx, w, lam2, x, J, dq):
+    """One fused planar FK + Jacobian + weighted DLS cycle (args as ``planar_fk_jac``)."""
+    planar_fk_jac(lengths, offsets, q, x, J)
+    return _weighted_dls(q, dx, w, lam2, J, dq)
+
+
+@njit(cache=True)
+def dls_cycle_chain(frames, axes, cartesian, linear, q, dx, w, lam2, x, J, dq):
+    """One fused serial-chain FK + Jacobian + weighted DLS cycle (args as ``chain_fk_jac``)."""
+    chain_fk_jac(frames, axes, cartesian, linear, q, x, J)
+    return _weighted_dls(q, dx, w, lam2, J, dq)
+
+
 def _positive(value, label: str, method: str, allow_zero: bool = False) -> float:
     try:
         value = float(value)
@@ -81,26 +120,29 @@ class _JacobianSolver:
             orientation_scale, "orientation_scale", self.name)
         self._w = np.full(robot.m, scale)
         self._w[list(robot.position_rows)] = 1.0
-        self._dq = np.zeros(robot.n)
         self.diagnostics: dict[str, float] = {}
 
     def reset(self, q0) -> None:
         """Baselines are memoryless; clears the diagnostics."""
         self.diagnostics = {}
 
-    def step(self, q, dx) -> np.ndarray:
-        """Joint increment dq (n,) [rad] for the task displacement dx (m,)."""
+    def _inputs(self, q, dx) -> tuple[np.ndarray, np.ndarray]:
         q = np.ascontiguousarray(q, dtype=float)
-        dx = np.asarray(dx, dtype=float)
+        dx = np.ascontiguousarray(dx, dtype=float)
         if q.shape != (self.robot.n,) or dx.shape != (self.robot.m,):
             raise InputError(f"IK method {self.name!r}: q must have shape ({self.robot.n},) and "
                              f"dx ({self.robot.m},), got {q.shape} and {dx.shape}")
-        if not (np.all(np.isfinite(q)) and np.all(np.isfinite(dx))):
+        return q, dx
+
+    def step(self, q, dx) -> np.ndarray:
+        """Joint increment dq (n,) [rad] for the task displacement dx (m,)."""
+        q, dx = self._inputs(q, dx)
+        if not math.isfinite(q.sum() + dx.sum()):  # any NaN/inf (cheaper than np.all)
             self.diagnostics = {"nonfinite_input": 1.0}
             return np.zeros(self.robot.n)
         _, J = self.robot.fk_jacobian(q)
         dq = self._solve(J * self._w[:, None], dx * self._w)
-        if not np.all(np.isfinite(dq)):
+        if not math.isfinite(dq.sum()):
             self.diagnostics["nonfinite_output"] = 1.0
             return np.zeros(self.robot.n)
         return dq
@@ -138,10 +180,23 @@ class DampedLeastSquares(_JacobianSolver):
         lam = 0.02 * robot.l_max if damping is None else damping
         self.damping = _positive(lam, "damping", self.name, allow_zero=True)
 
-    def _solve(self, J, e):
-        dls_solve(J, e, self.damping**2, self._dq)
+        self._cycle = dls_cycle_planar if robot.planar else dls_cycle_chain
+        self._args = robot.kernel_args()
+        self._x, self._J = np.empty(robot.m), np.empty((robot.m, robot.n))
         self.diagnostics = {"damping": self.damping}
-        return self._dq.copy()
+
+    def step(self, q, dx) -> np.ndarray:
+        """Joint increment dq (n,) [rad]: one fused numba FK + Jacobian + DLS cycle."""
+        q, dx = self._inputs(q, dx)
+        dq = np.empty(self.robot.n)
+        code = self._cycle(*self._args, q, dx, self._w, self.damping**2, self._x, self._J, dq)
+        if code != OK:
+            flag = "nonfinite_input" if code == BAD_INPUT else "nonfinite_output"
+            self.diagnostics = {"damping": self.damping, flag: 1.0}
+            return np.zeros(self.robot.n)
+        if len(self.diagnostics) != 1:
+            self.diagnostics = {"damping": self.damping}
+        return dq
 
 
 class AdaptiveDampedLeastSquares(_JacobianSolver):
