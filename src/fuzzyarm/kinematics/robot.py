@@ -168,6 +168,8 @@ class Robot:
     def fk(self, q) -> np.ndarray:
         """Task vector (..., m): TCP position rows, then linear rows."""
         q = self._q(q)
+        if q.ndim == 1:  # one configuration: the numba kernel is ~100× cheaper
+            return self.fk_jacobian(q)[0]
         p = self.pose(q)[..., :3, 3][..., list(self.cartesian)]
         lin = q @ self.linear[:, :-1].T + self.linear[:, -1]
         return np.concatenate([p, lin], axis=-1)
@@ -175,6 +177,8 @@ class Robot:
     def jacobian(self, q) -> np.ndarray:
         """Analytic task Jacobian (..., m, n)."""
         q = self._q(q)
+        if q.ndim == 1:
+            return self.fk_jacobian(q)[1]
         Jv = self.geometric_jacobian(q)[..., list(self.cartesian), :]
         lin = np.broadcast_to(self.linear[:, :-1], (*q.shape[:-1], *self.linear[:, :-1].shape))
         return np.concatenate([Jv, lin], axis=-2)
