@@ -257,9 +257,14 @@ def jdn_study(count: int = 3, seed: int = 44, bar=None) -> dict:
     worst = []
     for s in series:
         k_e, k_j = int(np.argmax(s["error"])), int(np.argmax(s["jdn"]))
+        valid = np.where(np.isfinite(s["ratio"]) & (s["t"] > 0))[0]
+        k_lo = int(valid[np.argmin(s["ratio"][valid])])
+        k_hi = int(valid[np.argmax(s["ratio"][valid])])
         worst.append({"trajectory": s["trajectory"], "t_max_error": float(s["t"][k_e]),
-                      "t_max_jdn": float(s["t"][k_j]),
-                      "q_max_error": s["q"][k_e].tolist(), "q_max_jdn": s["q"][k_j].tolist()})
+                      "t_max_jdn": float(s["t"][k_j]), "t_min_ratio": float(s["t"][k_lo]),
+                      "t_max_ratio": float(s["t"][k_hi]),
+                      "q_max_error": s["q"][k_e].tolist(), "q_max_jdn": s["q"][k_j].tolist(),
+                      "q_min_ratio": s["q"][k_lo].tolist(), "q_max_ratio": s["q"][k_hi].tolist()})
     ratio = e / np.where(j > 0, j, np.nan)
     summary = {"cycles": int(e.size), "pearson": pearson, "spearman": spearman,
                "r2": pearson**2, "median_ratio": float(np.nanmedian(ratio)), "worst": worst}
@@ -471,11 +476,33 @@ def _csv(rows: list[dict]) -> str:
     return buf.getvalue()
 
 
+def report_table(rows: list[dict], key: str, columns: str = "scheme") -> str:
+    """Markdown table in the report's layout: one row per ``columns`` value (scheme, or
+    (scheme, rate)), one column per robot/trajectory; ``key`` values with oscillation marks."""
+    def col(r):
+        return (r["scheme"], r["rate"]) if columns == "rate" else r["scheme"]
+
+    trajs = list(dict.fromkeys((r["robot"], r["trajectory"]) for r in rows))
+    heads = [f"{'2L' if rb == 'planar2' else '3L'} #{t}" for rb, t in trajs]
+    lines = ["| " + " | ".join(["scheme" + (" @ f_c" if columns == "rate" else ""), *heads])
+             + " |", "|" + "---|" * (len(heads) + 1)]
+    for c in sorted(dict.fromkeys(col(r) for r in rows)):
+        label = f"{c[0]} @ {c[1]:g} Hz" if columns == "rate" else str(c)
+        cells = []
+        for tr in trajs:
+            r = next(r for r in rows if (r["robot"], r["trajectory"]) == tr and col(r) == c)
+            cells.append(f"{r[key]:.3g}{r['oscillation']}")
+        lines.append("| " + " | ".join([label, *cells]) + " |")
+    return "\n".join(lines) + "\n"
+
+
 def _write(out: Path, name: str, data) -> Path:
     from fuzzyarm.cli._util import atomic_write, dumps_json
 
     if name.endswith(".csv"):
         return atomic_write(out / name, _csv(data))
+    if name.endswith(".md"):
+        return atomic_write(out / name, data)
     return atomic_write(out / name, json.dumps(json.loads(dumps_json(data)), indent=2) + "\n")
 
 
@@ -524,7 +551,11 @@ def run(name: str, out_dir, quick: bool = False, bar=None) -> dict:
         data["steady_state"] = steady_state(data["tables_10_11"])
         data["parity"] = parity(data["tables_10_11"])
         if name in ("all", "tables-10-11"):
-            files += [_write(out, "tables_10_11.csv", data["tables_10_11"])]
+            t10 = data["tables_10_11"]
+            files += [_write(out, "tables_10_11.csv", t10), _write(
+                out, "tables_10_11.md",
+                "Table 10 (max error, in)\n\n" + report_table(t10, "max_error")
+                + "\nTable 11 (integral error, in·s)\n\n" + report_table(t10, "integral_error"))]
             files += figs.scheme_tables(data["tables_10_11"], out / "fikm_tables_10_11.png")
             runs = _example_results(out)
             files += runs + figs.example_figures(runs, out)
@@ -535,7 +566,12 @@ def run(name: str, out_dir, quick: bool = False, bar=None) -> dict:
         data["aligned"] = aligned_links()
     if "tables_12_13" in needs:
         data["tables_12_13"] = tables_12_13(quick, bar)
-        files += [_write(out, "tables_12_13.csv", data["tables_12_13"])]
+        t12 = data["tables_12_13"]
+        files += [_write(out, "tables_12_13.csv", t12), _write(
+            out, "tables_12_13.md",
+            "Table 12 (max error, in)\n\n" + report_table(t12, "max_error", "rate")
+            + "\nTable 13 (integral error, in·s)\n\n"
+            + report_table(t12, "integral_error", "rate"))]
         files += figs.frequency_figure(data["tables_12_13"], out / "fikm_tables_12_13.png")
     if "jdn" in needs:
         data["jdn"] = jdn_study(count=2 if quick else 3, bar=bar)

@@ -22,7 +22,7 @@ The whole cycle after the Jacobian runs in one numba kernel on the compiled cont
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, fields, replace
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 from numba import njit
@@ -120,6 +120,10 @@ def make_config(scheme: int = 3, **params) -> FIKMConfig:
         value = getattr(cfg, name)
         if not (isinstance(value, (int, float)) and 0.0 < value <= 1.0):
             raise InputError(f"FIKM: {name} must be in (0, 1], got {value!r}")
+    if not (isinstance(cfg.osc_length, int) and isinstance(cfg.osc_threshold, int)
+            and 1 <= cfg.osc_threshold <= cfg.osc_length):
+        raise InputError(f"FIKM: need integers 1 <= osc_threshold <= osc_length, got "
+                         f"{cfg.osc_threshold!r} and {cfg.osc_length!r}")
     for name in ("dither_amplitude", "dither_tol"):
         value = getattr(cfg, name)
         if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0.0):
@@ -501,8 +505,10 @@ class FIKM:
 
     def params(self) -> dict:
         """The configuration as a plain dict (for logs and result files)."""
-        out = asdict(self.config)
-        out["element"] = None if self.config.element is None else str(self.config.element)
-        out["amplifier"] = None if self.config.amplifier is None else str(self.config.amplifier)
+        out = {f.name: getattr(self.config, f.name) for f in fields(FIKMConfig)}
+        for name in ("element", "amplifier"):
+            value = out[name]
+            out[name] = None if value is None else getattr(value, "name", str(value))
+        out["rho_singletons"] = dict(out["rho_singletons"])
         out["scheme"] = self.scheme
         return out
