@@ -10,6 +10,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from fuzzyarm.errors import DefinitionError
 from fuzzyarm.fuzzy import (
     And,
     Bell,
@@ -255,7 +256,8 @@ def test_writer_uses_standard_syntax_for_the_report_controllers():
     assert "TERM NS := (-0.8, 0) (-0.3, 1) (0, 0);" in text
     assert "TERM PVS := 0.00625;" in text
     assert "METHOD : COGS;" in text and "ACCU : SUM;" in text
-    assert "RULE 45 : IF c IS PM AND dx IS PB THEN dtheta IS PB;" in text
+    assert "RULE 45 : if c is PM and dx is PB then dtheta is PB;" in text
+    assert "ACCU : SUM;" in text.split("RULEBLOCK")[1]  # where the standard puts it
 
 
 def test_writer_parenthesises_nested_conditions():
@@ -280,7 +282,7 @@ def test_writer_parenthesises_nested_conditions():
         ),
     )
     text = dumps_fcl(ctl)
-    assert "IF (x IS a OR x IS b) AND NOT (x IS a OR x IS b) THEN" in text
+    assert "if (x is a or x is b) and not (x is a or x is b) then" in text
     assert loads_fcl(text) == ctl
 
 
@@ -374,3 +376,15 @@ def test_round_trip_of_random_controllers(ctl):
     assert again == ctl
     x = {v.name: np.linspace(-10, 10, 7) for v in ctl.inputs}
     np.testing.assert_allclose(again.evaluate(x)["out"], ctl.evaluate(x)["out"], rtol=0, atol=0)
+
+
+@pytest.mark.parametrize("bad", ["e-dot", "1x", "RANGE", "not"])
+def test_writer_refuses_names_that_are_not_fcl_identifiers(bad):
+    ctl = Controller(
+        "t",
+        (InputVariable("x", (0, 1), (Term(bad, LeftShoulder(0, 1)),)),),
+        (OutputVariable("y", (0, 1), (Term("lo", Singleton(0)),)),),
+        (),
+    )
+    with pytest.raises(DefinitionError, match=f"term of 'x' name '{bad}' cannot be written"):
+        dumps_fcl(ctl)

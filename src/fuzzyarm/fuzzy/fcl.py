@@ -678,15 +678,59 @@ def _mf_text(mf) -> str:
 
 
 def _expr_text(expr, parent: str = "") -> str:
+    """Rule condition text; keywords in lower case, which fuzzylite requires and FCL allows."""
     if isinstance(expr, Is):
-        return f"{expr.variable} IS {expr.term}"
+        return f"{expr.variable} is {expr.term}"
     if isinstance(expr, Not):
         if isinstance(expr.arg, Is):
-            return f"{expr.arg.variable} IS NOT {expr.arg.term}"
-        return f"NOT ({_expr_text(expr.arg)})"
-    op = "AND" if isinstance(expr, And) else "OR"
+            return f"{expr.arg.variable} is not {expr.arg.term}"
+        return f"not ({_expr_text(expr.arg)})"
+    op = "and" if isinstance(expr, And) else "or"
     text = f" {op} ".join(_expr_text(a, op) for a in expr.args)
     return f"({text})" if parent else text
+
+
+_IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
+_RESERVED = {
+    "IF",
+    "THEN",
+    "IS",
+    "NOT",
+    "AND",
+    "OR",
+    "WITH",
+    "RULE",
+    "TERM",
+    "RANGE",
+    "METHOD",
+    "DEFAULT",
+    "ACCU",
+    "ACT",
+    "NC",
+    "END_VAR",
+    "END_FUZZIFY",
+    "END_DEFUZZIFY",
+    "END_RULEBLOCK",
+    "END_FUNCTION_BLOCK",
+    "VAR_INPUT",
+    "VAR_OUTPUT",
+    "FUZZIFY",
+    "DEFUZZIFY",
+    "RULEBLOCK",
+}
+
+
+def _check_identifiers(ctl: Controller) -> None:
+    names = [("controller", ctl.name)] + [("rule block", b.name) for b in ctl.blocks]
+    for var in ctl.inputs + ctl.outputs:
+        names.append(("variable", var.name))
+        names += [(f"term of {var.name!r}", t.name) for t in var.terms]
+    for kind, name in names:
+        if not _IDENTIFIER.match(name) or name.upper() in _RESERVED:
+            raise DefinitionError(
+                f"{kind} name {name!r} cannot be written to FCL: names must be identifiers "
+                "(letters, digits, '_'; not starting with a digit) and not FCL keywords"
+            )
 
 
 def _key(table: dict[str, str], value: str) -> str:
@@ -694,7 +738,12 @@ def _key(table: dict[str, str], value: str) -> str:
 
 
 def dumps_fcl(ctl: Controller) -> str:
-    """Write ``ctl`` as FCL text (one FUNCTION_BLOCK) that ``loads_fcl`` reads back equal."""
+    """Write ``ctl`` as FCL text (one FUNCTION_BLOCK) that ``loads_fcl`` reads back equal.
+
+    One statement per line (as line-based readers such as fuzzylite's need), ``ACCU`` in the
+    rule block as the standard has it. ``DefinitionError`` if a name is not an FCL identifier.
+    """
+    _check_identifiers(ctl)
     out = [f"FUNCTION_BLOCK {ctl.name}", ""]
     for section, variables in (("VAR_INPUT", ctl.inputs), ("VAR_OUTPUT", ctl.outputs)):
         out.append(section)
@@ -720,10 +769,10 @@ def dumps_fcl(ctl: Controller) -> str:
         out.append(f"    ACT : {_key(_ACT, block.activation)};")
         out.append(f"    ACCU : {_key(_ACCU, block.accumulation)};")
         for i, rule in enumerate(block.rules, start=1):
-            then = ", ".join(f"{v} IS {t}" for v, t in rule.consequents)
-            text = f"    RULE {i} : IF {_expr_text(rule.antecedent)} THEN {then}"
+            then = ", ".join(f"{v} is {t}" for v, t in rule.consequents)
+            text = f"    RULE {i} : if {_expr_text(rule.antecedent)} then {then}"
             if rule.weight != 1.0:
-                text += f" WITH {_num(rule.weight)}"
+                text += f" with {_num(rule.weight)}"
             out.append(text + ";")
         out += ["END_RULEBLOCK", ""]
     out.append("END_FUNCTION_BLOCK")
