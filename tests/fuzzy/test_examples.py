@@ -174,3 +174,16 @@ def test_amplification_table_from_table9_at_every_flag_count():
     off = 1.0 - on
     rho = off * (s * 1.0 + m * 2.6 + b * 0.8) + on * (s * 0.1 + m * 0.4 + b * 0.03)
     np.testing.assert_allclose(t["rho"][integer], rho, atol=1e-12)
+
+
+def test_quickstart_script_runs():
+    import subprocess
+    import sys
+
+    proc = subprocess.run(
+        [sys.executable, str(EXAMPLES / "flc_quickstart.py")], capture_output=True, text=True
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert "u(e = 0.001 rad) = 0.12808  ->  tau_F = 4500 u = 576.35" in proc.stdout
+    assert "RULE 3 : if speed is fast then throttle is closed;" in proc.stdout
+    assert "cruise.fis: throttle(70 mph) = 0.125" in proc.stdout
