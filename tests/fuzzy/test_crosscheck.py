@@ -80,7 +80,7 @@ def test_mamdani_fcl_in_jfuzzylogic_style_matches_simpful():
             fs.set_variable(k, v)
         ref = fs.Mamdani_inference(["speed"], subdivisions=2001)["speed"]
         # both integrate numerically over 0..100 %; the grids differ
-        assert ctl.evaluate(x)["speed"] == pytest.approx(ref, abs=0.15)
+        assert ctl.evaluate(x)["speed"] == pytest.approx(ref, abs=0.1)
 
 
 def test_joint1_example_matches_simpful_sugeno():
