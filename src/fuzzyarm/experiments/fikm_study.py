@@ -337,14 +337,19 @@ def verdicts(data: dict) -> list[dict]:
             f"scheme 3 lowers max and integral error vs scheme 1 on {k}/{n} runs; halves the "
             f"integral error on {kb}/{nb} of the larger-error half"))
         s21 = _pairs(t10, 1, 2)
-        k, n = _share(b["max_error"] > a["max_error"] for a, b in s21)
-        out.append(_verdict(
-            "Oscillation detection without the dx filter increases the maximum error (§5.6.3)",
-            k > n / 2, f"scheme 2 max error > scheme 1 on {k}/{n} runs"))
-        k, n = _share(b["integral_error"] < a["integral_error"] for a, b in s21)
-        out.append(_verdict(
-            "Oscillation detection decreases the integral error for most trajectories (§5.6.3)",
-            k > n / 2, f"scheme 2 integral error < scheme 1 on {k}/{n} runs"))
+        for key, word, claim in (
+            ("max_error", "increases", "Oscillation detection without the dx filter increases "
+                                       "the maximum error (§5.6.3)"),
+            ("integral_error", "decreases", "Oscillation detection decreases the integral error "
+                                            "for most trajectories (§5.6.3)"),
+        ):
+            # runs where detection never acted give identical errors: judged on the others
+            acted = [(a, b) for a, b in s21 if not math.isclose(a[key], b[key], rel_tol=1e-6)]
+            k, n = _share((b[key] > a[key]) == (word == "increases") for a, b in acted)
+            out.append(_verdict(claim, n > 0 and k > n / 2,
+                                f"scheme 2 {word} the {key.replace('_', ' ')} vs scheme 1 on "
+                                f"{k}/{n} runs where detection changed the result "
+                                f"({len(s21) - n} unchanged)"))
         s32 = _pairs(t10, 2, 3)
         k, n = _share(b["max_error"] < a["max_error"] and b["integral_error"]
                       < a["integral_error"] for a, b in s32)
