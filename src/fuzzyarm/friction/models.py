@@ -135,7 +135,7 @@ class GravityResidual:
 
 
 def sm2_friction(model: str = "lugre", peak=SM2_PEAK_TORQUE, static_ratio: float = 0.30,
-                 presliding: float = 2e-4, inertia=(6.0, 4.0, 1.0)) -> FrictionParams:
+                 presliding: float = 2e-4, inertia=(6.4, 6.8, 2.85)) -> FrictionParams:
     """SPEC §3.1 defaults: Fs = 30 % of peak torque, Fc = 0.7·Fs, vs = 0.01 rad/s,
     b = 0.05·peak per rad/s, Tustin δ = 1. LuGre: σ0 = Fs/presliding [rad], σ1 = √(σ0·J)
     (bristle damping ratio 0.5 with inertia J [kg·m²]); Karnopp band 1e-4 rad/s."""
@@ -261,6 +261,21 @@ def friction_step(model, fp, mult, inertia, v, z, tau, h):
     if v_new * sv < 0.0:  # friction cannot reverse the motion: the joint stops this step
         return 0.0, 0.0, tau + inertia * v / h
     return v_new, 0.0, level * sv + b * v_new
+
+
+@njit(cache=True)
+def lugre_force(fp, mult, v, z, h):
+    """Explicit LuGre torque for an external integrator (e.g. MuJoCo) at velocity v [rad/s].
+
+    The bristle state moves by the closed-form update over h [s]; returns (z_new, F [N·m]).
+    """
+    fc, fs, b = fp[0] * mult, fp[1] * mult, fp[3] * mult
+    s0, s1 = fp[4] * mult, fp[5] * np.sqrt(mult)
+    g = fc + (fs - fc) * _decay(fp, v)
+    sv = 1.0 if v > 0.0 else (-1.0 if v < 0.0 else 0.0)
+    z_ss = sv * g / s0
+    z_new = z_ss + (z - z_ss) * np.exp(-s0 * abs(v) * h / g)
+    return z_new, s0 * z_new + s1 * (z_new - z) / h + b * v
 
 
 def model_code(name: str) -> int:

@@ -33,20 +33,24 @@ LOG_FIELDS = ("t", "q", "q_meas", "v", "v_meas", "tau", "friction", "gc")
 class JointPlant:
     """Joints 1–3 of SM² as independent single-joint plants (arrays of shape (n,)).
 
+    Defaults match the MuJoCo arm (:mod:`fuzzyarm.friction.mujoco_arm`) between nodes N1 and
+    N2: link inertia about each joint plus 0.5 kg·m² of reflected rotor inertia, and the
+    tip's distance from each joint axis as payload radius.
+
     inertia [kg·m²] without payload; payload_radius [m]; peak_torque [N·m];
     encoder_counts per revolution; velocity_filter time constant [s]; payload [kg];
     friction_scale multiplies every friction level; rates in Hz.
     """
 
-    inertia: tuple = (6.0, 4.0, 1.0)
-    payload_radius: tuple = (1.9, 1.0, 0.1)
+    inertia: tuple = (6.4, 6.8, 2.85)
+    payload_radius: tuple = (1.81, 1.84, 1.38)
     peak_torque: tuple = SM2_PEAK_TORQUE
     friction: JointFriction = field(default_factory=JointFriction)
     encoder_counts: int = 2**18
     velocity_filter: float = 0.005
-    payload: float = 5.0
+    payload: float = 2.0
     friction_scale: float = 1.0
-    physics_rate: float = 10000.0
+    physics_rate: float = 5000.0
     control_rate: float = 500.0
 
     def __post_init__(self):

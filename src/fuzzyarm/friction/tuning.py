@@ -7,9 +7,12 @@ search box, then Nelder–Mead from the best sample until the budget of ``budget
 evaluations is spent. Every controller gets exactly the same budget.
 
 Cost of one evaluation (both directions averaged), in degrees:
-    rms(e) over the last 2 s  +  0.05·∫|e| dt [deg·s]  +  0.05·max|e|
+    rms(e) over the last 2 s  +  0.05·∫|e| dt [deg·s]  +  0.05·max|e|  +  0.1·chattering/peak
 i.e. mainly steady-state accuracy (the report's criterion), with dynamic and maximum error as
-tie-breakers. The search box honours the flexible SM² structure: the linear PD part's
+tie-breakers, and a penalty on torque chattering (mean |Δτ| per control cycle relative to the
+peak torque): a controller that hammers the light, flexible SM² structure with a relay-like
+torque is not acceptable on the robot, whatever its simulated error. The search box honours
+the flexible SM² structure: the linear PD part's
 closed-loop natural frequency √(kp/J) is limited to 2π·``bandwidth_hz`` (PROPOSED 1.5 Hz,
 well below the light booms' first modes), the same limit for every controller.
 
@@ -20,7 +23,7 @@ from __future__ import annotations
 
 import json
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -38,8 +41,8 @@ JOINTS = (0, 1, 2)
 class TuningSetup:
     """Tuning procedure: evaluations per (controller, joint), Sobol share, seed, bandwidth [Hz]."""
 
-    budget: int = 64
-    sobol: int = 32
+    budget: int = 48
+    sobol: int = 24
     seed: int = 1995
     bandwidth_hz: float = 1.5
     duration: float = 5.0
@@ -73,15 +76,18 @@ def make_config(name: str, joint: int, plant: JointPlant, gains: dict,
                             k_fuzzy=float(plant.peak_torque[joint]), v_max=float(v_max[joint]))
 
 
-def cost(rows: list[dict]) -> float:
-    """Tuning cost of a set of runs (degrees; see the module docstring)."""
+def cost(rows: list[dict], peak: float) -> float:
+    """Tuning cost of a set of runs (degrees; see the module docstring); peak torque [N·m]."""
     return float(np.mean([r["steady_rms_deg"] + 0.05 * r["dynamic_error"]
-                          + 0.05 * r["max_error_deg"] for r in rows]))
+                          + 0.05 * r["max_error_deg"] + 0.1 * r["chattering"] / peak
+                          for r in rows]))
 
 
 def tune_joint(name: str, joint: int, plant: JointPlant | None = None,
-               setup: TuningSetup = TuningSetup()) -> dict:
-    """Tune one controller on one joint; returns gains, cost and the evaluation count."""
+               setup: TuningSetup = TuningSetup(), **config_changes) -> dict:
+    """Tune one controller on one joint; returns gains, cost and the evaluation count.
+
+    ``config_changes`` are fixed ControllerConfig fields (e.g. compensation="reference")."""
     from scipy.optimize import minimize
     from scipy.stats import qmc
 
@@ -99,9 +105,9 @@ def tune_joint(name: str, joint: int, plant: JointPlant | None = None,
     def objective(u):
         if len(evaluations) >= setup.budget:
             return 1e9  # budget spent: refuse further evaluations
-        config = make_config(name, joint, plant, gains_of(u), v_max)
+        config = replace(make_config(name, joint, plant, gains_of(u), v_max), **config_changes)
         rows = [run_joint(plant, joint, config, d, setup.duration) for d in DIRECTIONS]
-        value = cost(rows)
+        value = cost(rows, float(plant.peak_torque[joint]))
         evaluations.append(value)
         return value
 
@@ -130,15 +136,22 @@ def _simplex(center: np.ndarray, size: float) -> np.ndarray:
     return np.array(points)
 
 
-def tune_all(controllers=CONTROLLERS, plant: JointPlant | None = None,
+#: extra study variants: name → (controller, fixed config fields)
+VARIANTS = {"pd-vref": ("pd", {"compensation": "reference"}),
+            "pid-vref": ("pid", {"compensation": "reference"})}
+
+
+def tune_all(controllers=(*CONTROLLERS, *VARIANTS), plant: JointPlant | None = None,
              setup: TuningSetup = TuningSetup(), progress=None) -> dict:
-    """Tune every controller on joints 1–3; returns the data stored in ``tuned.json``."""
+    """Tune every controller (and variant) on joints 1–3: the data stored in ``tuned.json``."""
     plant = JointPlant() if plant is None else plant
     out = {"setup": setup.__dict__, "controllers": {}}
     for name in controllers:
+        base, changes = VARIANTS.get(name, (name, {}))
         joints = []
         for j in JOINTS:
-            joints.append(tune_joint(name, j, plant, setup))
+            entry = tune_joint(base, j, plant, setup, **changes)
+            joints.append({"controller": base, "config": changes, **entry})
             if progress is not None:
                 progress(name, j)
         out["controllers"][name] = joints
@@ -158,14 +171,16 @@ def load_tuned(path: str | Path = TUNED_PATH) -> dict:
 
 def tuned_configs(name: str, plant: JointPlant | None = None, tuned: dict | None = None,
                   nominal: JointPlant | None = None) -> list[ControllerConfig]:
-    """Per-joint configs of a tuned controller. ``nominal`` (default: the default plant) fixes
-    the controller's model (inertia), so a perturbed ``plant`` does not retune it."""
+    """Per-joint configs of a tuned controller (or variant). ``nominal`` (default: the default
+    plant) fixes the controller's model (inertia), so a perturbed plant does not retune it.
+    Entries may name their base ``controller`` and fixed ``config`` fields."""
     tuned = load_tuned() if tuned is None else tuned
     if name not in tuned["controllers"]:
         raise InputError(f"controller {name!r} not in the tuning file; valid: "
                          f"{', '.join(tuned['controllers'])}")
     nominal = JointPlant() if nominal is None else nominal
-    return [make_config(name, j, nominal, entry["gains"])
+    return [replace(make_config(entry.get("controller", name), j, nominal, entry["gains"]),
+                    **entry.get("config", {}))
             for j, entry in enumerate(tuned["controllers"][name])]
 
 

@@ -1,0 +1,69 @@
+"""``fuzzyarm friction run``: one controller on the standard N1→N2→N1 experiment."""
+
+from __future__ import annotations
+
+import argparse
+
+COMMAND = ("friction", "run")
+HELP = "run one tuned friction controller on the standard node-to-node experiment"
+CONTROLLERS = ("pd", "pid", "fuzzy-e", "fuzzy-evd", "fuzzy-ev", "fuzzy-ee", "fuzzy-tune")
+
+
+def register(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--controller", required=True, choices=CONTROLLERS,
+                        help="controller (gains from the committed tuning, tuned.json)")
+    parser.add_argument("--duration", type=float, default=5.0, choices=(5.0, 10.0),
+                        help="motion time in seconds: 5 (standard) or 10 (default: 5)")
+    parser.add_argument("--plant", default="joint", choices=("joint", "mujoco"),
+                        help="single-joint plants (fast) or the MuJoCo SM² arm")
+    parser.add_argument("--friction-scale", type=float, default=1.0,
+                        help="multiply every friction level (controllers stay as tuned)")
+    parser.add_argument("--payload", type=float, default=None,
+                        help="payload at the tip in kg (default: the nominal 2 kg)")
+    parser.add_argument("--tuned", default=None, help="tuning file (default: the committed one)")
+    parser.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    parser.add_argument("--plot", default=None, metavar="OUT.png",
+                        help="save the joint errors against time")
+
+
+def run(args: argparse.Namespace) -> int:
+    import math
+
+    from fuzzyarm.errors import InputError
+
+    if not (math.isfinite(args.friction_scale) and args.friction_scale >= 0):
+        raise InputError(f"--friction-scale must be a finite number >= 0, got "
+                         f"{args.friction_scale}")
+    if args.payload is not None and not (math.isfinite(args.payload) and args.payload >= 0):
+        raise InputError(f"--payload must be a finite mass >= 0 kg, got {args.payload}")
+
+    from fuzzyarm.cli._util import dumps_json
+    from fuzzyarm.friction.experiment import average_directions
+    from fuzzyarm.friction.run import run_controller
+
+    rows = run_controller(args.controller, args.duration, plant=args.plant,
+                          friction_scale=args.friction_scale, payload=args.payload,
+                          tuned_path=args.tuned, keep_log=args.plot is not None)
+    averaged = average_directions(rows)
+    if args.plot:
+        from fuzzyarm.report.friction_figures import plot_run
+
+        plot_run(rows, args.plot, title=f"{args.controller}, {args.duration:g} s, {args.plant}")
+    if args.json:
+        keys = ("joint", "steady_state_error_deg", "dynamic_error", "max_error_deg", "hunting",
+                "hunting_amplitude_deg", "effort", "chattering")
+        print(dumps_json({"controller": args.controller, "duration": args.duration,
+                          "plant": args.plant, "friction_scale": args.friction_scale,
+                          "joints": [{k: a[k] for k in keys} for a in averaged],
+                          "runs": [{k: r[k] for k in (*keys, "direction")
+                                    if not hasattr(r[k], "shape")} for r in rows]}))
+        return 0
+    print(f"{args.controller}, {args.duration:g}-s node-to-node motion, {args.plant} plant, "
+          f"friction x{args.friction_scale:g}")
+    print(f"{'joint':>5} {'direction':>9} {'ss err [deg]':>12} {'int|e| [deg s]':>14} "
+          f"{'max [deg]':>9} {'hunting':>7}")
+    for r in [*rows, *({**a, "direction": "average"} for a in averaged)]:
+        print(f"{r['joint']:>5} {r['direction']:>9} {r['steady_state_error_deg']:>12.4f} "
+              f"{r['dynamic_error']:>14.4f} {r['max_error_deg']:>9.4f} "
+              f"{'yes' if r['hunting'] else 'no':>7}")
+    return 0

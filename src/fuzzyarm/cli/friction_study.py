@@ -1,0 +1,37 @@
+"""``fuzzyarm friction study``: Tables 2–6 against the simulation, with a verdict per claim."""
+
+from __future__ import annotations
+
+import argparse
+
+COMMAND = ("friction", "study")
+HELP = "tune every friction controller, regenerate Tables 2-6 and judge the report's claims"
+
+
+def register(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--out", default="results/friction",
+                        help="output folder (default: results/friction)")
+    parser.add_argument("--quick", action="store_true",
+                        help="smaller tuning budget and sweep (a smoke run)")
+    parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+
+
+def run(args: argparse.Namespace) -> int:
+    from fuzzyarm.experiments.friction_study import run_all
+
+    summary = run_all(args.out, quick=args.quick, progress=not args.no_progress)
+    tables = summary["tables"]
+    print("Table 3 - steady-state error [deg], 5-s node-to-node motion "
+          "(simulated, report in brackets)")
+    print(tables["table3"])
+    print()
+    print("Table 5 - ratios of averages, 5 s (simulated, report in brackets)")
+    print(tables["table5"])
+    print()
+    ok = sum(c["reproduced"] for c in summary["claims"])
+    print(f"Claims: {ok}/{len(summary['claims'])} reproduced")
+    for c in summary["claims"]:
+        print(f"  [{'yes' if c['reproduced'] else 'NO '}] {c['claim']}: {c['detail']}")
+    print(f"files in {args.out} (friction_study.md, runs.csv, tuned.json, PNGs); "
+          f"{summary['seconds']:.1f} s")
+    return 0

@@ -1,0 +1,447 @@
+"""The friction study: the report's Tables 2–6 and text claims against the simulation.
+
+Every controller is tuned by the same procedure and budget on the nominal 5-s experiment
+(:mod:`fuzzyarm.friction.tuning`), then run in both directions and both durations on the
+nominal joint plant, and on a seeded ±30 % friction/payload sweep. The report's values are
+stored here as data (SPEC §3.6, with a data-integrity check); each claim gets a verdict from
+a stated criterion. The simulation is reported as it is: where it disagrees with the report,
+the verdict says so and the ``detail`` says why.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from fuzzyarm.friction.controllers import CONTROLLERS
+from fuzzyarm.friction.experiment import DIRECTIONS
+
+# ------------------------------------------------------------------ the report's data (deg)
+
+#: Tables 3/4 (Table 2 is the "fuzzy" row of Table 3): controller → joint → (N1→N2, N2→N1, avg)
+REPORT_TABLES: dict[float, dict[str, dict[int, tuple[float, float, float]]]] = {
+    5.0: {
+        "pd": {1: (7.283, 4.574, 5.929), 2: (0.515, 0.077, 0.296), 3: (0.887, 0.332, 0.609)},
+        "pid": {1: (0.120, 1.339, 0.730), 2: (0.046, 0.539, 0.293), 3: (0.314, 0.051, 0.183)},
+        "fuzzy-e": {1: (0.034, 0.033, 0.034), 2: (0.076, 0.102, 0.089),
+                    3: (0.217, 0.117, 0.167)},
+    },
+    10.0: {
+        "pd": {1: (7.632, 5.268, 6.446), 2: (1.784, 1.615, 1.699), 3: (3.345, 3.021, 3.183)},
+        "pid": {1: (0.496, 1.886, 1.191), 2: (0.501, 0.603, 0.552), 3: (3.264, 2.290, 2.777)},
+        "fuzzy-e": {1: (0.014, 0.060, 0.037), 2: (0.289, 0.800, 0.545),
+                    3: (1.348, 0.485, 0.917)},
+    },
+}
+#: Tables 5/6: (numerator, denominator) → ratio of averages [%] for joints 1, 2, 3
+REPORT_RATIOS: dict[float, dict[tuple[str, str], tuple[float, float, float]]] = {
+    5.0: {("pid", "pd"): (12.31, 98.99, 30.05), ("fuzzy-e", "pd"): (0.57, 30.07, 27.42),
+          ("fuzzy-e", "pid"): (4.66, 30.37, 91.26)},
+    10.0: {("pid", "pd"): (18.48, 32.49, 87.24), ("fuzzy-e", "pd"): (0.57, 32.08, 28.81),
+           ("fuzzy-e", "pid"): (3.11, 98.73, 33.02)},
+}
+#: the text's joint-1, 5-s percentages: (scheme, baseline) → {metric: change [%]}
+REPORT_CHANGES: dict[tuple[str, str], dict[str, float]] = {
+    ("fuzzy-evd", "fuzzy-e"): {"dynamic_error": -30.0, "max_error_deg": -40.0,
+                               "steady_state_error_deg": 735.0},
+    ("fuzzy-tune", "fuzzy-e"): {"dynamic_error": -21.0, "max_error_deg": -23.0,
+                                "steady_state_error_deg": 410.0},
+    ("fuzzy-tune", "pid"): {"dynamic_error": -55.0},
+}
+REPORT_VALUES = {"fuzzy-evd": 0.285, "fuzzy-tune": 0.17}  # joint-1 steady state [deg]
+LIMIT_DEG = 0.5
+#: cells SPEC §3.6 flags as averaged from unrounded data (kept as reported): table, ctl, joint
+KNOWN_ROUNDING = {(10.0, "pd", 1): "6.446 vs computed 6.450 (report averaged unrounded data)"}
+LABELS = {"pd": "PD", "pid": "PID", "fuzzy-e": "Fuzzy error-only (FFC)",
+          "fuzzy-evd": "Fuzzy e + v_ref", "fuzzy-ev": "Fuzzy e + v", "fuzzy-ee": "Fuzzy e + ė",
+          "fuzzy-tune": "Fuzzy-tuning PD", "pd-vref": "PD, τ0·sgn(v_ref)",
+          "pid-vref": "PID, τ0·sgn(v_ref)", "fuzzy-e-fit": "Fuzzy e, fitted consequents"}
+
+
+def integrity_check(tol_deg: float = 0.001, tol_pct: float = 0.01) -> list[str]:
+    """SPEC §7 item 3: recompute averages and ratios of the stored report tables.
+
+    Returns a list of problems (empty when consistent). Averages: |mean − avg| ≤ tol_deg plus
+    half a unit of the last digit, except the cells of :data:`KNOWN_ROUNDING`; ratios:
+    |100·num/den − ratio| ≤ tol_pct plus the rounding of the three-decimal averages.
+    """
+    problems = []
+    for duration, table in REPORT_TABLES.items():
+        for name, joints in table.items():
+            for joint, (a, b, avg) in joints.items():
+                if (duration, name, joint) in KNOWN_ROUNDING:
+                    continue
+                if abs((a + b) / 2 - avg) > tol_deg + 0.0005:
+                    problems.append(f"{duration:g}-s {name} J{joint}: ({a}+{b})/2 != {avg}")
+        for (num, den), ratios in REPORT_RATIOS[duration].items():
+            for joint, ratio in zip((1, 2, 3), ratios, strict=True):
+                n, d = table[num][joint][2], table[den][joint][2]
+                rounding = 100 * 0.0005 * (1 / d + n / d**2)
+                if abs(100 * n / d - ratio) > tol_pct + rounding:
+                    problems.append(f"{duration:g}-s {num}/{den} J{joint}: "
+                                    f"{100 * n / d:.2f} % != {ratio} %")
+    return problems
+
+
+# ------------------------------------------------------------------ simulation
+
+def evaluate(name: str, tuned: dict, plant=None, durations=(5.0, 10.0),
+             keep_log: bool = False) -> list[dict]:
+    """Rows (controller, duration, joint, direction, metrics) of a tuned controller."""
+    from fuzzyarm.friction.experiment import run_experiment
+    from fuzzyarm.friction.plant import JointPlant
+    from fuzzyarm.friction.tuning import tuned_configs
+
+    plant = JointPlant() if plant is None else plant
+    configs = tuned_configs(name, tuned=tuned)
+    rows = []
+    for duration in durations:
+        for row in run_experiment(plant, configs, duration, keep_log):
+            rows.append({"controller": name, **row})
+    return rows
+
+
+def table(rows: list[dict], controller: str, duration: float,
+          metric: str = "steady_state_error_deg") -> dict[int, tuple[float, float, float]]:
+    """joint → (N1→N2, N2→N1, average) of one metric, the layout of Tables 2–4."""
+    out = {}
+    for joint in (1, 2, 3):
+        vals = [next(r[metric] for r in rows if r["controller"] == controller
+                     and r["duration"] == duration and r["joint"] == joint
+                     and r["direction"] == d) for d in DIRECTIONS]
+        out[joint] = (vals[0], vals[1], float(np.mean(vals)))
+    return out
+
+
+def robustness(tuned: dict, controllers, samples: int = 12, seed: int = 30,
+               spread: float = 0.3) -> list[dict]:
+    """Seeded sweep: friction scale and payload each uniform in ±``spread`` of nominal.
+
+    Returns rows (controller, sample, friction_scale, payload [kg], joint, direction,
+    metrics) on the 5-s experiment with the controllers left as tuned.
+    """
+    from fuzzyarm.friction.plant import JointPlant
+
+    nominal = JointPlant()
+    rng = np.random.default_rng(seed)
+    draws = rng.uniform(1 - spread, 1 + spread, size=(samples, 2))
+    rows = []
+    for k, (fs, ps) in enumerate(draws):
+        plant = nominal.with_(friction_scale=float(fs), payload=float(nominal.payload * ps))
+        for name in controllers:
+            for row in evaluate(name, tuned, plant, durations=(5.0,)):
+                rows.append({**row, "sample": k, "friction_scale": float(fs),
+                             "payload": float(nominal.payload * ps)})
+    return rows
+
+
+def fit_from_log(tuned: dict, out_dir: Path) -> tuple[dict, Path]:
+    """Fit the error-only FLC's singletons from logged plant data ("obtained directly from
+    experiments"), one file per joint.
+
+    The tuned fuzzy-e controller runs the nominal 5-s experiment; from the logged encoder
+    signals the torque the joint needed beyond inertia is estimated, τ̂ = τ − J_nom·q̈_meas
+    (friction plus GC residual), and the singleton values are least-squares fitted so that
+    K_j·FLC(e) ≈ τ̂ (fuzzyarm.fuzzy.fit_consequents, values bounded to [−1, 1]).
+    Returns the tuning entry for "fuzzy-e-fit" (same gains, fitted FCL per joint) and the folder.
+    """
+    from fuzzyarm.friction.controllers import FCL_FILES
+    from fuzzyarm.friction.experiment import reference, run_joint
+    from fuzzyarm.friction.plant import JointPlant
+    from fuzzyarm.friction.tuning import tuned_configs
+    from fuzzyarm.fuzzy import fit_consequents, load
+    from fuzzyarm.fuzzy.io import save
+
+    plant = JointPlant()
+    configs = tuned_configs("fuzzy-e", tuned=tuned)
+    base = load(FCL_FILES["fuzzy-e"])
+    folder = Path(out_dir) / "fitted"
+    folder.mkdir(parents=True, exist_ok=True)
+    entries = []
+    for j, config in enumerate(configs):
+        e_all, target = [], []
+        for d in DIRECTIONS:
+            row = run_joint(plant, j, config, d, 5.0, keep_log=True)
+            tau, e, t = row["tau"], row["e"], row["t"]
+            ref = reference(d, 5.0, plant.control_rate)
+            q_meas = ref.q[:, j] - e
+            acc = np.gradient(np.gradient(_smooth(q_meas), t), t)
+            e_all.append(e)
+            target.append((tau - config.inertia * _smooth(acc)) / config.k_fuzzy)
+        fitted = fit_consequents(base, {"e": np.concatenate(e_all)},
+                                 np.clip(np.concatenate(target), -1, 1), bounds=(-1.0, 1.0))
+        path = folder / f"joint{j + 1}_error_only_fitted.fcl"
+        save(fitted, path)
+        entry = dict(tuned["controllers"]["fuzzy-e"][j])
+        entries.append({**entry, "controller": "fuzzy-e", "config": {"fcl": str(path)}})
+    return {"controllers": {"fuzzy-e-fit": entries}}, folder
+
+
+def _smooth(x: np.ndarray, width: int = 11) -> np.ndarray:
+    kernel = np.ones(width) / width
+    return np.convolve(np.pad(x, width // 2, mode="edge"), kernel, mode="valid")
+
+
+# ------------------------------------------------------------------ comparison and claims
+
+def _change(new: float, old: float) -> float:
+    """Relative change [%] of ``new`` against ``old``."""
+    return 100.0 * (new - old) / old if old else float("inf")
+
+
+def averages(rows: list[dict], controller: str, duration: float = 5.0, joint: int = 1) -> dict:
+    """Mean over both directions of every metric of one controller/duration/joint."""
+    mine = [r for r in rows if r["controller"] == controller and r["duration"] == duration
+            and r["joint"] == joint]
+    keys = ("steady_state_error_deg", "dynamic_error", "max_error_deg", "effort",
+            "chattering", "hunting_amplitude_deg")
+    out = {k: float(np.mean([r[k] for r in mine])) for k in keys}
+    out["hunting"] = any(r["hunting"] for r in mine)
+    return out
+
+
+def sweep_stats(sweep: list[dict], controller: str, joint: int = 1) -> dict:
+    """Steady-state error over the robustness sweep (per sample averaged over directions)."""
+    per_sample = {}
+    for r in sweep:
+        if r["controller"] == controller and r["joint"] == joint:
+            per_sample.setdefault(r["sample"], []).append(r["steady_state_error_deg"])
+    values = np.array([np.mean(v) for v in per_sample.values()])
+    return {"median": float(np.median(values)), "max": float(values.max()),
+            "std": float(values.std()), "under_limit": float(np.mean(values < LIMIT_DEG))}
+
+
+def claims(rows: list[dict], sweep: list[dict], integrity: list[str]) -> list[dict]:
+    """Verdict per claim of the report (and a few beyond it), each with its criterion."""
+    out = []
+
+    def add(claim, ok, detail):
+        out.append({"claim": claim, "reproduced": bool(ok), "detail": detail})
+
+    add("Report Tables 2–6 are internally consistent (averages, ratios)", not integrity,
+        "all averages and ratios recomputed; known: " + "; ".join(KNOWN_ROUNDING.values())
+        if not integrity else "; ".join(integrity))
+    for duration in (5.0, 10.0):
+        ss = {c: table(rows, c, duration)[1][2] for c in ("pd", "pid", "fuzzy-e")}
+        add(f"Joint 1, {duration:g} s: fuzzy error-only < PID < PD (steady-state error)",
+            ss["fuzzy-e"] < ss["pid"] < ss["pd"],
+            f"simulated FFC {ss['fuzzy-e']:.3f}°, PID {ss['pid']:.3f}°, PD {ss['pd']:.3f}° "
+            f"(report {REPORT_TABLES[duration]['fuzzy-e'][1][2]}°, "
+            f"{REPORT_TABLES[duration]['pid'][1][2]}°, {REPORT_TABLES[duration]['pd'][1][2]}°)")
+    for duration in (5.0, 10.0):
+        r = simulated_ratios(rows, duration)[("fuzzy-e", "pd")]
+        rep = REPORT_RATIOS[duration][("fuzzy-e", "pd")]
+        add(f"{duration:g} s: FFC/PD joint 1 ≈ {rep[0]} % (criterion: ≤ 3× that)",
+            r[0] <= 3 * rep[0], f"simulated {r[0]:.2f} %")
+        add(f"{duration:g} s: FFC/PD joints 2–3 ≈ 30 % (criterion: both ≤ 50 %)",
+            r[1] <= 50 and r[2] <= 50, f"simulated {r[1]:.1f} %, {r[2]:.1f} % "
+            f"(report {rep[1]} %, {rep[2]} %)")
+        rp = simulated_ratios(rows, duration)[("fuzzy-e", "pid")]
+        add(f"{duration:g} s: FFC/PID below 100 % on every joint", max(rp) < 100,
+            "simulated " + ", ".join(f"J{j + 1} {v:.1f} %" for j, v in enumerate(rp)))
+    limit = {c: averages(rows, c)["steady_state_error_deg"]
+             for c in ("fuzzy-e", "fuzzy-evd", "fuzzy-tune")}
+    add("Joint 1, 5 s: fuzzy error-only, e + v_ref and fuzzy-tuning PD under 0.5°",
+        max(limit.values()) < LIMIT_DEG,
+        ", ".join(f"{c} {v:.3f}°" for c, v in limit.items()))
+    base = {c: averages(rows, c) for c in CONTROLLERS}
+    for (scheme, ref), changes in REPORT_CHANGES.items():
+        sim = {m: _change(base[scheme][m], base[ref][m]) for m in changes}
+        ok = all(np.sign(sim[m]) == np.sign(v) for m, v in changes.items())
+        add(f"Joint 1, 5 s: {scheme} vs {ref}: " + ", ".join(
+            f"{_METRIC[m]} {v:+.0f} %" for m, v in changes.items()) + " (criterion: signs)",
+            ok, "simulated " + ", ".join(f"{_METRIC[m]} {sim[m]:+.0f} %" for m in changes))
+    add("Joint 1, 5 s: fuzzy-tuning PD steady state better than e + v_ref (0.17° vs 0.285°)",
+        base["fuzzy-tune"]["steady_state_error_deg"] < base["fuzzy-evd"]["steady_state_error_deg"],
+        f"simulated {base['fuzzy-tune']['steady_state_error_deg']:.3f}° vs "
+        f"{base['fuzzy-evd']['steady_state_error_deg']:.3f}°")
+    ev, evd = sweep_stats(sweep, "fuzzy-ev"), sweep_stats(sweep, "fuzzy-evd")
+    add("Measured velocity is less robust than reference velocity (criterion: worst joint-1 "
+        "steady state over the ±30 % sweep)", ev["max"] > evd["max"],
+        f"worst e + v {ev['max']:.3f}°, e + v_ref {evd['max']:.3f}°")
+    add("Error + velocity error is not promising (criterion: joint-1 steady state worse than "
+        "error-only)", base["fuzzy-ee"]["steady_state_error_deg"]
+        > base["fuzzy-e"]["steady_state_error_deg"],
+        f"e + ė {base['fuzzy-ee']['steady_state_error_deg']:.3f}° vs error-only "
+        f"{base['fuzzy-e']['steady_state_error_deg']:.3f}°")
+    tune = sweep_stats(sweep, "fuzzy-tune")
+    add("Fuzzy-tuning PD steady state more consistent than e + v_ref (std over the sweep)",
+        tune["std"] < evd["std"], f"std {tune['std']:.4f}° vs {evd['std']:.4f}°")
+    ffc = table(rows, "fuzzy-e", 5.0)
+    add("FFC: joint 1 has the smallest steady-state error of joints 1–3 (5 s)",
+        ffc[1][2] < min(ffc[2][2], ffc[3][2]),
+        ", ".join(f"J{j} {ffc[j][2]:.3f}°" for j in (1, 2, 3)))
+    diffs = [abs(t[0] - t[1]) / max(t[2], 1e-9) for c in ("pd", "pid", "fuzzy-e")
+             for t in table(rows, c, 5.0).values()]
+    add("N1→N2 and N2→N1 differ (residual gravity; criterion: mean |difference| > 10 % of avg)",
+        float(np.mean(diffs)) > 0.10, f"mean relative difference {100 * np.mean(diffs):.0f} %")
+    hunting = [r for r in rows if r["controller"] == "pid" and r["hunting"]]
+    add("Beyond the report: PID + constant compensation hunts with stiction", bool(hunting),
+        f"{len(hunting)} of 12 PID runs show a limit cycle" if hunting
+        else "no limit cycle detected in the 12 PID runs")
+    if any(r["controller"] == "fuzzy-e-fit" for r in rows):
+        fit = averages(rows, "fuzzy-e-fit")["steady_state_error_deg"]
+        add("Beyond the report: consequents fitted from logged data match Table 1 (joint 1 "
+            "steady state within ×2)", fit <= 2 * base["fuzzy-e"]["steady_state_error_deg"],
+            f"fitted {fit:.3f}° vs Table 1 {base['fuzzy-e']['steady_state_error_deg']:.3f}°")
+    return out
+
+
+_METRIC = {"dynamic_error": "dynamic", "max_error_deg": "max", "steady_state_error_deg": "ss"}
+
+
+def simulated_ratios(rows: list[dict], duration: float) -> dict:
+    """Tables 5/6 from the simulation: (num, den) → ratios of averages [%] for joints 1–3."""
+    out = {}
+    for num, den in REPORT_RATIOS[duration]:
+        a, b = table(rows, num, duration), table(rows, den, duration)
+        out[(num, den)] = tuple(100 * a[j][2] / b[j][2] if b[j][2] else float("inf")
+                                for j in (1, 2, 3))
+    return out
+
+
+def format_table(rows: list[dict], duration: float = 5.0,
+                 controllers=("pd", "pid", "fuzzy-e")) -> str:
+    """Table 3 (5 s) / Table 4 (10 s) layout, simulated value with the report's in brackets."""
+    head = ["Controller"] + [f"J{j} {d}" for j in (1, 2, 3) for d in (*DIRECTIONS, "avg")]
+    lines = [" | ".join(head), " | ".join("---" for _ in head)]
+    for c in controllers:
+        sim = table(rows, c, duration)
+        rep = REPORT_TABLES[duration].get(c)
+        cells = [LABELS.get(c, c)]
+        for j in (1, 2, 3):
+            for k in range(3):
+                cell = f"{sim[j][k]:.3f}"
+                if rep is not None:
+                    cell += f" ({rep[j][k]:.3f})"
+                cells.append(cell)
+        lines.append(" | ".join(cells))
+    return "\n".join(lines)
+
+
+def format_ratios(rows: list[dict], duration: float) -> str:
+    """Table 5/6 layout: simulated ratio [%] with the report's in brackets."""
+    sim = simulated_ratios(rows, duration)
+    lines = ["Compared | Joint 1 | Joint 2 | Joint 3", "--- | --- | --- | ---"]
+    for (num, den), rep in REPORT_RATIOS[duration].items():
+        cells = [f"{v:.2f} % ({r} %)" for v, r in zip(sim[(num, den)], rep, strict=True)]
+        lines.append(f"{LABELS[num].split(' (')[0]} / {LABELS[den]} | " + " | ".join(cells))
+    return "\n".join(lines)
+
+
+def format_all(rows: list[dict], sweep: list[dict]) -> str:
+    """Every controller's joint-1..3 averages (5 s and 10 s) and the sweep statistics."""
+    lines = ["Controller | dur [s] | ss J1/J2/J3 [deg] | ∫|e| J1 [deg·s] | max J1 [deg] | "
+             "hunting | chattering J1 [N·m] | sweep J1 median/max [deg]",
+             "--- | --- | --- | --- | --- | --- | --- | ---"]
+    names = list(dict.fromkeys(r["controller"] for r in rows))
+    for c in names:
+        for duration in (5.0, 10.0):
+            t = table(rows, c, duration)
+            a = averages(rows, c, duration)
+            hunt = any(r["hunting"] for r in rows if r["controller"] == c
+                       and r["duration"] == duration)
+            sw = ""
+            if duration == 5.0 and any(r["controller"] == c for r in sweep):
+                s = sweep_stats(sweep, c)
+                sw = f"{s['median']:.3f} / {s['max']:.3f}"
+            lines.append(f"{LABELS.get(c, c)} | {duration:g} | "
+                         f"{t[1][2]:.3f} / {t[2][2]:.3f} / {t[3][2]:.3f} | "
+                         f"{a['dynamic_error']:.3f} | {a['max_error_deg']:.3f} | "
+                         f"{'yes' if hunt else 'no'} | {a['chattering']:.3f} | {sw}")
+    return "\n".join(lines)
+
+
+# ------------------------------------------------------------------ one command
+
+STUDY_NAMES = (*CONTROLLERS, "pd-vref", "pid-vref", "fuzzy-e-fit")
+
+
+def run_all(out_dir, quick: bool = False, progress: bool = True) -> dict:
+    """Tune, evaluate, sweep, compare; write CSV/JSON/Markdown/PNG into ``out_dir``.
+
+    quick: tuning budget 16 instead of 48 evaluations and a 4-sample sweep instead of 12.
+    Returns {"claims": [...], "tables": {...}, "files": [...], "seconds": ...}.
+    """
+    import time
+
+    from fuzzyarm.cli._util import atomic_write, dumps_json
+    from fuzzyarm.friction.tuning import VARIANTS, TuningSetup, tune_all
+    from fuzzyarm.report.friction_figures import plot_error_histories, plot_steady_state
+
+    start = time.perf_counter()
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    setup = TuningSetup(budget=16, sobol=8) if quick else TuningSetup()
+    names = (*CONTROLLERS, *VARIANTS)
+    bar = _progress(len(names) * 3 + 3, progress)
+    tuned = tune_all(names, setup=setup, progress=lambda name, j: bar.update(1))
+    fitted, _ = fit_from_log(tuned, out)
+    tuned["controllers"].update(fitted["controllers"])
+    atomic_write(out / "tuned.json", json.dumps(json.loads(dumps_json(tuned)), indent=1))
+    rows = [r for name in STUDY_NAMES for r in evaluate(name, tuned)]
+    bar.update(1)
+    sweep = robustness(tuned, CONTROLLERS, samples=4 if quick else 12)
+    bar.update(1)
+    logs = {c: evaluate(c, tuned, durations=(5.0,), keep_log=True)
+            for c in ("pd", "pid", "fuzzy-e", "fuzzy-evd", "fuzzy-tune")}
+    integrity = integrity_check()
+    verdicts = claims(rows, sweep, integrity)
+    files = [out / "tuned.json"]
+    files.append(atomic_write(out / "runs.json", dumps_json(rows)))
+    files.append(atomic_write(out / "sweep.json", dumps_json(sweep)))
+    files.append(atomic_write(out / "runs.csv", _csv(rows)))
+    files.append(plot_steady_state(rows, REPORT_TABLES, out / "friction_steady_state.png"))
+    files.append(plot_error_histories(logs, out / "friction_errors.png"))
+    tables = {"table3": format_table(rows, 5.0), "table4": format_table(rows, 10.0),
+              "table5": format_ratios(rows, 5.0), "table6": format_ratios(rows, 10.0),
+              "all": format_all(rows, sweep)}
+    summary = {"claims": verdicts, "tables": tables, "files": [str(f) for f in files],
+               "quick": quick, "tuning": setup.__dict__,
+               "seconds": round(time.perf_counter() - start, 2)}
+    atomic_write(out / "summary.json", json.dumps(json.loads(dumps_json(summary)), indent=1))
+    atomic_write(out / "friction_study.md", _markdown(summary))
+    bar.update(1)
+    bar.close()
+    return summary
+
+
+def _markdown(summary: dict) -> str:
+    t = summary["tables"]
+    parts = ["# Friction study (simulated, report value in brackets)", "",
+             "## Table 3 — steady-state error [deg], 5 s", "", t["table3"], "",
+             "## Table 4 — steady-state error [deg], 10 s", "", t["table4"], "",
+             "## Table 5 — ratios of averages, 5 s", "", t["table5"], "",
+             "## Table 6 — ratios of averages, 10 s", "", t["table6"], "",
+             "## Every controller (averages over both directions)", "", t["all"], "",
+             "## Claims", "", "| claim | reproduced | detail |", "|---|---|---|"]
+    for c in summary["claims"]:
+        parts.append(f"| {c['claim']} | {'yes' if c['reproduced'] else '**no**'} | "
+                     f"{c['detail']} |")
+    return "\n".join(parts) + "\n"
+
+
+def _csv(rows: list[dict]) -> str:
+    keys = [k for k in rows[0] if not isinstance(rows[0][k], np.ndarray)]
+    lines = [",".join(keys)]
+    for r in rows:
+        lines.append(",".join(str(r[k]) for k in keys))
+    return "\n".join(lines) + "\n"
+
+
+class _NoBar:
+    def update(self, n=1):
+        pass
+
+    def close(self):
+        pass
+
+
+def _progress(total: int, enabled: bool):
+    if not enabled:
+        return _NoBar()
+    from tqdm import tqdm
+
+    return tqdm(total=total, desc="friction study", unit="step")

@@ -1,0 +1,305 @@
+"""The SM² arm as a MuJoCo rigid-body model, built programmatically from the ``sm2`` DH table.
+
+Joints 1–3 are driven by the controllers under test; joints 4–7 are either held (welded at
+their start angles, ``driven=3``) or all seven are hinges (``driven=7``: joints 4–7 then follow
+their references with a friction-free PD servo). Each physics step applies, through
+``qfrc_applied``: the held command torque, LuGre friction of the driven joints (explicit
+closed-form bristle update, the same parameters as the joint plant), and the residual
+gravity-compensation (GC) error. Gravity itself is zero (the GC carries the arm). The GC
+residual is a Cartesian force at the tip [N]: active in x-y (small, dragging behind the last
+motion direction) and passive in z (counterweight spring error about the support height plus
+pulley drag), F = (−g_xy·h_x, −g_xy·h_y, −k_z·(z − z_s) − g_z·h_z), h ∈ [−1, 1] play-type
+direction memories (SPEC §6.1).
+
+Optional lumped flexibility: links 2 and 3 each get a passive mid-link hinge with stiffness
+[N·m/rad] and damping [N·m·s/rad] about the pitch axis. Lengths come in inches from the DH
+table and are converted to metres; the rotor inertia of each driven joint (``armature``) is
+set so that the joint's inertia at the start pose equals the single-joint plant's lumped
+inertia, so the controllers tuned on that plant see the same joint.
+
+MuJoCo is an optional dependency (extra ``sim``), imported when a model is built.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from numba import njit
+
+from fuzzyarm.errors import DefinitionError, InputError
+from fuzzyarm.friction.models import (
+    direction_multiplier,
+    load_multiplier,
+    lugre_force,
+)
+from fuzzyarm.friction.plant import JointPlant
+
+INCH = 0.0254  # m
+
+
+def _mujoco():
+    try:
+        import mujoco
+    except ImportError:  # pragma: no cover - depends on the environment
+        raise InputError("the MuJoCo arm needs the optional dependency 'mujoco' "
+                         "(pip install 'fuzzyarm[sim]')") from None
+    return mujoco
+
+
+@dataclass(frozen=True)
+class ArmConfig:
+    """The MuJoCo SM² arm: the joint plant's drive parameters plus the arm's own.
+
+    joint: friction, payload [kg], friction scale, lumped inertias, peak torques, encoder,
+    velocity filter and control rate (a :class:`JointPlant`); driven: 3 or 7 hinges;
+    link_mass [kg] per link; flexible: mid-link spring–damper in links 2 and 3
+    (flex_stiffness [N·m/rad], flex_damping [N·m·s/rad]); GC residual: gc_xy [N],
+    gc_z_stiffness [N/m], gc_z_drag [N], gc_play [m]; physics_rate [Hz].
+    """
+
+    joint: JointPlant = field(default_factory=JointPlant)
+    driven: int = 3
+    link_mass: tuple = (1.0, 1.5, 1.5, 0.5, 0.3, 0.3, 0.4)
+    flexible: bool = False
+    flex_stiffness: float = 4000.0
+    flex_damping: float = 20.0
+    gc_xy: float = 1.0
+    gc_z_stiffness: float = 20.0
+    gc_z_drag: float = 3.0
+    gc_play: float = 0.0127
+    physics_rate: float = 2000.0
+
+    def __post_init__(self):
+        if self.driven not in (3, 7):
+            raise InputError(f"MuJoCo arm: driven must be 3 or 7, got {self.driven}")
+        if self.joint.friction.params.model != "lugre":
+            raise InputError("MuJoCo arm: only the 'lugre' friction model (smooth) can be "
+                             "applied as an external force; use the joint plant for "
+                             f"{self.joint.friction.params.model!r}")
+        substeps = self.physics_rate / self.joint.control_rate
+        if self.physics_rate < 1000 or abs(substeps - round(substeps)) > 1e-9:
+            raise InputError("MuJoCo arm: physics_rate must be >= 1000 Hz and an integer "
+                             "multiple of the control rate")
+
+
+def _rot(axis: str, angle: float) -> np.ndarray:
+    c, s = np.cos(angle), np.sin(angle)
+    if axis == "x":
+        return np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
+    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+
+
+def _quat(r: np.ndarray) -> str:
+    """Rotation matrix → MuJoCo quaternion text (w x y z)."""
+    w = np.sqrt(max(0.0, 1 + r[0, 0] + r[1, 1] + r[2, 2])) / 2
+    if w > 1e-6:
+        x, y, z = (r[2, 1] - r[1, 2]) / (4 * w), (r[0, 2] - r[2, 0]) / (4 * w), \
+            (r[1, 0] - r[0, 1]) / (4 * w)
+    else:  # 180° rotation
+        x = np.sqrt(max(0.0, 1 + r[0, 0] - r[1, 1] - r[2, 2])) / 2
+        y = (r[0, 1] + r[1, 0]) / (4 * x) if x > 1e-6 else np.sqrt(max(0.0, (1 + r[1, 1]) / 2))
+        z = (r[0, 2] + r[2, 0]) / (4 * x) if x > 1e-6 else 0.0
+    return f"{w:.12g} {x:.12g} {y:.12g} {z:.12g}"
+
+
+def build_mjcf(config: ArmConfig, q_start: np.ndarray) -> str:
+    """MJCF text of the arm: joint i rotates about z of DH frame i−1 (standard DH)."""
+    from fuzzyarm.kinematics import preset
+
+    dh = np.asarray(preset("sm2").dh, dtype=float)  # rows (θ_off, d [in], a [in], α)
+    if len(q_start) != len(dh):
+        raise DefinitionError(f"MuJoCo arm: q_start needs {len(dh)} values")
+    lines, closing = [], []
+    for i, (off, d, a, alpha) in enumerate(dh):
+        d, a = d * INCH, a * INCH
+        hinge = i < config.driven
+        # body i sits at DH frame i-1; a held joint's angle is folded into its placement
+        rot = np.eye(3) if hinge else _rot("z", q_start[i])
+        lines.append(f'<body name="link{i + 1}" pos="0 0 0" quat="{_quat(rot)}">')
+        closing.append("</body>")
+        if hinge:
+            lines.append(f'<joint name="j{i + 1}" type="hinge" axis="0 0 1"/>')
+        tip = _rot("z", off) @ np.array([a, 0.0, 0.0]) + np.array([0.0, 0.0, d])
+        mass = config.link_mass[i]
+        flex = config.flexible and i in (1, 2) and d == 0 and off == 0
+        seg = tip / 2 if flex else tip
+        if np.linalg.norm(seg) > 1e-6:
+            lines.append(f'<geom type="capsule" fromto="0 0 0 {seg[0]:.9g} {seg[1]:.9g} '
+                         f'{seg[2]:.9g}" size="0.02" mass="{mass / (2 if flex else 1):.9g}"/>')
+        else:
+            lines.append(f'<geom type="sphere" size="0.02" mass="{mass:.9g}"/>')
+        if flex:
+            lines.append(f'<body name="flex{i + 1}" pos="{seg[0]:.9g} {seg[1]:.9g} 0">')
+            closing.append("</body>")
+            lines.append(f'<joint name="flex{i + 1}" type="hinge" axis="0 0 1" '
+                         f'stiffness="{config.flex_stiffness}" damping="{config.flex_damping}"/>')
+            lines.append(f'<geom type="capsule" fromto="0 0 0 {seg[0]:.9g} {seg[1]:.9g} 0" '
+                         f'size="0.02" mass="{mass / 2:.9g}"/>')
+        place = (_rot("z", off) @ _rot("x", alpha))
+        lines.append(f'<body name="frame{i + 1}" pos="{seg[0]:.9g} {seg[1]:.9g} {seg[2]:.9g}" '
+                     f'quat="{_quat(place)}">')
+        closing.append("</body>")
+    lines.append(f'<body name="tip"><geom type="sphere" size="0.03" '
+                 f'mass="{max(config.joint.payload, 1e-3):.9g}"/><site name="tcp"/></body>')
+    body = "\n".join(lines + closing[::-1])
+    return (f'<mujoco model="sm2"><option timestep="{1.0 / config.physics_rate:.9g}" '
+            f'gravity="0 0 0" integrator="implicitfast"/><worldbody>\n{body}\n'
+            f"</worldbody></mujoco>")
+
+
+@njit(cache=True)
+def _arm_friction(fp, var, v, z, tau, payload, q, h, out):
+    """LuGre torques of the driven joints (rows of fp/var), bristle states z updated in place."""
+    for j in range(out.shape[0]):
+        mult = load_multiplier(var[j], q[j], payload) * direction_multiplier(var[j], v[j],
+                                                                             tau[j])
+        z[j], out[j] = lugre_force(fp[j], mult, v[j], z[j], h)
+
+
+class MujocoArm:
+    """A built arm: ``run(controllers, reference)`` simulates one experiment direction."""
+
+    def __init__(self, config: ArmConfig = ArmConfig(), q_start=None):
+        from fuzzyarm.friction.experiment import Q_N1
+
+        mujoco = _mujoco()
+        self.config = config
+        self.q_start = np.asarray(Q_N1 if q_start is None else q_start, dtype=float)
+        self.model = mujoco.MjModel.from_xml_string(build_mjcf(config, self.q_start))
+        self.data = mujoco.MjData(self.model)
+        self.dof = [self.model.joint(f"j{i + 1}").dofadr[0] for i in range(config.driven)]
+        self.qpos = [self.model.joint(f"j{i + 1}").qposadr[0] for i in range(config.driven)]
+        self.tip = self.model.body("tip").id
+        self._calibrate_armature()
+
+    def _calibrate_armature(self) -> None:
+        """Rotor inertia so that M_jj at the start pose equals the lumped joint inertia."""
+        mujoco = _mujoco()
+        plant = self.config.joint
+        self.reset(self.q_start)
+        full = np.zeros((self.model.nv, self.model.nv))
+        mujoco.mj_fullM(self.model, self.data, full)
+        for j in range(3):
+            target = plant.joint_inertia(j)
+            self.model.dof_armature[self.dof[j]] = max(0.0, target - full[self.dof[j],
+                                                                         self.dof[j]])
+
+    def reset(self, q: np.ndarray) -> None:
+        mujoco = _mujoco()
+        mujoco.mj_resetData(self.model, self.data)
+        for k, adr in enumerate(self.qpos):
+            self.data.qpos[adr] = q[k]
+        mujoco.mj_forward(self.model, self.data)
+
+    def inertia(self) -> np.ndarray:
+        """Diagonal joint inertias (with armature) of the driven joints at the current pose
+    [kg·m²]."""
+        mujoco = _mujoco()
+        full = np.zeros((self.model.nv, self.model.nv))
+        mujoco.mj_fullM(self.model, self.data, full)
+        return np.array([full[d, d] for d in self.dof])
+
+    def run(self, controllers, q_ref: np.ndarray, v_ref: np.ndarray, a_ref: np.ndarray,
+            hyst0: np.ndarray | None = None) -> dict[str, np.ndarray]:
+        """Closed loop along a reference sampled at the control rate (rows: cycles, columns:
+        joints 1..7 [rad, rad/s, rad/s²]). ``controllers``: one JointController per joint 1–3.
+
+        Returns arrays t [s], q [rad] (cycles × driven), tau [N·m] (cycles × 3), tip [m].
+        """
+        mujoco = _mujoco()
+        c, plant = self.config, self.config.joint
+        n_cycles, h = len(q_ref), 1.0 / c.physics_rate
+        substeps = round(c.physics_rate / plant.control_rate)
+        dt = h * substeps
+        fr = plant.friction
+        params = fr.params.scaled(plant.friction_scale)
+        fp = np.ascontiguousarray(params.as_array()[:3])
+        var = np.ascontiguousarray(fr.variation.as_array()[:3])
+        self.reset(q_ref[0])
+        for ctl in controllers:
+            ctl.reset()
+        q_res = 2 * np.pi / plant.encoder_counts
+        z, fric = np.zeros(3), np.zeros(3)
+        memory = np.zeros(3) if hyst0 is None else np.asarray(hyst0, float).copy()
+        tip_prev = self.data.xpos[self.tip].copy()
+        z_support = tip_prev[2]
+        q_meas = np.round(q_ref[0, :3] / q_res) * q_res
+        v_meas = np.zeros(3)
+        alpha = dt / (plant.velocity_filter + dt)
+        log_q = np.zeros((n_cycles, c.driven))
+        log_tau = np.zeros((n_cycles, 3))
+        log_tip = np.zeros((n_cycles, 3))
+        peak = np.asarray(plant.peak_torque, dtype=float)
+        servo = self._servo_gains()
+        frc, trq = np.zeros(3), np.zeros(3)
+        qfrc_gc = np.zeros(self.model.nv)
+        for k in range(n_cycles):
+            q_now = np.array([self.data.qpos[a] for a in self.qpos])
+            new_meas = np.round(q_now[:3] / q_res) * q_res
+            if k > 0:
+                v_meas += alpha * ((new_meas - q_meas) / dt - v_meas)
+            q_meas = new_meas
+            tau = np.array([ctl.step(q_ref[k, j] - q_meas[j], v_meas[j], v_ref[k, j],
+                                     a_ref[k, j], dt) for j, ctl in enumerate(controllers)])
+            tau = np.clip(tau, -peak, peak)
+            extra = np.zeros(c.driven - 3)
+            if c.driven == 7:  # held-by-servo wrist joints 4–7
+                qv = np.array([self.data.qvel[d] for d in self.dof[3:]])
+                extra = servo[0] * (q_ref[k, 3:] - q_now[3:]) + servo[1] * (v_ref[k, 3:] - qv)
+            for _ in range(substeps):
+                qv = np.array([self.data.qvel[d] for d in self.dof[:3]])
+                qp = np.array([self.data.qpos[a] for a in self.qpos[:3]])
+                tip = self.data.xpos[self.tip]
+                memory = np.clip(memory + (tip - tip_prev) / c.gc_play, -1.0, 1.0)
+                tip_prev = tip.copy()
+                frc[:] = (-c.gc_xy * memory[0], -c.gc_xy * memory[1],
+                          -c.gc_z_stiffness * (tip[2] - z_support) - c.gc_z_drag * memory[2])
+                qfrc_gc[:] = 0.0
+                mujoco.mj_applyFT(self.model, self.data, frc, trq, tip, self.tip, qfrc_gc)
+                _arm_friction(fp, var, qv, z, tau + qfrc_gc[self.dof[:3]], plant.payload, qp,
+                              h, fric)
+                self.data.qfrc_applied[:] = qfrc_gc
+                for j in range(3):
+                    self.data.qfrc_applied[self.dof[j]] += tau[j] - fric[j]
+                for j, d in enumerate(self.dof[3:]):
+                    self.data.qfrc_applied[d] += extra[j]
+                mujoco.mj_step(self.model, self.data)
+            log_q[k] = [self.data.qpos[a] for a in self.qpos]
+            log_tau[k] = tau
+            log_tip[k] = self.data.xpos[self.tip]
+        if not np.all(np.isfinite(log_q)):
+            raise InputError("MuJoCo arm: simulation diverged (NaN)")
+        return {"t": np.arange(n_cycles) * dt, "q": log_q, "tau": log_tau, "tip": log_tip}
+
+    def _servo_gains(self) -> tuple[np.ndarray, np.ndarray]:
+        """PD gains of the wrist servo (driven=7): 3 Hz, critically damped on each joint's
+        effective inertia 1/(M⁻¹)_jj (the coupled arm is lighter than M_jj suggests)."""
+        mujoco = _mujoco()
+        full = np.zeros((self.model.nv, self.model.nv))
+        mujoco.mj_fullM(self.model, self.data, full)
+        inverse = np.linalg.inv(full)
+        m = np.array([1.0 / inverse[d, d] for d in self.dof[3:]])
+        w = 2 * np.pi * 3.0
+        return m * w**2, 2 * m * w
+
+
+def run_direction(arm: MujocoArm, configs, direction: str, duration: float,
+                  keep_log: bool = False) -> list[dict]:
+    """Standard-experiment rows (as :func:`fuzzyarm.friction.experiment.run_direction`)."""
+    from fuzzyarm.friction.controllers import JointController
+    from fuzzyarm.friction.experiment import joint_metrics, reference
+
+    ref = reference(direction, duration, arm.config.joint.control_rate)
+    controllers = [JointController(c) for c in configs]
+    hyst0 = -np.sign(np.diff(ref.x[[0, -1], :3], axis=0)[0])
+    log = arm.run(controllers, ref.q, ref.v, ref.a, hyst0=hyst0)
+    rows = []
+    for j in range(3):
+        e = ref.q[:, j] - log["q"][:, j]
+        row = {"joint": j + 1, "direction": direction, "duration": duration,
+               **joint_metrics(ref.t, e, log["tau"][:, j], duration)}
+        if keep_log:
+            row.update(t=ref.t, e=e, tau=log["tau"][:, j])
+        rows.append(row)
+    return rows

@@ -1,0 +1,35 @@
+"""Run one tuned controller on either plant (the ``fuzzyarm friction run`` back end)."""
+
+from __future__ import annotations
+
+from fuzzyarm.friction.experiment import DIRECTIONS, run_direction
+from fuzzyarm.friction.plant import JointPlant
+from fuzzyarm.friction.tuning import load_tuned, tuned_configs
+
+
+def run_controller(name: str, duration: float = 5.0, plant: str = "joint",
+                   friction_scale: float = 1.0, payload: float | None = None,
+                   tuned_path=None, keep_log: bool = False, flexible: bool = False,
+                   driven: int = 3) -> list[dict]:
+    """Both directions of the standard experiment with the tuned controller ``name``.
+
+    plant: "joint" (single-joint plants) or "mujoco" (the SM² arm; ``flexible`` and
+    ``driven`` = 3 or 7 apply there); friction_scale multiplies every friction level and
+    payload [kg] replaces the nominal one, with the controllers left as tuned.
+    """
+    nominal = JointPlant()
+    changes = {"friction_scale": float(friction_scale)}
+    if payload is not None:
+        changes["payload"] = float(payload)
+    joint_plant = nominal.with_(**changes)
+    tuned = load_tuned() if tuned_path is None else load_tuned(tuned_path)
+    configs = tuned_configs(name, tuned=tuned)
+    if plant == "mujoco":
+        from fuzzyarm.friction import mujoco_arm
+
+        arm = mujoco_arm.MujocoArm(mujoco_arm.ArmConfig(joint=joint_plant, flexible=flexible,
+                                                        driven=driven))
+        return [row for d in DIRECTIONS
+                for row in mujoco_arm.run_direction(arm, configs, d, duration, keep_log)]
+    return [row for d in DIRECTIONS
+            for row in run_direction(joint_plant, configs, d, duration, keep_log)]
