@@ -12,10 +12,13 @@ point lists ``(x, y) (x, y) …`` (end values held beyond the first/last point),
 ``Discrete``, ``Constant``, ``Linear``); ``ACCU`` in the rule block or in ``DEFUZZIFY``.
 In rule conditions ``NOT`` binds tightest, then ``AND``, then ``OR``.
 
-Writing uses only standard constructs for piecewise-linear terms (point lists) and singletons;
-Gaussian, bell and sigmoid terms are written as jFuzzyLogic's ``GAUSS``/``GBELL``/``SIGM``, TSK
-consequents as fuzzylite's ``Constant``/``Linear``. FCL has no place for an output's integration
-``resolution`` or the controller's ``out_of_range`` policy: the reader uses the defaults.
+Writing uses the standard constructs, one statement per line: point lists for piecewise-linear
+terms, numbers for singletons, ``ACCU`` in the rule block, rule keywords in lower case (FCL
+keywords are case-insensitive; fuzzylite needs lower case) and parentheses around every nested
+AND/OR (jFuzzyLogic gives AND and OR equal precedence). Gaussian, bell and sigmoid terms are
+written as jFuzzyLogic's ``GAUSS``/``GBELL``/``SIGM``, TSK consequents as fuzzylite's
+``Constant``/``Linear``. FCL has no place for an output's integration ``resolution`` or the
+controller's ``out_of_range`` policy: the reader uses the defaults.
 """
 
 from __future__ import annotations
