@@ -388,3 +388,10 @@ def test_writer_refuses_names_that_are_not_fcl_identifiers(bad):
     )
     with pytest.raises(DefinitionError, match=f"term of 'x' name '{bad}' cannot be written"):
         dumps_fcl(ctl)
+
+
+def test_windows_line_endings_and_byte_order_mark(tmp_path):
+    text = (EXAMPLES / "joint1_error_only.fcl").read_text()
+    path = tmp_path / "crlf.fcl"
+    path.write_bytes(b"\xef\xbb\xbf" + text.replace("\n", "\r\n").encode())
+    assert load(path) == loads_fcl(text)

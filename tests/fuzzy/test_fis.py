@@ -181,3 +181,10 @@ def test_max_accumulation_converts_when_each_term_has_one_rule():
     again = loads_fis(dumps_fis(ctl))
     x = {"x": np.linspace(0, 1, 11)}
     np.testing.assert_allclose(again.evaluate(x)["y"], ctl.evaluate(x)["y"], atol=1e-15)
+
+
+def test_windows_line_endings(tmp_path):
+    text = (DATA / "tipper_matlab.fis").read_text()
+    path = tmp_path / "crlf.fis"
+    path.write_bytes(text.replace("\n", "\r\n").encode())
+    assert load(path) == loads_fis(text)
