@@ -100,8 +100,9 @@ def test_sugeno_with_constants_only_is_the_singleton_weighted_average():
 def test_fis_round_trip(path):
     ctl = load(path)
     text = dumps_fis(ctl)
-    assert loads_fis(text) == ctl
     assert dumps_fis(loads_fis(text)) == text
+    if not any(np.isnan(v.default) for v in ctl.outputs):  # NaN != NaN
+        assert loads_fis(text) == ctl
 
 
 @pytest.mark.parametrize("stem", ["joint1_error_only", "fikm_element", "amplification", "speed"])
@@ -188,3 +189,12 @@ def test_windows_line_endings(tmp_path):
     path = tmp_path / "crlf.fis"
     path.write_bytes(text.replace("\n", "\r\n").encode())
     assert load(path) == loads_fis(text)
+
+
+def test_fuzzylite_fis_export_reads_like_its_fcl_export():
+    # fuzzylite writes extra keys (Enabled, Lock*), Default=nan and indices like "1.000"
+    fis, fcl = load(DATA / "dimmer_fuzzylite.fis"), load(DATA / "dimmer_fuzzylite.fcl")
+    assert fis.inputs == fcl.inputs and fis.rules == fcl.rules
+    assert np.isnan(fis.outputs[0].default)
+    x = {"ambient": np.linspace(0, 1, 41)}
+    np.testing.assert_allclose(fis.evaluate(x)["power"], fcl.evaluate(x)["power"], atol=1e-12)
