@@ -386,6 +386,7 @@ class FIKM:
         self._post = (self._fbuf, self._ibuf, self._J, self._C, self._ori_coef, self._dtable,
                       self._rtable)
         self._kernel, self._kargs = robot.kernel, robot.kernel_args()
+        self._q_shape, self._dx_shape = (n,), (m,)  # Robot.n/.m are properties: cache them
         self._stepper = {planar_fk_jac: _step_planar, chain_fk_jac: _step_chain}.get(self._kernel)
         self.reset(robot.q_home)
 
@@ -456,12 +457,12 @@ class FIKM:
         """
         q = np.ascontiguousarray(q, dtype=float)
         dx = np.ascontiguousarray(dx, dtype=float)
-        if q.shape != (self.robot.n,) or dx.shape != (self.robot.m,):
+        if q.shape != self._q_shape or dx.shape != self._dx_shape:
             raise InputError(
-                f"FIKM: q must have shape ({self.robot.n},) and dx ({self.robot.m},), "
+                f"FIKM: q must have shape {self._q_shape} and dx {self._dx_shape}, "
                 f"got {q.shape} and {dx.shape}"
             )
-        dq = np.empty(self.robot.n)
+        dq = np.empty(self._q_shape[0])
         if self._stepper is not None:
             self._stepper(*self._kargs, q, dx, dq, *self._post)
         else:  # a robot with its own kernel: Jacobian first, then the packed cycle
