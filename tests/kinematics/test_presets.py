@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from fuzzyarm.errors import InputError
-from fuzzyarm.kinematics import preset, sm2_arm
+from fuzzyarm.kinematics import planar, preset, sm2_arm
 
 DELTA = 0.19645
 L4_EFF = 16.548
@@ -60,6 +60,16 @@ def test_sm2_planar3_effective_link_and_offset():
     J = robot.jacobian(q)
     np.testing.assert_allclose(J[:, 2], [-L4_EFF * math.sin(a4), L4_EFF * math.cos(a4)])
     np.testing.assert_allclose(J[0, 1], -38.23 * math.sin(a3) - L4_EFF * math.sin(a4))
+
+
+def test_report_row_order_option():
+    """EQ 3-47 printed the cosine row first: row_order="yx" swaps the task rows."""
+    xy = planar((38.23, 38.23, L4_EFF), (0.0, 0.0, -DELTA))
+    yx = planar((38.23, 38.23, L4_EFF), (0.0, 0.0, -DELTA), row_order="yx")
+    q = np.array([0.4, -1.1, 0.8])
+    np.testing.assert_allclose(yx.fk(q), xy.fk(q)[::-1], atol=1e-12)
+    np.testing.assert_allclose(yx.jacobian(q), xy.jacobian(q)[::-1], atol=1e-12)
+    np.testing.assert_allclose(yx.fk_jacobian(q)[1], xy.jacobian(q)[::-1], atol=1e-12)
 
 
 def test_sm2_zero_configuration_tcp():

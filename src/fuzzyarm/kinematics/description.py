@@ -6,6 +6,7 @@ YAML/JSON keys::
     type: planar                 # or: dh
     lengths: [40, 40]            # planar: link lengths (robot unit, e.g. inches)
     offsets: [0, 0]              # planar, optional: joint offsets [rad]
+    row_order: xy                # planar, optional: xy (default) or yx (report's EQ 3-47)
     convention: standard         # dh: standard | modified
     dh: [[0, 0, 40, 0], ...]     # dh: rows θ_off, d, a, α (or mappings with these keys)
     cartesian: [0, 1, 2]         # dh, optional: TCP components used as task rows
@@ -26,7 +27,7 @@ from fuzzyarm.kinematics.robot import Robot, chain, from_dh, planar
 
 _COMMON = {"name", "type", "q_min", "q_max", "q_home", "l_max"}
 _KEYS = {
-    "planar": _COMMON | {"lengths", "offsets"},
+    "planar": _COMMON | {"lengths", "offsets", "row_order"},
     "dh": _COMMON | {"convention", "dh", "cartesian", "linear"},
 }
 
@@ -48,7 +49,8 @@ def robot_from_mapping(data: Any, source: str = "<mapping>") -> Robot:
         if kind == "planar":
             if "lengths" not in data:
                 raise DefinitionError("missing key 'lengths'")
-            return planar(data["lengths"], data.get("offsets"), name=name, **limits)
+            return planar(data["lengths"], data.get("offsets"), name=name,
+                          row_order=data.get("row_order", "xy"), **limits)
         if "dh" not in data:
             raise DefinitionError("missing key 'dh'")
         return from_dh(data["dh"], data.get("convention", "standard"), name=name,

@@ -61,7 +61,7 @@ class Robot:
     extra task rows, ``q_min``/``q_max``/``q_home`` [rad] (±inf when unlimited), ``l_max``
     (longest link, used to normalise; inches for the presets), ``dh`` (n, 4) table with
     columns ``DH_COLUMNS`` and its ``convention`` when built from DH (None otherwise),
-    ``planar`` (True for planar link chains: closed-form kernel).
+    ``planar`` (True when the closed-form planar (x, y) kernel applies).
     """
 
     name: str
@@ -228,12 +228,17 @@ def _limits(n: int, q_min, q_max, q_home, name: str):
 
 
 def planar(lengths: Sequence[float], offsets: Sequence[float] | None = None, *, name="planar",
-           q_min=None, q_max=None, q_home=None, l_max: float | None = None) -> Robot:
+           q_min=None, q_max=None, q_home=None, l_max: float | None = None,
+           row_order: str = "xy") -> Robot:
     """Planar n-link arm with tip (x, y) = Σ l_k (cos, sin)(Σ_{i≤k} (θ_i + offset_i)).
 
     ``lengths`` in the robot's unit (inches), ``offsets`` [rad] constant joint offsets
-    (e.g. −δ for the SM² effective link 4, SPEC §6.3).
+    (e.g. −δ for the SM² effective link 4, SPEC §6.3). ``row_order="yx"`` gives the task
+    rows as (y, x), the cosine-row-first ordering of the report's printed EQ 3-47.
     """
+    if row_order not in ("xy", "yx"):
+        raise DefinitionError(f"robot {name!r}: row_order must be 'xy' or 'yx', got "
+                              f"{row_order!r}")
     lengths = np.asarray(lengths, dtype=float).reshape(-1)
     if lengths.size == 0 or not np.all(np.isfinite(lengths)) or np.any(lengths <= 0):
         raise DefinitionError(f"robot {name!r}: link lengths must be positive and finite")
@@ -241,9 +246,10 @@ def planar(lengths: Sequence[float], offsets: Sequence[float] | None = None, *, 
     if offs.shape != lengths.shape or not np.all(np.isfinite(offs)):
         raise DefinitionError(f"robot {name!r}: need {lengths.size} finite joint offsets")
     table = np.column_stack([offs, np.zeros_like(lengths), lengths, np.zeros_like(lengths)])
-    robot = from_dh(table, "standard", name=name, cartesian=(0, 1), q_min=q_min, q_max=q_max,
-                    q_home=q_home, l_max=l_max)
-    return replace(robot, planar=True)
+    robot = from_dh(table, "standard", name=name, cartesian=(0, 1) if row_order == "xy" else (1, 0),
+                    q_min=q_min, q_max=q_max, q_home=q_home, l_max=l_max)
+    # the closed-form planar kernel writes (x, y); the (y, x) order uses the chain kernel
+    return replace(robot, planar=True) if row_order == "xy" else robot
 
 
 def _dh_table(table, name: str) -> np.ndarray:

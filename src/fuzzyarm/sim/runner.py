@@ -3,7 +3,8 @@
 Mode 2 (default): a controller at ``rate`` f_c [Hz] runs N = t_end·f_c cycles; the robot
 executes the commanded increments ideally (θ_{k+1} = θ_k + dθ_k) and keeps servoing to the
 target after t_set. Mode 1: the path is divided into ``steps`` equal time steps over t_set.
-Both are closed loop: dx_k = x_ref(t_{k+1}) − f(θ_k).
+Closed loop by default, dx_k = x_ref(t_{k+1}) − f(θ_k); ``closed_loop=False`` feeds the
+open-loop path increments dx_k = x_ref(t_{k+1}) − x_ref(t_k) instead.
 """
 
 from __future__ import annotations
@@ -41,7 +42,7 @@ def _times(rate, t_set, t_end, mode, steps) -> np.ndarray:
 
 def simulate(robot: Robot, solver, trajectory, q0, rate: float = 40.0,
              t_set: float | None = None, t_end: float = 7.0, mode: int = 2,
-             steps: int | None = None) -> SimResult:
+             steps: int | None = None, closed_loop: bool = True) -> SimResult:
     """Run ``solver`` on ``robot`` along ``trajectory`` from joint angles ``q0`` [rad].
 
     ``t_set`` [s] defaults to the trajectory's; ``rate`` [Hz] and ``t_end`` [s] apply to
@@ -72,7 +73,7 @@ def simulate(robot: Robot, solver, trajectory, q0, rate: float = 40.0,
     for k in range(N):
         x = robot.fk_jacobian(q)[0]
         xs[k], qs[k] = x, q
-        dx = x_ref[k + 1] - x
+        dx = x_ref[k + 1] - (x if closed_loop else x_ref[k])
         start = time.perf_counter_ns()
         dq = np.asarray(solver.step(q.copy(), dx), dtype=float)
         elapsed = (time.perf_counter_ns() - start) * 1e-3
@@ -107,7 +108,7 @@ def simulate(robot: Robot, solver, trajectory, q0, rate: float = 40.0,
     config = {"rate": float(len(t) - 1) / t_set if mode == 1 else float(rate),
               "t_set": float(t_set), "t_end": float(t[-1]), "mode": int(mode), "steps": N,
               "position_rows": list(robot.position_rows), "l_max": robot.l_max,
-              "trajectory": type(trajectory).__name__}
+              "trajectory": type(trajectory).__name__, "closed_loop": bool(closed_loop)}
     return SimResult(t=t, x_ref=x_ref, x=xs, q=qs, dx=dxs, dq=dqs, diagnostics=diagnostics,
                      status=status, robot_name=robot.name,
                      method=str(getattr(solver, "name", type(solver).__name__)), config=config)
