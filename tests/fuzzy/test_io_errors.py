@@ -5,6 +5,8 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from fuzzyarm.errors import FuzzyarmError, InputError, ParseError
 from fuzzyarm.fuzzy import load, loads_fcl, loads_fis, save
@@ -61,6 +63,13 @@ def test_the_unmodified_text_is_valid():
         ("(1, 0);", "(1; 0);", 10, 24, "expected ',' between a point's x and y, got ';'"),
         ("TERM lo := 0;", "TERM lo := TRIAN 0 1;", 14, 16, "TRIAN takes 3 numbers, got 2"),
         ("TERM lo := 0;", "TERM lo := wiggle 1;", 14, 16, "unknown membership function 'wiggle'"),
+        (
+            "TERM lo := 0;",
+            "TERM lo := Linear;",
+            14,
+            16,
+            "Linear takes one coefficient per input and then a constant",
+        ),
         (
             "TERM b := (0, 0) (1, 1);",
             "TERM b := (1, 0) (0, 1);",
@@ -317,3 +326,45 @@ def test_save_is_atomic_and_refuses_what_the_format_cannot_hold(tmp_path):
     save(dimmer, fis)
     assert load(fis).outputs[0].defuzzifier == "cog"
     assert [p.name for p in fis.parent.iterdir() if p.name.startswith(".")] == []
+
+
+DATA = Path(__file__).parent / "data"
+SOURCES = [
+    (loads_fcl, (EXAMPLES / "amplification.fcl").read_text()),
+    (loads_fcl, (DATA / "fan_jfuzzylogic.fcl").read_text()),
+    (loads_fcl, (DATA / "shapes_fuzzylite.fcl").read_text()),
+    (loads_fis, (DATA / "tipper_matlab.fis").read_text()),
+    (loads_fis, (DATA / "sugeno_matlab.fis").read_text()),
+]
+PIECES = [
+    *" ;:=(),.-1e0x\n'[]",
+    "TERM",
+    "RULE",
+    "IS",
+    "AND",
+    "NOT",
+    "END_VAR",
+    "(*",
+    "..",
+    ":=",
+    "nan",
+    "inf",
+    "1e999",
+]
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    source=st.sampled_from(SOURCES),
+    where=st.floats(0, 1),
+    cut=st.integers(0, 5),
+    insert=st.sampled_from(["", *PIECES]),
+)
+def test_any_damaged_file_gives_a_parse_error_or_a_controller(source, where, cut, insert):
+    reader, text = source
+    pos = int(where * (len(text) - 1))
+    damaged = text[:pos] + insert + text[pos + cut :]
+    try:
+        reader(damaged, file="damaged")
+    except ParseError as exc:
+        assert exc.file == "damaged" and exc.line >= 1 and exc.column >= 1

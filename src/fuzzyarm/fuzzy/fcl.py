@@ -166,6 +166,12 @@ def _discrete(*v: float) -> MembershipFunction:
     return mf_from_points(zip(v[0::2], v[1::2], strict=True))
 
 
+def _linear(*v: float) -> Linear:
+    if not v:
+        raise DefinitionError("Linear takes one coefficient per input and then a constant")
+    return Linear(v[:-1], v[-1])
+
+
 _SHAPES = {
     "TRIAN": (Triangle, 3),
     "TRIANGLE": (Triangle, 3),
@@ -182,7 +188,7 @@ _SHAPES = {
     "DISCRETE": (_discrete, None),
     "SINGLETON": (Singleton, 1),
     "CONSTANT": (Constant, 1),
-    "LINEAR": (lambda *v: Linear(v[:-1], v[-1]), None),
+    "LINEAR": (_linear, None),
 }
 
 
