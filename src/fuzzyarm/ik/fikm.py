@@ -270,6 +270,9 @@ _PARTS = ("params", "inv_scale", "state", "x_prev", "dx_prev", "app", "signs", "
           "diag", "c_grid", "dx_grid", "e_grid", "n_grid", "pos", "ori", "ring", "flags")
 _N_FLOAT_PARTS = 15
 _P = {name: k for k, name in enumerate(_PARTS)}
+# part indices as module constants (numba freezes global ints at compile time)
+(_PARAMS, _INV_SCALE, _STATE, _X_PREV, _DX_PREV, _APP, _SIGNS, _X, _DXS, _ROWS, _DIAG, _C_GRID,
+ _DX_GRID, _E_GRID, _N_GRID, _POS, _ORI, _RING, _FLAGS) = range(len(_PARTS))
 
 
 @njit(cache=True)
@@ -280,14 +283,16 @@ def _part(buf, ibuf, k):
 @njit(cache=True)
 def _run(J, dx, dq, fbuf, ibuf, C, ori_coef, dtable, rtable):
     """``fikm_cycle`` on the packed buffers (x already in its part of ``fbuf``)."""
-    flags = _part(ibuf, ibuf, 18)
-    fikm_cycle(_part(fbuf, ibuf, 7), J, dx, _part(ibuf, ibuf, 15), _part(ibuf, ibuf, 16),
-               ori_coef, flags[6] != 0, _part(fbuf, ibuf, 1), _part(fbuf, ibuf, 0), flags,
-               _part(fbuf, ibuf, 11), _part(fbuf, ibuf, 12), dtable, _part(fbuf, ibuf, 13),
-               _part(fbuf, ibuf, 14), rtable, _part(fbuf, ibuf, 3), _part(fbuf, ibuf, 4),
-               _part(fbuf, ibuf, 5), _part(fbuf, ibuf, 6), _part(ibuf, ibuf, 17),
-               _part(fbuf, ibuf, 2), C, _part(fbuf, ibuf, 8), _part(fbuf, ibuf, 9), dq,
-               _part(fbuf, ibuf, 10))
+    flags = _part(ibuf, ibuf, _FLAGS)
+    fikm_cycle(
+        _part(fbuf, ibuf, _X), J, dx, _part(ibuf, ibuf, _POS), _part(ibuf, ibuf, _ORI),
+        ori_coef, flags[6] != 0, _part(fbuf, ibuf, _INV_SCALE), _part(fbuf, ibuf, _PARAMS),
+        flags, _part(fbuf, ibuf, _C_GRID), _part(fbuf, ibuf, _DX_GRID), dtable,
+        _part(fbuf, ibuf, _E_GRID), _part(fbuf, ibuf, _N_GRID), rtable,
+        _part(fbuf, ibuf, _X_PREV), _part(fbuf, ibuf, _DX_PREV), _part(fbuf, ibuf, _APP),
+        _part(fbuf, ibuf, _SIGNS), _part(ibuf, ibuf, _RING), _part(fbuf, ibuf, _STATE), C,
+        _part(fbuf, ibuf, _DXS), _part(fbuf, ibuf, _ROWS), dq, _part(fbuf, ibuf, _DIAG),
+    )
 
 
 @njit(cache=True)
@@ -302,7 +307,7 @@ def _finite_q(q, x):
 @njit(cache=True)
 def _step_planar(lengths, offsets, q, dx, dq, fbuf, ibuf, J, C, ori_coef, dtable, rtable):
     """Full cycle for a planar arm: FK + Jacobian kernel, then the FIKM cycle."""
-    x = _part(fbuf, ibuf, 7)
+    x = _part(fbuf, ibuf, _X)
     if _finite_q(q, x):
         planar_fk_jac(lengths, offsets, q, x, J)
     _run(J, dx, dq, fbuf, ibuf, C, ori_coef, dtable, rtable)
@@ -312,7 +317,7 @@ def _step_planar(lengths, offsets, q, dx, dq, fbuf, ibuf, J, C, ori_coef, dtable
 def _step_chain(frames, axes, cartesian, linear, q, dx, dq, fbuf, ibuf, J, C, ori_coef, dtable,
                 rtable):
     """Full cycle for a serial chain (e.g. SM² 7-DOF): FK + Jacobian kernel, FIKM cycle."""
-    x = _part(fbuf, ibuf, 7)
+    x = _part(fbuf, ibuf, _X)
     if _finite_q(q, x):
         chain_fk_jac(frames, axes, cartesian, linear, q, x, J)
     _run(J, dx, dq, fbuf, ibuf, C, ori_coef, dtable, rtable)

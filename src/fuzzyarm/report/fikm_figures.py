@@ -26,6 +26,7 @@ def _save(fig, path: Path) -> Path:
     from fuzzyarm.cli._util import atomic_write
 
     buf = __import__("io").BytesIO()
+    fig.tight_layout()
     fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
     _plt().close(fig)
     return atomic_write(path, buf.getvalue())
