@@ -217,3 +217,25 @@ def test_kernels_are_callable_from_numba_code(fikm, joint1):
         return total
 
     assert via_kernel(xs, ys) == pytest.approx(expected, abs=1e-12)
+
+
+@pytest.mark.parametrize("n", [2, 3, 9, 40, 20000])
+def test_batch_kernels_match_the_scalar_kernels(n):
+    from fuzzyarm.fuzzy.kernels import interp1_batch, interp2_batch
+
+    rng = np.random.default_rng(n)
+    # geometric spacing: cells from 1e-6 to 1 wide (exercises the bucket index and its cap)
+    grid = np.unique(np.concatenate([[0.0], np.cumsum(np.geomspace(1e-6, 1.0, n - 1))]))
+    table = rng.normal(size=grid.size)
+    x = np.concatenate([rng.uniform(-0.5, grid[-1] + 0.5, 3000), grid, grid[:-1] + 1e-12])
+    out = np.empty_like(x)
+    interp1_batch(grid, table, x, out)
+    assert np.array_equal(out, [interp1(grid, table, v) for v in x])
+    table2 = rng.normal(size=(grid.size, 4))
+    g1 = np.array([-1.0, 0.0, 0.5, 2.0])
+    y = rng.uniform(-2, 3, x.size)
+    out2 = np.empty_like(x)
+    interp2_batch(grid, g1, table2, x, y, out2)
+    assert np.array_equal(
+        out2, [interp2(grid, g1, table2, a, b) for a, b in zip(x, y, strict=True)]
+    )

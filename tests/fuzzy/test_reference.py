@@ -36,6 +36,11 @@ from fuzzyarm.fuzzy import (
 # ------------------------------------------------------------------ naive reference
 
 
+def _trapz(y, x):
+    """Trapezoidal rule (spelled out: NumPy 1.x has no ``trapezoid``)."""
+    return float(np.sum(np.diff(x) * (y[:-1] + y[1:]) / 2.0))
+
+
 def _degree(expr, mu, block):
     if isinstance(expr, Is):
         return mu(expr.variable, expr.term)
@@ -59,7 +64,7 @@ def _centroid(mf, lo, hi):
         return mf.value
     z = np.linspace(lo, hi, 400001)
     m = mf(z)
-    return float(np.trapezoid(m * z, z) / np.trapezoid(m, z))
+    return float(_trapz(m * z, z) / _trapz(m, z))
 
 
 def reference(ctl, point):
@@ -102,8 +107,8 @@ def reference(ctl, point):
                 s = np.minimum(s, 1.0)
             if acc == "nsum":
                 s = s / max(1.0, s.max())
-            area = np.trapezoid(s, z)
-            result[var.name] = float(np.trapezoid(s * z, z) / area) if area > 0 else var.default
+            area = _trapz(s, z)
+            result[var.name] = float(_trapz(s * z, z) / area) if area > 0 else var.default
     return result
 
 

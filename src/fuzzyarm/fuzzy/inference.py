@@ -57,8 +57,9 @@ def term_centroid(mf, lo: float, hi: float, resolution: int = 1001) -> float:
     else:
         z = np.linspace(lo, hi, resolution)
         ys = mf.degrees(z)
-        area = float(np.trapezoid(ys, z))
-        moment = float(np.trapezoid(ys * z, z))
+        h = np.diff(z)
+        area = float(np.sum(h * (ys[:-1] + ys[1:]) / 2.0))
+        moment = float(np.sum(h * (ys[:-1] * z[:-1] + ys[1:] * z[1:]) / 2.0))
     if area <= 0.0:
         raise DefinitionError(f"term has no area on the output range [{lo:g}, {hi:g}]")
     return moment / area

@@ -32,6 +32,46 @@ def _locate(grid, x):
 
 
 @njit(cache=True)
+def _buckets(grid):
+    """Index accelerating ``_locate_fast``: the cell containing each of m uniform bucket starts.
+
+    Buckets are no wider than the smallest cell (at most 8192 of them), so a lookup needs a
+    multiplication and rarely a step: no unpredictable binary-search branches in batch loops.
+    """
+    n = grid.shape[0]
+    span = grid[n - 1] - grid[0]
+    gap = span
+    for k in range(n - 1):
+        gap = min(gap, grid[k + 1] - grid[k])
+    m = min(int(span / gap) + 2, 8192)
+    inv = (m - 1) / span
+    start = np.empty(m, dtype=np.int64)
+    k = 0
+    for i in range(m):
+        x = grid[0] + i / inv
+        while k < n - 2 and grid[k + 1] <= x:
+            k += 1
+        start[i] = k
+    return start, inv
+
+
+@njit(cache=True)
+def _locate_fast(grid, start, inv, x):
+    """``_locate`` using the ``_buckets`` index (same result)."""
+    n = grid.shape[0]
+    if x <= grid[0]:
+        return 0, 0.0
+    if x >= grid[n - 1]:
+        return n - 2, 1.0
+    k = start[min(int((x - grid[0]) * inv), start.shape[0] - 1)]
+    while k > 0 and grid[k] > x:
+        k -= 1
+    while grid[k + 1] <= x:
+        k += 1
+    return k, (x - grid[k]) / (grid[k + 1] - grid[k])
+
+
+@njit(cache=True)
 def interp1(grid, table, x):
     """Linear interpolation of ``table`` (len(grid),) at ``x`` (clamped)."""
     if grid.shape[0] == 1:
@@ -59,15 +99,30 @@ def interp2(grid0, grid1, table, x0, x1):
 @njit(cache=True)
 def interp1_batch(grid, table, x, out):
     """``out[k] = interp1(grid, table, x[k])`` for 1-D arrays ``x``, ``out``."""
-    for k in range(x.shape[0]):
-        out[k] = interp1(grid, table, x[k])
+    if grid.shape[0] == 1:
+        out[:] = table[0]
+        return
+    start, inv = _buckets(grid)
+    for p in range(x.shape[0]):
+        k, t = _locate_fast(grid, start, inv, x[p])
+        out[p] = table[k] + (table[k + 1] - table[k]) * t
 
 
 @njit(cache=True)
 def interp2_batch(grid0, grid1, table, x0, x1, out):
     """``out[k] = interp2(grid0, grid1, table, x0[k], x1[k])`` for 1-D arrays."""
-    for k in range(x0.shape[0]):
-        out[k] = interp2(grid0, grid1, table, x0[k], x1[k])
+    if grid0.shape[0] == 1 or grid1.shape[0] == 1:
+        for p in range(x0.shape[0]):
+            out[p] = interp2(grid0, grid1, table, x0[p], x1[p])
+        return
+    s0, inv0 = _buckets(grid0)
+    s1, inv1 = _buckets(grid1)
+    for p in range(x0.shape[0]):
+        i, s = _locate_fast(grid0, s0, inv0, x0[p])
+        j, t = _locate_fast(grid1, s1, inv1, x1[p])
+        a = table[i, j] + (table[i, j + 1] - table[i, j]) * t
+        b = table[i + 1, j] + (table[i + 1, j + 1] - table[i + 1, j]) * t
+        out[p] = a + (b - a) * s
 
 
 @njit(cache=True)
