@@ -162,7 +162,7 @@ class _Reader:
             raise self.error(f"{what}: numbers must be finite, got [{text}]", line, column)
         return values
 
-    def choice(self, items, key: str, table: dict[str, str], line: int, default: str) -> str:
+    def choice(self, items, key: str, table: dict[str, str], default: str) -> str:
         if key not in items:
             return default
         value = self.string(items[key])
@@ -189,15 +189,15 @@ class _Reader:
                 kind_item.line,
                 kind_item.column,
             )
-        and_op = self.choice(system, "AndMethod", _AND, sline, "min")
-        or_op = self.choice(system, "OrMethod", _OR, sline, "max")
-        activation = self.choice(system, "ImpMethod", _IMP, sline, "min")
+        and_op = self.choice(system, "AndMethod", _AND, "min")
+        or_op = self.choice(system, "OrMethod", _OR, "max")
+        activation = self.choice(system, "ImpMethod", _IMP, "min")
         if kind == "mamdani":
-            accumulation = self.choice(system, "AggMethod", _AGG, sline, "max")
-            defuzz = self.choice(system, "DefuzzMethod", _MAMDANI_DEFUZZ, sline, "cog")
+            accumulation = self.choice(system, "AggMethod", _AGG, "max")
+            defuzz = self.choice(system, "DefuzzMethod", _MAMDANI_DEFUZZ, "cog")
         else:  # Sugeno output = Σ w z / Σ w over rules, whatever AggMethod says
             accumulation = "sum"
-            self.choice(system, "DefuzzMethod", {"wtaver": "wa"}, sline, "wa")
+            self.choice(system, "DefuzzMethod", {"wtaver": "wa"}, "wa")
         inputs = [self.variable(s, kind, None) for s in self._numbered("Input")]
         outputs = [
             self.variable(s, kind, defuzz if kind == "mamdani" else None)
