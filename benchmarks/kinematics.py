@@ -19,7 +19,7 @@ import timeit
 import numpy as np
 
 from fuzzyarm.ik import make_solver
-from fuzzyarm.ik.baselines import dls_cycle_chain
+from fuzzyarm.ik.baselines import DLS, ik_cycle_chain
 from fuzzyarm.kinematics import Robot, from_dh, preset
 
 ARM7_DH = [  # a generic 7-DOF anthropomorphic arm, standard DH (θ_off, d, a, α), metres
@@ -116,8 +116,9 @@ def bench_robot(name: str, robot: Robot, number: int) -> dict:
     dx[:3] = [1e-3, -2e-3, 1.5e-3]
     args = robot.kernel_args()
     x, J, dq = np.empty(robot.m), np.empty((robot.m, robot.n)), np.empty(robot.n)
-    w = np.ones(robot.m)
+    w, diag = np.ones(robot.m), np.zeros(3)
     lam2 = DAMPING**2 * robot.l_max**2
+    params, npos = np.array([math.sqrt(lam2), 0.0]), len(robot.position_rows)
     kernel = robot.kernel
     solver = make_solver("dls", robot, damping=math.sqrt(lam2), orientation_scale=1.0)
 
@@ -125,7 +126,7 @@ def bench_robot(name: str, robot: Robot, number: int) -> dict:
     x_ref, J_ref = numpy_task_fk_jac(robot, q)
     kernel(*args, q, x, J)
     assert np.allclose(x, x_ref) and np.allclose(J, J_ref)
-    dls_cycle_chain(*args, q, dx, w, lam2, x, J, dq)
+    ik_cycle_chain(*args, DLS, q, dx, w, params, npos, x, J, dq, diag)
     assert np.allclose(dq, numpy_dls_cycle(robot, q, dx, math.sqrt(lam2)))
 
     times = {
@@ -143,7 +144,7 @@ def bench_robot(name: str, robot: Robot, number: int) -> dict:
             np.asarray(J_peer)[:3], robot.geometric_jacobian(q)[:3]), label
         times[label] = per_call_us(lambda fn=fn: fn(q), number // 10)
     times["fused numba FK+J+DLS cycle"] = per_call_us(
-        lambda: dls_cycle_chain(*args, q, dx, w, lam2, x, J, dq), number)
+        lambda: ik_cycle_chain(*args, DLS, q, dx, w, params, npos, x, J, dq, diag), number)
     times["DampedLeastSquares.step (Python API)"] = per_call_us(lambda: solver.step(q, dx),
                                                                 number)
     times["textbook NumPy FK+J+DLS (np.linalg.solve)"] = per_call_us(

@@ -5,6 +5,8 @@ All work on the weighted task ``W·J·dq = W·dx`` where W is 1 on position rows
 ``orientation_scale`` (default ``robot.l_max`` [in/rad], SPEC §6.4) on orientation rows, so
 mixed inch/radian tasks are balanced. Damping values are in the weighted task unit (inches).
 Every ``step`` returns a finite dq [rad]: at singular poses and unreachable targets too.
+Each step is one fused numba call (``ik_cycle_planar`` / ``ik_cycle_chain``): FK, Jacobian,
+weighting and the method's solve.
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ from fuzzyarm.errors import InputError
 from fuzzyarm.kinematics.kernels import chain_fk_jac, planar_fk_jac
 
 OK, BAD_INPUT, BAD_OUTPUT = 0, 1, 2
-"""Return codes of the fused DLS cycles."""
+"""Return codes of the fused cycles."""
 
 
 @njit(cache=True)
@@ -63,9 +65,111 @@ def dls_solve(J, e, lam2, dq_out):
         dq_out[k] = acc
 
 
+DLS, PINV, ADAPTIVE, SDLS, TRANSPOSE = 0, 1, 2, 3, 4
+"""Method codes of the fused cycles; ``params`` per method: DLS (λ), PINV (rcond),
+ADAPTIVE (ε, λ_max), SDLS (γ_max), TRANSPOSE (gain, ≤ 0 for the optimal step)."""
+
+
 @njit(cache=True)
-def _weighted_dls(q, dx, w, lam2, J, dq):
-    """Weighted DLS on a freshly evaluated J (overwritten by W·J); returns a status code."""
+def _clamp_max_abs(w, limit):
+    """Scale w in place so that its largest absolute entry is at most ``limit``."""
+    peak = 0.0
+    for v in w:
+        peak = max(peak, abs(v))
+    if peak > limit:
+        for j in range(w.shape[0]):
+            w[j] *= limit / peak
+
+
+@njit(cache=True)
+def _transpose_solve(J, e, gain, dq, diag):
+    m, n = J.shape
+    for j in range(n):
+        acc = 0.0
+        for i in range(m):
+            acc += J[i, j] * e[i]
+        dq[j] = acc
+    a = gain
+    if gain <= 0.0:  # a = <e, J g> / |J g|², g = Jᵀe
+        num = 0.0
+        den = 0.0
+        for i in range(m):
+            jg = 0.0
+            for j in range(n):
+                jg += J[i, j] * dq[j]
+            num += e[i] * jg
+            den += jg * jg
+        a = num / den if den > 1e-300 else 0.0
+    for j in range(n):
+        dq[j] *= a
+    diag[0] = a
+
+
+@njit(cache=True)
+def _svd_solve(method, J, e, params, npos, dq, diag):
+    """PINV, ADAPTIVE and SDLS from one SVD of J (m×n); writes dq and diag."""
+    m, n = J.shape
+    U, s, Vt = np.linalg.svd(J, full_matrices=False)
+    k = s.shape[0]
+    smax = max(s[0], 1e-300)
+    smin = s[k - 1]
+    cond = s[0] / smin if smin > 0.0 else np.inf
+    ue = np.zeros(k)
+    for i in range(k):
+        for r in range(m):
+            ue[i] += U[r, i] * e[r]
+    dq[:] = 0.0
+    if method == PINV:
+        for i in range(k):
+            if s[i] > params[0] * smax:
+                dq += (ue[i] / s[i]) * Vt[i]
+        diag[0], diag[1] = smin, cond
+    elif method == ADAPTIVE:  # λ² = (1 − (σ_min/ε)²)·λ_max² below ε, else 0
+        ratio = min(smin / params[0], 1.0)
+        lam2 = (1.0 - ratio * ratio) * params[1] * params[1]
+        for i in range(k):
+            if s[i] > 1e-12 * smax:
+                dq += (s[i] / (s[i] * s[i] + lam2) * ue[i]) * Vt[i]
+        diag[0], diag[1], diag[2] = np.sqrt(lam2), smin, cond
+    else:  # SDLS, blocks = position rows [0, npos) and orientation rows [npos, m)
+        rho = np.zeros(n)  # per joint: Σ over blocks of ‖J[block, j]‖
+        for j in range(n):
+            a = 0.0
+            b = 0.0
+            for r in range(m):
+                if r < npos:
+                    a += J[r, j] * J[r, j]
+                else:
+                    b += J[r, j] * J[r, j]
+            rho[j] = np.sqrt(a) + np.sqrt(b)
+        phi = np.empty(n)
+        for i in range(k):
+            if s[i] <= 1e-9 * smax:
+                continue
+            a = 0.0
+            b = 0.0
+            for r in range(m):
+                if r < npos:
+                    a += U[r, i] * U[r, i]
+                else:
+                    b += U[r, i] * U[r, i]
+            N = np.sqrt(a) + np.sqrt(b)
+            M = 0.0
+            for j in range(n):
+                M += abs(Vt[i, j]) * rho[j]
+            M /= s[i]
+            gamma = min(1.0, N / M) * params[0] if M > 0.0 else params[0]
+            for j in range(n):
+                phi[j] = ue[i] / s[i] * Vt[i, j]
+            _clamp_max_abs(phi, gamma)
+            dq += phi
+        _clamp_max_abs(dq, params[0])
+        diag[0], diag[1] = smin, cond
+
+
+@njit(cache=True)
+def _weighted_solve(method, q, dx, w, params, npos, J, dq, diag):
+    """Weighted solve on a freshly evaluated J (overwritten by W·J); returns a status code."""
     m, n = J.shape
     e = np.empty(m)
     for i in range(m):
@@ -77,7 +181,13 @@ def _weighted_dls(q, dx, w, lam2, J, dq):
     for j in range(n):
         if not np.isfinite(q[j]):
             return BAD_INPUT
-    dls_solve(J, e, lam2, dq)
+    if method == DLS:
+        dls_solve(J, e, params[0] * params[0], dq)
+        diag[0] = params[0]
+    elif method == TRANSPOSE:
+        _transpose_solve(J, e, params[0], dq, diag)
+    else:
+        _svd_solve(method, J, e, params, npos, dq, diag)
     for j in range(n):
         if not np.isfinite(dq[j]):
             return BAD_OUTPUT
@@ -85,17 +195,18 @@ def _weighted_dls(q, dx, w, lam2, J, dq):
 
 
 @njit(cache=True)
-def dls_cycle_planar(lengths, offsets, q, dx, w, lam2, x, J, dq):
-    """One fused planar FK + Jacobian + weighted DLS cycle (args as ``planar_fk_jac``)."""
+def ik_cycle_planar(lengths, offsets, method, q, dx, w, params, npos, x, J, dq, diag):
+    """One fused planar FK + Jacobian + IK solve (robot args as ``planar_fk_jac``)."""
     planar_fk_jac(lengths, offsets, q, x, J)
-    return _weighted_dls(q, dx, w, lam2, J, dq)
+    return _weighted_solve(method, q, dx, w, params, npos, J, dq, diag)
 
 
 @njit(cache=True)
-def dls_cycle_chain(frames, axes, cartesian, linear, q, dx, w, lam2, x, J, dq):
-    """One fused serial-chain FK + Jacobian + weighted DLS cycle (args as ``chain_fk_jac``)."""
+def ik_cycle_chain(frames, axes, cartesian, linear, method, q, dx, w, params, npos, x, J, dq,
+                   diag):
+    """One fused serial-chain FK + Jacobian + IK solve (robot args as ``chain_fk_jac``)."""
     chain_fk_jac(frames, axes, cartesian, linear, q, x, J)
-    return _weighted_dls(q, dx, w, lam2, J, dq)
+    return _weighted_solve(method, q, dx, w, params, npos, J, dq, diag)
 
 
 def _positive(value, label: str, method: str, allow_zero: bool = False) -> float:
@@ -110,9 +221,11 @@ def _positive(value, label: str, method: str, allow_zero: bool = False) -> float
 
 
 class _JacobianSolver:
-    """Shared plumbing: input checks, row weights, Jacobian evaluation, finite output."""
+    """Shared plumbing: input checks, row weights, one fused numba cycle per step."""
 
     name = ""
+    _method = DLS
+    _diagnostic_names: tuple[str, ...] = ()
 
     def __init__(self, robot, orientation_scale: float | None = None):
         self.robot = robot
@@ -120,35 +233,36 @@ class _JacobianSolver:
             orientation_scale, "orientation_scale", self.name)
         self._w = np.full(robot.m, scale)
         self._w[list(robot.position_rows)] = 1.0
+        self._npos = len(robot.position_rows)
+        self._params = np.zeros(2)
+        self._cycle = ik_cycle_planar if robot.planar else ik_cycle_chain
+        self._args = robot.kernel_args()
+        self._x, self._J = np.empty(robot.m), np.empty((robot.m, robot.n))
+        self._diag = np.zeros(3)
         self.diagnostics: dict[str, float] = {}
 
     def reset(self, q0) -> None:
         """Baselines are memoryless; clears the diagnostics."""
         self.diagnostics = {}
 
-    def _inputs(self, q, dx) -> tuple[np.ndarray, np.ndarray]:
-        q = np.ascontiguousarray(q, dtype=float)
-        dx = np.ascontiguousarray(dx, dtype=float)
-        if q.shape != (self.robot.n,) or dx.shape != (self.robot.m,):
-            raise InputError(f"IK method {self.name!r}: q must have shape ({self.robot.n},) and "
-                             f"dx ({self.robot.m},), got {q.shape} and {dx.shape}")
-        return q, dx
-
     def step(self, q, dx) -> np.ndarray:
         """Joint increment dq (n,) [rad] for the task displacement dx (m,)."""
-        q, dx = self._inputs(q, dx)
-        if not math.isfinite(q.sum() + dx.sum()):  # any NaN/inf (cheaper than np.all)
-            self.diagnostics = {"nonfinite_input": 1.0}
-            return np.zeros(self.robot.n)
-        _, J = self.robot.fk_jacobian(q)
-        dq = self._solve(J * self._w[:, None], dx * self._w)
-        if not math.isfinite(dq.sum()):
-            self.diagnostics["nonfinite_output"] = 1.0
-            return np.zeros(self.robot.n)
+        q = np.ascontiguousarray(q, dtype=float)
+        dx = np.ascontiguousarray(dx, dtype=float)
+        n = self.robot.n
+        if q.shape != (n,) or dx.shape != (self.robot.m,):
+            raise InputError(f"IK method {self.name!r}: q must have shape ({n},) and "
+                             f"dx ({self.robot.m},), got {q.shape} and {dx.shape}")
+        dq = np.empty(n)
+        code = self._cycle(*self._args, self._method, q, dx, self._w, self._params, self._npos,
+                           self._x, self._J, dq, self._diag)
+        if code != OK:
+            flag = "nonfinite_input" if code == BAD_INPUT else "nonfinite_output"
+            self.diagnostics = {flag: 1.0}
+            return np.zeros(n)
+        values = self._diag.tolist()
+        self.diagnostics = {k: values[i] for i, k in enumerate(self._diagnostic_names)}
         return dq
-
-    def _solve(self, J: np.ndarray, e: np.ndarray) -> np.ndarray:
-        raise NotImplementedError
 
 
 class PseudoInverse(_JacobianSolver):
@@ -156,47 +270,28 @@ class PseudoInverse(_JacobianSolver):
     ``rcond·σ_max`` are dropped, which keeps dq finite but large near singularities."""
 
     name = "pinv"
+    _method = PINV
+    _diagnostic_names = ("sigma_min", "condition")
 
     def __init__(self, robot, rcond: float = 1e-6, orientation_scale: float | None = None):
         super().__init__(robot, orientation_scale)
         self.rcond = _positive(rcond, "rcond", self.name)
-
-    def _solve(self, J, e):
-        U, s, Vt = np.linalg.svd(J, full_matrices=False)
-        keep = s > self.rcond * max(s[0], 1e-300)
-        inv = np.where(keep, 1.0 / np.where(keep, s, 1.0), 0.0)
-        self.diagnostics = {"sigma_min": float(s[-1]), "condition": _condition(s)}
-        return Vt.T @ (inv * (U.T @ e))
+        self._params[0] = self.rcond
 
 
 class DampedLeastSquares(_JacobianSolver):
     """dq = Jᵀ (J Jᵀ + λ² I)⁻¹ dx with a fixed damping λ [in] (default 0.02·l_max)."""
 
     name = "dls"
+    _method = DLS
+    _diagnostic_names = ("damping",)
 
     def __init__(self, robot, damping: float | None = None,
                  orientation_scale: float | None = None):
         super().__init__(robot, orientation_scale)
         lam = 0.02 * robot.l_max if damping is None else damping
         self.damping = _positive(lam, "damping", self.name, allow_zero=True)
-
-        self._cycle = dls_cycle_planar if robot.planar else dls_cycle_chain
-        self._args = robot.kernel_args()
-        self._x, self._J = np.empty(robot.m), np.empty((robot.m, robot.n))
-        self.diagnostics = {"damping": self.damping}
-
-    def step(self, q, dx) -> np.ndarray:
-        """Joint increment dq (n,) [rad]: one fused numba FK + Jacobian + DLS cycle."""
-        q, dx = self._inputs(q, dx)
-        dq = np.empty(self.robot.n)
-        code = self._cycle(*self._args, q, dx, self._w, self.damping**2, self._x, self._J, dq)
-        if code != OK:
-            flag = "nonfinite_input" if code == BAD_INPUT else "nonfinite_output"
-            self.diagnostics = {"damping": self.damping, flag: 1.0}
-            return np.zeros(self.robot.n)
-        if len(self.diagnostics) != 1:
-            self.diagnostics = {"damping": self.damping}
-        return dq
+        self._params[0] = self.damping
 
 
 class AdaptiveDampedLeastSquares(_JacobianSolver):
@@ -205,6 +300,8 @@ class AdaptiveDampedLeastSquares(_JacobianSolver):
     (defaults 0.1·l_max each)."""
 
     name = "dls-adaptive"
+    _method = ADAPTIVE
+    _diagnostic_names = ("damping", "sigma_min", "condition")
 
     def __init__(self, robot, epsilon: float | None = None, max_damping: float | None = None,
                  orientation_scale: float | None = None):
@@ -213,17 +310,7 @@ class AdaptiveDampedLeastSquares(_JacobianSolver):
                                  "epsilon", self.name)
         self.max_damping = _positive(0.1 * robot.l_max if max_damping is None else max_damping,
                                      "max_damping", self.name)
-
-    def _solve(self, J, e):
-        U, s, Vt = np.linalg.svd(J, full_matrices=False)
-        smin = float(s[-1])
-        ratio = min(smin / self.epsilon, 1.0)
-        lam2 = (1.0 - ratio**2) * self.max_damping**2
-        keep = s > 1e-12 * max(s[0], 1e-300)
-        factors = np.where(keep, s / np.where(keep, s**2 + lam2, 1.0), 0.0)
-        self.diagnostics = {"damping": math.sqrt(lam2), "sigma_min": smin,
-                            "condition": _condition(s)}
-        return Vt.T @ (factors * (U.T @ e))
+        self._params[:] = (self.epsilon, self.max_damping)
 
 
 class SelectivelyDampedLeastSquares(_JacobianSolver):
@@ -234,30 +321,14 @@ class SelectivelyDampedLeastSquares(_JacobianSolver):
     """
 
     name = "sdls"
+    _method = SDLS
+    _diagnostic_names = ("sigma_min", "condition")
 
     def __init__(self, robot, max_angle: float = math.pi / 4,
                  orientation_scale: float | None = None):
         super().__init__(robot, orientation_scale)
         self.max_angle = _positive(max_angle, "max_angle", self.name)
-        pos = list(robot.position_rows)
-        ori = [i for i in range(robot.m) if i not in pos]
-        self._blocks = [b for b in (pos, ori) if b]
-
-    def _solve(self, J, e):
-        U, s, Vt = np.linalg.svd(J, full_matrices=False)
-        rho = sum(np.linalg.norm(J[b], axis=0) for b in self._blocks)  # (n,) per-joint reach
-        dq = np.zeros(J.shape[1])
-        tol = 1e-9 * max(s[0], 1e-300)
-        for i, sigma in enumerate(s):
-            if sigma <= tol:
-                continue
-            u, v = U[:, i], Vt[i]
-            N = sum(np.linalg.norm(u[b]) for b in self._blocks)
-            M = np.abs(v) @ rho / sigma
-            gamma = min(1.0, N / M) * self.max_angle if M > 0 else self.max_angle
-            dq += _clamp_max_abs((u @ e) / sigma * v, gamma)
-        self.diagnostics = {"sigma_min": float(s[-1]), "condition": _condition(s)}
-        return _clamp_max_abs(dq, self.max_angle)
+        self._params[0] = self.max_angle
 
 
 class JacobianTranspose(_JacobianSolver):
@@ -265,29 +336,11 @@ class JacobianTranspose(_JacobianSolver):
     error (Buss 2004), or a fixed ``gain`` [rad/in²] when given."""
 
     name = "transpose"
+    _method = TRANSPOSE
+    _diagnostic_names = ("gain",)
 
     def __init__(self, robot, gain: float | None = None,
                  orientation_scale: float | None = None):
         super().__init__(robot, orientation_scale)
         self.gain = None if gain is None else _positive(gain, "gain", self.name)
-
-    def _solve(self, J, e):
-        g = J.T @ e
-        if self.gain is not None:
-            a = self.gain
-        else:
-            Jg = J @ g
-            den = Jg @ Jg
-            a = (e @ Jg) / den if den > 1e-300 else 0.0
-        self.diagnostics = {"gain": float(a)}
-        return a * g
-
-
-def _clamp_max_abs(w: np.ndarray, limit: float) -> np.ndarray:
-    """Scale w so that its largest absolute entry is at most ``limit``."""
-    peak = np.max(np.abs(w)) if w.size else 0.0
-    return w * (limit / peak) if peak > limit else w
-
-
-def _condition(s: np.ndarray) -> float:
-    return float(s[0] / s[-1]) if s[-1] > 0 else math.inf
+        self._params[0] = -1.0 if self.gain is None else self.gain
