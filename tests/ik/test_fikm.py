@@ -199,3 +199,38 @@ def test_reconstruction_sanity_table_regression(planar2):
         m = simulate(planar2, FIKM(planar2), traj, q0, rate=rate).metrics()
         assert m["max_error"] == pytest.approx(max_e, abs=0.01)
         assert m["integral_error"] == pytest.approx(int_e, abs=0.01)
+
+
+def test_ramp_oscillation_input_blends_off_and_on():
+    ctl = amplification_controller(ramp=True)
+    assert ctl.evaluate({"error": 0.001, "oscillation": 4})["rho"] == pytest.approx(0.55)
+    assert ctl.evaluate({"error": 0.001, "oscillation": 3})["rho"] == pytest.approx(1.0)
+    assert ctl.evaluate({"error": 0.001, "oscillation": 5})["rho"] == pytest.approx(0.1)
+
+
+def test_filter_order_and_rho_filter_options(planar2):
+    q, dx = np.array([-2.0, 2.2]), np.array([0.3, 0.2])
+    amp_first, filt_first = FIKM(planar2), FIKM(planar2, filter_first=True)
+    # first step: ρ̄ = 1, so both orders give c·dx
+    np.testing.assert_allclose(amp_first.step(q, dx), filt_first.step(q, dx))
+    np.testing.assert_allclose(amp_first.applied_dx, 0.4 * dx)
+    raw = FIKM(planar2, scheme=1, rho_filter=False)
+    raw.step(q, dx)
+    q1 = q + np.array([0.02, -0.01])  # a large miss: error ≈ 0.9 in (B region)
+    raw.step(q1, dx)
+    d = raw.diagnostics
+    assert d["rho_filtered"] == d["rho"] and d["rho"] < 2.6
+    smooth = FIKM(planar2, scheme=1)
+    smooth.step(q, dx)
+    smooth.step(q1, dx)
+    s = smooth.diagnostics
+    assert s["rho_filtered"] == pytest.approx(0.4 * s["rho"] + 0.6 * 1.0)
+
+
+def test_closed_loop_servo_reaches_the_target_with_every_scheme(planar2):
+    target = np.array([30.0, 30.0])
+    for scheme in (0, 2, 3):
+        solver, q = FIKM(planar2, scheme=scheme), np.array([-2.0, 2.2])
+        for _ in range(400):
+            q = q + solver.step(q, target - planar2.fk(q))
+        assert np.linalg.norm(target - planar2.fk(q)) < 1e-6
