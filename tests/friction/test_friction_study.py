@@ -1,0 +1,63 @@
+"""The study's stored report data, its comparison tables and claim verdicts."""
+
+import copy
+
+import pytest
+
+from fuzzyarm.experiments import friction_study as fs
+from fuzzyarm.friction.experiment import DIRECTIONS
+
+
+def test_report_tables_are_consistent():
+    assert fs.integrity_check() == []
+
+
+def test_a_corrupted_cell_is_detected(monkeypatch):
+    tables = copy.deepcopy(fs.REPORT_TABLES)
+    tables[5.0]["pid"][2] = (0.056, 0.539, 0.293)  # the uncertain 0.046 misread as 0.056
+    monkeypatch.setattr(fs, "REPORT_TABLES", tables)
+    problems = fs.integrity_check()
+    assert any("5-s pid J2" in p for p in problems)
+
+
+def test_stored_ratios_match_the_text():
+    assert fs.REPORT_RATIOS[5.0][("fuzzy-e", "pd")][0] == 0.57  # "about 0.6 %"
+    assert fs.REPORT_TABLES[5.0]["fuzzy-e"][1][2] * (1 + 7.35) == pytest.approx(0.285, abs=2e-3)
+    assert fs.REPORT_TABLES[5.0]["fuzzy-e"][1][2] * (1 + 4.10) == pytest.approx(0.17, abs=5e-3)
+
+
+def synthetic_rows(ss: dict[str, float]) -> list[dict]:
+    """Rows with the given joint-1 steady-state error per controller (both ways, all joints)."""
+    rows = []
+    for c, value in ss.items():
+        for duration in (5.0, 10.0):
+            for joint in (1, 2, 3):
+                for k, d in enumerate(DIRECTIONS):
+                    rows.append({"controller": c, "duration": duration, "joint": joint,
+                                 "direction": d,
+                                 "steady_state_error_deg": value * (1 + 0.5 * k) * joint,
+                                 "dynamic_error": 1.0, "max_error_deg": 0.1, "effort": 1.0,
+                                 "chattering": 0.0, "hunting_amplitude_deg": 0.0,
+                                 "hunting": False})
+    return rows
+
+
+def test_verdicts_follow_the_simulated_numbers():
+    names = ("pd", "pid", "fuzzy-e", "fuzzy-evd", "fuzzy-ev", "fuzzy-ee", "fuzzy-tune")
+    good = synthetic_rows(dict(zip(names, (6.0, 0.7, 0.03, 0.2, 0.3, 0.4, 0.1), strict=True)))
+    sweep = [{**r, "sample": 0} for r in good if r["duration"] == 5.0]
+    verdict = {c["claim"]: c["reproduced"] for c in fs.claims(good, sweep, [])}
+    assert verdict["Joint 1, 5 s: fuzzy error-only < PID < PD (steady-state error)"]
+    bad = synthetic_rows(dict(zip(names, (0.01, 0.7, 0.03, 0.2, 0.3, 0.4, 0.1), strict=True)))
+    verdict = {c["claim"]: c["reproduced"] for c in fs.claims(bad, sweep, ["x"])}
+    assert not verdict["Joint 1, 5 s: fuzzy error-only < PID < PD (steady-state error)"]
+    assert not verdict["Report Tables 2–6 are internally consistent (averages, ratios)"]
+
+
+def test_table_layout_shows_report_values_beside_simulated():
+    rows = synthetic_rows({"pd": 1.0, "pid": 0.5, "fuzzy-e": 0.1})
+    text = fs.format_table(rows, 5.0)
+    assert "(7.283)" in text and "(0.034)" in text
+    assert text.splitlines()[0].startswith("Controller | J1 N1->N2")
+    ratios = fs.format_ratios(rows, 5.0)
+    assert "10.00 % (0.57 %)" in ratios
