@@ -6,8 +6,8 @@ published test vectors and against an independent re-computation.
 
 Each table evaluates the controller on a grid per input: evenly spaced points over the range,
 every breakpoint of every term, the midpoints between breakpoints, and the SPEC's test-vector
-inputs. Columns: the inputs (controller order), then the outputs; values are written with
-``repr`` so they read back exactly.
+inputs (whole numbers 0..10 for the oscillation flag count). Columns: the inputs (controller
+order), then the outputs; values are written with ``repr`` so they read back exactly.
 """
 
 from __future__ import annotations
@@ -32,6 +32,9 @@ SPEC_INPUTS = {
     "amplification": {"error": [0.001, 0.0125, 0.03, 0.1], "oscillation": [0, 4, 5]},
 }
 
+# Inputs that only take whole values: the flag count of the oscillation ring buffer.
+WHOLE_NUMBERS = {("amplification", "oscillation")}
+
 
 def axis(var, n_inputs: int, extra=()) -> np.ndarray:
     """Grid points of one input variable (its unit), ascending, inside the range."""
@@ -48,7 +51,12 @@ def table(stem: str) -> str:
     """The golden CSV text of ``examples/<stem>.fcl``."""
     ctl = load(HERE / f"{stem}.fcl")
     extra = SPEC_INPUTS.get(stem, {})
-    axes = [axis(v, len(ctl.inputs), extra.get(v.name, ())) for v in ctl.inputs]
+    axes = [
+        np.arange(v.range[0], v.range[1] + 1.0)
+        if (stem, v.name) in WHOLE_NUMBERS
+        else axis(v, len(ctl.inputs), extra.get(v.name, ()))
+        for v in ctl.inputs
+    ]
     grid = np.meshgrid(*axes, indexing="ij")
     inputs = {v.name: g.ravel() for v, g in zip(ctl.inputs, grid, strict=True)}
     outputs = ctl.evaluate(inputs)

@@ -166,14 +166,13 @@ def test_fikm_table_from_table8_and_the_singleton_design_rule():
 
 def test_amplification_table_from_table9_at_every_flag_count():
     t = golden("amplification")
-    integer = t["oscillation"] == np.round(t["oscillation"])
-    assert integer.sum() >= 11 * 10
-    e, n = t["error"][integer], t["oscillation"][integer]
+    assert set(t["oscillation"]) == set(range(11))  # a flag count
+    e, n = t["error"], t["oscillation"]
     s, m, b = hats(e, [0.0025, 0.0125, 0.05])
     on = (n >= 4).astype(float)
     off = 1.0 - on
     rho = off * (s * 1.0 + m * 2.6 + b * 0.8) + on * (s * 0.1 + m * 0.4 + b * 0.03)
-    np.testing.assert_allclose(t["rho"][integer], rho, atol=1e-12)
+    np.testing.assert_allclose(t["rho"], rho, atol=1e-12)
 
 
 def test_quickstart_script_runs():
