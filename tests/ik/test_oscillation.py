@@ -73,3 +73,12 @@ def test_non_finite_or_misshapen_steps_are_rejected():
         det.update(np.array([np.nan, 0.0]))
     with pytest.raises(InputError):
         det.update(np.array([0.1]))
+
+
+def test_round_off_sized_steps_count_as_zero():
+    """A Jacobian column that should be zero gives ±1e-50 rad steps: not an oscillation."""
+    det = OscillationDetector(n=2)
+    noise = [[0.01, 1e-52], [0.01, -3e-51], [0.012, 2e-53], [0.011, -1e-50], [0.01, 4e-52]]
+    assert not any(_run(det, noise)) and det.n_flags == 0
+    strict = OscillationDetector(n=2, deadband=0.0)
+    assert _run(strict, noise)[-1] and strict.n_flags == 4

@@ -35,7 +35,7 @@ from fuzzyarm.ik.fikm_flc import (
     default_tables,
     element_tables,
 )
-from fuzzyarm.ik.oscillation import push_sign_flag
+from fuzzyarm.ik.oscillation import DEADBAND, push_sign_flag
 from fuzzyarm.kinematics.kernels import chain_fk_jac, planar_fk_jac
 
 #: SM² α-row priorities (SPEC §6.4): joint 6 takes most of the orientation task.
@@ -50,7 +50,8 @@ class FIKMConfig:
     ``dx_filter`` (EQ 3-33), ``filter_first`` (swap steps 4 and 5 of §4.6.5).
     ``s``: dx partition scale (normalised); ``c_small``/``c_medium``: c centroids.
     ``error_breakpoints``: ρ error partition (normalised); ``rho_singletons``: Table 9 values.
-    ``osc_length``/``osc_threshold``/``osc_ramp``: ring size, detection count, ramp ON/OFF.
+    ``osc_length``/``osc_threshold``/``osc_ramp``: ring size, detection count, ramp ON/OFF;
+    ``osc_deadband`` [rad]: |dθ_j| at or below it counts as zero for the sign comparison.
     ``l_max``: normalisation length (None → the robot's). ``compensate_links``: normalise
     column j by its link length ``link_lengths[j]`` instead of l_max (off, §4.3.1).
     ``dither``: aligned-links fix (§4.7.2): when every |dθ_j| ≤ ``dither_tol`` while
@@ -77,6 +78,7 @@ class FIKMConfig:
     osc_length: int = 10
     osc_threshold: int = 4
     osc_ramp: bool = False
+    osc_deadband: float = DEADBAND
     l_max: float | None = None
     compensate_links: bool = False
     link_lengths: tuple | None = None
@@ -124,7 +126,7 @@ def make_config(scheme: int = 3, **params) -> FIKMConfig:
             and 1 <= cfg.osc_threshold <= cfg.osc_length):
         raise InputError(f"FIKM: need integers 1 <= osc_threshold <= osc_length, got "
                          f"{cfg.osc_threshold!r} and {cfg.osc_length!r}")
-    for name in ("dither_amplitude", "dither_tol"):
+    for name in ("dither_amplitude", "dither_tol", "osc_deadband"):
         value = getattr(cfg, name)
         if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0.0):
             raise InputError(f"FIKM: {name} must be a finite number >= 0, got {value!r}")
@@ -168,7 +170,7 @@ def fikm_cycle(x, J, dx, pos_rows, ori_rows, ori_coef, use_ori_coef, inv_scale, 
                x_prev, dx_prev, app_prev, signs, ring, state, C, dxs, row_sum, dq, diag):
     """One FIKM cycle after the Jacobian (see module docstring); writes ``dq`` and ``diag``.
 
-    ``cfg`` = [l_max, c_dx, c_rho, K, dither_amplitude, dither_tol, threshold];
+    ``cfg`` = [l_max, c_dx, c_rho, K, dither_amplitude, dither_tol, threshold, deadband];
     ``flags`` = [amplification, rho_filter, oscillation_detection, dx_filter, dither,
     filter_first]; ``state`` = [ρ̄, has_previous, ring position]. Non-finite inputs give
     dq = 0 and leave the state untouched (diag "finite" = 0).
@@ -243,7 +245,7 @@ def fikm_cycle(x, J, dx, pos_rows, ori_rows, ori_coef, use_ori_coef, inv_scale, 
                 dq[j] += cfg[4] if j % 2 == 0 else -cfg[4]
             dithered = 1.0
     # 5. oscillation detection (always measured; used for ρ only when switched on)
-    flag, nxt, _ = push_sign_flag(dq, signs, ring, int(state[2]))
+    flag, nxt, _ = push_sign_flag(dq, signs, ring, int(state[2]), cfg[7])
     state[2] = nxt
     for i in range(m):
         x_prev[i] = x[i]
@@ -376,7 +378,7 @@ class FIKM:
         self._ori_coef, use_ori = self._orientation(robot, cfg, K)
         (c_grid, dx_grid, self._dtable), (e_grid, n_grid, self._rtable) = self._tables(cfg)
         params_ = [l_max, cfg.c_dx, cfg.c_rho, K, cfg.dither_amplitude, cfg.dither_tol,
-                   cfg.osc_threshold]
+                   cfg.osc_threshold, cfg.osc_deadband]
         flags = [cfg.amplification, cfg.rho_filter, cfg.oscillation_detection, cfg.dx_filter,
                  cfg.dither, cfg.filter_first, use_ori]
         z = np.zeros

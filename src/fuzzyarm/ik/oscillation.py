@@ -5,7 +5,9 @@ If any joint changed sign a flag 1 is pushed into a ring of ``length`` entries (
 otherwise a 0. An oscillation is detected while at least ``threshold`` (default 4) flags are
 set. A zero dθ_j neither sets a flag nor updates the stored sign of joint j, and the buffer
 starts empty, so an oscillation without sign changes (EQ 3-31: +0.2, +0.4, +0.2, …) is never
-detected.
+detected. Steps with |dθ_j| ≤ ``deadband`` (default 1e-9 rad) count as zero: round-off in a
+Jacobian column that should be zero (e.g. a tool-roll joint's position rows, ~1e-15 in)
+otherwise gives random ±1e-50 rad steps whose sign flips would read as oscillation.
 """
 
 from __future__ import annotations
@@ -15,16 +17,20 @@ from numba import njit
 
 from fuzzyarm.errors import InputError
 
+DEADBAND = 1e-9
+"""Joint steps with |dθ| ≤ DEADBAND [rad] count as zero for the sign comparison."""
+
 
 @njit(cache=True)
-def push_sign_flag(dq, signs, ring, pos):
+def push_sign_flag(dq, signs, ring, pos, deadband):
     """Update ``signs`` (n,) and ``ring`` (L,) int64 with the step ``dq`` (n,) [rad].
 
-    ``pos`` is the ring write index; returns ``(flag, next_pos, n_flags)``.
+    ``pos`` is the ring write index, ``deadband`` [rad] the zero band; returns
+    ``(flag, next_pos, n_flags)``.
     """
     flag = 0
     for j in range(dq.shape[0]):
-        s = 1.0 if dq[j] > 0.0 else (-1.0 if dq[j] < 0.0 else 0.0)
+        s = 1.0 if dq[j] > deadband else (-1.0 if dq[j] < -deadband else 0.0)
         if s != 0.0:
             if signs[j] != 0.0 and s != signs[j]:
                 flag = 1
@@ -42,13 +48,15 @@ def push_sign_flag(dq, signs, ring, pos):
 class OscillationDetector:
     """Stateful detector: ``update(dq)`` pushes one cycle's flag and returns ``oscillating``."""
 
-    def __init__(self, n: int, length: int = 10, threshold: int = 4):
-        if n < 1 or length < 1 or not 1 <= threshold <= length:
+    def __init__(self, n: int, length: int = 10, threshold: int = 4, deadband: float = DEADBAND):
+        if n < 1 or length < 1 or not 1 <= threshold <= length or not deadband >= 0:
             raise InputError(
-                f"oscillation detector: need n >= 1, length >= 1 and 1 <= threshold <= length, "
-                f"got n={n}, length={length}, threshold={threshold}"
+                f"oscillation detector: need n >= 1, length >= 1, 1 <= threshold <= length and "
+                f"deadband >= 0, got n={n}, length={length}, threshold={threshold}, "
+                f"deadband={deadband}"
             )
         self.n, self.length, self.threshold = int(n), int(length), int(threshold)
+        self.deadband = float(deadband)
         self.reset()
 
     def reset(self) -> None:
@@ -69,5 +77,6 @@ class OscillationDetector:
         dq = np.ascontiguousarray(dq, dtype=float)
         if dq.shape != (self.n,) or not np.all(np.isfinite(dq)):
             raise InputError(f"oscillation detector: dq must be {self.n} finite values")
-        self.flag, self.pos, self.n_flags = push_sign_flag(dq, self.signs, self.ring, self.pos)
+        self.flag, self.pos, self.n_flags = push_sign_flag(dq, self.signs, self.ring, self.pos,
+                                                           self.deadband)
         return self.oscillating
