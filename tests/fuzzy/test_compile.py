@@ -230,7 +230,7 @@ def test_batch_kernels_match_the_scalar_kernels(n):
     x = np.concatenate([rng.uniform(-0.5, grid[-1] + 0.5, 3000), grid, grid[:-1] + 1e-12])
     out = np.empty_like(x)
     interp1_batch(grid, table, x, out)
-    assert np.array_equal(out, [interp1(grid, table, v) for v in x])
+    np.testing.assert_allclose(out, [interp1(grid, table, v) for v in x], rtol=0, atol=1e-12)
     table2 = rng.normal(size=(grid.size, 4))
     g1 = np.array([-1.0, 0.0, 0.5, 2.0])
     y = rng.uniform(-2, 3, x.size)

@@ -33,17 +33,20 @@ def _locate(grid, x):
 
 @njit(cache=True)
 def _buckets(grid):
-    """Index accelerating ``_locate_fast``: the cell containing each of m uniform bucket starts.
+    """Index for ``_cell``: the cell containing the start of each of m uniform buckets.
 
-    Buckets are no wider than the smallest cell (at most 8192 of them), so a lookup needs a
-    multiplication and rarely a step: no unpredictable binary-search branches in batch loops.
+    Buckets are narrower than the smallest cell when possible (``single`` is then True and a
+    bucket holds at most one node, so a lookup is one multiplication and one comparison:
+    no unpredictable binary-search branches in batch loops); at most 8192 buckets.
     """
     n = grid.shape[0]
     span = grid[n - 1] - grid[0]
     gap = span
     for k in range(n - 1):
         gap = min(gap, grid[k + 1] - grid[k])
-    m = min(int(span / gap) + 2, 8192)
+    m = int(span / gap) + 2
+    single = m <= 8192
+    m = min(m, 8192)
     inv = (m - 1) / span
     start = np.empty(m, dtype=np.int64)
     k = 0
@@ -52,23 +55,21 @@ def _buckets(grid):
         while k < n - 2 and grid[k + 1] <= x:
             k += 1
         start[i] = k
-    return start, inv
+    return start, inv, single
 
 
 @njit(cache=True)
-def _locate_fast(grid, start, inv, x):
-    """``_locate`` using the ``_buckets`` index (same result)."""
+def _cell(grid, start, inv, single, x):
+    """Cell index k of x, which must already be clamped to [grid[0], grid[-1]]."""
     n = grid.shape[0]
-    if x <= grid[0]:
-        return 0, 0.0
-    if x >= grid[n - 1]:
-        return n - 2, 1.0
     k = start[min(int((x - grid[0]) * inv), start.shape[0] - 1)]
+    if single:  # branch-free step: random inputs would defeat branch prediction
+        return k + ((grid[k + 1] <= x) & (k < n - 2))
     while k > 0 and grid[k] > x:
         k -= 1
-    while grid[k + 1] <= x:
+    while k < n - 2 and grid[k + 1] <= x:
         k += 1
-    return k, (x - grid[k]) / (grid[k + 1] - grid[k])
+    return k
 
 
 @njit(cache=True)
@@ -98,14 +99,20 @@ def interp2(grid0, grid1, table, x0, x1):
 
 @njit(cache=True)
 def interp1_batch(grid, table, x, out):
-    """``out[k] = interp1(grid, table, x[k])`` for 1-D arrays ``x``, ``out``."""
-    if grid.shape[0] == 1:
+    """``out[k] = interp1(grid, table, x[k])`` (to rounding) for 1-D arrays ``x``, ``out``."""
+    n = grid.shape[0]
+    if n == 1:
         out[:] = table[0]
         return
-    start, inv = _buckets(grid)
+    start, inv, single = _buckets(grid)
+    slope = np.empty(n - 1)
+    for k in range(n - 1):
+        slope[k] = (table[k + 1] - table[k]) / (grid[k + 1] - grid[k])
+    lo, hi = grid[0], grid[n - 1]
     for p in range(x.shape[0]):
-        k, t = _locate_fast(grid, start, inv, x[p])
-        out[p] = table[k] + (table[k + 1] - table[k]) * t
+        v = min(max(x[p], lo), hi)
+        k = _cell(grid, start, inv, single, v)
+        out[p] = table[k] + slope[k] * (v - grid[k])
 
 
 @njit(cache=True)
@@ -115,11 +122,17 @@ def interp2_batch(grid0, grid1, table, x0, x1, out):
         for p in range(x0.shape[0]):
             out[p] = interp2(grid0, grid1, table, x0[p], x1[p])
         return
-    s0, inv0 = _buckets(grid0)
-    s1, inv1 = _buckets(grid1)
+    s0, inv0, one0 = _buckets(grid0)
+    s1, inv1, one1 = _buckets(grid1)
+    lo0, hi0 = grid0[0], grid0[grid0.shape[0] - 1]
+    lo1, hi1 = grid1[0], grid1[grid1.shape[0] - 1]
     for p in range(x0.shape[0]):
-        i, s = _locate_fast(grid0, s0, inv0, x0[p])
-        j, t = _locate_fast(grid1, s1, inv1, x1[p])
+        u = min(max(x0[p], lo0), hi0)
+        v = min(max(x1[p], lo1), hi1)
+        i = _cell(grid0, s0, inv0, one0, u)
+        j = _cell(grid1, s1, inv1, one1, v)
+        s = (u - grid0[i]) / (grid0[i + 1] - grid0[i])
+        t = (v - grid1[j]) / (grid1[j + 1] - grid1[j])
         a = table[i, j] + (table[i, j + 1] - table[i, j]) * t
         b = table[i + 1, j] + (table[i + 1, j + 1] - table[i + 1, j]) * t
         out[p] = a + (b - a) * s

@@ -1,0 +1,515 @@
+"""FLC speed against peer libraries and a hand-written numba kernel, in one process.
+
+Two of the report's controllers are built in every library from the same parameters:
+the joint-1 error-only friction FLC (SPEC §3.3.1: 1 input, 7 rules) and the FIKM element
+mapping (SPEC §4.3: 2 inputs, 45 rules), both product AND + singleton weighted average.
+For each it prints the single-call latency and the throughput on 100,000 inputs, the ratios
+of fuzzyarm to each peer, and the largest output difference to fuzzyarm (exactness).
+
+pyfuzzylite 8 needs NumPy < 2, so the peers live in their own environment::
+
+    bash benchmarks/setup_peers.sh && bench-env/bin/python benchmarks/flc_peers.py
+
+A peer that is not importable is skipped. ``--quick`` uses fewer repetitions.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+import warnings
+from collections.abc import Callable
+
+import numpy as np
+from numba import njit
+
+from fuzzyarm.fuzzy import (
+    Controller,
+    InputVariable,
+    LeftShoulder,
+    OutputVariable,
+    RightShoulder,
+    RuleBlock,
+    Singleton,
+    Term,
+    Triangle,
+    rule_table,
+)
+
+# ------------------------------------------------------------------ the two controllers
+
+SEVEN = ("NB", "NM", "NS", "ZE", "PS", "PM", "PB")
+JOINT1 = {
+    "inputs": {
+        "e": ((-0.0873, 0.0873), (-0.0873, -0.0175, -0.0025, 0.0, 0.0026, 0.0175, 0.0873), SEVEN)
+    },
+    "output": (
+        "u",
+        (-1.0, 1.0),
+        dict(zip(SEVEN, (-1.0, -0.667, -0.333, 0.0, 0.333, 0.667, 1.0), strict=True)),
+    ),
+    "table": SEVEN,
+}
+_D = [0.005 * 2**k for k in range(4)]
+_MAG = {
+    "VS": _D[0] / 0.8,
+    "S": (_D[1] / 0.8 + _D[0] / 0.3) / 2,
+    "M": (_D[2] / 0.8 + _D[1] / 0.3) / 2,
+    "B": (_D[3] / 0.8 + _D[2] / 0.3) / 2,
+    "VB": _D[3] / 0.3,
+}
+FIKM = {
+    "inputs": {
+        "c": ((-1.0, 1.0), (-0.8, -0.3, 0.0, 0.3, 0.8), ("NM", "NS", "ZE", "PS", "PM")),
+        "dx": (
+            (-0.1, 0.1),
+            (-_D[3], -_D[2], -_D[1], -_D[0], 0.0, _D[0], _D[1], _D[2], _D[3]),
+            ("NB", "NM", "NS", "NVS", "ZE", "PVS", "PS", "PM", "PB"),
+        ),
+    },
+    "output": (
+        "dtheta",
+        (-0.2, 0.2),
+        {"ZE": 0.0, **{p + k: s * v for k, v in _MAG.items() for p, s in (("P", 1), ("N", -1))}},
+    ),
+    "table": (
+        ("PB", "PM", "PS", "PVS", "ZE", "NVS", "NS", "NM", "NB"),
+        ("PVB", "PB", "PM", "PS", "ZE", "NS", "NM", "NB", "NVB"),
+        ("ZE",) * 9,
+        ("NVB", "NB", "NM", "NS", "ZE", "PS", "PM", "PB", "PVB"),
+        ("NB", "NM", "NS", "NVS", "ZE", "PVS", "PS", "PM", "PB"),
+    ),
+}
+
+
+def rules_of(spec) -> list[tuple[tuple[tuple[str, str], ...], str]]:
+    """[(((var, term), ...), output term)] from a spec's rule table."""
+    names = list(spec["inputs"])
+    rows = spec["inputs"][names[0]][2]
+    if len(names) == 1:
+        return [(((names[0], r),), o) for r, o in zip(rows, spec["table"], strict=True)]
+    cols = spec["inputs"][names[1]][2]
+    return [
+        (((names[0], r), (names[1], c)), o)
+        for r, line in zip(rows, spec["table"], strict=True)
+        for c, o in zip(cols, line, strict=True)
+    ]
+
+
+def build_fuzzyarm(spec) -> Controller:
+    ins = []
+    for name, (rng, pk, labels) in spec["inputs"].items():
+        terms = [Term(labels[0], LeftShoulder(pk[0], pk[1]))]
+        terms += [
+            Term(labels[i], Triangle(pk[i - 1], pk[i], pk[i + 1])) for i in range(1, len(pk) - 1)
+        ]
+        terms.append(Term(labels[-1], RightShoulder(pk[-2], pk[-1])))
+        ins.append(InputVariable(name, rng, terms))
+    oname, orange, values = spec["output"]
+    out = OutputVariable(oname, orange, [Term(k, Singleton(v)) for k, v in values.items()])
+    names = list(spec["inputs"])
+    if len(names) == 1:
+        rules = rule_table(names[0], None, oname, spec["inputs"][names[0]][2], None, spec["table"])
+    else:
+        rules = rule_table(
+            names[0],
+            names[1],
+            oname,
+            spec["inputs"][names[0]][2],
+            spec["inputs"][names[1]][2],
+            spec["table"],
+        )
+    return Controller("bench", ins, [out], [RuleBlock("rules", rules)])
+
+
+# ------------------------------------------------------------------ peers
+
+
+def build_fuzzylite(spec):
+    import fuzzylite as fl
+
+    ins = []
+    for name, ((lo, hi), pk, labels) in spec["inputs"].items():
+        terms = [fl.Ramp(labels[0], pk[1], pk[0])]
+        terms += [
+            fl.Triangle(labels[i], pk[i - 1], pk[i], pk[i + 1]) for i in range(1, len(pk) - 1)
+        ]
+        terms.append(fl.Ramp(labels[-1], pk[-2], pk[-1]))
+        ins.append(
+            fl.InputVariable(name=name, minimum=lo, maximum=hi, lock_range=True, terms=terms)
+        )
+    oname, (lo, hi), values = spec["output"]
+    out = fl.OutputVariable(
+        name=oname,
+        minimum=lo,
+        maximum=hi,
+        default_value=0.0,
+        defuzzifier=fl.WeightedAverage(),
+        aggregation=None,
+        terms=[fl.Constant(k, v) for k, v in values.items()],
+    )
+    engine = fl.Engine(name="bench", input_variables=ins, output_variables=[out])
+    rules = [
+        fl.Rule.create(
+            "if " + " and ".join(f"{v} is {t}" for v, t in ante) + f" then {oname} is {o}", engine
+        )
+        for ante, o in rules_of(spec)
+    ]
+    engine.rule_blocks = [
+        fl.RuleBlock(
+            name="rules",
+            conjunction=fl.AlgebraicProduct(),
+            implication=fl.AlgebraicProduct(),
+            activation=fl.General(),
+            rules=rules,
+        )
+    ]
+    names = list(spec["inputs"])
+    in_vars = [engine.input_variable(n) for n in names]
+    out_var = engine.output_variable(oname)
+
+    def call(*xs):
+        for var, x in zip(in_vars, xs, strict=True):
+            var.value = x
+        engine.process()
+        return out_var.value
+
+    return call, call  # the same API takes scalars and NumPy arrays (vectorized)
+
+
+def build_simpful(spec):
+    import simpful as sf
+
+    system = sf.FuzzySystem(show_banner=False, operators=["AND_PRODUCT"], verbose=False)
+    for name, ((lo, hi), pk, labels) in spec["inputs"].items():
+        sets = [sf.FuzzySet(points=[[pk[0], 1.0], [pk[1], 0.0]], term=labels[0])]
+        sets += [
+            sf.FuzzySet(points=[[pk[i - 1], 0.0], [pk[i], 1.0], [pk[i + 1], 0.0]], term=labels[i])
+            for i in range(1, len(pk) - 1)
+        ]
+        sets.append(sf.FuzzySet(points=[[pk[-2], 0.0], [pk[-1], 1.0]], term=labels[-1]))
+        system.add_linguistic_variable(
+            name, sf.LinguisticVariable(sets, universe_of_discourse=[lo, hi])
+        )
+    oname, _, values = spec["output"]
+    for k, v in values.items():
+        system.set_crisp_output_value(f"o_{k}", v)
+    system.add_rules(
+        [
+            "IF " + " AND ".join(f"({v} IS {t})" for v, t in ante) + f" THEN ({oname} IS o_{o})"
+            for ante, o in rules_of(spec)
+        ]
+    )
+    names = list(spec["inputs"])
+
+    def call(*xs):
+        for n, x in zip(names, xs, strict=True):
+            system.set_variable(n, float(x), verbose=False)
+        return system.Sugeno_inference([oname], verbose=False)[oname]
+
+    return call, None
+
+
+def build_skfuzzy(spec):
+    """Closest encoding: scikit-fuzzy has no singleton consequents, so each singleton becomes a
+    narrow triangle (half-width 0.1 % of the range) and the output the centroid."""
+    import skfuzzy as fuzz
+    from skfuzzy import control as ctrl
+
+    ants = {}
+    for name, ((lo, hi), pk, labels) in spec["inputs"].items():
+        uni = np.unique(np.concatenate([np.linspace(lo, hi, 2001), pk]))
+        a = ctrl.Antecedent(uni, name)
+        a[labels[0]] = fuzz.trapmf(uni, [lo, lo, pk[0], pk[1]])
+        for i in range(1, len(pk) - 1):
+            a[labels[i]] = fuzz.trimf(uni, [pk[i - 1], pk[i], pk[i + 1]])
+        a[labels[-1]] = fuzz.trapmf(uni, [pk[-2], pk[-1], hi, hi])
+        ants[name] = a
+    oname, (lo, hi), values = spec["output"]
+    uni = np.linspace(lo, hi, 4001)
+    cons = ctrl.Consequent(uni, oname)
+    w = 1e-3 * (hi - lo)
+    for k, v in values.items():
+        cons[k] = fuzz.trimf(uni, [v - w, v, v + w])
+    rules = []
+    for ante, o in rules_of(spec):
+        expr = ants[ante[0][0]][ante[0][1]]
+        for v, t in ante[1:]:
+            expr = expr & ants[v][t]
+        rules.append(ctrl.Rule(expr, cons[o], and_func=np.multiply))
+    sim = ctrl.ControlSystemSimulation(ctrl.ControlSystem(rules), cache=False)
+    names = list(spec["inputs"])
+
+    def call(*xs):
+        for n, x in zip(names, xs, strict=True):
+            sim.input[n] = float(x)
+        sim.compute()
+        return sim.output[oname]
+
+    return call, None
+
+
+PEERS = {"pyfuzzylite": build_fuzzylite, "simpful": build_simpful, "scikit-fuzzy": build_skfuzzy}
+EXACT = {"pyfuzzylite", "simpful"}  # can express singleton weighted average exactly
+
+
+# ------------------------------------------------------------------ hand-written numba kernels
+
+
+@njit(cache=True)
+def _partition_degrees(peaks, x, out):
+    """Degrees of a shoulder–triangles–shoulder partition with the given peaks at x."""
+    n = peaks.shape[0]
+    for k in range(n):
+        out[k] = 0.0
+    if x <= peaks[0]:
+        out[0] = 1.0
+        return
+    if x >= peaks[n - 1]:
+        out[n - 1] = 1.0
+        return
+    for k in range(n - 1):
+        if x < peaks[k + 1]:
+            t = (x - peaks[k]) / (peaks[k + 1] - peaks[k])
+            out[k] = 1.0 - t
+            out[k + 1] = t
+            return
+
+
+@njit(cache=True)
+def hand_1d(peaks, values, x):
+    """Joint-1 FLC written by hand: fuzzify, product rules, weighted average (x clamped)."""
+    mu = np.empty(peaks.shape[0])
+    _partition_degrees(peaks, x, mu)
+    num = 0.0
+    den = 0.0
+    for k in range(mu.shape[0]):
+        num += mu[k] * values[k]
+        den += mu[k]
+    return num / den if den > 0 else 0.0
+
+
+@njit(cache=True)
+def hand_2d(peaks0, peaks1, values, x0, x1):
+    """FIKM FLC written by hand: values[i, j] is the singleton of rule (row i, column j)."""
+    m0 = np.empty(peaks0.shape[0])
+    m1 = np.empty(peaks1.shape[0])
+    _partition_degrees(peaks0, x0, m0)
+    _partition_degrees(peaks1, x1, m1)
+    num = 0.0
+    den = 0.0
+    for i in range(m0.shape[0]):
+        if m0[i] == 0.0:
+            continue
+        for j in range(m1.shape[0]):
+            a = m0[i] * m1[j]
+            num += a * values[i, j]
+            den += a
+    return num / den if den > 0 else 0.0
+
+
+@njit(cache=True)
+def hand_1d_batch(peaks, values, xs, out):
+    for p in range(xs.shape[0]):
+        out[p] = hand_1d(peaks, values, xs[p])
+
+
+@njit(cache=True)
+def hand_2d_batch(peaks0, peaks1, values, x0, x1, out):
+    for p in range(x0.shape[0]):
+        out[p] = hand_2d(peaks0, peaks1, values, x0[p], x1[p])
+
+
+def build_hand(spec):
+    """(single, batch) calls of the hand-written kernel; inputs beyond the outer peaks
+    saturate exactly as clamping to the range does."""
+    names = list(spec["inputs"])
+    peaks = [np.array(spec["inputs"][n][1]) for n in names]
+    _, _, values = spec["output"]
+    if len(names) == 1:
+        vals = np.array([values[o] for o in spec["table"]])
+
+        def single(x):
+            return hand_1d(peaks[0], vals, x)
+
+        def batch(x):
+            out = np.empty(len(x))
+            hand_1d_batch(peaks[0], vals, x, out)
+            return out
+    else:
+        vals = np.array([[values[o] for o in row] for row in spec["table"]])
+
+        def single(x0, x1):
+            return hand_2d(peaks[0], peaks[1], vals, x0, x1)
+
+        def batch(x0, x1):
+            out = np.empty(len(x0))
+            hand_2d_batch(peaks[0], peaks[1], vals, x0, x1, out)
+            return out
+
+    return single, batch
+
+
+# ------------------------------------------------------------------ timing
+
+
+def per_call(fn: Callable, args: list[tuple], budget: float) -> float:
+    """Median over 5 rounds of the mean time per call (seconds), cycling through ``args``."""
+    fn(*args[0])
+    start = time.perf_counter()
+    n = 0
+    while time.perf_counter() - start < budget / 10 or n < 3:
+        fn(*args[n % len(args)])
+        n += 1
+    rounds = []
+    for _ in range(5):
+        t0 = time.perf_counter()
+        for k in range(n):
+            fn(*args[k % len(args)])
+        rounds.append((time.perf_counter() - t0) / n)
+    return float(np.median(rounds))
+
+
+def per_batch(fn: Callable, cols: list[np.ndarray], repeats: int) -> float:
+    fn(*cols)
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn(*cols)
+        times.append(time.perf_counter() - t0)
+    return float(np.min(times))
+
+
+def fmt_time(seconds: float) -> str:
+    if seconds < 1e-3:
+        return f"{seconds * 1e6:9.2f} µs"
+    if seconds < 1:
+        return f"{seconds * 1e3:9.2f} ms"
+    return f"{seconds:9.2f} s "
+
+
+def run(name: str, spec, n_batch: int, quick: bool) -> dict:
+    rng = np.random.default_rng(0)
+    names = list(spec["inputs"])
+    cols = [rng.uniform(*spec["inputs"][n][0], n_batch) for n in names]
+    singles = [tuple(float(c[k]) for c in cols) for k in range(1000)]
+    ctl = build_fuzzyarm(spec)
+    comp = ctl.compile()
+    budget = 0.3 if quick else 1.0
+    oname = spec["output"][0]
+    ref = ctl.evaluate(dict(zip(names, cols, strict=True)))[oname]
+
+    rows = []  # (label, single s, batch s per input, max |diff|, batch note)
+    dicts = [(dict(zip(names, x, strict=True)),) for x in singles]
+    ours_single = per_call(comp.evaluate, dicts, budget)
+    ours_batch = (
+        per_batch(
+            lambda *c: comp.evaluate(dict(zip(names, c, strict=True))), cols, 3 if quick else 7
+        )
+        / n_batch
+    )
+    diff = float(np.max(np.abs(comp.evaluate(dict(zip(names, cols, strict=True)))[oname] - ref)))
+    rows.append((f"fuzzyarm compiled ({comp.kind})", ours_single, ours_batch, diff, "vectorized"))
+    rows.append(
+        ("fuzzyarm compiled, positional", per_call(comp, singles, budget), ours_batch, diff, "")
+    )
+    interp_single = per_call(ctl.evaluate, dicts, budget)
+    interp_batch = (
+        per_batch(lambda *c: ctl.evaluate(dict(zip(names, c, strict=True))), cols, 3) / n_batch
+    )
+    rows.append(("fuzzyarm interpreter", interp_single, interp_batch, 0.0, "vectorized"))
+
+    hand_single, hand_batch = build_hand(spec)
+    hb = per_batch(hand_batch, cols, 3 if quick else 7) / n_batch
+    rows.append(
+        (
+            "hand-written numba kernel",
+            per_call(hand_single, singles, budget),
+            hb,
+            float(np.max(np.abs(hand_batch(*cols) - ref))),
+            "compiled loop",
+        )
+    )
+
+    peers = {}
+    for peer, builder in PEERS.items():
+        try:
+            single, vector = builder(spec)
+        except ImportError as exc:
+            print(f"  (skipping {peer}: {exc})")
+            continue
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            slow = peer == "scikit-fuzzy"
+            s = per_call(single, singles[: 50 if slow else 1000], budget * (2 if slow else 1))
+            if vector is not None:
+                b = per_batch(vector, cols, 3) / n_batch
+                got = np.asarray(vector(*cols), dtype=float)
+                note = "vectorized"
+            else:
+                m = 100 if slow else 300
+                got = np.array([single(*singles[k]) for k in range(min(m, len(singles)))])
+                t0 = time.perf_counter()
+                for k in range(m):
+                    single(*singles[k % len(singles)])
+                b = (time.perf_counter() - t0) / m
+                note = f"loop (timed on {m})"
+            diff = float(np.max(np.abs(got - ref[: len(got)])))
+        peers[peer] = (s, b)
+        rows.append((peer, s, b, diff, note))
+
+    print(f"\n== {name}: {len(names)} input(s), {len(rules_of(spec))} rules; batch of {n_batch:,}")
+    print(
+        f"  {'evaluator':34s} {'single call':>12s} {'batch / input':>14s} "
+        f"{'batch total':>12s} {'max |Δu|':>9s}  batch path"
+    )
+    for label, s, b, d, note in rows:
+        print(
+            f"  {label:34s} {fmt_time(s):>12s} {fmt_time(b):>14s} {fmt_time(b * n_batch):>12s} "
+            f"{d:9.1e}  {note}"
+        )
+    exact = {p: v for p, v in peers.items() if p in EXACT}
+    ratios = {"controller": name}
+    print("  ratios (how many times faster fuzzyarm compiled is):")
+    if exact:
+        fastest = min(exact, key=lambda p: exact[p][0])
+        ratios["single_vs_fastest_exact_peer"] = exact[fastest][0] / ours_single
+        print(
+            f"    single call vs fastest exact peer ({fastest}): "
+            f"{ratios['single_vs_fastest_exact_peer']:8.1f}×   (target ≥ 30)"
+        )
+    for peer, (s, b) in peers.items():
+        print(f"    vs {peer:13s}: single {s / ours_single:9.1f}×   batch {b / ours_batch:9.1f}×")
+    if "pyfuzzylite" in peers:
+        ratios["batch_vs_pyfuzzylite"] = peers["pyfuzzylite"][1] / ours_batch
+        print(
+            f"    batch vs pyfuzzylite vectorized: {ratios['batch_vs_pyfuzzylite']:8.1f}×   "
+            "(target ≥ 10)"
+        )
+    ratios["batch_time_over_hand_kernel"] = ours_batch / hb
+    print(
+        f"    batch time / hand-written kernel's: {ratios['batch_time_over_hand_kernel']:6.2f}"
+        "    (target ≤ 2)"
+    )
+    print(f"    interpreter single call vs compiled: {interp_single / ours_single:6.1f}× slower")
+    return ratios
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="fewer repetitions")
+    parser.add_argument("--batch", type=int, default=100_000, help="batch size (inputs)")
+    args = parser.parse_args(argv)
+    import numba
+
+    print(f"numpy {np.__version__}, numba {numba.__version__}")
+    for name, spec in (
+        ("joint-1 error-only FLC (SPEC §3.3.1)", JOINT1),
+        ("FIKM element mapping (SPEC §4.3)", FIKM),
+    ):
+        run(name, spec, args.batch, args.quick)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
