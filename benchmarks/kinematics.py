@@ -17,6 +17,7 @@ import math
 import timeit
 
 import numpy as np
+from numba import njit
 
 from fuzzyarm.ik import make_solver
 from fuzzyarm.ik.baselines import DLS, ik_cycle_chain
@@ -38,6 +39,14 @@ def per_call_us(fn, number: int, repeat: int = 5) -> float:
     """Best-of-``repeat`` time of one call of ``fn`` [µs]."""
     fn()
     return min(timeit.repeat(fn, number=number, repeat=repeat)) / number * 1e6
+
+
+@njit(cache=True)
+def repeat_cycle(frames, axes, cartesian, linear, q, dx, w, params, npos, x, J, dq, diag, count):
+    """``count`` fused DLS cycles inside numba: the cost without Python's call overhead."""
+    for _ in range(count):
+        ik_cycle_chain(frames, axes, cartesian, linear, DLS, q, dx, w, params, npos, x, J, dq,
+                       diag)
 
 
 def numpy_dh_fk_jac(dh: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -145,6 +154,8 @@ def bench_robot(name: str, robot: Robot, number: int) -> dict:
         times[label] = per_call_us(lambda fn=fn: fn(q), number // 10)
     times["fused numba FK+J+DLS cycle"] = per_call_us(
         lambda: ik_cycle_chain(*args, DLS, q, dx, w, params, npos, x, J, dq, diag), number)
+    times["fused FK+J+DLS, looped inside numba"] = per_call_us(
+        lambda: repeat_cycle(*args, q, dx, w, params, npos, x, J, dq, diag, 1000), 5) / 1000
     times["DampedLeastSquares.step (Python API)"] = per_call_us(lambda: solver.step(q, dx),
                                                                 number)
     times["textbook NumPy FK+J+DLS (np.linalg.solve)"] = per_call_us(
