@@ -8,6 +8,7 @@ import pytest
 from fuzzyarm.errors import InputError
 from fuzzyarm.fuzzy import load
 from fuzzyarm.ik import make_solver
+from fuzzyarm.ik.base import IKSolver
 from fuzzyarm.ik.fikm import FIKM, SCHEMES, make_config
 from fuzzyarm.ik.fikm_flc import (
     TABLE_8,
@@ -105,8 +106,21 @@ def test_amplification_uses_the_reconstructed_last_move_error(planar2):
     solver.step(q1, np.zeros(2))
     diag = solver.diagnostics
     assert diag["error"] == pytest.approx(np.linalg.norm(x_ref_next - planar2.fk(q1)))
-    e_norm = diag["error"] / planar2.l_max  # ≈ 0.0022: below S's knee → ρ = 1
-    assert diag["rho"] == pytest.approx(1.0 if e_norm <= 0.0025 else diag["rho"])
+    expected = amplification_controller().evaluate(
+        {"error": diag["error"] / planar2.l_max, "oscillation": diag["n_flags"]})["rho"]
+    assert diag["rho"] == pytest.approx(expected) and diag["rho_filtered"] == diag["rho"]
+    # a miss of 0.5 in (ẽ = 0.0125) gives the full amplification B = 2.6
+    miss = FIKM(planar2, scheme=1, rho_filter=False)
+    miss.step(q, dx)
+    x_ref = planar2.fk(q) + dx
+    q_miss = q + dq
+    shift = 0.5 - np.linalg.norm(x_ref - planar2.fk(q_miss))
+    J = planar2.jacobian(q_miss)
+    direction = (planar2.fk(q_miss) - x_ref) / np.linalg.norm(planar2.fk(q_miss) - x_ref)
+    q_miss = q_miss + np.linalg.solve(J, shift * direction)
+    miss.step(q_miss, np.zeros(2))
+    assert miss.diagnostics["error"] == pytest.approx(0.5, abs=1e-3)
+    assert miss.diagnostics["rho"] == pytest.approx(2.6, abs=0.01)
 
 
 def test_schemes_switch_the_steps():
@@ -136,6 +150,7 @@ def test_registry_builds_every_scheme_for_every_preset():
             dq = solver.step(robot.q_home, dx)
             assert dq.shape == (robot.n,) and np.all(np.isfinite(dq))
             assert set(solver.diagnostics) >= {"rho", "rho_filtered", "n_flags", "oscillating"}
+            assert isinstance(solver, IKSolver)
 
 
 def test_no_nan_at_singular_poses_and_for_bad_inputs(planar2):
