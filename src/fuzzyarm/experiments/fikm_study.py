@@ -25,7 +25,7 @@ import io
 import itertools
 import json
 import math
-from collections.abc import Callable, Iterable
+from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -610,7 +610,8 @@ def run_all(out_dir, quick: bool = False, progress: bool = True) -> dict:
     return result
 
 
-def _progress(desc: str, total: int) -> Callable:
+def _progress(desc: str, total: int):
+    """A tqdm bar counting simulation runs."""
     from tqdm import tqdm
 
     return tqdm(total=total, desc=desc, unit="run")
