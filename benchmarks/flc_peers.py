@@ -410,9 +410,10 @@ def run(name: str, spec, n_batch: int, quick: bool) -> dict:
     )
     diff = float(np.max(np.abs(comp.evaluate(dict(zip(names, cols, strict=True)))[oname] - ref)))
     rows.append((f"fuzzyarm compiled ({comp.kind})", ours_single, ours_batch, diff, "vectorized"))
-    rows.append(
-        ("fuzzyarm compiled, positional", per_call(comp, singles, budget), ours_batch, diff, "")
-    )
+    positional = per_call(comp, singles, budget)
+    rows.append(("fuzzyarm compiled, positional", positional, ours_batch, diff, ""))
+    kernel_single = per_call(comp.kernel, singles, budget)
+    rows.append(("fuzzyarm compiled .kernel (numba)", kernel_single, ours_batch, diff, ""))
     interp_single = per_call(ctl.evaluate, dicts, budget)
     interp_batch = (
         per_batch(lambda *c: ctl.evaluate(dict(zip(names, c, strict=True))), cols, 3) / n_batch
@@ -421,10 +422,11 @@ def run(name: str, spec, n_batch: int, quick: bool) -> dict:
 
     hand_single, hand_batch = build_hand(spec)
     hb = per_batch(hand_batch, cols, 3 if quick else 7) / n_batch
+    hand_s = per_call(hand_single, singles, budget)
     rows.append(
         (
             "hand-written numba kernel",
-            per_call(hand_single, singles, budget),
+            hand_s,
             hb,
             float(np.max(np.abs(hand_batch(*cols) - ref))),
             "compiled loop",
@@ -486,6 +488,15 @@ def run(name: str, spec, n_batch: int, quick: bool) -> dict:
             f"    batch vs pyfuzzylite vectorized: {ratios['batch_vs_pyfuzzylite']:8.1f}×   "
             "(target ≥ 10)"
         )
+    ratios["single_time_over_hand_kernel"] = {
+        "evaluate": ours_single / hand_s,
+        "positional": positional / hand_s,
+        "kernel": kernel_single / hand_s,
+    }
+    print(
+        "    single-call time / hand-written kernel's (Python → numba call): "
+        + ", ".join(f"{k} {v:.2f}" for k, v in ratios["single_time_over_hand_kernel"].items())
+    )
     ratios["batch_time_over_hand_kernel"] = ours_batch / hb
     print(
         f"    batch time / hand-written kernel's: {ratios['batch_time_over_hand_kernel']:6.2f}"
