@@ -2,6 +2,7 @@
 
 import json
 import math
+import sys
 
 import numpy as np
 import pytest
@@ -77,3 +78,22 @@ def test_urdf_chain_matches_planar2(tmp_path):
     np.testing.assert_allclose(robot.fk(q)[:2], preset("planar2").fk(q), atol=1e-9)
     np.testing.assert_allclose(robot.fk_jacobian(q)[1][:2], preset("planar2").jacobian(q),
                                atol=1e-9)
+
+
+def test_urdf_without_yourdfpy_says_how_to_install(tmp_path, monkeypatch):
+    path = tmp_path / "two.urdf"
+    path.write_text(URDF)
+    monkeypatch.setitem(sys.modules, "yourdfpy", None)  # import now raises ImportError
+    with pytest.raises(InputError, match=r"fuzzyarm\[urdf\]"):
+        load_robot(path)
+
+
+def test_urdf_with_prismatic_joint_is_refused(tmp_path):
+    pytest.importorskip("yourdfpy")
+    path = tmp_path / "slide.urdf"
+    path.write_text(URDF.replace('type="continuous"', 'type="prismatic"').replace(
+        '<axis xyz="0 0 1"/>\n  </joint>\n  <joint name="flange"',
+        '<axis xyz="0 0 1"/><limit lower="0" upper="1" effort="1" velocity="1"/>\n  </joint>\n'
+        '  <joint name="flange"'))
+    with pytest.raises(DefinitionError, match=r"elbow.*prismatic"):
+        load_robot(path)
