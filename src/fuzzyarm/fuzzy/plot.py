@@ -41,6 +41,9 @@ def _save(fig, path: str | os.PathLike) -> Path:
     try:
         with os.fdopen(fd, "wb") as handle:
             handle.write(buffer.getvalue())
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)  # mkstemp creates 0600; give the usual permissions
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
