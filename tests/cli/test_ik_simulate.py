@@ -50,6 +50,14 @@ def test_every_preset_has_a_default_demo(capsys, robot):
     assert doc["status"] == "ok" and doc["final_error"] < 1e-3 and doc["robot"] == robot
 
 
+def test_a_user_target_gets_a_straight_path(capsys):
+    doc = run_json(capsys, ["ik", "simulate", "--robot", "planar2", "--target=-35,15"])
+    assert doc["trajectory"] == "linear-profile"
+    doc = run_json(capsys, ["ik", "simulate", "--robot", "planar3", "--via", "70,0",
+                            "--target", "40,30"])
+    assert doc["trajectory"] == "ellipse3" and doc["status"] == "ok"
+
+
 def test_sm2_targets_with_three_or_six_values(capsys):
     base = ["ik", "simulate", "--robot", "sm2", "--trajectory", "linear-profile"]
     three = run_json(capsys, [*base, "--target", "60,20,10"])

@@ -17,8 +17,9 @@ DEMOS = {
     "sm2-planar3": {"target": (50.0, 20.0), "trajectory": "linear-profile"},
     "sm2": {"target": (55.0, 25.0, 15.0), "trajectory": "linear-profile"},
 }
-"""Default demo per preset (used for whatever --q0/--via/--target/--trajectory omit);
-the planar2 one is the report's Example 3 (SPEC §5.6.4). q0 defaults to the robot's q_home."""
+"""Default demo per preset: fills whatever --q0/--via/--target omit; its trajectory kind
+applies only when neither --target nor --via is given (else linear-profile, or ellipse3 with
+--via). The planar2 demo is the report's Example 3 (SPEC §5.6.4); q0 defaults to q_home."""
 
 
 def register(parser: argparse.ArgumentParser) -> None:
@@ -120,8 +121,12 @@ def build_trajectory(robot, args, demo: dict):
     if q0.shape != (robot.n,):
         raise InputError(f"--q0: robot {robot.name!r} has {robot.n} joints, got {q0.size} "
                          "values")
-    default_kind = demo.get("trajectory", "linear-profile") if args.interp == "cartesian" \
-        else "linear-profile"
+    if args.via:
+        default_kind = "ellipse3"
+    elif args.target or args.interp == "joint":  # the user's own path: a straight line
+        default_kind = "linear-profile"
+    else:
+        default_kind = demo.get("trajectory", "linear-profile")
     kind = args.trajectory or default_kind
     start = robot.fk(q0)
     if args.interp == "joint":
