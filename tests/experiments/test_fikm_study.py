@@ -79,7 +79,7 @@ def test_unknown_study_name_is_an_input_error(tmp_path):
 def test_run_all_quick_writes_tables_figures_and_verdicts(tmp_path):
     summary = study.run_all(tmp_path, quick=True, progress=False)
     for name in ("tables_10_11.csv", "tables_12_13.csv", "steady_state.csv", "parity.csv",
-                 "jdn.csv", "jdn_summary.json", "baselines.csv", "claims.json",
+                 "jdn.csv", "jdn_summary.json", "baselines.csv", "claims.json", "spatial.csv",
                  "summary.json", "fikm_tables_10_11.png", "fikm_baselines.png",
                  "fikm_jdn_ratio.png", "fikm_planar2_7_s3_path.png"):
         assert (tmp_path / name).stat().st_size > 0, name

@@ -5,10 +5,10 @@ from __future__ import annotations
 import argparse
 
 COMMAND = ("ik", "study")
-HELP = "run a FIKM study (Tables 10-13, steady state, parity, JDN, baselines) and judge claims"
+HELP = "run a FIKM study (Tables 10-13, steady state, JDN, baselines, 7-DOF) and judge claims"
 
 NAMES = ("tables-10-11", "tables-12-13", "steady-state", "parity", "jdn", "baselines",
-         "link-compensation", "all")
+         "link-compensation", "spatial", "all")
 """Mirror of ``fuzzyarm.experiments.fikm_study.STUDY_NAMES`` (kept here for a fast --help)."""
 
 

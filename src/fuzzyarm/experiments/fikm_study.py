@@ -13,6 +13,7 @@ Studies (each returns tidy rows, list of dicts; units: inches, in·s, seconds, r
 - ``baselines``: FIKM against pseudo-inverse, DLS, SDLS and Jacobian transpose (tracking,
   steady state, joint-speed peaks near singularities and for unreachable targets, µs/step).
 - ``link_compensation``: the per-link normalisation option against the default (§4.3.1).
+- ``spatial``: the SM² 7-DOF arm with 6-D targets at 15 and 40 Hz (§6.4), FIKM vs DLS.
 
 ``verdicts(data)`` states for each claim of SPEC §5.6.3 / §4.7 whether this run reproduces it;
 ``run(name, out_dir)`` / ``run_all(out_dir)`` write CSV/JSON/PNG atomically.
@@ -303,6 +304,45 @@ def link_compensation(quick: bool = False, bar=None) -> list[dict]:
     return rows
 
 
+SPATIAL_TARGETS: tuple[tuple[float, ...], ...] = (
+    (0.3, 0.2, -0.3, 0.1, 0.0, 0.2, 0.0),
+    (-0.4, -0.2, 0.4, -0.2, 0.1, -0.3, 0.5),
+    (0.6, 0.35, -0.2, 0.3, -0.2, 0.4, -0.6),
+    (0.0, -0.3, 0.6, 0.0, 0.0, 0.0, 0.0),
+)
+"""SM² 7-DOF targets as joint offsets [rad] from ``q_home``; the task target is f(q_home + offset)
+(position and orientation α, β, γ), reached by a straight task-space line with profile."""
+
+
+def spatial(quick: bool = False, bar=None, rates=(15.0, 40.0)) -> list[dict]:
+    """FIKM schemes 1/2/3 and DLS on the SM² 7-DOF arm with 6-D targets (SPEC §6.4)."""
+    from fuzzyarm.ik import make_solver
+    from fuzzyarm.kinematics import preset
+    from fuzzyarm.sim import linear_profile, simulate
+
+    robot = preset("sm2")
+    q0 = robot.q_home.copy()
+    rows = []
+    for k, offset in enumerate(SPATIAL_TARGETS[:2] if quick else SPATIAL_TARGETS, start=1):
+        traj = linear_profile(robot.fk(q0), robot.fk(q0 + np.asarray(offset)), T_SET)
+        for rate in rates:
+            for method, options in (("fikm", {"scheme": 1}), ("fikm", {"scheme": 2}),
+                                    ("fikm", {"scheme": 3}), ("dls", {})):
+                res = simulate(robot, make_solver(method, robot, **options), traj, q0,
+                               rate=rate, t_set=T_SET, t_end=T_END)
+                m = res.metrics(tol=SETTLE_TOL)
+                rows.append({
+                    "robot": "sm2", "target": k, "rate": rate, "method": method,
+                    "scheme": options.get("scheme"), "max_error": m["max_error"],
+                    "final_error": m["final_error"],
+                    "max_orientation_error": m["max_orientation_error"],
+                    "final_orientation_error": m["final_orientation_error"],
+                    "status": m["status"], "step_us": m["step_us"],
+                })
+                _tick(bar)
+    return rows
+
+
 # ---- verdicts ---------------------------------------------------------------------------------
 def _pairs(rows, key_a, key_b, field="scheme"):
     """Per (robot, trajectory): rows with field == key_a and == key_b."""
@@ -445,6 +485,16 @@ def verdicts(data: dict) -> list[dict]:
             bool(np.median(np.abs(change)) < 0.25 and worse > 0),
             f"median |Δ integral error| {np.median(np.abs(change)):.0%}; worse on "
             f"{worse}/{len(pairs)} 3-link runs"))
+    sp = data.get("spatial")
+    if sp:
+        runs = [r for r in sp if r["method"] == "fikm" and r["scheme"] == 3 and r["rate"] == 15]
+        good = [r for r in runs if r["final_error"] < SETTLE_TOL
+                and r["final_orientation_error"] < 1e-3]
+        out.append(_verdict(
+            "The 7-DOF robot in 6-D space works at 15 Hz (§6.4): scheme 3 reaches 6-D targets "
+            "(final error < 0.01 in, < 1e-3 rad at t_end)", len(good) == len(runs) > 0,
+            f"{len(good)}/{len(runs)} targets; final position errors "
+            + ", ".join(f"{r['final_error']:.1e}" for r in runs) + " in"))
     jd = data.get("jdn")
     if jd:
         s = jd["summary"]
@@ -522,11 +572,12 @@ def _example_results(out: Path) -> list[Path]:
 
 
 STUDY_NAMES = ("tables-10-11", "tables-12-13", "steady-state", "parity", "jdn", "baselines",
-               "link-compensation", "all")
+               "link-compensation", "spatial", "all")
 _NEEDS = {
     "tables-10-11": ("tables_10_11",), "steady-state": ("tables_10_11",),
     "parity": ("tables_10_11",), "tables-12-13": ("tables_12_13",), "jdn": ("jdn",),
     "baselines": ("baselines",), "link-compensation": ("link_compensation",),
+    "spatial": ("spatial",),
 }
 
 
@@ -535,7 +586,8 @@ def plan_size(name: str, quick: bool = False) -> int:
     nb = len(benchmarks(quick=quick))
     sizes = {"tables_10_11": 3 * nb, "tables_12_13": 6 * nb, "jdn": 2 if quick else 3,
              "baselines": 5 * (nb + len(UNREACHABLE)),
-             "link_compensation": 2 * len(benchmarks("planar3", quick=quick))}
+             "link_compensation": 2 * len(benchmarks("planar3", quick=quick)),
+             "spatial": 8 * (2 if quick else len(SPATIAL_TARGETS))}
     parts = set(sizes) if name == "all" else set(_NEEDS[name])
     return sum(sizes[p] for p in parts)
 
@@ -593,6 +645,9 @@ def run(name: str, out_dir, quick: bool = False, bar=None) -> dict:
     if "link_compensation" in needs:
         data["link_compensation"] = link_compensation(quick, bar)
         files += [_write(out, "link_compensation.csv", data["link_compensation"])]
+    if "spatial" in needs:
+        data["spatial"] = spatial(quick, bar)
+        files += [_write(out, "spatial.csv", data["spatial"])]
     claims = verdicts(data)
     files.append(_write(out, "claims.json", claims))
     return {"files": [str(f) for f in files], "claims": claims}
