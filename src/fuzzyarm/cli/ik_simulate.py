@@ -197,6 +197,6 @@ def run(args: argparse.Namespace) -> int:
     print(f"  final error    {metrics['final_error']:.4g} in")
     print(f"  settling time  {'never' if settle is None else f'{settle:.3f} s after t_set'}")
     print(f"  path deviation {metrics['max_path_deviation']:.4f} in, time lag "
-          f"{metrics['max_time_lag']:.3f} s, oscillation '{metrics['oscillation']}'")
+          f"{metrics['max_time_lag']:.3f} s, oscillation {metrics['oscillation'] or 'none'}")
     print(f"  solver step    {metrics['step_us']:.1f} µs (median)")
     return 0

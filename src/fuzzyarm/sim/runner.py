@@ -105,7 +105,7 @@ def simulate(robot: Robot, solver, trajectory, q0, rate: float = 40.0,
         status = "unreachable"
     else:
         status = "joint-limit" if limit_hit else "ok"
-    config = {"rate": float(len(t) - 1) / t_set if mode == 1 else float(rate),
+    config = {"rate": N / t_set if mode == 1 else float(rate),
               "t_set": float(t_set), "t_end": float(t[-1]), "mode": int(mode), "steps": N,
               "position_rows": list(robot.position_rows), "l_max": robot.l_max,
               "trajectory": type(trajectory).__name__, "closed_loop": bool(closed_loop)}
