@@ -120,3 +120,22 @@ def test_kernel_interface_writes_caller_arrays():
         robot.kernel(*robot.kernel_args(), q, x, J)
         np.testing.assert_allclose(x, robot.fk(q), atol=1e-10)
         np.testing.assert_allclose(J, robot.jacobian(q), atol=1e-10)
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_random_dh_arms_kernel_numpy_and_finite_differences_agree(seed):
+    """Random DH tables of 1–7 joints, both conventions, with base/tool transforms."""
+    rng = np.random.default_rng(100 + seed)
+    n = int(rng.integers(1, 8))
+    table = np.column_stack([rng.uniform(-np.pi, np.pi, n), rng.uniform(-1, 1, n),
+                             rng.uniform(-1, 1, n), rng.uniform(-np.pi, np.pi, n)])
+    tool = np.eye(4)
+    tool[:3, 3] = rng.uniform(-0.5, 0.5, 3)
+    robot = from_dh(table, ("standard", "modified")[seed % 2], tool=tool,
+                    linear=rng.normal(size=(2, n + 1)))
+    q = rng.uniform(-np.pi, np.pi, robot.n)
+    x, J = robot.fk_jacobian(q)
+    np.testing.assert_allclose(x, robot.fk(q[None])[0], atol=1e-12)
+    np.testing.assert_allclose(J, robot.jacobian(q[None])[0], atol=1e-12)
+    np.testing.assert_allclose(J, finite_difference(robot.fk, q), atol=1e-7)
+    np.testing.assert_allclose(robot.pose(q)[:3, 3], x[:3], atol=1e-12)
