@@ -97,3 +97,17 @@ def test_urdf_with_prismatic_joint_is_refused(tmp_path):
         '  <joint name="flange"'))
     with pytest.raises(DefinitionError, match=r"elbow.*prismatic"):
         load_robot(path)
+
+
+def test_yaml_dh_with_linear_rows_reproduces_sm2(tmp_path):
+    sm2 = preset("sm2")
+    rows = "\n".join(f"  - [{', '.join(repr(float(v)) for v in row)}]" for row in sm2.dh)
+    lin = "\n".join(f"  - [{', '.join(repr(float(v)) for v in row)}]" for row in sm2.linear)
+    path = tmp_path / "sm2.yml"
+    path.write_text(f"name: my-sm2\ntype: dh\nconvention: standard\ndh:\n{rows}\n"
+                    f"linear:\n{lin}\nl_max: 38.23\n")
+    robot = load_robot(path)
+    q = np.array([0.2, 0.5, -1.1, 0.4, 0.1, -0.3, 0.6])
+    np.testing.assert_allclose(robot.fk(q), sm2.fk(q), atol=1e-12)
+    np.testing.assert_allclose(robot.jacobian(q), sm2.jacobian(q), atol=1e-12)
+    assert robot.m == 6 and robot.l_max == 38.23
