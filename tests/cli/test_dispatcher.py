@@ -70,6 +70,7 @@ def test_atomic_write_replaces_whole_file(tmp_path):
     atomic_write(target, "second")
     assert target.read_text() == "second"
     assert [p.name for p in target.parent.iterdir()] == ["out.txt"]
+    assert target.stat().st_mode & 0o044 == 0o044  # readable by others (umask 022), not 0600
 
 
 def test_dumps_json_writes_null_for_nan():
