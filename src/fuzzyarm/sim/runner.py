@@ -74,8 +74,9 @@ def simulate(robot: Robot, solver, trajectory, q0, rate: float = 40.0,
         x = robot.fk_jacobian(q)[0]
         xs[k], qs[k] = x, q
         dx = x_ref[k + 1] - (x if closed_loop else x_ref[k])
+        q_in = q.copy()  # the solver may keep or modify its argument
         start = time.perf_counter_ns()
-        dq = np.asarray(solver.step(q.copy(), dx), dtype=float)
+        dq = np.asarray(solver.step(q_in, dx), dtype=float)
         elapsed = (time.perf_counter_ns() - start) * 1e-3
         if dq.shape != (robot.n,):
             raise InputError(f"IK solver {getattr(solver, 'name', solver)!r} returned dq of "
