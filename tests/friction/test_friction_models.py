@@ -139,3 +139,11 @@ def test_lugre_stick_slip_benchmark_canudas_de_wit_1995():
     assert f_ref[0] == pytest.approx(1.5, rel=0.01)
     stick = (np.arange(n + 1) * h > 11.0) & (np.arange(n + 1) * h < 13.5)
     assert np.max(np.abs(vs[stick])) < 1e-3                            # it really sticks
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_friction_scale_zero_leaves_a_free_inertia(model):
+    plant = plain_plant(model).with_(friction_scale=0.0)
+    out = open_loop(plant, 0, np.zeros(1000), v0=0.2)
+    np.testing.assert_allclose(out["v"], 0.2)
+    assert np.all(out["friction"] == 0.0)

@@ -28,6 +28,10 @@ def run(args: argparse.Namespace) -> int:
     print("Table 5 - ratios of averages, 5 s (simulated, report in brackets)")
     print(tables["table5"])
     print()
+    print("Why the simulation differs from the report:")
+    for line in summary["discussion"]:
+        print(f"  - {line}")
+    print()
     ok = sum(c["reproduced"] for c in summary["claims"])
     print(f"Claims: {ok}/{len(summary['claims'])} reproduced")
     for c in summary["claims"]:

@@ -215,9 +215,14 @@ def sweep_stats(sweep: list[dict], controller: str, joint: int = 1) -> dict:
 
 def claims(rows: list[dict], sweep: list[dict], integrity: list[str]) -> list[dict]:
     """Verdict per claim of the report (and a few beyond it), each with its criterion."""
-    out = []
+    from fuzzyarm.friction.plant import JointPlant
 
-    def add(claim, ok, detail):
+    out = []
+    count = float(np.degrees(2 * np.pi / JointPlant().encoder_counts))
+
+    def add(claim, ok, detail, compared=()):
+        if compared and max(compared) - min(compared) < 5 * count:
+            detail += f" (spread below 5 encoder counts = {5 * count:.4f}°: not significant)"
         out.append({"claim": claim, "reproduced": bool(ok), "detail": detail})
 
     add("Report Tables 2–6 are internally consistent (averages, ratios)", not integrity,
@@ -229,7 +234,8 @@ def claims(rows: list[dict], sweep: list[dict], integrity: list[str]) -> list[di
             ss["fuzzy-e"] < ss["pid"] < ss["pd"],
             f"simulated FFC {ss['fuzzy-e']:.3f}°, PID {ss['pid']:.3f}°, PD {ss['pd']:.3f}° "
             f"(report {REPORT_TABLES[duration]['fuzzy-e'][1][2]}°, "
-            f"{REPORT_TABLES[duration]['pid'][1][2]}°, {REPORT_TABLES[duration]['pd'][1][2]}°)")
+            f"{REPORT_TABLES[duration]['pid'][1][2]}°, {REPORT_TABLES[duration]['pd'][1][2]}°)",
+            tuple(ss.values()))
     for duration in (5.0, 10.0):
         r = simulated_ratios(rows, duration)[("fuzzy-e", "pd")]
         rep = REPORT_RATIOS[duration][("fuzzy-e", "pd")]
@@ -256,23 +262,27 @@ def claims(rows: list[dict], sweep: list[dict], integrity: list[str]) -> list[di
     add("Joint 1, 5 s: fuzzy-tuning PD steady state better than e + v_ref (0.17° vs 0.285°)",
         base["fuzzy-tune"]["steady_state_error_deg"] < base["fuzzy-evd"]["steady_state_error_deg"],
         f"simulated {base['fuzzy-tune']['steady_state_error_deg']:.3f}° vs "
-        f"{base['fuzzy-evd']['steady_state_error_deg']:.3f}°")
+        f"{base['fuzzy-evd']['steady_state_error_deg']:.3f}°",
+        (base["fuzzy-tune"]["steady_state_error_deg"],
+         base["fuzzy-evd"]["steady_state_error_deg"]))
     ev, evd = sweep_stats(sweep, "fuzzy-ev"), sweep_stats(sweep, "fuzzy-evd")
     add("Measured velocity is less robust than reference velocity (criterion: worst joint-1 "
         "steady state over the ±30 % sweep)", ev["max"] > evd["max"],
-        f"worst e + v {ev['max']:.3f}°, e + v_ref {evd['max']:.3f}°")
+        f"worst e + v {ev['max']:.3f}°, e + v_ref {evd['max']:.3f}°", (ev["max"], evd["max"]))
     add("Error + velocity error is not promising (criterion: joint-1 steady state worse than "
         "error-only)", base["fuzzy-ee"]["steady_state_error_deg"]
         > base["fuzzy-e"]["steady_state_error_deg"],
         f"e + ė {base['fuzzy-ee']['steady_state_error_deg']:.3f}° vs error-only "
-        f"{base['fuzzy-e']['steady_state_error_deg']:.3f}°")
+        f"{base['fuzzy-e']['steady_state_error_deg']:.3f}°",
+        (base["fuzzy-ee"]["steady_state_error_deg"], base["fuzzy-e"]["steady_state_error_deg"]))
     tune = sweep_stats(sweep, "fuzzy-tune")
     add("Fuzzy-tuning PD steady state more consistent than e + v_ref (std over the sweep)",
-        tune["std"] < evd["std"], f"std {tune['std']:.4f}° vs {evd['std']:.4f}°")
+        tune["std"] < evd["std"], f"std {tune['std']:.4f}° vs {evd['std']:.4f}°",
+        (tune["std"], evd["std"]))
     ffc = table(rows, "fuzzy-e", 5.0)
     add("FFC: joint 1 has the smallest steady-state error of joints 1–3 (5 s)",
         ffc[1][2] < min(ffc[2][2], ffc[3][2]),
-        ", ".join(f"J{j} {ffc[j][2]:.3f}°" for j in (1, 2, 3)))
+        ", ".join(f"J{j} {ffc[j][2]:.3f}°" for j in (1, 2, 3)), (ffc[1][2], ffc[2][2], ffc[3][2]))
     diffs = [abs(t[0] - t[1]) / max(t[2], 1e-9) for c in ("pd", "pid", "fuzzy-e")
              for t in table(rows, c, 5.0).values()]
     add("N1→N2 and N2→N1 differ (residual gravity; criterion: mean |difference| > 10 % of avg)",
@@ -285,7 +295,8 @@ def claims(rows: list[dict], sweep: list[dict], integrity: list[str]) -> list[di
         fit = averages(rows, "fuzzy-e-fit")["steady_state_error_deg"]
         add("Beyond the report: consequents fitted from logged data match Table 1 (joint 1 "
             "steady state within ×2)", fit <= 2 * base["fuzzy-e"]["steady_state_error_deg"],
-            f"fitted {fit:.3f}° vs Table 1 {base['fuzzy-e']['steady_state_error_deg']:.3f}°")
+            f"fitted {fit:.3f}° vs Table 1 {base['fuzzy-e']['steady_state_error_deg']:.3f}°",
+            (fit, base["fuzzy-e"]["steady_state_error_deg"]))
     return out
 
 
@@ -362,7 +373,8 @@ STUDY_NAMES = (*CONTROLLERS, "pd-vref", "pid-vref", "fuzzy-e-fit")
 def run_all(out_dir, quick: bool = False, progress: bool = True) -> dict:
     """Tune, evaluate, sweep, compare; write CSV/JSON/Markdown/PNG into ``out_dir``.
 
-    quick: tuning budget 16 instead of 48 evaluations and a 4-sample sweep instead of 12.
+    quick: tuning budget 16 (8 Sobol) instead of 48 (32 Sobol) evaluations and a 4-sample
+    sweep instead of 12.
     Returns {"claims": [...], "tables": {...}, "files": [...], "seconds": ...}.
     """
     import time
@@ -395,10 +407,12 @@ def run_all(out_dir, quick: bool = False, progress: bool = True) -> dict:
     files.append(atomic_write(out / "runs.csv", _csv(rows)))
     files.append(plot_steady_state(rows, REPORT_TABLES, out / "friction_steady_state.png"))
     files.append(plot_error_histories(logs, out / "friction_errors.png"))
+    notes = discussion(rows, tuned)
     tables = {"table3": format_table(rows, 5.0), "table4": format_table(rows, 10.0),
               "table5": format_ratios(rows, 5.0), "table6": format_ratios(rows, 10.0),
               "all": format_all(rows, sweep)}
-    summary = {"claims": verdicts, "tables": tables, "files": [str(f) for f in files],
+    summary = {"claims": verdicts, "tables": tables, "discussion": notes,
+               "files": [str(f) for f in files],
                "quick": quick, "tuning": setup.__dict__,
                "seconds": round(time.perf_counter() - start, 2)}
     atomic_write(out / "summary.json", json.dumps(json.loads(dumps_json(summary)), indent=1))
@@ -406,6 +420,35 @@ def run_all(out_dir, quick: bool = False, progress: bool = True) -> dict:
     bar.update(1)
     bar.close()
     return summary
+
+
+def discussion(rows: list[dict], tuned: dict) -> list[str]:
+    """Data-backed explanations of where and why the simulation departs from the report."""
+    from fuzzyarm.friction.plant import JointPlant
+
+    plant = JointPlant()
+    pd = tuned["controllers"]["pd"][0]["gains"]
+    resolution = float(np.degrees(2 * np.pi / plant.encoder_counts))
+    ss = {c: averages(rows, c)["steady_state_error_deg"] for c in ("pd", "pid", "fuzzy-e",
+                                                                   "pd-vref", "pid-vref")}
+    return [
+        f"The tuner gives PD a relay-like constant compensation: joint 1 τ0 = "
+        f"{pd['tau0']:.1f} N·m ({100 * pd['tau0'] / plant.peak_torque[0]:.0f} % of peak, "
+        f"static friction is 30 %) with band ε = {np.degrees(pd['eps']):.4f}°. On a rigid "
+        f"simulated joint this breaks stiction at every error, so PD reaches "
+        f"{ss['pd']:.4f}° instead of the report's 5.929°.",
+        f"A compensation that vanishes at rest (τ0·sgn(v_ref), the SPEC's variant) leaves "
+        f"PD {ss['pd-vref']:.3f}° and PID {ss['pid-vref']:.3f}° on joint 1: larger, but still "
+        f"far below the report's 5.929° / 0.730°; the report's baselines were evidently "
+        f"tuned much more softly than any optimiser would on this plant.",
+        f"Simulated steady-state errors are {min(ss.values()):.4f}–{max(ss.values()):.3f}° "
+        f"on joint 1, a few encoder counts ({resolution:.4f}° per count): the ratios of "
+        f"Tables 5–6 then compare quantisation-level numbers and are not meaningful.",
+        "The plant has no motor–link compliance, backlash, sensor noise or delay; on the "
+        "light, flexible SM² these limit how hard a relay-like compensation can be driven, "
+        "which is the report's case against the two-parameter scheme. The tuning cost's "
+        "chattering penalty is the only stand-in for them here.",
+    ]
 
 
 def _markdown(summary: dict) -> str:
@@ -416,6 +459,8 @@ def _markdown(summary: dict) -> str:
              "## Table 5 — ratios of averages, 5 s", "", t["table5"], "",
              "## Table 6 — ratios of averages, 10 s", "", t["table6"], "",
              "## Every controller (averages over both directions)", "", t["all"], "",
+             "## Why the simulation differs from the report", "",
+             *(f"- {line}" for line in summary["discussion"]), "",
              "## Claims", "", "| claim | reproduced | detail |", "|---|---|---|"]
     for c in summary["claims"]:
         parts.append(f"| {c['claim']} | {'yes' if c['reproduced'] else '**no**'} | "

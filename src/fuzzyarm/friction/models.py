@@ -12,7 +12,9 @@ Models (``FrictionParams.model``):
 - ``"lugre"``    LuGre (Canudas de Wit et al. 1995): bristle state ``z``,
   ``ż = v − σ0·|v|·z/g(v)``, ``F = σ0·z + σ1·ż + σ2·v`` with ``g`` the Stribeck curve
   (``σ2`` is the viscous coefficient, equal to ``b``): stiction, Stribeck effect, presliding
-  and frictional lag.
+  and frictional lag. Like the original model it creeps slowly under a sustained load
+  between Fc and Fs, and a suddenly applied load breaks away somewhat below Fs (bristle
+  overshoot); below Fc only the elastic presliding deflection ≤ Fs/σ0 remains.
 
 The set-valued models (coulomb/stribeck/karnopp) are stepped implicitly (stick when the step
 would reverse the velocity), LuGre with the closed-form bristle update for constant velocity
@@ -135,7 +137,7 @@ class GravityResidual:
 
 
 def sm2_friction(model: str = "lugre", peak=SM2_PEAK_TORQUE, static_ratio: float = 0.30,
-                 presliding: float = 2e-4, inertia=(6.4, 6.8, 2.85)) -> FrictionParams:
+                 presliding: float = 2e-4, inertia=(6.9, 7.3, 2.85)) -> FrictionParams:
     """SPEC §3.1 defaults: Fs = 30 % of peak torque, Fc = 0.7·Fs, vs = 0.01 rad/s,
     b = 0.05·peak per rad/s, Tustin δ = 1. LuGre: σ0 = Fs/presliding [rad], σ1 = √(σ0·J)
     (bristle damping ratio 0.5 with inertia J [kg·m²]); Karnopp band 1e-4 rad/s."""
@@ -230,6 +232,9 @@ def friction_step(model, fp, mult, inertia, v, z, tau, h):
     motion, i.e. J·(v_new − v)/h = tau − F).
     """
     fc, fs, b = fp[0] * mult, fp[1] * mult, fp[3] * mult
+    if fs <= 0.0 or (model == 3 and fp[4] * mult <= 0.0):  # friction switched off
+        v_new = (inertia * v + h * tau) / (inertia + h * b)
+        return v_new, 0.0, b * v_new
     if model == 3:
         s0, s1 = fp[4] * mult, fp[5] * np.sqrt(mult)
         g = fc + (fs - fc) * _decay(fp, v)
@@ -271,6 +276,8 @@ def lugre_force(fp, mult, v, z, h):
     """
     fc, fs, b = fp[0] * mult, fp[1] * mult, fp[3] * mult
     s0, s1 = fp[4] * mult, fp[5] * np.sqrt(mult)
+    if fs <= 0.0 or s0 <= 0.0:  # friction switched off
+        return 0.0, b * v
     g = fc + (fs - fc) * _decay(fp, v)
     sv = 1.0 if v > 0.0 else (-1.0 if v < 0.0 else 0.0)
     z_ss = sv * g / s0

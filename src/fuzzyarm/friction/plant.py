@@ -34,7 +34,7 @@ class JointPlant:
     """Joints 1–3 of SM² as independent single-joint plants (arrays of shape (n,)).
 
     Defaults match the MuJoCo arm (:mod:`fuzzyarm.friction.mujoco_arm`) between nodes N1 and
-    N2: link inertia about each joint plus 0.5 kg·m² of reflected rotor inertia, and the
+    N2: link inertia about each joint plus about 0.5 kg·m² of reflected rotor inertia, and the
     tip's distance from each joint axis as payload radius.
 
     inertia [kg·m²] without payload; payload_radius [m]; peak_torque [N·m];
@@ -42,7 +42,7 @@ class JointPlant:
     friction_scale multiplies every friction level; rates in Hz.
     """
 
-    inertia: tuple = (6.4, 6.8, 2.85)
+    inertia: tuple = (6.9, 7.3, 2.85)
     payload_radius: tuple = (1.81, 1.84, 1.38)
     peak_torque: tuple = SM2_PEAK_TORQUE
     friction: JointFriction = field(default_factory=JointFriction)

@@ -16,6 +16,7 @@ the flexible SM² structure: the linear PD part's
 closed-loop natural frequency √(kp/J) is limited to 2π·``bandwidth_hz`` (PROPOSED 1.5 Hz,
 well below the light booms' first modes), the same limit for every controller.
 
+The default budget is 48 evaluations (32 Sobol points, then 16 Nelder–Mead evaluations).
 Regenerate the committed gains with ``python -m fuzzyarm.friction.tuning``.
 """
 
@@ -42,7 +43,7 @@ class TuningSetup:
     """Tuning procedure: evaluations per (controller, joint), Sobol share, seed, bandwidth [Hz]."""
 
     budget: int = 48
-    sobol: int = 24
+    sobol: int = 32
     seed: int = 1995
     bandwidth_hz: float = 1.5
     duration: float = 5.0
