@@ -84,3 +84,17 @@ def test_parse_error_names_location():
     err = ParseError("expected ';'", file="ctl.fcl", line=3, column=7)
     assert str(err) == "ctl.fcl:3:7: expected ';'"
     assert (err.line, err.column) == (3, 7)
+
+
+def test_output_piped_into_head_is_not_an_error(tmp_path):
+    rows = "\n".join(f"{i * 1e-5}" for i in range(20000))
+    (tmp_path / "in.csv").write_text("e\n" + rows + "\n")
+    proc = subprocess.run(
+        f"{sys.executable} -m fuzzyarm flc eval examples/joint1_error_only.fcl"
+        f" --csv {tmp_path / 'in.csv'} | head -1",
+        shell=True,
+        capture_output=True,
+        text=True,
+    )
+    assert proc.stdout.startswith("e,u")
+    assert "Traceback" not in proc.stderr

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import pkgutil
 import re
 import sys
@@ -104,6 +105,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("fuzzyarm: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # e.g. `fuzzyarm ... | head`: the reader left; not an error
+        sys.stdout = open(os.devnull, "w")  # keep the final flush at exit quiet
+        return 0
 
 
 if __name__ == "__main__":
