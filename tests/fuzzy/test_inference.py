@@ -322,3 +322,25 @@ def test_conflicting_accumulation_across_blocks_is_rejected(joint1):
     other = RuleBlock("extra", joint1.blocks[0].rules[:1], accumulation="max")
     with pytest.raises(DefinitionError, match="accumulated with both 'sum' and 'max'"):
         Controller("c", joint1.inputs, joint1.outputs, [joint1.blocks[0], other])
+
+
+@pytest.mark.parametrize(("kind", "expected"), [("mom", 0.5), ("som", 0.0), ("lom", 1.0)])
+def test_maximum_defuzzifiers_over_singletons(kind, expected):
+    x = InputVariable(
+        "x", (0, 1), [Term("LO", LeftShoulder(0, 1)), Term("HI", RightShoulder(0, 1))]
+    )
+    terms = [Term("A", Singleton(0.0)), Term("B", Singleton(1.0)), Term("C", Singleton(0.25))]
+    u = OutputVariable("u", (0, 1), terms, defuzzifier=kind)
+    rules = [
+        parse_rule("IF x IS LO THEN u IS A"),
+        parse_rule("IF x IS HI THEN u IS B"),
+        parse_rule("IF x IS HI THEN u IS C WITH 0.5"),
+    ]
+    ctl = Controller("m", [x], [u], [RuleBlock("r", rules)])
+    assert ctl.evaluate({"x": 0.5})["u"] == pytest.approx(expected)  # A and B tie at 0.5
+    assert ctl.evaluate({"x": 0.8})["u"] == 1.0  # B alone is the strongest
+
+
+def test_bisector_needs_fuzzy_sets():
+    with pytest.raises(DefinitionError, match="'bisector' needs fuzzy sets"):
+        OutputVariable("u", (0, 1), [Term("A", Singleton(0.5))], defuzzifier="bisector")
