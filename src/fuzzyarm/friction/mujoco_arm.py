@@ -234,6 +234,9 @@ class MujocoArm:
         servo = self._servo_gains()
         frc, trq = np.zeros(3), np.zeros(3)
         qfrc_gc = np.zeros(self.model.nv)
+        driven = np.array(self.dof[:3])
+        wrist = np.array(self.dof[3:], dtype=int)
+        positions = np.array(self.qpos[:3])
         for k in range(n_cycles):
             q_now = np.array([self.data.qpos[a] for a in self.qpos])
             new_meas = np.round(q_now[:3] / q_res) * q_res
@@ -247,23 +250,22 @@ class MujocoArm:
             if c.driven == 7:  # held-by-servo wrist joints 4–7
                 qv = np.array([self.data.qvel[d] for d in self.dof[3:]])
                 extra = servo[0] * (q_ref[k, 3:] - q_now[3:]) + servo[1] * (v_ref[k, 3:] - qv)
+            # residual GC force: updated once per control cycle (it varies slowly)
+            tip = self.data.xpos[self.tip].copy()
+            memory = np.clip(memory + (tip - tip_prev) / c.gc_play, -1.0, 1.0)
+            tip_prev = tip
+            frc[:] = (-c.gc_xy * memory[0], -c.gc_xy * memory[1],
+                      -c.gc_z_stiffness * (tip[2] - z_support) - c.gc_z_drag * memory[2])
+            qfrc_gc[:] = 0.0
+            mujoco.mj_applyFT(self.model, self.data, frc, trq, tip, self.tip, qfrc_gc)
+            drive = qfrc_gc[driven] + tau
+            held = qfrc_gc.copy()
+            held[wrist] += extra
             for _ in range(substeps):
-                qv = np.array([self.data.qvel[d] for d in self.dof[:3]])
-                qp = np.array([self.data.qpos[a] for a in self.qpos[:3]])
-                tip = self.data.xpos[self.tip]
-                memory = np.clip(memory + (tip - tip_prev) / c.gc_play, -1.0, 1.0)
-                tip_prev = tip.copy()
-                frc[:] = (-c.gc_xy * memory[0], -c.gc_xy * memory[1],
-                          -c.gc_z_stiffness * (tip[2] - z_support) - c.gc_z_drag * memory[2])
-                qfrc_gc[:] = 0.0
-                mujoco.mj_applyFT(self.model, self.data, frc, trq, tip, self.tip, qfrc_gc)
-                _arm_friction(fp, var, qv, z, tau + qfrc_gc[self.dof[:3]], plant.payload, qp,
-                              h, fric)
-                self.data.qfrc_applied[:] = qfrc_gc
-                for j in range(3):
-                    self.data.qfrc_applied[self.dof[j]] += tau[j] - fric[j]
-                for j, d in enumerate(self.dof[3:]):
-                    self.data.qfrc_applied[d] += extra[j]
+                _arm_friction(fp, var, self.data.qvel[driven], z, drive, plant.payload,
+                              self.data.qpos[positions], h, fric)
+                held[driven] = drive - fric
+                self.data.qfrc_applied[:] = held
                 mujoco.mj_step(self.model, self.data)
             log_q[k] = [self.data.qpos[a] for a in self.qpos]
             log_tau[k] = tau
