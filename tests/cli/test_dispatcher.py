@@ -86,15 +86,14 @@ def test_parse_error_names_location():
     assert (err.line, err.column) == (3, 7)
 
 
-def test_output_piped_into_head_is_not_an_error(tmp_path):
-    rows = "\n".join(f"{i * 1e-5}" for i in range(20000))
-    (tmp_path / "in.csv").write_text("e\n" + rows + "\n")
-    proc = subprocess.run(
-        f"{sys.executable} -m fuzzyarm flc eval examples/joint1_error_only.fcl"
-        f" --csv {tmp_path / 'in.csv'} | head -1",
-        shell=True,
-        capture_output=True,
-        text=True,
-    )
-    assert proc.stdout.startswith("e,u")
-    assert "Traceback" not in proc.stderr
+def test_reader_closing_the_pipe_is_not_an_error(monkeypatch):
+    class ClosedPipe:
+        def write(self, text):
+            raise BrokenPipeError(32, "Broken pipe")
+
+        def flush(self):
+            raise BrokenPipeError(32, "Broken pipe")
+
+    monkeypatch.setattr(sys, "stdout", ClosedPipe())
+    code = main(["flc", "eval", "examples/joint1_error_only.fcl", "--input", "e=0.001"])
+    assert code == 0
