@@ -344,3 +344,17 @@ def test_maximum_defuzzifiers_over_singletons(kind, expected):
 def test_bisector_needs_fuzzy_sets():
     with pytest.raises(DefinitionError, match="'bisector' needs fuzzy sets"):
         OutputVariable("u", (0, 1), [Term("A", Singleton(0.5))], defuzzifier="bisector")
+
+
+def test_term_centroids_are_exact_for_piecewise_linear_sets():
+    from fuzzyarm.fuzzy import PiecewiseLinear, Rectangle
+    from fuzzyarm.fuzzy.inference import term_centroid
+
+    assert term_centroid(Rectangle(1, 2), 0, 3) == pytest.approx(1.5, abs=1e-15)
+    assert term_centroid(Triangle(1, 2, 6), 0, 10) == pytest.approx(3.0, abs=1e-14)
+    assert term_centroid(LeftShoulder(1, 2), 0, 4) == pytest.approx(7 / 9, abs=1e-15)
+    # 1 on [1, 3], then held at 0.5 up to the range end 5: moments 4 + 4 over area 3
+    step = PiecewiseLinear([(1, 0), (1, 1), (3, 1), (3, 0.5)])
+    assert term_centroid(step, 0, 5) == pytest.approx(8 / 3, abs=1e-15)
+    with pytest.raises(DefinitionError, match="no area"):
+        term_centroid(Triangle(5, 6, 7), 0, 4)

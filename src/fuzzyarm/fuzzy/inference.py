@@ -45,15 +45,21 @@ def term_centroid(mf, lo: float, hi: float, resolution: int = 1001) -> float:
     if isinstance(mf, Singleton | Constant):
         return mf.value
     if mf.piecewise_linear:
-        xs = np.array([p[0] for p in mf.points()] + [lo, hi])
-        xs = np.unique(np.clip(xs, lo, hi))
-        ys = mf.degrees(xs)
-        # continuity is not needed: a vertical edge has zero width
-        h = np.diff(xs)
-        area = float(np.sum(h * (ys[:-1] + ys[1:]) / 2.0))
-        moment = float(
-            np.sum(h / 6.0 * (xs[:-1] * (2 * ys[:-1] + ys[1:]) + xs[1:] * (ys[:-1] + 2 * ys[1:])))
-        )
+        area = moment = 0.0
+        pts = mf.points()
+        # linear pieces between the points (vertical edges have no width) and the held ends
+        pieces = [((-math.inf, pts[0][1]), pts[0])]
+        pieces += [(pts[i], pts[i + 1]) for i in range(len(pts) - 1)]
+        pieces.append((pts[-1], (math.inf, pts[-1][1])))
+        for (x0, y0), (x1, y1) in pieces:
+            a, b = max(x0, lo), min(x1, hi)
+            if b <= a:
+                continue
+            slope = 0.0 if math.isinf(x0) or math.isinf(x1) else (y1 - y0) / (x1 - x0)
+            ref_x, ref_y = (x0, y0) if math.isfinite(x0) else (x1, y1)
+            ya, yb = ref_y + slope * (a - ref_x), ref_y + slope * (b - ref_x)
+            area += (b - a) * (ya + yb) / 2.0
+            moment += (b - a) / 6.0 * (a * (2 * ya + yb) + b * (ya + 2 * yb))
     else:
         z = np.linspace(lo, hi, resolution)
         ys = mf.degrees(z)
