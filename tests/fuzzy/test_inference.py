@@ -322,6 +322,9 @@ def test_conflicting_accumulation_across_blocks_is_rejected(joint1):
     other = RuleBlock("extra", joint1.blocks[0].rules[:1], accumulation="max")
     with pytest.raises(DefinitionError, match="accumulated with both 'sum' and 'max'"):
         Controller("c", joint1.inputs, joint1.outputs, [joint1.blocks[0], other])
+    clip = RuleBlock("clip", joint1.blocks[0].rules[:1], activation="min")
+    with pytest.raises(DefinitionError, match="activated with both 'prod' and 'min'"):
+        Controller("c", joint1.inputs, joint1.outputs, [joint1.blocks[0], clip])
 
 
 @pytest.mark.parametrize(("kind", "expected"), [("mom", 0.5), ("som", 0.0), ("lom", 1.0)])

@@ -205,7 +205,6 @@ class _Output:
         n_rules: int,
         accumulation: str,
         activation: str,
-        n_inputs: int,
     ):
         self.var = var
         self.name = var.name
@@ -375,18 +374,8 @@ class Plan:
                     activation[vname] = b.activation
                 k += 1
         self.n_rules = k
-        for v in ctl.outputs:
-            acts = {
-                b.activation
-                for b in ctl.blocks
-                if any(vn == v.name for r in b.rules for vn, _ in r.consequents)
-            }
-            if len(acts) > 1:
-                raise DefinitionError(f"output {v.name!r} is activated with both 'prod' and 'min'")
         self.outputs = [
-            _Output(
-                v, rules_terms[v.name], k, accumulation[v.name], activation[v.name], len(ctl.inputs)
-            )
+            _Output(v, rules_terms[v.name], k, accumulation[v.name], activation[v.name])
             for v in ctl.outputs
         ]
 

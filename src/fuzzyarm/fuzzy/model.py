@@ -392,6 +392,7 @@ class Controller:
         ins = {v.name: v for v in self.inputs}
         outs = {v.name: v for v in self.outputs}
         accumulation: dict[str, str] = {}
+        activation: dict[str, str] = {}
         for block in self.blocks:
             for i, rule in enumerate(block.rules, start=1):
                 where = f"rule {i} of block {block.name!r} ({rule})"
@@ -413,12 +414,16 @@ class Controller:
                         )
                     if tname not in var.term_names:
                         raise DefinitionError(f"{where}: {_unknown_term(var, tname)}")
-                    previous = accumulation.setdefault(vname, block.accumulation)
-                    if previous != block.accumulation:
-                        raise DefinitionError(
-                            f"output {vname!r} is accumulated with both {previous!r} and "
-                            f"{block.accumulation!r} (block {block.name!r})"
-                        )
+                    for kind, seen, value in (
+                        ("accumulated", accumulation, block.accumulation),
+                        ("activated", activation, block.activation),
+                    ):
+                        previous = seen.setdefault(vname, value)
+                        if previous != value:
+                            raise DefinitionError(
+                                f"output {vname!r} is {kind} with both {previous!r} and "
+                                f"{value!r} (block {block.name!r})"
+                            )
         for var in self.outputs:
             for t in var.terms:
                 if isinstance(t.mf, Linear) and len(t.mf.coefficients) != len(self.inputs):
