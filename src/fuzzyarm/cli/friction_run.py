@@ -20,6 +20,10 @@ def register(parser: argparse.ArgumentParser) -> None:
                         help="multiply every friction level (controllers stay as tuned)")
     parser.add_argument("--payload", type=float, default=None,
                         help="payload at the tip in kg (default: the nominal 2 kg)")
+    parser.add_argument("--flexible", action="store_true",
+                        help="MuJoCo arm: lumped spring-damper flexibility in links 2 and 3")
+    parser.add_argument("--driven", type=int, default=3, choices=(3, 7),
+                        help="MuJoCo arm: drive joints 1-3 (others held) or all 7")
     parser.add_argument("--tuned", default=None, help="tuning file (default: the committed one)")
     parser.add_argument("--json", action="store_true", help="print JSON instead of a table")
     parser.add_argument("--plot", default=None, metavar="OUT.png",
@@ -43,7 +47,8 @@ def run(args: argparse.Namespace) -> int:
 
     rows = run_controller(args.controller, args.duration, plant=args.plant,
                           friction_scale=args.friction_scale, payload=args.payload,
-                          tuned_path=args.tuned, keep_log=args.plot is not None)
+                          tuned_path=args.tuned, keep_log=args.plot is not None,
+                          flexible=args.flexible, driven=args.driven)
     averaged = average_directions(rows)
     if args.plot:
         from fuzzyarm.report.friction_figures import plot_run
