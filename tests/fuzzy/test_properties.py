@@ -149,3 +149,30 @@ def test_rule_text_round_trip(expr, consequents, weight):
     rule = Rule(expr, tuple(consequents), weight)
     again = parse_rule(str(rule))
     assert again == Rule(_flat(expr), tuple(consequents), weight)
+
+
+@SETTINGS
+@given(
+    table_controllers(complete=False),
+    st.sampled_from(["sum", "max", "bsum", "nsum"]),
+    st.sampled_from(["prod", "min"]),
+    st.booleans(),
+)
+def test_scalar_path_equals_array_path(ctl, accumulation, and_op, negate):
+    block = ctl.blocks[0]
+    rules = []
+    for k, rule in enumerate(block.rules):
+        ante = rule.antecedent
+        if negate and k % 3 == 0:
+            first = ante.args[0] if isinstance(ante, And) else ante
+            ante = And(Not(first), *ante.args[1:]) if isinstance(ante, And) else Not(first)
+        rules.append(Rule(ante, rule.consequents, 1.0 if k % 2 else 0.6))
+    block = RuleBlock("r", rules, and_op=and_op, accumulation=accumulation)
+    ctl = Controller(ctl.name, ctl.inputs, ctl.outputs, [block] if rules else [])
+    pts = _points(ctl, 60, seed=2)
+    batch = ctl.evaluate(pts)["u"]
+    if rules:
+        assert ctl.plan().scalar_path is not None
+    for k in range(60):
+        point = {n: float(v[k]) for n, v in pts.items()}
+        assert abs(ctl.evaluate(point)["u"] - batch[k]) <= 1e-12 * max(1.0, abs(batch[k]))

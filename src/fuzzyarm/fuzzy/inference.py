@@ -341,6 +341,90 @@ class _Output:
         return np.where(fired, z[k - 1] + frac * dz[k - 1], self.default)
 
 
+class _ScalarPath:
+    """One point in plain Python floats, for the common controller form.
+
+    NumPy costs about a microsecond per operation on tiny arrays, so for a single point plain
+    floats are several times cheaper. Applies when every input is a continuous piecewise-linear
+    partition (merged fuzzifier), every rule a conjunction of literals, and every output a
+    weighted average without linear TSK terms; the result equals the array path to rounding.
+    """
+
+    def __init__(self, plan: Plan):
+        self.inputs = []
+        for f in plan.fuzzifiers:
+            segments = [(f.Y[:, k].tolist(), f.dY[:, k].tolist()) for k in range(len(f.xs) - 1)]
+            self.inputs.append((f.xs_list, segments))
+        self.with_not = plan.with_not
+        self.rules = []
+        for b in plan.blocks:
+            prod = b.block.and_op == "prod"
+            for idx, weight in zip(b.idx.tolist(), b.weights[:, 0].tolist(), strict=True):
+                self.rules.append((idx, weight, prod))
+        self.outputs = [
+            (
+                list(zip(o.rule_idx.tolist(), o.rule_term.tolist(), strict=True)),
+                o.values.tolist(),
+                o.accumulation,
+                o.default,
+            )
+            for o in plan.outputs
+        ]
+
+    @staticmethod
+    def applies(plan: Plan) -> bool:
+        return (
+            all(f.merged and len(f.xs) > 1 for f in plan.fuzzifiers)
+            and all(b.fast and b.block.rules for b in plan.blocks)
+            and all(
+                (o.kind in ("wa", "tsk") or (o.kind == "cog" and o.point_masses)) and not o.linear
+                for o in plan.outputs
+            )
+        )
+
+    def __call__(self, xs: list[float]) -> list[float]:
+        deg: list[float] = []
+        for (grid, segments), x in zip(self.inputs, xs, strict=True):
+            k = min(max(bisect.bisect_right(grid, x) - 1, 0), len(grid) - 2)
+            t = min(max((x - grid[k]) / (grid[k + 1] - grid[k]), 0.0), 1.0)
+            y0, dy = segments[k]
+            deg += [a + b * t for a, b in zip(y0, dy, strict=True)]
+        if self.with_not:
+            deg += [1.0 - d for d in deg]
+        deg.append(1.0)
+        w = []
+        for idx, weight, prod in self.rules:
+            if prod:
+                v = deg[idx[0]]
+                if v == 0.0:  # most rules of a partition do not fire: skip them early
+                    w.append(0.0)
+                    continue
+                for i in idx[1:]:
+                    v *= deg[i]
+            else:
+                v = min([deg[i] for i in idx])
+            w.append(v * weight)
+        out = []
+        for pairs, values, accumulation, default in self.outputs:
+            a = [0.0] * len(values)
+            if accumulation == "max":
+                for r, t in pairs:
+                    a[t] = max(a[t], w[r])
+            else:
+                for r, t in pairs:
+                    a[t] += w[r]
+                if accumulation == "bsum":
+                    a = [min(1.0, v) for v in a]
+                elif accumulation == "nsum":
+                    top = max(1.0, *a)
+                    a = [v / top for v in a]
+            total = sum(a)
+            out.append(
+                sum(d * v for d, v in zip(a, values, strict=True)) / total if total > 0 else default
+            )
+        return out
+
+
 class Plan:
     """Precomputed evaluation of a controller (built by ``Controller.plan()``)."""
 
@@ -378,6 +462,7 @@ class Plan:
             _Output(v, rules_terms[v.name], k, accumulation[v.name], activation[v.name])
             for v in ctl.outputs
         ]
+        self.scalar_path = _ScalarPath(self) if _ScalarPath.applies(self) else None
 
     # -- input handling ---------------------------------------------------------------------
     def prepare(self, inputs: Mapping[str, Any]) -> tuple[list[np.ndarray], tuple, bool]:
@@ -387,10 +472,8 @@ class Plan:
         for name in inputs:
             if name not in self.names:
                 raise InputError(f"unknown input {name!r} (inputs: {', '.join(self.names)})")
-        if len(inputs) == len(self.names) and all(
-            type(inputs.get(n)) in (float, int) for n in self.names
-        ):
-            return self._prepare_scalars(inputs), (), True
+        if self._plain_numbers(inputs):
+            return [np.array([x]) for x in self._scalars(inputs)], (), True
         arrays = []
         for name in self.names:
             if name not in inputs:
@@ -420,8 +503,9 @@ class Plan:
             cols.append(x)
         return cols, shape, scalar
 
-    def _prepare_scalars(self, inputs: Mapping[str, Any]) -> list[np.ndarray]:
-        cols = []
+    def _scalars(self, inputs: Mapping[str, Any]) -> list[float]:
+        """Validated, clamped floats for a mapping of plain Python numbers."""
+        xs = []
         for name, (lo, hi) in zip(self.names, self.ranges, strict=True):
             x = float(inputs[name])
             if not math.isfinite(x):
@@ -432,8 +516,15 @@ class Plan:
                         f"input {name!r} = {x:g} is outside its range [{lo:g}, {hi:g}]"
                     )
                 x = min(max(x, lo), hi)
-            cols.append(np.array([x]))
-        return cols
+            xs.append(x)
+        return xs
+
+    def _plain_numbers(self, inputs: Mapping[str, Any]) -> bool:
+        return (
+            type(inputs) is dict
+            and len(inputs) == len(self.names)
+            and all(type(inputs.get(n)) in (float, int) for n in self.names)
+        )
 
     # -- inference --------------------------------------------------------------------------
     def strengths(self, cols: list[np.ndarray]) -> np.ndarray:
@@ -459,6 +550,9 @@ class Plan:
         return {o.name: o.term_degrees(w) for o in self.outputs}
 
     def evaluate(self, inputs: Mapping[str, Any]) -> dict[str, Any]:
+        if self.scalar_path is not None and self._plain_numbers(inputs):
+            values = self.scalar_path(self._scalars(inputs))
+            return dict(zip(self.ctl.output_names, values, strict=True))
         cols, shape, scalar = self.prepare(inputs)
         w = self.strengths(cols)
         result = {}
