@@ -239,3 +239,11 @@ def test_batch_kernels_match_the_scalar_kernels(n):
     assert np.array_equal(
         out2, [interp2(grid, g1, table2, a, b) for a, b in zip(x, y, strict=True)]
     )
+
+
+@pytest.mark.parametrize("accumulation", ["sum", "bsum", "nsum"])
+def test_additive_accumulations_compile_exactly(build, accumulation):
+    ctl = build.fikm(accumulation=accumulation)
+    c = ctl.compile(check_points=2000)
+    assert c.kind == "multilinear", c.reason
+    assert _agree(ctl, c, 2000) <= 1e-12

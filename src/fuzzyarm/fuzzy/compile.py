@@ -354,7 +354,8 @@ def _node_reason(ctl, grids) -> str:
         raw = out.incidence @ w  # per-term plain sums
         if out.accumulation == "bsum" and np.max(raw, initial=0.0) > 1.0 + _TOL:
             return f"output {out.name!r}: bounded sum saturates at a grid node"
-        denom = out.term_degrees(w).sum(axis=0)
+        # nsum rescales numerator and denominator alike, so the plain sum is what must be constant
+        denom = (out.term_degrees(w) if out.accumulation == "max" else raw).sum(axis=0)
         if denom.size and np.ptp(denom) > _TOL * max(1.0, float(np.max(denom))):
             return (
                 f"output {out.name!r}: the sum of rule strengths varies over the grid "
