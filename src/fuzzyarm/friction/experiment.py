@@ -25,10 +25,9 @@ DIRECTIONS = ("N1->N2", "N2->N1")
 #: θ4 and θ5 keep the tool orientation α, β constant)
 Q_N1 = (-0.35, 0.60, -1.40, 0.50, 0.0, 0.0, 0.0)
 Q_N2 = (0.35, 0.65, -1.50, 0.55, -0.70, 0.0, 0.0)
+#: end of the log [s] (steady-state error taken here) and the speed-profile ramp time [s]
 T_END = 15.0
 T_RAMP = 1.0
-#: tip speed profile and error window for the steady-state value [s]
-DRIVEN = (0, 1, 2)
 
 
 @dataclass(frozen=True)

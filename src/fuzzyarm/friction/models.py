@@ -157,7 +157,11 @@ def sm2_variation(n: int = 3, on: bool = True) -> Variation:
 
 
 def sm2_gravity_residual(n: int = 3, on: bool = True) -> GravityResidual:
-    """Default residual GC torque [N·m]: small on joint 1 (active x-y), larger on 2–3 (z)."""
+    """Default residual GC torque [N·m]: small on joint 1 (active x-y), larger on 2–3 (z).
+
+    The GC is taken as balanced at the zero pose (q_support = 0, links stretched horizontally),
+    so the slope term grows with the bend of joints 2–3 (about −5 N·m on joint 3 at the nodes).
+    """
     k = 1.0 if on else 0.0
     base = np.array([0.3, 0.8, 0.8, 0.5, 0.3, 0.3, 0.1])[:n]
     return GravityResidual(offset=k * base, slope=k * np.array([2.0, 4.0, 4.0, 1, 1, 1, 1])[:n],
