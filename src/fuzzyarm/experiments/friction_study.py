@@ -431,7 +431,10 @@ def discussion(rows: list[dict], tuned: dict) -> list[str]:
     resolution = float(np.degrees(2 * np.pi / plant.encoder_counts))
     ss = {c: averages(rows, c)["steady_state_error_deg"] for c in ("pd", "pid", "fuzzy-e",
                                                                    "pd-vref", "pid-vref")}
-    return [
+    unstable = [j + 1 for j, entry in enumerate(tuned["controllers"]["pid"])
+                 if entry["gains"]["kd"] * entry["gains"]["kp"]
+                 < plant.joint_inertia(j) * entry["gains"]["ki"]]  # Routh: J·s³+kd·s²+kp·s+ki
+    lines = [
         f"The tuner gives PD a relay-like constant compensation: joint 1 τ0 = "
         f"{pd['tau0']:.1f} N·m ({100 * pd['tau0'] / plant.peak_torque[0]:.0f} % of peak, "
         f"static friction is 30 %) with band ε = {np.degrees(pd['eps']):.4f}°. On a rigid "
@@ -449,6 +452,11 @@ def discussion(rows: list[dict], tuned: dict) -> list[str]:
         "which is the report's case against the two-parameter scheme. The tuning cost's "
         "chattering penalty is the only stand-in for them here.",
     ]
+    if unstable:
+        lines.append(f"The tuned PID of joint(s) {', '.join(map(str, unstable))} is unstable "
+                     "as a linear loop (kd·kp < J·ki): only friction and the relay-like "
+                     "compensation hold it (a fragile optimum).")
+    return lines
 
 
 def _markdown(summary: dict) -> str:
