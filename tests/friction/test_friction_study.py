@@ -61,3 +61,18 @@ def test_table_layout_shows_report_values_beside_simulated():
     assert text.splitlines()[0].startswith("Controller | J1 N1->N2")
     ratios = fs.format_ratios(rows, 5.0)
     assert "10.00 % (0.57 %)" in ratios
+
+
+def test_tunability_summarises_the_random_settings():
+    tuned = {"controllers": {"pd": [{"cost": 0.1, "sobol_costs": [0.1, 0.15, 0.5, 2.0]}]}}
+    (row,) = fs.tunability(tuned, names=("pd",))
+    assert row["median_random_cost"] == pytest.approx(0.325)
+    assert row["good_share"] == pytest.approx(0.5)
+
+
+def test_sensitivity_reports_the_worst_small_change():
+    from fuzzyarm.friction.tuning import load_tuned
+
+    (row,) = fs.sensitivity(load_tuned(), names=("fuzzy-e",))
+    assert row["worst_ratio"] >= 1.0
+    assert row["worst_change"].split(" ")[0] in ("kp", "kd", "k_scale", "")

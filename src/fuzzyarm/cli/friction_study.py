@@ -28,6 +28,9 @@ def run(args: argparse.Namespace) -> int:
     print("Table 5 - ratios of averages, 5 s (simulated, report in brackets)")
     print(tables["table5"])
     print()
+    print("Tunability (random settings in the common search box; +-10 % parameter changes)")
+    print(tables["tuning"])
+    print()
     print("Why the simulation differs from the report:")
     for line in summary["discussion"]:
         print(f"  - {line}")

@@ -137,6 +137,49 @@ def robustness(tuned: dict, controllers, samples: int = 12, seed: int = 30,
     return rows
 
 
+def tunability(tuned: dict, names=CONTROLLERS) -> list[dict]:
+    """How forgiving each controller's parameters are: over the tuner's Sobol samples (random
+    settings in the common search box), the median cost and the share within 2× the best."""
+    rows = []
+    for name in names:
+        for j, entry in enumerate(tuned["controllers"][name]):
+            costs = np.asarray(entry["sobol_costs"])
+            rows.append({"controller": name, "joint": j + 1, "best_cost": entry["cost"],
+                         "median_random_cost": float(np.median(costs)),
+                         "good_share": float(np.mean(costs <= 2 * entry["cost"]))})
+    return rows
+
+
+def sensitivity(tuned: dict, names=CONTROLLERS, joint: int = 0, rel: float = 0.1) -> list[dict]:
+    """Cost change when each tuned parameter is moved by ±``rel`` (joint 1, 5-s experiment):
+    the report's "performance changes significantly for small parameter changes"."""
+    from dataclasses import replace
+
+    from fuzzyarm.friction.experiment import run_joint
+    from fuzzyarm.friction.plant import JointPlant
+    from fuzzyarm.friction.tuning import cost, tuned_configs
+
+    plant = JointPlant()
+    peak = float(plant.peak_torque[joint])
+    out = []
+    for name in names:
+        config = tuned_configs(name, tuned=tuned)[joint]
+
+        def value(c):
+            return cost([run_joint(plant, joint, c, d, 5.0) for d in DIRECTIONS], peak)
+
+        base = value(config)
+        worst, worst_param = 1.0, ""
+        for param, v in config.gains.items():
+            for f in (1 - rel, 1 + rel):
+                ratio = value(replace(config, gains={**config.gains, param: v * f})) / base
+                if ratio > worst:
+                    worst, worst_param = ratio, f"{param} ×{f:g}"
+        out.append({"controller": name, "joint": joint + 1, "cost": base,
+                    "worst_ratio": worst, "worst_change": worst_param})
+    return out
+
+
 def fit_from_log(tuned: dict, out_dir: Path) -> tuple[dict, Path]:
     """Fit the error-only FLC's singletons from logged plant data ("obtained directly from
     experiments"), one file per joint.
@@ -213,7 +256,8 @@ def sweep_stats(sweep: list[dict], controller: str, joint: int = 1) -> dict:
             "std": float(values.std()), "under_limit": float(np.mean(values < LIMIT_DEG))}
 
 
-def claims(rows: list[dict], sweep: list[dict], integrity: list[str]) -> list[dict]:
+def claims(rows: list[dict], sweep: list[dict], integrity: list[str],
+           tunable: list[dict] | None = None, sensitive: list[dict] | None = None) -> list[dict]:
     """Verdict per claim of the report (and a few beyond it), each with its criterion."""
     from fuzzyarm.friction.plant import JointPlant
 
@@ -287,6 +331,21 @@ def claims(rows: list[dict], sweep: list[dict], integrity: list[str]) -> list[di
              for t in table(rows, c, 5.0).values()]
     add("N1→N2 and N2→N1 differ (residual gravity; criterion: mean |difference| > 10 % of avg)",
         float(np.mean(diffs)) > 0.10, f"mean relative difference {100 * np.mean(diffs):.0f} %")
+    if tunable:
+        med = {r["controller"]: r["median_random_cost"] for r in tunable if r["joint"] == 1}
+        add("Constant compensation is harder to tune than fuzzy error-only (criterion: median "
+            "cost of random settings in the common box, joint 1, PD and PID above fuzzy-e)",
+            med["pd"] > med["fuzzy-e"] and med["pid"] > med["fuzzy-e"],
+            f"median random-setting cost PD {med['pd']:.3f}, PID {med['pid']:.3f}, "
+            f"fuzzy-e {med['fuzzy-e']:.3f} (degree-equivalent)")
+    if sensitive:
+        worst = {r["controller"]: r for r in sensitive}
+        add("Performance of the constant compensation changes strongly for small parameter "
+            "changes (criterion: worst ±10 % cost ratio, joint 1, PD above fuzzy-e)",
+            worst["pd"]["worst_ratio"] > worst["fuzzy-e"]["worst_ratio"],
+            f"PD ×{worst['pd']['worst_ratio']:.2f} ({worst['pd']['worst_change']}), PID "
+            f"×{worst['pid']['worst_ratio']:.2f}, fuzzy-e ×{worst['fuzzy-e']['worst_ratio']:.2f} "
+            f"({worst['fuzzy-e']['worst_change']})")
     hunting = [r for r in rows if r["controller"] == "pid" and r["hunting"]]
     add("Beyond the report: PID + constant compensation hunts with stiction", bool(hunting),
         f"{len(hunting)} of 12 PID runs show a limit cycle" if hunting
@@ -365,6 +424,22 @@ def format_all(rows: list[dict], sweep: list[dict]) -> str:
     return "\n".join(lines)
 
 
+def format_tuning(tunable: list[dict], sensitive: list[dict]) -> str:
+    """Per controller: median cost of random settings (joints 1–3) and the ±10 % sensitivity."""
+    lines = ["Controller | median random cost J1/J2/J3 | best J1/J2/J3 | share ≤ 2×best J1 | "
+             "worst ±10 % cost ratio J1", "--- | --- | --- | --- | ---"]
+    worst = {r["controller"]: r for r in sensitive}
+    for c in dict.fromkeys(r["controller"] for r in tunable):
+        mine = sorted((r for r in tunable if r["controller"] == c), key=lambda r: r["joint"])
+        s = worst.get(c)
+        lines.append(f"{LABELS.get(c, c)} | "
+                     + " / ".join(f"{r['median_random_cost']:.3f}" for r in mine) + " | "
+                     + " / ".join(f"{r['best_cost']:.4f}" for r in mine)
+                     + f" | {100 * mine[0]['good_share']:.0f} % | "
+                     + (f"×{s['worst_ratio']:.2f} ({s['worst_change']})" if s else ""))
+    return "\n".join(lines)
+
+
 # ------------------------------------------------------------------ one command
 
 STUDY_NAMES = (*CONTROLLERS, "pd-vref", "pid-vref", "fuzzy-e-fit")
@@ -400,17 +475,21 @@ def run_all(out_dir, quick: bool = False, progress: bool = True) -> dict:
     logs = {c: evaluate(c, tuned, durations=(5.0,), keep_log=True)
             for c in ("pd", "pid", "fuzzy-e", "fuzzy-evd", "fuzzy-tune")}
     integrity = integrity_check()
-    verdicts = claims(rows, sweep, integrity)
+    tunable = tunability(tuned)
+    sensitive = sensitivity(tuned)
+    verdicts = claims(rows, sweep, integrity, tunable, sensitive)
     files = [out / "tuned.json"]
     files.append(atomic_write(out / "runs.json", dumps_json(rows)))
     files.append(atomic_write(out / "sweep.json", dumps_json(sweep)))
+    files.append(atomic_write(out / "tunability.json",
+                              dumps_json({"random_settings": tunable, "sensitivity": sensitive})))
     files.append(atomic_write(out / "runs.csv", _csv(rows)))
     files.append(plot_steady_state(rows, REPORT_TABLES, out / "friction_steady_state.png"))
     files.append(plot_error_histories(logs, out / "friction_errors.png"))
     notes = discussion(rows, tuned)
     tables = {"table3": format_table(rows, 5.0), "table4": format_table(rows, 10.0),
               "table5": format_ratios(rows, 5.0), "table6": format_ratios(rows, 10.0),
-              "all": format_all(rows, sweep)}
+              "all": format_all(rows, sweep), "tuning": format_tuning(tunable, sensitive)}
     summary = {"claims": verdicts, "tables": tables, "discussion": notes,
                "files": [str(f) for f in files],
                "quick": quick, "tuning": setup.__dict__,
@@ -467,6 +546,8 @@ def _markdown(summary: dict) -> str:
              "## Table 5 — ratios of averages, 5 s", "", t["table5"], "",
              "## Table 6 — ratios of averages, 10 s", "", t["table6"], "",
              "## Every controller (averages over both directions)", "", t["all"], "",
+             "## Tunability (random settings in the common search box; ±10 % changes)", "",
+             t["tuning"], "",
              "## Why the simulation differs from the report", "",
              *(f"- {line}" for line in summary["discussion"]), "",
              "## Claims", "", "| claim | reproduced | detail |", "|---|---|---|"]

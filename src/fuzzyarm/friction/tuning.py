@@ -86,7 +86,8 @@ def cost(rows: list[dict], peak: float) -> float:
 
 def tune_joint(name: str, joint: int, plant: JointPlant | None = None,
                setup: TuningSetup = TuningSetup(), **config_changes) -> dict:
-    """Tune one controller on one joint; returns gains, cost and the evaluation count.
+    """Tune one controller on one joint; returns gains, cost, the evaluation count and the
+    costs of the Sobol samples (``sobol_costs``: how forgiving the parameters are).
 
     ``config_changes`` are fixed ControllerConfig fields (e.g. compensation="reference")."""
     from scipy.optimize import minimize
@@ -124,7 +125,7 @@ def tune_joint(name: str, joint: int, plant: JointPlant | None = None,
         if result.fun < min(values):
             best = np.clip(result.x, 0.0, 1.0)
     return {"gains": gains_of(best), "cost": float(min(evaluations)),
-            "evaluations": len(evaluations)}
+            "evaluations": len(evaluations), "sobol_costs": [float(v) for v in values]}
 
 
 def _simplex(center: np.ndarray, size: float) -> np.ndarray:
