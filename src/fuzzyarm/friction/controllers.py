@@ -23,10 +23,13 @@ Fuzzy-tuning PD: the FLC gives a gain factor f(|e|) (10 / 3.162 / 1 at e0, √(e
 the rate r(|v_ref|/v_max); kp(|e|) = max(kp0, (τ_min/e1)·f(|e|)), so kp is constant for
 |e| ≥ e1 and |kp·e| ≈ τ_min (a tuned minimum torque, parameter ``tau0``) for e0 ≤ |e| < e1:
 "kp constant for large values and increased for small", |kp·e| kept above a minimum until
-|e| < e0, as the report describes. The fuzzy output u ∈ [−1, 1] is
-scaled by K_j [N·m]; the report's 4500/2800/2800 command units are 45/28/28 N·m
-(:data:`fuzzyarm.friction.models.COMMAND_UNIT` = 0.01 N·m per unit), i.e. full scale = peak
-torque.
+|e| < e0, as the report describes.
+
+The fuzzy output u ∈ [−1, 1] is scaled by K_j [N·m]; the report's 4500/2800/2800 command
+units are 45/28/28 N·m (:data:`fuzzyarm.friction.models.COMMAND_UNIT` = 0.01 N·m per unit),
+i.e. full scale = peak torque. Joints 2 and 3 use joint 1's membership functions (SPEC
+§3.3.1: "same structure, slightly different values", values not given); a per-joint FCL
+file can be set with ``ControllerConfig.fcl``.
 
 The control law is one numba function (:func:`control_law`) shared by the Python objects and
 by the compiled closed loop in :mod:`fuzzyarm.friction.plant`, so both run the same code.
