@@ -48,6 +48,27 @@ def test_description_errors_name_the_file_and_key(tmp_path):
         load_robot(tmp_path / "missing.yaml")
 
 
+
+@pytest.mark.parametrize(("text", "words"), [
+    ("type: planar\nlengths: 5\n", ["'lengths'", "list of numbers"]),
+    ("type: planar\nlengths: [30, a]\n", ["'lengths'", "list of numbers"]),
+    ("type: planar\nlengths: [30, 20]\nl_max: abc\n", ["'l_max'", "a number"]),
+    ("type: planar\nlengths: [30, 20]\nname: [1, 2]\n", ["'name'", "a string"]),
+    ("type: planar\nlengths: [30, 20]\nq_home: [1]\n", ["q_home", "2 joint values"]),
+    ("type: planar\nlengths: [30, 20]\nq_min: [.nan, 0]\n", ["q_min", "NaN"]),
+    ("type: planar\n", ["missing key 'lengths'"]),
+    ("type: dh\ndh: 5\n", ["'dh'", "list of rows"]),
+    ("type: dh\ndh: [[0, 0, 40]]\n", ["DH row 1", "4 finite numbers"]),
+    ("type: dh\ndh: [[0, 0, 40, 0]]\nlinear: [[1, 2], [1]]\n", ["linear rows"]),
+])
+def test_malformed_values_name_the_file_and_key(tmp_path, text, words):
+    path = tmp_path / "arm.yaml"
+    path.write_text(text)
+    with pytest.raises(DefinitionError) as info:
+        load_robot(path)
+    for word in ["arm.yaml", *words]:
+        assert word in str(info.value)
+
 URDF = """<?xml version="1.0"?>
 <robot name="two_link">
   <link name="base"/><link name="upper"/><link name="fore"/><link name="tool"/>

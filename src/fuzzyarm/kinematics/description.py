@@ -32,10 +32,40 @@ _KEYS = {
 }
 
 
+_NUMBER_LISTS = ("lengths", "offsets", "q_min", "q_max", "q_home", "cartesian")
+_TEXT = ("name", "type", "convention", "row_order")
+
+
+def _is_number(value) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def _check_types(data: dict, source: str) -> None:
+    """DefinitionError naming the file and key for a value of the wrong kind."""
+    for key, value in data.items():
+        if key in _TEXT:
+            ok, kind = isinstance(value, str), "a string"
+        elif key in _NUMBER_LISTS:
+            ok = isinstance(value, list) and all(map(_is_number, value))
+            kind = "a list of numbers"
+        elif key == "l_max":
+            ok, kind = _is_number(value), "a number"
+        elif key == "linear":
+            ok = isinstance(value, list) and all(
+                isinstance(row, list) and all(map(_is_number, row)) for row in value)
+            kind = "a list of rows of numbers"
+        else:  # dh: rows are checked (and named by number) by from_dh
+            ok, kind = isinstance(value, list), "a list of rows"
+        if not ok:
+            raise DefinitionError(f"{source}: key {key!r} must be {kind}, got {value!r}")
+
+
 def robot_from_mapping(data: Any, source: str = "<mapping>") -> Robot:
-    """Build a ``Robot`` from a parsed description (see the module docstring)."""
+    """Build a ``Robot`` from a parsed description (see the module docstring); errors name
+    ``source`` and the offending key."""
     if not isinstance(data, dict):
         raise DefinitionError(f"{source}: a robot description must be a mapping of keys")
+    _check_types(data, source)
     kind = data.get("type", "dh" if "dh" in data else "planar")
     if kind not in _KEYS:
         raise DefinitionError(f"{source}: type must be 'planar' or 'dh', got {kind!r}")
@@ -43,20 +73,19 @@ def robot_from_mapping(data: Any, source: str = "<mapping>") -> Robot:
     if unknown:
         raise DefinitionError(f"{source}: unknown key(s) {sorted(unknown)} for type {kind!r}; "
                               f"valid: {sorted(_KEYS[kind])}")
-    name = str(data.get("name", Path(source).stem))
+    required = "lengths" if kind == "planar" else "dh"
+    if required not in data:
+        raise DefinitionError(f"{source}: missing key {required!r} for type {kind!r}")
+    name = data.get("name", Path(source).stem)
     limits = {k: data.get(k) for k in ("q_min", "q_max", "q_home", "l_max")}
     try:
         if kind == "planar":
-            if "lengths" not in data:
-                raise DefinitionError("missing key 'lengths'")
             return planar(data["lengths"], data.get("offsets"), name=name,
                           row_order=data.get("row_order", "xy"), **limits)
-        if "dh" not in data:
-            raise DefinitionError("missing key 'dh'")
         return from_dh(data["dh"], data.get("convention", "standard"), name=name,
                        cartesian=data.get("cartesian", (0, 1, 2)), linear=data.get("linear"),
                        **limits)
-    except (TypeError, ValueError) as exc:
+    except (TypeError, ValueError) as exc:  # DefinitionError is a ValueError
         raise DefinitionError(f"{source}: {exc}") from None
 
 

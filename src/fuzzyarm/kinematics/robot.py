@@ -211,18 +211,21 @@ class Robot:
 
 # ---- constructors ----------------------------------------------------------------------
 def _limits(n: int, q_min, q_max, q_home, name: str):
-    def vec(values, default):
+    """Joint limits and home pose (n,) each [rad]: ±inf / 0 (clipped into the limits) when
+    not given."""
+    def vec(values, default, label):
         if values is None:
             return np.full(n, default, dtype=float)
         arr = np.asarray(values, dtype=float).reshape(-1)
         if arr.shape != (n,):
-            raise DefinitionError(f"robot {name!r}: expected {n} joint values, got {arr.size}")
+            raise DefinitionError(f"robot {name!r}: {label} needs {n} joint values, got "
+                                  f"{arr.size}")
         if np.any(np.isnan(arr)):
-            raise DefinitionError(f"robot {name!r}: joint values must not be NaN")
+            raise DefinitionError(f"robot {name!r}: {label} must not contain NaN")
         return arr.copy()
 
-    lo, hi = vec(q_min, -np.inf), vec(q_max, np.inf)
-    home = vec(q_home, 0.0)
+    lo, hi = vec(q_min, -np.inf, "q_min"), vec(q_max, np.inf, "q_max")
+    home = vec(q_home, 0.0, "q_home")
     home = np.clip(home, lo, hi) if q_home is None else home
     return lo, hi, home
 
@@ -322,7 +325,10 @@ def chain(frames, axes, *, name: str = "chain", cartesian: Sequence[int] = (0, 1
     if not cartesian or any(c not in (0, 1, 2) for c in cartesian) or len(set(cartesian)) != len(
             cartesian):
         raise DefinitionError(f"robot {name!r}: cartesian rows must be distinct indices in 0..2")
-    lin = np.zeros((0, n + 1)) if linear is None else np.array(linear, dtype=float)
+    try:
+        lin = np.zeros((0, n + 1)) if linear is None else np.array(linear, dtype=float)
+    except ValueError:  # ragged rows
+        lin = np.zeros((0, 0))
     if lin.ndim != 2 or lin.shape[1] != n + 1 or not np.all(np.isfinite(lin)):
         raise DefinitionError(f"robot {name!r}: linear rows must be finite with {n + 1} columns")
     if l_max is None:
