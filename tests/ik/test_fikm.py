@@ -133,7 +133,10 @@ def test_schemes_switch_the_steps():
 
 @pytest.mark.parametrize(("kwargs", "word"), [
     ({"scheme": 7}, "scheme"), ({"bogus": 1}, "bogus"), ({"c_dx": 0.0}, "c_dx"),
-    ({"s": -1.0}, "s"), ({"l_max": float("nan")}, "l_max"),
+    ({"s": -1.0}, "s"), ({"l_max": float("nan")}, "l_max"), ({"s": "abc"}, "s must be"),
+    ({"error_breakpoints": 1}, "error_breakpoints"), ({"rho_singletons": 1}, "rho_singletons"),
+    ({"dither": "maybe"}, "dither"), ({"orientation_scale": "x"}, "orientation_scale"),
+    ({"link_lengths": "a", "compensate_links": True}, "link_lengths"),
 ])
 def test_bad_options_raise_input_errors_naming_them(planar2, kwargs, word):
     with pytest.raises(InputError, match=word):

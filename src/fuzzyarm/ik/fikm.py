@@ -117,20 +117,72 @@ def make_config(scheme: int = 3, **params) -> FIKMConfig:
         raise InputError(
             f"FIKM: unknown option {unknown[0]!r}; valid: scheme, {', '.join(_FIELDS)}"
         )
-    cfg = replace(FIKMConfig(), **{**SCHEMES[scheme], **params})
+    cfg = _typed(replace(FIKMConfig(), **{**SCHEMES[scheme], **params}))
     for name in ("c_dx", "c_rho"):
         value = getattr(cfg, name)
-        if not (isinstance(value, (int, float)) and 0.0 < value <= 1.0):
+        if not 0.0 < value <= 1.0:
             raise InputError(f"FIKM: {name} must be in (0, 1], got {value!r}")
     if not (isinstance(cfg.osc_length, int) and isinstance(cfg.osc_threshold, int)
             and 1 <= cfg.osc_threshold <= cfg.osc_length):
         raise InputError(f"FIKM: need integers 1 <= osc_threshold <= osc_length, got "
                          f"{cfg.osc_threshold!r} and {cfg.osc_length!r}")
     for name in ("dither_amplitude", "dither_tol", "osc_deadband"):
-        value = getattr(cfg, name)
-        if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0.0):
-            raise InputError(f"FIKM: {name} must be a finite number >= 0, got {value!r}")
+        if getattr(cfg, name) < 0.0:
+            raise InputError(f"FIKM: {name} must be >= 0, got {getattr(cfg, name)!r}")
     return cfg
+
+
+_SWITCHES = ("amplification", "rho_filter", "oscillation_detection", "dx_filter",
+             "filter_first", "osc_ramp", "compensate_links", "dither")
+_NUMBERS = ("c_dx", "c_rho", "s", "c_small", "c_medium", "osc_deadband", "dither_amplitude",
+            "dither_tol")
+_OPTIONAL_NUMBERS = ("l_max", "orientation_scale")
+
+
+def _number(value, name: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise InputError(f"FIKM: {name} must be a number, got {value!r}")
+    if not math.isfinite(value):
+        raise InputError(f"FIKM: {name} must be finite, got {value!r}")
+    return float(value)
+
+
+def _typed(cfg: FIKMConfig) -> FIKMConfig:
+    """``cfg`` with every value type-checked (InputError naming the option) and normalised:
+    switches → bool, numbers → float, breakpoints → 3 floats, ρ singletons → (name, value)
+    pairs."""
+    out = {}
+    for name in _SWITCHES:
+        value = getattr(cfg, name)
+        if not (isinstance(value, (bool, np.bool_))
+                or (isinstance(value, int) and value in (0, 1))):
+            raise InputError(f"FIKM: {name} must be true or false, got {value!r}")
+        out[name] = bool(value)
+    for name in _NUMBERS:
+        out[name] = _number(getattr(cfg, name), name)
+    for name in _OPTIONAL_NUMBERS:
+        value = getattr(cfg, name)
+        out[name] = None if value is None else _number(value, name)
+    points = cfg.error_breakpoints
+    if isinstance(points, (str, bytes)) or not hasattr(points, "__len__") or len(points) != 3:
+        raise InputError(f"FIKM: error_breakpoints must be 3 numbers (e1, e2, e3), got "
+                         f"{points!r}")
+    out["error_breakpoints"] = tuple(_number(v, "error_breakpoints") for v in points)
+    rho = cfg.rho_singletons
+    try:
+        pairs = tuple((str(k), v) for k, v in dict(rho).items())
+    except (TypeError, ValueError):
+        raise InputError(f"FIKM: rho_singletons must map singleton names "
+                         f"({', '.join(RHO_SINGLETONS)}) to numbers, got {rho!r}") from None
+    out["rho_singletons"] = tuple((k, _number(v, f"rho_singletons[{k}]")) for k, v in pairs)
+    for name in ("link_lengths", "orientation_coefficients"):
+        value = getattr(cfg, name)
+        try:
+            if value is not None:
+                np.asarray(value, dtype=float)
+        except (TypeError, ValueError):
+            raise InputError(f"FIKM: {name} must be numbers, got {value!r}") from None
+    return replace(cfg, **out)
 
 
 @njit(cache=True)
