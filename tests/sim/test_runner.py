@@ -171,3 +171,8 @@ def test_bad_inputs_raise_input_errors():
         simulate(robot, solver, linear([0, 0, 0], [1, 1, 1], 5.0), Q0)
     with pytest.raises(InputError, match="cannot save"):
         simulate(robot, solver, traj, Q0, t_end=0.1).save("out.xlsx")
+    with pytest.raises(InputError, match="cycles"):
+        simulate(robot, solver, traj, Q0, rate=1e9)
+    for steps in (0, 2.5, np.nan, "10"):
+        with pytest.raises(InputError, match="steps"):
+            simulate(robot, solver, traj, Q0, mode=1, steps=steps)

@@ -20,12 +20,19 @@ from fuzzyarm.sim.result import SimResult
 STUCK_RATIO = 0.05
 """A run that ends off target with ‖Jᵀe‖ < STUCK_RATIO·σ_max·‖e‖ (the error cannot be reduced
 to first order: the arm is stretched against the workspace boundary) is "unreachable"."""
+MAX_CYCLES = 1_000_000
+"""Upper bound on the cycles of one run (about a minute of compute and ~100 MB of records)."""
 
 
 def _times(rate, t_set, t_end, mode, steps) -> np.ndarray:
     if mode == 1:
-        if steps is None or int(steps) != steps or steps < 1:
-            raise InputError(f"simulation mode 1 needs a positive integer 'steps', got {steps!r}")
+        try:
+            whole = int(steps) == steps and 1 <= steps <= MAX_CYCLES
+        except (TypeError, ValueError, OverflowError):  # None, NaN, inf, text
+            whole = False
+        if not whole:
+            raise InputError(f"simulation mode 1 needs an integer 'steps' in 1 … {MAX_CYCLES}, "
+                             f"got {steps!r}")
         return t_set * np.arange(int(steps) + 1) / int(steps)
     if mode != 2:
         raise InputError(f"simulation mode must be 1 (fixed steps) or 2 (controller rate), "
@@ -35,8 +42,8 @@ def _times(rate, t_set, t_end, mode, steps) -> np.ndarray:
     if not (np.isfinite(t_end) and t_end > 0):
         raise InputError(f"t_end must be a positive time [s], got {t_end!r}")
     cycles = round(float(t_end) * float(rate))
-    if cycles < 1:
-        raise InputError(f"t_end·rate = {t_end * rate:g} gives no controller cycle")
+    if not 1 <= cycles <= MAX_CYCLES:
+        raise InputError(f"t_end·rate = {t_end * rate:g} cycles; a run needs 1 … {MAX_CYCLES}")
     return np.arange(cycles + 1) / rate
 
 
