@@ -112,6 +112,9 @@ def test_human_readable_output(capsys):
     (["--option", "damping"], "KEY=VALUE"),
     (["--option", "dampnig=1"], "unknown option"),
     (["--t-end", "3"], "--t-end"),
+    (["--rate", "1e9"], "cycles"),
+    (["--method", "fikm", "--option", "s=abc"], "s must be a number"),
+    (["--method", "fikm", "--option", "error_breakpoints=0.01,0.02"], "3 numbers"),
 ])
 def test_user_errors_are_one_line(capsys, argv, message):
     assert main(["ik", "simulate", *argv]) == 2
@@ -125,3 +128,5 @@ def test_parse_option_types():
     assert parse_option("filter=off") == ("filter", False)
     assert parse_option("name=abc") == ("name", "abc")
     assert np.isinf(parse_option("x=inf")[1])
+    assert parse_option("error_breakpoints=0.002,0.01,0.05") == (
+        "error_breakpoints", (0.002, 0.01, 0.05))
