@@ -247,3 +247,13 @@ def test_additive_accumulations_compile_exactly(build, accumulation):
     c = ctl.compile(check_points=2000)
     assert c.kind == "multilinear", c.reason
     assert _agree(ctl, c, 2000) <= 1e-12
+
+
+def test_numpy_scalars_and_ints_take_the_scalar_path(fikm):
+    c = fikm.compile()
+    expected = fikm.evaluate({"c": 0.55, "dx": 0.015})["dtheta"]
+    got = c.evaluate({"c": np.float64(0.55), "dx": np.float32(0.015)})["dtheta"]
+    assert type(got) is float and got == pytest.approx(expected, abs=1e-9)
+    assert type(c(np.float64(0.55), 0)) is float
+    assert c(1, 0) == c(1.0, 0.0)
+    assert type(fikm.evaluate({"c": np.float64(0.55), "dx": 0})["dtheta"]) is float

@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 
 from fuzzyarm.errors import DefinitionError, InputError
-from fuzzyarm.fuzzy.inference import _literals
+from fuzzyarm.fuzzy.inference import NUMBER_TYPES, _literals
 from fuzzyarm.fuzzy.membership import Constant, Singleton
 
 __all__ = ["CompiledController", "compile_controller", "exactness"]
@@ -131,14 +131,23 @@ class CompiledController:
             outs.append(out)
         return outs
 
+    def _plain(self, xs):
+        """``xs`` as floats if they are all plain numbers, else None (cheap when all floats)."""
+        types = tuple(map(type, xs))
+        if types == self._floats:
+            return xs
+        if len(types) == len(self._floats) and all(t in NUMBER_TYPES for t in types):
+            return [float(x) for x in xs]
+        return None
+
     def __call__(self, *xs):
         """Positional call in input order: a float (one output) or a tuple of floats.
 
         Array arguments give arrays (broadcast shape).
         """
         kernel = self._kernel or self.kernel
-        if kernel is not None and tuple(map(type, xs)) == self._floats:
-            v = kernel(*xs)
+        if kernel is not None and (plain := self._plain(xs)) is not None:
+            v = kernel(*plain)
             if len(self._outs) == 1:
                 if v == v:
                     return v
@@ -159,8 +168,9 @@ class CompiledController:
                 xs = [inputs[n] for n in names]
             except KeyError:
                 xs = None
-            if xs is not None and tuple(map(type, xs)) == self._floats:
-                v = kernel(*xs)
+            plain = None if xs is None else self._plain(xs)
+            if plain is not None:
+                v = kernel(*plain)
                 if len(self._outs) == 1:
                     if v == v:
                         return {self._outs[0]: v}
@@ -175,7 +185,7 @@ class CompiledController:
             if n not in names:
                 raise InputError(f"unknown input {n!r} (inputs: {', '.join(names)})")
         values = [inputs[n] for n in names]
-        if all(type(v) in (float, int) for v in values):
+        if all(type(v) in NUMBER_TYPES for v in values):
             return dict(zip(self._outs, self._scalar([float(v) for v in values]), strict=True))
         try:
             arrays = [np.asarray(v, dtype=float) for v in values]

@@ -31,7 +31,10 @@ from fuzzyarm.errors import DefinitionError, InputError
 from fuzzyarm.fuzzy.membership import Constant, Linear, Singleton
 from fuzzyarm.fuzzy.model import And, Is, Not, Or
 
-__all__ = ["Plan", "term_centroid"]
+__all__ = ["NUMBER_TYPES", "Plan", "term_centroid"]
+
+#: scalar types taken by the cheap single-point paths (others go through NumPy arrays)
+NUMBER_TYPES = (float, int, np.float64, np.float32, np.int64, np.int32)
 
 _SET_CHUNK = 2_000_000  # max elements of one (points × terms × resolution) work array
 
@@ -523,7 +526,7 @@ class Plan:
         return (
             type(inputs) is dict
             and len(inputs) == len(self.names)
-            and all(type(inputs.get(n)) in (float, int) for n in self.names)
+            and all(type(inputs.get(n)) in NUMBER_TYPES for n in self.names)
         )
 
     # -- inference --------------------------------------------------------------------------
