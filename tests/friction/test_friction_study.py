@@ -76,3 +76,16 @@ def test_sensitivity_reports_the_worst_small_change():
     (row,) = fs.sensitivity(load_tuned(), names=("fuzzy-e",))
     assert row["worst_ratio"] >= 1.0
     assert row["worst_change"].split(" ")[0] in ("kp", "kd", "k_scale", "")
+
+
+@pytest.mark.slow
+def test_quick_study_end_to_end(tmp_path):
+    summary = fs.run_all(tmp_path, quick=True, progress=False)
+    for name in ("friction_study.md", "runs.csv", "tuned.json", "summary.json",
+                 "friction_steady_state.png", "friction_errors.png", "tunability.json"):
+        assert (tmp_path / name).stat().st_size > 0
+    assert all(set(c) == {"claim", "reproduced", "detail"} for c in summary["claims"])
+    verdict = {c["claim"]: c["reproduced"] for c in summary["claims"]}
+    assert verdict["Report Tables 2–6 are internally consistent (averages, ratios)"]
+    assert verdict["Joint 1, 5 s: fuzzy error-only, e + v_ref and fuzzy-tuning PD under 0.5°"]
+    assert "(5.929)" in summary["tables"]["table3"]
