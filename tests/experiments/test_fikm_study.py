@@ -71,6 +71,19 @@ def test_verdicts_follow_the_data():
     assert not _claim(ss, "Zero steady-state")["reproduced"]
 
 
+def test_smoothness_verdict_compares_fikm_and_pinv_joint_speeds():
+    def rows(fikm, pinv):
+        return [{"robot": "planar2", "trajectory": t, "name": name, "method": method,
+                 "peak_joint_speed": speed}
+                for t, name in ((8, "through stretched-out"), (9, "unreachable target"))
+                for method, speed in (("fikm", fikm), ("pinv", pinv))]
+
+    smooth = study.verdicts({"baselines": rows(1.0, 50.0)})
+    assert _claim(smooth, "Near the stretched-out")["reproduced"]
+    jerky = study.verdicts({"baselines": rows(50.0, 1.0)})
+    assert not _claim(jerky, "Near the stretched-out")["reproduced"]
+
+
 def test_unknown_study_name_is_an_input_error(tmp_path):
     with pytest.raises(InputError, match="tables-10-11"):
         study.run("table-10", tmp_path)

@@ -475,6 +475,18 @@ def verdicts(data: dict) -> list[dict]:
             aligned["dq_norm"] == 0.0 and aligned["dq_norm_dither"] > 0.0,
             f"|dq| = {aligned['dq_norm']:.1e} rad; with the dithering option "
             f"{aligned['dq_norm_dither']:.1e} rad"))
+    base = data.get("baselines")
+    if base:
+        near = [r for r in base if r["name"] in ("through stretched-out", "unreachable target")]
+        pairs = _pairs(near, "fikm", "pinv", field="method")
+        k, n = _share(a["peak_joint_speed"] < b["peak_joint_speed"] for a, b in pairs)
+        out.append(_verdict(
+            "Near the stretched-out position the FIKM moves much more smoothly than "
+            "conventional IK (§6.5)", n > 0 and k == n,
+            f"FIKM peak joint speed below the pseudo-inverse's on {k}/{n} singular-pass and "
+            "unreachable-target runs (rad/s: "
+            + ", ".join(f"{a['peak_joint_speed']:.3g} vs {b['peak_joint_speed']:.3g}"
+                        for a, b in pairs) + ")"))
     comp = data.get("link_compensation")
     if comp:
         pairs = _pairs(comp, False, True, field="compensate_links")
