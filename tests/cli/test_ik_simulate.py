@@ -79,14 +79,15 @@ def test_joint_interpolation_and_options(capsys):
     assert doc["status"] == "ok" and doc["interp"] == "joint"
 
 
-def test_fikm_scheme_runs_or_reports_clearly(capsys):
-    code = main(["ik", "simulate", "--robot", "planar2", "--method", "fikm", "--scheme", "3",
-                 "--json"])
-    captured = capsys.readouterr()
-    if code == 0:
-        assert json.loads(captured.out)["status"] in ("ok", "unreachable")
-    else:
-        assert code == 2 and "fikm" in captured.err
+@pytest.mark.parametrize("scheme", ["1", "2", "3"])
+@pytest.mark.parametrize("robot", ["planar2", "planar3", "sm2-planar3", "sm2"])
+def test_fikm_every_scheme_on_every_preset(capsys, robot, scheme):
+    doc = run_json(capsys, ["ik", "simulate", "--robot", robot, "--method", "fikm",
+                            "--scheme", scheme])
+    assert doc["status"] == "ok" and doc["method"] == "fikm" and doc["cycles"] == 280
+    assert np.isfinite(doc["max_error"]) and doc["step_us"] > 0
+    if scheme != "1":  # schemes 2 and 3 servo to the target (scheme 1 may keep oscillating)
+        assert doc["final_error"] < 1e-3
 
 
 def test_file_robot(capsys, tmp_path):
