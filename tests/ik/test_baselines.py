@@ -47,6 +47,24 @@ def test_finite_at_exact_singularity(method):
         assert not np.any(np.isnan(list(solver.diagnostics.values())))
 
 
+SM2_SINGULAR = np.array([1.0528, -0.3523, -1.4823, -0.5867, 0.0, 0.01218033, 0.6483])
+"""An sm2 pose where the 6×7 Jacobian loses rank (found by minimising σ_min)."""
+
+
+@pytest.mark.parametrize("method", [*METHODS, "fikm"])
+def test_finite_at_singular_sm2_and_folded_planar3(method):
+    for name, q in (("sm2", SM2_SINGULAR), ("planar3", np.array([0.3, np.pi, 0.0]))):
+        robot = preset(name)
+        assert np.linalg.svd(robot.jacobian(q), compute_uv=False)[-1] < 1e-6
+        solver = make_solver(method, robot)
+        for k in range(robot.m):
+            dx = np.zeros(robot.m)
+            dx[k] = 1.0
+            dq = solver.step(q, dx)
+            assert np.all(np.isfinite(dq)), (name, k)
+            assert not np.any(np.isnan(list(solver.diagnostics.values())))
+
+
 @pytest.mark.parametrize("method", METHODS)
 def test_finite_at_unreachable_target(method):
     robot = preset("sm2")
