@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from fuzzyarm.errors import InputError
+from fuzzyarm.errors import DefinitionError, InputError
 from fuzzyarm.kinematics import planar, preset, sm2_arm
 
 DELTA = 0.19645
@@ -122,6 +122,17 @@ def test_sm2_base_height_shifts_tcp():
     q = np.array([0.3, 0.5, -1.0, 0.2, 0.1, 0.3, 0.0])
     np.testing.assert_allclose(sm2_arm(base_height=10.0).fk(q)[:3] - preset("sm2").fk(q)[:3],
                                [0.0, 0.0, 10.0], atol=1e-9)
+
+
+def test_sm2_reconstructed_constants_are_parameters():
+    q = np.array([0.3, 0.5, -1.0, 0.2, 0.1, 0.3, 0.0])
+    x = preset("sm2").fk(q)
+    assert sm2_arm(alpha_offset=0.0).fk(q)[3] == pytest.approx(x[3] - 3 * np.pi / 2)
+    shift = np.array([0.0, 0.1, 0.0, 0.0, 0.0, 0.0, 0.0])
+    np.testing.assert_allclose(sm2_arm(joint_offsets=shift).fk(q)[:3],
+                               preset("sm2").fk(q + shift)[:3], atol=1e-12)
+    with pytest.raises(DefinitionError, match="joint_offsets"):
+        sm2_arm(joint_offsets=[0.0] * 6)
 
 
 def test_unknown_preset_lists_valid_names():

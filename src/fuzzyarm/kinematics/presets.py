@@ -12,7 +12,9 @@ from __future__ import annotations
 
 import math
 
-from fuzzyarm.errors import InputError
+import numpy as np
+
+from fuzzyarm.errors import DefinitionError, InputError
 from fuzzyarm.kinematics.robot import Robot, from_dh, planar
 
 SM2_L2 = 38.23
@@ -31,13 +33,18 @@ SM2_L67 = SM2_L4_EFFECTIVE * math.cos(SM2_DELTA) - SM2_L4
 """l6 + l7 derived from l̃4 and δ [in] (≈ 11.680)."""
 
 
-def sm2_arm(base_height: float = 0.0, q_min=None, q_max=None, q_home=None) -> Robot:
+def sm2_arm(base_height: float = 0.0, q_min=None, q_max=None, q_home=None,
+            joint_offsets=None, alpha_offset: float = 3 * math.pi / 2) -> Robot:
     """The SM² 7-DOF arm of SPEC §6.6 (standard DH, inches); unknowns are parameters.
 
-    ``base_height`` is d_1 [in]; joint limits [rad] default to unlimited.
+    ``base_height`` is d_1 [in]; joint limits [rad] default to unlimited; ``joint_offsets``
+    (7,) [rad] are added to the DH θ offsets (default 0); ``alpha_offset`` [rad] is the
+    reconstructed constant of EQ 3-50, α = alpha_offset − (θ2+θ3+θ4+θ6). The split of
+    l6 + l7 = 11.68 in is left out: both lie on the joint-7 roll axis, so it does not
+    change the kinematics.
     """
     half = math.pi / 2
-    table = [
+    table = np.array([
         (0.0, base_height, 0.0, half),   # 1 yaw, vertical axis
         (0.0, 0.0, SM2_L2, 0.0),         # 2 shoulder pitch
         (0.0, 0.0, SM2_L3, 0.0),         # 3 middle pitch
@@ -45,9 +52,17 @@ def sm2_arm(base_height: float = 0.0, q_min=None, q_max=None, q_home=None) -> Ro
         (0.0, -SM2_L5, 0.0, half),       # 5 yaw-type
         (half, 0.0, 0.0, half),          # 6 pitch
         (0.0, SM2_L67, 0.0, 0.0),        # 7 roll about the tool axis
-    ]
+    ])
+    if joint_offsets is not None:
+        offsets = np.asarray(joint_offsets, dtype=float).reshape(-1)
+        if offsets.shape != (7,) or not np.all(np.isfinite(offsets)):
+            raise DefinitionError(f"robot 'sm2': joint_offsets needs 7 finite angles [rad], "
+                                  f"got {joint_offsets!r}")
+        table[:, 0] += offsets
+    if not math.isfinite(alpha_offset):
+        raise DefinitionError(f"robot 'sm2': alpha_offset must be finite, got {alpha_offset!r}")
     linear = [
-        [0, -1, -1, -1, 0, -1, 0, 3 * math.pi / 2],  # α (EQ 3-50)
+        [0, -1, -1, -1, 0, -1, 0, alpha_offset],     # α (EQ 3-50)
         [1, 0, 0, 0, 1, 0, 0, 0.0],                  # β (EQ 3-51)
         [0, 0, 0, 0, 0, 0, 1, 0.0],                  # γ (EQ 3-52)
     ]
