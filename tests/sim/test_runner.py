@@ -1,9 +1,11 @@
 """Closed-loop runner bookkeeping, statuses, metrics and result persistence."""
 
+import os
+
 import numpy as np
 import pytest
 
-from fuzzyarm.errors import InputError
+from fuzzyarm.errors import InputError, ParseError
 from fuzzyarm.ik import make_solver
 from fuzzyarm.kinematics import planar, preset
 from fuzzyarm.sim import SimResult, ellipse3, linear, linear_profile, simulate
@@ -155,6 +157,33 @@ def test_save_and_load_round_trip(tmp_path, suffix):
     assert back.metrics() == res.metrics()
     assert (back.status, back.robot_name, back.method) == ("ok", "sm2", "dls")
     assert not list(tmp_path.glob(".*"))  # no temporary files left
+    umask = os.umask(0)
+    os.umask(umask)
+    assert path.stat().st_mode & 0o777 == 0o666 & ~umask  # not mkstemp's private 0600
+
+
+def test_loading_a_damaged_result_names_the_file(tmp_path):
+    robot = preset("planar2")
+    res = simulate(robot, make_solver("dls", robot), linear(robot.fk(Q0), [30, 30], 1.0), Q0,
+                   t_end=1.0)
+    good = res.save(tmp_path / "run.csv").read_text().splitlines()
+    damaged = {
+        "header.csv": "t,x0\n0,1\n",
+        "number.csv": "\n".join([*good[:5], good[5].replace(",", ",x", 1), *good[6:]]),
+        "list.json": "[1, 2]",
+        "short.json": res.save(tmp_path / "ok.json").read_text().replace('"dq": [[', '"dq": [['
+                                                                         "0, 0], [", 1),
+        "junk.npz": "not a zip file",
+    }
+    for name, text in damaged.items():
+        (tmp_path / name).write_text(text)
+        with pytest.raises(ParseError, match=name):
+            SimResult.load(tmp_path / name)
+    with pytest.raises(ParseError) as info:
+        SimResult.load(tmp_path / "number.csv")
+    assert info.value.line == 6
+    with pytest.raises(InputError, match="not found"):
+        SimResult.load(tmp_path / "missing.npz")
 
 
 def test_bad_inputs_raise_input_errors():

@@ -12,8 +12,9 @@ from pathlib import Path
 
 import numpy as np
 
+from fuzzyarm.cli._util import atomic_write
 from fuzzyarm.errors import InputError
-from fuzzyarm.sim.result import SimResult, write_atomic
+from fuzzyarm.sim.result import SimResult
 
 FORMATS = (".png", ".svg")
 AXIS_NAMES = "xyz"
@@ -31,7 +32,7 @@ def _save(fig, path) -> Path:
         raise InputError(f"figure {path}: use a .png or .svg file name")
     buf = io.BytesIO()
     fig.savefig(buf, format=path.suffix[1:].lower(), dpi=130)
-    return write_atomic(path, buf.getvalue())
+    return atomic_write(path, buf.getvalue())
 
 
 def _robot_for(result: SimResult, robot):

@@ -11,15 +11,14 @@ from __future__ import annotations
 import csv
 import io
 import json
-import math
 import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from fuzzyarm.errors import InputError, ParseError
+from fuzzyarm.cli._util import atomic_write, dumps_json
+from fuzzyarm.errors import FuzzyarmError, InputError, ParseError
 from fuzzyarm.sim.metrics import tracking_metrics
 
 STATUSES = ("ok", "unreachable", "joint-limit", "nan")
@@ -90,13 +89,13 @@ class SimResult:
             arrays = {k: getattr(self, k) for k in _ARRAYS}
             arrays |= {f"diag__{k}": v for k, v in self.diagnostics.items()}
             np.savez(buf, meta=np.array(json.dumps(self._meta())), **arrays)
-            return write_atomic(path, buf.getvalue())
+            return atomic_write(path, buf.getvalue())
         if suffix == ".json":
             doc = self._meta() | {k: getattr(self, k) for k in _ARRAYS}
             doc["diagnostics"] = self.diagnostics
-            return write_atomic(path, json.dumps(_plain(doc)))
+            return atomic_write(path, dumps_json(doc))
         if suffix == ".csv":
-            return write_atomic(path, self._csv())
+            return atomic_write(path, self._csv())
         raise InputError(f"cannot save a simulation result as {suffix!r}; use .csv, .json, .npz")
 
     def _csv(self) -> str:
@@ -105,7 +104,7 @@ class SimResult:
                   + [f"q{j}" for j in range(n)] + [f"dx{i}" for i in range(m)]
                   + [f"dq{j}" for j in range(n)] + [f"diag_{k}" for k in self.diagnostics])
         buf = io.StringIO()
-        buf.write(_CSV_TAG + json.dumps(_plain(self._meta())) + "\n")
+        buf.write(_CSV_TAG + dumps_json(self._meta()) + "\n")
         writer = csv.writer(buf, lineterminator="\n")
         writer.writerow(header)
         cmd = np.column_stack([self.dx, self.dq] + [v for v in self.diagnostics.values()])
@@ -122,6 +121,9 @@ class SimResult:
         if not path.is_file():
             raise InputError(f"simulation result not found: {path}")
         suffix = path.suffix.lower()
+        if suffix not in (".npz", ".json", ".csv"):
+            raise InputError(f"cannot load a simulation result from {suffix!r} files; use "
+                             ".csv, .json or .npz")
         try:
             if suffix == ".npz":
                 with np.load(path, allow_pickle=False) as data:
@@ -129,23 +131,24 @@ class SimResult:
                     arrays = {k: data[k] for k in _ARRAYS}
                     diag = {k: data[f"diag__{k}"] for k in meta["diagnostics"]}
             elif suffix == ".json":
-                doc = json.loads(path.read_text(encoding="utf-8"))
-                meta = doc
-                arrays = {k: _array(doc[k]) for k in _ARRAYS}
-                diag = {k: _array(v) for k, v in doc["diagnostics"].items()}
-            elif suffix == ".csv":
-                meta, arrays, diag = _read_csv(path)
+                meta = json.loads(path.read_text(encoding="utf-8"))
+                arrays = {k: _array(meta[k]) for k in _ARRAYS}
+                diag = {k: _array(v) for k, v in meta["diagnostics"].items()}
             else:
-                raise InputError(f"cannot load a simulation result from {suffix!r} files")
-        except (KeyError, ValueError, TypeError) as exc:
-            if isinstance(exc, InputError):
-                raise
+                meta, arrays, diag = _read_csv(path)
+            m, n = meta["m"], meta["n"]
+            for key, width in (("x_ref", m), ("x", m), ("q", n), ("dx", m), ("dq", n)):
+                arrays[key] = np.asarray(arrays[key], float).reshape(-1, width)
+            states = {len(arrays[k]) for k in ("t", "x_ref", "x", "q")}
+            commands = {len(arrays[k]) for k in ("dx", "dq")} | {len(v) for v in diag.values()}
+            if len(states) != 1 or commands != {states.pop() - 1}:
+                raise ValueError("inconsistent numbers of samples")
+            return cls(diagnostics=diag, status=meta["status"], robot_name=meta["robot_name"],
+                       method=meta["method"], config=meta["config"], **arrays)
+        except FuzzyarmError:
+            raise
+        except (KeyError, ValueError, TypeError, AttributeError, OSError) as exc:
             raise ParseError(f"not a fuzzyarm simulation result ({exc})", str(path)) from None
-        m, n = meta["m"], meta["n"]
-        for key, width in (("x_ref", m), ("x", m), ("q", n), ("dx", m), ("dq", n)):
-            arrays[key] = np.asarray(arrays[key], float).reshape(-1, width)
-        return cls(diagnostics=diag, status=meta["status"], robot_name=meta["robot_name"],
-                   method=meta["method"], config=meta["config"], **arrays)
 
 
 def _read_csv(path: Path):
@@ -158,14 +161,17 @@ def _read_csv(path: Path):
     n, m = meta["n"], meta["m"]
     body = rows[1:]
     width = 1 + 3 * m + 2 * n + len(meta["diagnostics"])
+    table = np.empty((len(body), width))
     for i, row in enumerate(body):
         if len(row) != width:
             raise ParseError(f"expected {width} columns, got {len(row)}", str(path), i + 3, 1)
-    table = np.array([[float(v) if v != "" else np.nan for v in row] for row in body])
-    states = table
+        try:
+            table[i] = [float(v) if v != "" else np.nan for v in row]
+        except ValueError:
+            raise ParseError("expected numbers", str(path), i + 3, 1) from None
     cmds = table[:-1, 1 + 2 * m + n:]
-    arrays = {"t": states[:, 0], "x_ref": states[:, 1:1 + m], "x": states[:, 1 + m:1 + 2 * m],
-              "q": states[:, 1 + 2 * m:1 + 2 * m + n], "dx": cmds[:, :m], "dq": cmds[:, m:m + n]}
+    arrays = {"t": table[:, 0], "x_ref": table[:, 1:1 + m], "x": table[:, 1 + m:1 + 2 * m],
+              "q": table[:, 1 + 2 * m:1 + 2 * m + n], "dx": cmds[:, :m], "dq": cmds[:, m:m + n]}
     diag = {k: cmds[:, m + n + i] for i, k in enumerate(meta["diagnostics"])}
     return meta, arrays, diag
 
@@ -173,32 +179,3 @@ def _read_csv(path: Path):
 def _array(values) -> np.ndarray:
     """JSON list (None = NaN) → float array."""
     return np.array(values, dtype=float)
-
-
-def _plain(obj):
-    """JSON-ready copy: arrays → lists, non-finite floats → None."""
-    if isinstance(obj, dict):
-        return {str(k): _plain(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_plain(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return _plain(obj.tolist())
-    if isinstance(obj, (np.floating, float)):
-        return float(obj) if math.isfinite(obj) else None
-    if isinstance(obj, np.integer):
-        return int(obj)
-    return obj
-
-
-def write_atomic(path: Path, data: str | bytes) -> Path:
-    """Write via a temporary file in the same folder, then rename (no partial files)."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb" if isinstance(data, bytes) else "w") as handle:
-            handle.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
