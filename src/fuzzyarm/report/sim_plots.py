@@ -20,13 +20,16 @@ FORMATS = (".png", ".svg")
 AXIS_NAMES = "xyz"
 
 
-def _figure(width: float, height: float):
-    from matplotlib.figure import Figure  # object API: no pyplot state, no screen needed
+def new_figure(width: float, height: float):
+    """A matplotlib ``Figure`` of ``width`` × ``height`` inches (object API: no pyplot state,
+    no screen needed)."""
+    from matplotlib.figure import Figure
 
     return Figure(figsize=(width, height), layout="constrained")
 
 
-def _save(fig, path) -> Path:
+def save_figure(fig, path) -> Path:
+    """Write ``fig`` to a .png or .svg ``path`` (by extension) atomically."""
     path = Path(path)
     if path.suffix.lower() not in FORMATS:
         raise InputError(f"figure {path}: use a .png or .svg file name")
@@ -117,29 +120,29 @@ def draw_joints(ax, result: SimResult) -> None:
 
 def plot_path(result: SimResult, path, robot=None, instants: int = 5) -> Path:
     """Desired vs actual path with the arm at a few instants."""
-    fig = _figure(5.5, 5.0)
+    fig = new_figure(5.5, 5.0)
     draw_path(_path_axes(fig, result), result, robot, instants)
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def plot_errors(result: SimResult, path) -> Path:
     """Position errors vs time."""
-    fig = _figure(6.0, 3.5)
+    fig = new_figure(6.0, 3.5)
     draw_errors(fig.add_subplot(), result)
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def plot_joints(result: SimResult, path) -> Path:
     """Joint angles vs time."""
-    fig = _figure(6.0, 3.5)
+    fig = new_figure(6.0, 3.5)
     draw_joints(fig.add_subplot(), result)
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def plot_result(result: SimResult, path, robot=None) -> Path:
     """Path, errors and joints side by side in one figure."""
-    fig = _figure(15.0, 4.6)
+    fig = new_figure(15.0, 4.6)
     draw_path(_path_axes(fig, result, 1, 3, 1), result, robot)
     draw_errors(fig.add_subplot(1, 3, 2), result)
     draw_joints(fig.add_subplot(1, 3, 3), result)
-    return _save(fig, path)
+    return save_figure(fig, path)
