@@ -106,6 +106,19 @@ def _transpose_solve(J, e, gain, dq, diag):
 
 
 @njit(cache=True)
+def _block_norms(A, col, npos):
+    """‖A[:npos, col]‖ + ‖A[npos:, col]‖: norms of a column's position and orientation blocks."""
+    a = 0.0
+    b = 0.0
+    for r in range(A.shape[0]):
+        if r < npos:
+            a += A[r, col] * A[r, col]
+        else:
+            b += A[r, col] * A[r, col]
+    return np.sqrt(a) + np.sqrt(b)
+
+
+@njit(cache=True)
 def _svd_solve(method, J, e, params, npos, dq, diag):
     """PINV, ADAPTIVE and SDLS from one SVD of J (m×n); writes dq and diag."""
     m, n = J.shape
@@ -134,26 +147,12 @@ def _svd_solve(method, J, e, params, npos, dq, diag):
     else:  # SDLS, blocks = position rows [0, npos) and orientation rows [npos, m)
         rho = np.zeros(n)  # per joint: Σ over blocks of ‖J[block, j]‖
         for j in range(n):
-            a = 0.0
-            b = 0.0
-            for r in range(m):
-                if r < npos:
-                    a += J[r, j] * J[r, j]
-                else:
-                    b += J[r, j] * J[r, j]
-            rho[j] = np.sqrt(a) + np.sqrt(b)
+            rho[j] = _block_norms(J, j, npos)
         phi = np.empty(n)
         for i in range(k):
             if s[i] <= 1e-9 * smax:
                 continue
-            a = 0.0
-            b = 0.0
-            for r in range(m):
-                if r < npos:
-                    a += U[r, i] * U[r, i]
-                else:
-                    b += U[r, i] * U[r, i]
-            N = np.sqrt(a) + np.sqrt(b)
+            N = _block_norms(U, i, npos)
             M = 0.0
             for j in range(n):
                 M += abs(Vt[i, j]) * rho[j]
