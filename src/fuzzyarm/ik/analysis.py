@@ -26,15 +26,19 @@ def _sums(J: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return w.sum(axis=-2), w.sum(axis=-1)  # wcsum (..., n), wjsum (..., m)
 
 
-def ideal_mapping(J, dx) -> np.ndarray:
-    """EQ 3-25 joint step (..., n) [rad]; rows/columns without influence contribute 0."""
-    J = np.asarray(J, dtype=float)
-    dx = np.asarray(dx, dtype=float)
+def _ideal_ratio(J: np.ndarray) -> np.ndarray:
+    """c_ij / (wcsum_j · wjsum_i) (..., m, n) [1/in], 0 where a row or column is empty."""
     wc, wj = _sums(J)
     denom = wc[..., None, :] * wj[..., :, None]
     ratio = np.zeros(np.broadcast_shapes(J.shape, denom.shape))
     np.divide(J, denom, out=ratio, where=denom > 0)
-    return np.einsum("...ij,...i->...j", ratio, dx)
+    return ratio
+
+
+def ideal_mapping(J, dx) -> np.ndarray:
+    """EQ 3-25 joint step (..., n) [rad]; rows/columns without influence contribute 0."""
+    ratio = _ideal_ratio(np.asarray(J, dtype=float))
+    return np.einsum("...ij,...i->...j", ratio, np.asarray(dx, dtype=float))
 
 
 def p_matrix(J) -> np.ndarray:
@@ -61,11 +65,7 @@ def effective_inverse(J, dx, fm: Callable, l_max: float) -> np.ndarray:
     fmv = np.asarray(fm(J / l_max, dx / l_max), dtype=float)
     secant = np.zeros_like(J)
     np.divide(k * fmv, dx, out=secant, where=dx != 0)
-    wc, wj = _sums(J)
-    denom = wc[..., None, :] * wj[..., :, None]
-    ideal = np.zeros_like(J)
-    np.divide(J, denom, out=ideal, where=denom > 0)
-    F = np.where(dx != 0, secant, ideal)
+    F = np.where(dx != 0, secant, _ideal_ratio(J))
     return np.swapaxes(F, -1, -2)
 
 
