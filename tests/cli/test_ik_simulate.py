@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from fuzzyarm.cli import main
-from fuzzyarm.cli.ik_simulate import parse_option
+from fuzzyarm.cli.ik_simulate import METHODS, parse_option
+from fuzzyarm.ik import SOLVERS
 from fuzzyarm.sim import SimResult
 
 EXAMPLE = ["ik", "simulate", "--robot", "planar2", "--q0=-2.0,2.2", "--via", "60,0",
@@ -22,6 +23,10 @@ def run_json(capsys, argv):
     out = capsys.readouterr().out.strip().splitlines()
     assert len(out) == 1
     return json.loads(out[0])
+
+
+def test_methods_mirror_the_solver_registry():
+    assert METHODS == tuple(SOLVERS)
 
 
 def test_issue_example_with_plot_and_save(capsys, tmp_path):
