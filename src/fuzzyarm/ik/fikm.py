@@ -562,13 +562,3 @@ class FIKM:
         for r, i in enumerate(self._view("ori")):
             C[..., i, :] = self._ori_coef[r] if use_ori else K * C[..., i, :]
         return C
-
-    def params(self) -> dict:
-        """The configuration as a plain dict (for logs and result files)."""
-        out = {f.name: getattr(self.config, f.name) for f in fields(FIKMConfig)}
-        for name in ("element", "amplifier"):
-            value = out[name]
-            out[name] = None if value is None else getattr(value, "name", str(value))
-        out["rho_singletons"] = dict(out["rho_singletons"])
-        out["scheme"] = self.scheme
-        return out
