@@ -23,14 +23,10 @@ def register(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from tqdm import tqdm
-
     from fuzzyarm.experiments import fikm_study
 
-    total = fikm_study.plan_size(args.name, args.quick)
-    with tqdm(total=total, desc=f"ik study {args.name}", unit="run",
-              disable=args.no_progress) as bar:
-        result = fikm_study.run(args.name, args.out, quick=args.quick, bar=bar)
+    result = fikm_study.run(args.name, args.out, quick=args.quick,
+                            progress=not args.no_progress)
     for verdict in result["claims"]:
         mark = "yes" if verdict["reproduced"] else "NO "
         print(f"[{mark}] {verdict['claim']}\n       {verdict['detail']}")

@@ -604,13 +604,21 @@ def plan_size(name: str, quick: bool = False) -> int:
     return sum(sizes[p] for p in parts)
 
 
-def run(name: str, out_dir, quick: bool = False, bar=None) -> dict:
-    """Run one study (or "all") into ``out_dir``; returns {"files": [...], "claims": [...]}."""
-    from fuzzyarm.report import fikm_figures as figs
+def run(name: str, out_dir, quick: bool = False, progress: bool = False) -> dict:
+    """Run one study (or "all") into ``out_dir``, with a tqdm bar counting simulation runs
+    when ``progress``; returns {"files": [...], "claims": [...]}."""
+    from tqdm import tqdm
 
     if name not in STUDY_NAMES:
         raise InputError(f"unknown FIKM study {name!r}; valid: {', '.join(STUDY_NAMES)}")
-    out = Path(out_dir)
+    with tqdm(total=plan_size(name, quick), desc=f"fikm {name}", unit="run",
+              disable=not progress) as bar:
+        return _run(name, Path(out_dir), quick, bar)
+
+
+def _run(name: str, out: Path, quick: bool, bar) -> dict:
+    from fuzzyarm.report import fikm_figures as figs
+
     parts = set(_NEEDS) if name == "all" else {name}
     needs = {p for part in parts for p in _NEEDS[part]}
     data: dict = {}
@@ -667,18 +675,6 @@ def run(name: str, out_dir, quick: bool = False, bar=None) -> dict:
 
 def run_all(out_dir, quick: bool = False, progress: bool = True) -> dict:
     """Every FIKM study into ``out_dir`` (CSV, JSON, PNG); returns files and claim verdicts."""
-    bar = _progress("fikm", plan_size("all", quick)) if progress else None
-    try:
-        result = run("all", out_dir, quick=quick, bar=bar)
-    finally:
-        if bar is not None:
-            bar.close()
+    result = run("all", out_dir, quick=quick, progress=progress)
     _write(Path(out_dir), "summary.json", result)
     return result
-
-
-def _progress(desc: str, total: int):
-    """A tqdm bar counting simulation runs."""
-    from tqdm import tqdm
-
-    return tqdm(total=total, desc=desc, unit="run")
