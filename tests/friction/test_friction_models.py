@@ -22,11 +22,12 @@ from fuzzyarm.friction.models import (
 from fuzzyarm.friction.plant import JointPlant, open_loop
 
 
-def plain_plant(model: str) -> JointPlant:
-    """Joint plant with variation and GC residual off (friction levels exactly the defaults)."""
+def plain_plant(model: str, flexible: bool = False) -> JointPlant:
+    """Joint plant with variation and GC residual off (friction levels exactly the defaults);
+    rigid unless ``flexible`` (the friction laws are defined on one rigid inertia)."""
     fr = JointFriction(params=sm2_friction(model), variation=sm2_variation(on=False),
                        gravity=sm2_gravity_residual(on=False))
-    return JointPlant(friction=fr)
+    return JointPlant(friction=fr, flexible=flexible)
 
 
 def test_defaults_give_static_friction_30_percent_of_peak():
@@ -47,9 +48,10 @@ def test_invalid_parameters_are_rejected():
         replace(sm2_friction(), b=np.array([np.nan, 1.0, 1.0]))
 
 
+@pytest.mark.parametrize("flexible", [False, True])
 @pytest.mark.parametrize("model", ["coulomb", "stribeck", "karnopp"])
-def test_no_motion_below_breakaway(model):
-    plant = plain_plant(model)
+def test_no_motion_below_breakaway(model, flexible):
+    plant = plain_plant(model, flexible)
     p = plant.friction.params
     breakaway = p.fc[0] if model == "coulomb" else p.fs[0]
     still = open_loop(plant, 0, np.full(5000, 0.95 * breakaway))  # 1 s at 5 kHz
@@ -77,6 +79,20 @@ def test_energy_is_dissipated_while_coasting(model):
     energy = 0.5 * plant.joint_inertia(0) * out["v"] ** 2 + 0.5 * p.sigma0[0] * out["z"] ** 2
     assert np.all(np.diff(energy) <= 1e-12)  # kinetic + bristle energy never grows
     assert out["v"][-1] == pytest.approx(0.0, abs=1e-6)
+
+
+@pytest.mark.parametrize("model", ["stribeck", "lugre"])
+def test_flexible_joint_dissipates_its_total_energy(model):
+    plant = plain_plant(model, flexible=True)
+    out = open_loop(plant, 0, np.zeros(20000), v0=0.5, deflection=2e-3)
+    p = plant.friction.params
+    energy = (0.5 * plant.rotor_inertia[0] * out["v"] ** 2
+              + 0.5 * plant.link_inertia(0) * out["v_link"] ** 2
+              + 0.5 * plant.stiffness(0) * (out["q"] - out["q_link"]) ** 2
+              + (0.5 * p.sigma0[0] * out["z"] ** 2 if model == "lugre" else 0.0))
+    assert energy[-1] < 1e-3 * energy[0]       # spring + both inertias lose their energy
+    blocks = energy.reshape(8, -1).max(axis=1)  # 0.5-s blocks: the envelope only decays
+    assert np.all(np.diff(blocks) < 0)
 
 
 def test_bristle_state_stays_bounded_under_random_torque():

@@ -44,6 +44,7 @@ import numpy as np
 from numba import njit
 
 from fuzzyarm.errors import DefinitionError, InputError
+from fuzzyarm.friction._jitcache import guard
 from fuzzyarm.fuzzy.kernels import interp1, interp2
 
 CONTROLLERS = ("pd", "pid", "fuzzy-e", "fuzzy-evd", "fuzzy-ev", "fuzzy-ee", "fuzzy-tune")
@@ -115,6 +116,9 @@ def control_law(kind, p, g0, g1, tab, state, e, v, v_ref, a_ref, dt):
     state[1] = e
     state[2] = tau
     return tau
+
+
+guard(control_law, [Path(__file__).resolve().parents[1] / "fuzzy" / "kernels.py"])
 
 
 @dataclass(frozen=True)

@@ -7,8 +7,8 @@ inverse kinematics along the path). Joints 1–3 are servoed by the controller u
 
 Metrics per joint and direction, in degrees: steady-state error |e(15 s)|, dynamic error
 ∫|e| dt [deg·s], maximum error; plus hunting (limit cycle after the motion: amplitude [deg],
-period [s]), control effort ∫|τ| dt [N·m·s] and chattering (mean |Δτ| per control cycle
-[N·m]).
+period [s]), control effort ∫|τ| dt [N·m·s], chattering (mean |Δτ| per control cycle
+[N·m]) and torque ripple (:func:`torque_ripple` [N·m]).
 """
 
 from __future__ import annotations
@@ -141,6 +141,27 @@ def hunting(t: np.ndarray, e: np.ndarray, t_from: float, threshold: float) -> di
     return {"hunting": False, "amplitude": amplitude, "period": float("nan")}
 
 
+def torque_ripple(t: np.ndarray, tau: np.ndarray, smooth: float = 0.2,
+                  span: float = 1.0) -> float:
+    """Largest rms over any ``span``-second window of the torque's fast part [N·m].
+
+    Fast part = τ minus its centred moving average over ``smooth`` seconds (which passes
+    content below ≈ 2 Hz and nulls 5 Hz): torque reversals at the SM² booms' modes and
+    above (chattering, relay limit cycles, amplified sensor noise) all land here.
+    """
+    tau = np.asarray(tau, dtype=float)
+    if len(tau) < 2:
+        return 0.0
+    dt = float(t[1] - t[0])
+    w = max(1, round(smooth / dt)) | 1  # odd, centred
+    padded = np.pad(tau, w // 2, mode="edge")
+    avg = np.convolve(padded, np.ones(w) / w, mode="valid")
+    sq = (tau - avg) ** 2
+    n = min(len(sq), max(1, round(span / dt)))
+    csum = np.concatenate([[0.0], np.cumsum(sq)])
+    return float(np.sqrt(np.max(csum[n:] - csum[:-n]) / n))
+
+
 def joint_metrics(t: np.ndarray, e: np.ndarray, tau: np.ndarray, duration: float,
                   threshold: float = 1e-4) -> dict:
     """Metrics of one joint's run: e [rad], tau [N·m] sampled at t [s]. Output in degrees."""
@@ -158,6 +179,7 @@ def joint_metrics(t: np.ndarray, e: np.ndarray, tau: np.ndarray, duration: float
         "hunting_period_s": hunt["period"],
         "effort": float(np.sum(np.abs(tau)) * dt),
         "chattering": float(np.mean(np.abs(np.diff(tau)))),
+        "torque_ripple": torque_ripple(t, tau),
     }
 
 
@@ -203,7 +225,8 @@ def average_directions(rows: list[dict]) -> list[dict]:
         mine = [r for r in rows if r["joint"] == joint]
         avg = {"joint": joint}
         for key in ("steady_state_error_deg", "steady_rms_deg", "dynamic_error",
-                    "max_error_deg", "hunting_amplitude_deg", "effort", "chattering"):
+                    "max_error_deg", "hunting_amplitude_deg", "effort", "chattering",
+                    "torque_ripple"):
             avg[key] = float(np.mean([r[key] for r in mine]))
         avg["hunting"] = any(r["hunting"] for r in mine)
         out.append(avg)

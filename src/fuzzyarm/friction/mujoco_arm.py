@@ -11,6 +11,12 @@ motion direction) and passive in z (counterweight spring error about the support
 pulley drag), F = (−g_xy·h_x, −g_xy·h_y, −k_z·(z − z_s) − g_z·h_z), h ∈ [−1, 1] play-type
 direction memories (SPEC §6.1).
 
+The joint plant's one-cycle computation delay and seeded encoder jitter
+(``JointPlant.delay_cycles``, ``encoder_noise``, ``noise_seed``) apply here too. What
+differs: the drive is rigid (rotor inertia as ``armature`` on the joint itself, no
+motor–link spring), so the joint plant's two-mass joint compliance is absent; the booms'
+flexibility is available only as the optional lumped mid-link hinges below.
+
 Optional lumped flexibility: links 2 and 3 each get a passive mid-link hinge with stiffness
 [N·m/rad] and damping [N·m·s/rad] about the pitch axis. Lengths come in inches from the DH
 table and are converted to metres; the rotor inertia of each driven joint (``armature``) is
@@ -23,11 +29,13 @@ MuJoCo is an optional dependency (extra ``sim``), imported when a model is built
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 from numba import njit
 
 from fuzzyarm.errors import DefinitionError, InputError
+from fuzzyarm.friction._jitcache import guard
 from fuzzyarm.friction.models import (
     direction_multiplier,
     load_multiplier,
@@ -157,6 +165,9 @@ def _arm_friction(fp, var, v, z, tau, payload, q, h, out):
         z[j], out[j] = lugre_force(fp[j], mult, v[j], z[j], h)
 
 
+guard(_arm_friction, [Path(__file__).with_name("models.py")])
+
+
 class MujocoArm:
     """A built arm: ``run(controllers, reference)`` simulates one experiment direction."""
 
@@ -224,8 +235,12 @@ class MujocoArm:
         memory = np.zeros(3) if hyst0 is None else np.asarray(hyst0, float).copy()
         tip_prev = self.data.xpos[self.tip].copy()
         z_support = tip_prev[2]
-        q_meas = np.round(q_ref[0, :3] / q_res) * q_res
+        rng = [np.random.default_rng((plant.noise_seed, j)) for j in range(3)]
+        noise = np.stack([g.normal(0.0, plant.encoder_noise * q_res, n_cycles) for g in rng],
+                         axis=1)
+        q_meas = np.round((q_ref[0, :3] + noise[0]) / q_res) * q_res
         v_meas = np.zeros(3)
+        pending = np.zeros((plant.delay_cycles + 1, 3))  # commanded torques, ring buffer
         alpha = dt / (plant.velocity_filter + dt)
         log_q = np.zeros((n_cycles, c.driven))
         log_tau = np.zeros((n_cycles, 3))
@@ -239,13 +254,15 @@ class MujocoArm:
         positions = np.array(self.qpos[:3])
         for k in range(n_cycles):
             q_now = np.array([self.data.qpos[a] for a in self.qpos])
-            new_meas = np.round(q_now[:3] / q_res) * q_res
+            new_meas = np.round((q_now[:3] + noise[k]) / q_res) * q_res
             if k > 0:
                 v_meas += alpha * ((new_meas - q_meas) / dt - v_meas)
             q_meas = new_meas
             tau = np.array([ctl.step(q_ref[k, j] - q_meas[j], v_meas[j], v_ref[k, j],
                                      a_ref[k, j], dt) for j, ctl in enumerate(controllers)])
             tau = np.clip(tau, -peak, peak)
+            pending[k % len(pending)] = tau
+            applied = pending[(k + 1) % len(pending)] if k >= plant.delay_cycles else 0.0 * tau
             extra = np.zeros(c.driven - 3)
             if c.driven == 7:  # held-by-servo wrist joints 4–7
                 qv = np.array([self.data.qvel[d] for d in self.dof[3:]])
@@ -258,7 +275,7 @@ class MujocoArm:
                       -c.gc_z_stiffness * (tip[2] - z_support) - c.gc_z_drag * memory[2])
             qfrc_gc[:] = 0.0
             mujoco.mj_applyFT(self.model, self.data, frc, trq, tip, self.tip, qfrc_gc)
-            drive = qfrc_gc[driven] + tau
+            drive = qfrc_gc[driven] + applied
             held = qfrc_gc.copy()
             held[wrist] += extra
             for _ in range(substeps):

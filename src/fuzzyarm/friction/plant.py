@@ -1,20 +1,37 @@
 """Fast single-joint plant and its compiled closed loop (numba).
 
-Each joint is an independent rigid body: inertia J [kg·m²] (plus payload·r² for a payload
-[kg] at r [m]), friction (:mod:`fuzzyarm.friction.models`), residual gravity-compensation
-torque, torque saturation at ±peak [N·m] and an incremental encoder (quantised position,
-velocity = filtered backward difference). Physics runs at ``physics_rate`` Hz, an integer
-multiple of the controller's ``control_rate`` Hz (zero-order hold between control cycles).
+Each joint of SM² is a two-mass system (on by default, ``flexible=False`` makes it rigid):
+
+- the motor/gear side: reflected rotor inertia ``rotor_inertia`` [kg·m²]; the joint friction
+  (:mod:`fuzzyarm.friction.models`) and the drive torque act here, and the joint encoder
+  measures here (SM²'s joint encoders sit at the drive, before the flexible boom), so the
+  tracking error of the study is the motor-side error;
+- the link side: the boom + payload inertia ``inertia − rotor_inertia + payload·r²``, on
+  which the residual gravity-compensation torque acts;
+- a torsional spring–damper between them (harmonic-drive + boom compliance lumped at the
+  joint), stiffness chosen so that the link's first natural frequency on a locked drive is
+  ``flex_frequency`` Hz at the nominal payload, damping ratio ``flex_damping``.
+
+Also: torque saturation at ±peak [N·m]; a computation/actuation delay of ``delay_cycles``
+control cycles (the torque computed from the measurement at cycle k is applied from cycle
+k + delay on); an incremental encoder with ``encoder_noise`` counts rms of seeded Gaussian
+jitter before quantisation (velocity = filtered backward difference, so the velocity is noisy
+too). Physics runs at ``physics_rate`` Hz, an integer multiple of the controller's
+``control_rate`` Hz (zero-order hold between control cycles), symplectic Euler for the
+spring, the implicit friction step of :func:`~fuzzyarm.friction.models.friction_step`.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, replace
+from pathlib import Path
 
 import numpy as np
 from numba import njit
 
 from fuzzyarm.errors import InputError
+from fuzzyarm.friction._jitcache import guard
 from fuzzyarm.friction.controllers import JointController, control_law
 from fuzzyarm.friction.models import (
     SM2_PEAK_TORQUE,
@@ -26,7 +43,9 @@ from fuzzyarm.friction.models import (
 )
 
 #: log columns of :func:`simulate_joint` (one row per control cycle)
-LOG_FIELDS = ("t", "q", "q_meas", "v", "v_meas", "tau", "friction", "gc")
+LOG_FIELDS = ("t", "q", "q_meas", "v", "v_meas", "tau", "friction", "gc", "q_link", "v_link")
+#: payload [kg] at which ``flex_frequency`` holds (the structure's stiffness is fixed there)
+NOMINAL_PAYLOAD = 2.0
 
 
 @dataclass(frozen=True)
@@ -34,28 +53,45 @@ class JointPlant:
     """Joints 1–3 of SM² as independent single-joint plants (arrays of shape (n,)).
 
     Defaults match the MuJoCo arm (:mod:`fuzzyarm.friction.mujoco_arm`) between nodes N1 and
-    N2: link inertia about each joint plus about 0.5 kg·m² of reflected rotor inertia, and the
+    N2: link inertia about each joint plus 0.5 kg·m² of reflected rotor inertia, and the
     tip's distance from each joint axis as payload radius.
 
-    inertia [kg·m²] without payload; payload_radius [m]; peak_torque [N·m];
-    encoder_counts per revolution; velocity_filter time constant [s]; payload [kg];
-    friction_scale multiplies every friction level; rates in Hz.
+    inertia [kg·m²] total (rotor + link) without payload; rotor_inertia [kg·m²] its
+    motor/gear part; payload_radius [m]; peak_torque [N·m]; encoder_counts per revolution;
+    encoder_noise [counts rms]; noise_seed; velocity_filter time constant [s]; payload [kg];
+    friction_scale multiplies every friction level; flex_frequency [Hz] and flex_damping
+    (ratio) of the joint/boom compliance, ``flexible`` switches it; delay_cycles (≥ 0) of
+    computation/actuation delay; rates in Hz.
+
+    PROPOSED values (not from the report): 3 Hz first mode — the light 1-m booms carry the
+    payload 1.4–1.8 m out on a small harmonic drive; k = J_link·(2π·3 Hz)² ≈ 4.6 kN·m/rad on
+    joint 1, within the range of small harmonic drives in series with a thin boom, and twice
+    the tuner's 1.5-Hz servo-bandwidth limit; 2 % structural damping (bolted aluminium);
+    one 2-ms control cycle of delay (read encoders, compute, write the DAC); 1 count rms
+    encoder jitter (interpolation/electrical noise of a 2¹⁸-count encoder).
     """
 
     inertia: tuple = (6.9, 7.3, 2.85)
+    rotor_inertia: tuple = (0.5, 0.5, 0.5)
     payload_radius: tuple = (1.81, 1.84, 1.38)
     peak_torque: tuple = SM2_PEAK_TORQUE
     friction: JointFriction = field(default_factory=JointFriction)
     encoder_counts: int = 2**18
+    encoder_noise: float = 1.0
+    noise_seed: int = 0
     velocity_filter: float = 0.005
-    payload: float = 2.0
+    payload: float = NOMINAL_PAYLOAD
     friction_scale: float = 1.0
+    flexible: bool = True
+    flex_frequency: float = 3.0
+    flex_damping: float = 0.02
+    delay_cycles: int = 1
     physics_rate: float = 5000.0
     control_rate: float = 500.0
 
     def __post_init__(self):
         n = len(self.inertia)
-        for name in ("payload_radius", "peak_torque"):
+        for name in ("payload_radius", "peak_torque", "rotor_inertia"):
             if len(getattr(self, name)) != n:
                 raise InputError(f"plant: {name} needs {n} values")
         if self.friction.params.n < n:
@@ -67,6 +103,21 @@ class JointPlant:
             raise InputError(f"plant: payload must be >= 0 kg, got {self.payload}")
         if not (np.isfinite(self.friction_scale) and self.friction_scale >= 0):
             raise InputError(f"plant: friction scale must be >= 0, got {self.friction_scale}")
+        if not all(0 < r < i for r, i in zip(self.rotor_inertia, self.inertia, strict=True)):
+            raise InputError("plant: rotor_inertia must be > 0 and below the total inertia")
+        if not (np.isfinite(self.flex_frequency) and self.flex_frequency > 0
+                and 0 <= self.flex_damping < 1):
+            raise InputError("plant: flex_frequency must be > 0 Hz and flex_damping in [0, 1)")
+        if self.flexible and 2 * math.pi * max(self.natural_frequency(j) for j in range(n)) \
+                / self.physics_rate > 0.2:
+            raise InputError("plant: physics_rate too low for the flexible mode "
+                             "(need > 30 steps per period)")
+        if not (isinstance(self.delay_cycles, int) and 0 <= self.delay_cycles <= 100):
+            raise InputError(f"plant: delay_cycles must be an integer 0..100, got "
+                             f"{self.delay_cycles!r}")
+        if not (np.isfinite(self.encoder_noise) and self.encoder_noise >= 0):
+            raise InputError(f"plant: encoder_noise must be >= 0 counts, got "
+                             f"{self.encoder_noise}")
 
     @property
     def n(self) -> int:
@@ -77,59 +128,130 @@ class JointPlant:
         return round(self.physics_rate / self.control_rate)
 
     def joint_inertia(self, j: int) -> float:
-        """Inertia of joint j (0-based) including the payload [kg·m²]."""
+        """Total inertia of joint j (0-based) including the payload [kg·m²]."""
         return self.inertia[j] + self.payload * self.payload_radius[j] ** 2
+
+    def link_inertia(self, j: int, payload: float | None = None) -> float:
+        """Link-side inertia of joint j (boom + payload) [kg·m²]."""
+        payload = self.payload if payload is None else payload
+        return self.inertia[j] - self.rotor_inertia[j] + payload * self.payload_radius[j] ** 2
+
+    def stiffness(self, j: int) -> float:
+        """Torsional stiffness of joint j [N·m/rad]: flex_frequency on a locked drive at the
+        nominal payload (fixed by the structure, so another payload shifts the mode)."""
+        return self.link_inertia(j, NOMINAL_PAYLOAD) * (2 * math.pi * self.flex_frequency) ** 2
+
+    def spring_damping(self, j: int) -> float:
+        """Damping of the joint's spring [N·m·s/rad] (ratio flex_damping on a locked drive)."""
+        return 2 * self.flex_damping * math.sqrt(self.stiffness(j) * self.link_inertia(j))
+
+    def natural_frequency(self, j: int, locked: bool = False) -> float:
+        """Undamped two-mass mode of joint j [Hz]: free drive (default) or locked drive."""
+        k, jl, jm = self.stiffness(j), self.link_inertia(j), self.rotor_inertia[j]
+        w2 = k / jl if locked else k * (1 / jm + 1 / jl)
+        return math.sqrt(w2) / (2 * math.pi)
 
     def with_(self, **changes) -> JointPlant:
         return replace(self, **changes)
 
+    def drive(self, joint: int) -> np.ndarray:
+        """Packed mechanics of one joint for the numba kernels: [J_motor, J_link, k, c,
+        flexible] (rigid: J_motor = total inertia)."""
+        if not self.flexible:
+            return np.array([self.joint_inertia(joint), 0.0, 0.0, 0.0, 0.0])
+        return np.array([self.rotor_inertia[joint], self.link_inertia(joint),
+                         self.stiffness(joint), self.spring_damping(joint), 1.0])
+
 
 @njit(cache=True)
-def _closed_loop(model, fp, var, gc, inertia, peak, q_res, v_filter, payload, h, substeps,
-                 q_ref, v_ref, a_ref, q0, hyst0, kind, cp, g0, g1, tab, state, log):
+def _physics_step(model, fp, var, gc, mech, payload, h, tau, st):
+    """Advance one joint by h [s] under the motor torque tau [N·m].
+
+    st (in place): [q_motor, v_motor, z, hyst, q_link, v_link]; mech from
+    :meth:`JointPlant.drive`. Returns (friction torque, GC residual torque) [N·m].
+    """
+    q, v, z, hyst, ql, vl = st[0], st[1], st[2], st[3], st[4], st[5]
+    flexible = mech[4] == 1.0
+    if not flexible:
+        ql = q
+    tgc = gc[0] + gc[1] * (ql - gc[2]) - gc[3] * hyst
+    if flexible:  # spring torque on the link (symplectic Euler), friction on the motor side
+        ts = mech[2] * (q - ql) + mech[3] * (v - vl)
+        drive = tau - ts
+    else:
+        ts = 0.0
+        drive = tau + tgc
+    mult = load_multiplier(var, q, payload) * direction_multiplier(var, v, drive)
+    v_new, z, f = friction_step(model, fp, mult, mech[0], v, z, drive, h)
+    q_old_link = ql
+    q += h * v_new
+    if flexible:
+        vl += h * (ts + tgc) / mech[1]
+        ql += h * vl
+    else:
+        vl, ql = v_new, q
+    hyst += (ql - q_old_link) / gc[4]
+    hyst = min(1.0, max(-1.0, hyst))
+    st[0], st[1], st[2], st[3], st[4], st[5] = q, v_new, z, hyst, ql, vl
+    return f, tgc
+
+
+@njit(cache=True)
+def _closed_loop(model, fp, var, gc, mech, peak, q_res, v_filter, payload, h, substeps,
+                 q_ref, v_ref, a_ref, noise, delay, st, kind, cp, g0, g1, tab, state, log):
     """Run one joint: control at every row of q_ref (period substeps·h), physics in between.
 
-    log rows: t, q, q_meas, v, v_meas, tau (applied, saturated), mean friction, mean GC torque.
+    noise: encoder jitter [rad] per cycle; delay: cycles between computing and applying a
+    torque; st: initial physics state (see :func:`_physics_step`). log rows: t, q, q_meas,
+    v, v_meas, tau (commanded, saturated), mean friction, mean GC torque, q_link, v_link.
     """
     dt = h * substeps
-    q, v, z, hyst = q0, 0.0, 0.0, hyst0
-    q_meas = np.round(q / q_res) * q_res
+    q_meas = np.round((st[0] + noise[0]) / q_res) * q_res
     v_meas = 0.0
     alpha = dt / (v_filter + dt)
+    pending = np.zeros(delay + 1)  # ring buffer of commanded torques
     for k in range(q_ref.shape[0]):
-        q_new_meas = np.round(q / q_res) * q_res
+        q_new_meas = np.round((st[0] + noise[k]) / q_res) * q_res
         v_meas += alpha * ((q_new_meas - q_meas) / dt - v_meas) if k > 0 else 0.0
         q_meas = q_new_meas
         tau = control_law(kind, cp, g0, g1, tab, state, q_ref[k] - q_meas, v_meas, v_ref[k],
                           a_ref[k], dt)
-        if tau > peak:
-            tau = peak
-        elif tau < -peak:
-            tau = -peak
+        tau = min(peak, max(-peak, tau))
+        pending[k % (delay + 1)] = tau
+        applied = pending[(k + 1) % (delay + 1)] if k >= delay else 0.0
         f_sum, g_sum = 0.0, 0.0
-        load = load_multiplier(var, q, payload)  # configuration changes little in one cycle
         for _ in range(substeps):
-            tgc = gc[0] + gc[1] * (q - gc[2]) - gc[3] * hyst
-            mult = load * direction_multiplier(var, v, tau + tgc)
-            v_new, z, f = friction_step(model, fp, mult, inertia, v, z, tau + tgc, h)
-            dq = h * v_new
-            q += dq
-            v = v_new
-            hyst += dq / gc[4]
-            if hyst > 1.0:
-                hyst = 1.0
-            elif hyst < -1.0:
-                hyst = -1.0
+            f, tgc = _physics_step(model, fp, var, gc, mech, payload, h, applied, st)
             f_sum += f
             g_sum += tgc
         log[k, 0] = k * dt
-        log[k, 1] = q
+        log[k, 1] = st[0]
         log[k, 2] = q_meas
-        log[k, 3] = v
+        log[k, 3] = st[1]
         log[k, 4] = v_meas
         log[k, 5] = tau
         log[k, 6] = f_sum / substeps
         log[k, 7] = g_sum / substeps
+        log[k, 8] = st[4]
+        log[k, 9] = st[5]
+
+
+_HERE = Path(__file__).resolve().parent
+_INLINED = (_HERE / "models.py", _HERE / "controllers.py",
+            _HERE.parent / "fuzzy" / "kernels.py")
+for _kernel in (_physics_step, _closed_loop):
+    guard(_kernel, _INLINED)
+
+
+def _initial_state(plant: JointPlant, joint: int, q0: float, hyst0: float) -> np.ndarray:
+    """At rest at q0 with the spring pre-loaded by the GC residual (no start transient)."""
+    ql = q0
+    if plant.flexible:
+        g = plant.friction.gravity.as_array()[joint]
+        k = plant.stiffness(joint)
+        for _ in range(3):  # fixed point of k·(ql − q0) = τ_gc(ql)
+            ql = q0 + (g[0] + g[1] * (ql - g[2]) - g[3] * hyst0) / k
+    return np.array([q0, 0.0, 0.0, hyst0, ql, 0.0])
 
 
 def simulate_joint(plant: JointPlant, joint: int, controller: JointController,
@@ -155,41 +277,50 @@ def simulate_joint(plant: JointPlant, joint: int, controller: JointController,
     params = fr.params.scaled(plant.friction_scale)
     controller.reset()
     log = np.zeros((len(q_ref), len(LOG_FIELDS)))
+    q_res = 2 * np.pi / plant.encoder_counts
+    rng = np.random.default_rng((plant.noise_seed, joint))
+    noise = rng.normal(0.0, plant.encoder_noise * q_res, len(q_ref))
+    st = _initial_state(plant, joint, float(q_ref[0] if q0 is None else q0), float(hyst0))
     _closed_loop(model_code(params.model), params.as_array()[joint],
                  fr.variation.as_array()[joint], fr.gravity.as_array()[joint],
-                 plant.joint_inertia(joint), float(plant.peak_torque[joint]),
-                 2 * np.pi / plant.encoder_counts, plant.velocity_filter, plant.payload,
-                 1.0 / plant.physics_rate, plant.substeps, q_ref, v_ref, a_ref,
-                 float(q_ref[0] if q0 is None else q0), float(hyst0), controller.kind,
+                 plant.drive(joint), float(plant.peak_torque[joint]), q_res,
+                 plant.velocity_filter, plant.payload, 1.0 / plant.physics_rate, plant.substeps,
+                 q_ref, v_ref, a_ref, noise, plant.delay_cycles, st, controller.kind,
                  controller.params, controller.grid0, controller.grid1, controller.table,
                  controller.state, log)
     return {name: log[:, i].copy() for i, name in enumerate(LOG_FIELDS)}
 
 
 @njit(cache=True)
-def _open_loop(model, fp, var, gc, inertia, payload, h, tau, q0, v0, out):
-    q, v, z, hyst = q0, v0, 0.0, 0.0
+def _open_loop(model, fp, var, gc, mech, payload, h, tau, st, out):
     for k in range(tau.shape[0]):
-        tgc = gc[0] + gc[1] * (q - gc[2]) - gc[3] * hyst
-        mult = load_multiplier(var, q, payload) * direction_multiplier(var, v, tau[k] + tgc)
-        v, z, f = friction_step(model, fp, mult, inertia, v, z, tau[k] + tgc, h)
-        q += h * v
-        hyst = min(1.0, max(-1.0, hyst + h * v / gc[4]))
-        out[k, 0], out[k, 1], out[k, 2], out[k, 3] = q, v, z, f
+        f, _ = _physics_step(model, fp, var, gc, mech, payload, h, tau[k], st)
+        out[k, 0], out[k, 1], out[k, 2], out[k, 3] = st[0], st[1], st[2], f
+        out[k, 4], out[k, 5] = st[4], st[5]
+
+
+guard(_open_loop, _INLINED)
 
 
 def open_loop(plant: JointPlant, joint: int, tau: np.ndarray, v0: float = 0.0,
-              q0: float = 0.0) -> dict[str, np.ndarray]:
-    """Apply a torque sequence [N·m] (one value per physics step) to one joint, no controller.
+              q0: float = 0.0, deflection: float = 0.0) -> dict[str, np.ndarray]:
+    """Apply a torque sequence [N·m] (one value per physics step) to the motor side of one
+    joint, no controller. Both sides start at velocity v0 [rad/s]; the link starts at
+    q0 + deflection [rad] (flexible plant), the drive at q0.
 
-    Returns q [rad], v [rad/s], z (LuGre bristle state [rad]) and friction [N·m] per step.
+    Returns q, v (motor side) [rad, rad/s], z (LuGre bristle state [rad]), friction [N·m],
+    q_link, v_link per step (rigid plant: link = motor).
     """
     tau = np.ascontiguousarray(tau, dtype=float)
+    if not np.all(np.isfinite(tau)):
+        raise InputError("open_loop: torque sequence contains NaN/inf")
     fr = plant.friction
     params = fr.params.scaled(plant.friction_scale)
-    out = np.zeros((len(tau), 4))
+    out = np.zeros((len(tau), 6))
+    ql = q0 + deflection if plant.flexible else q0
+    st = np.array([float(q0), float(v0), 0.0, 0.0, float(ql), float(v0)])
     _open_loop(model_code(params.model), params.as_array()[joint],
                fr.variation.as_array()[joint], fr.gravity.as_array()[joint],
-               plant.joint_inertia(joint), plant.payload, 1.0 / plant.physics_rate, tau,
-               float(q0), float(v0), out)
-    return {"q": out[:, 0], "v": out[:, 1], "z": out[:, 2], "friction": out[:, 3]}
+               plant.drive(joint), plant.payload, 1.0 / plant.physics_rate, tau, st, out)
+    return {"q": out[:, 0], "v": out[:, 1], "z": out[:, 2], "friction": out[:, 3],
+            "q_link": out[:, 4], "v_link": out[:, 5]}

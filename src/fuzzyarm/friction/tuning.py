@@ -7,14 +7,25 @@ search box, then Nelder–Mead from the best sample until the budget of ``budget
 evaluations is spent. Every controller gets exactly the same budget.
 
 Cost of one evaluation (both directions averaged), in degrees:
-    rms(e) over the last 2 s  +  0.05·∫|e| dt [deg·s]  +  0.05·max|e|  +  0.1·chattering/peak
+    rms(e) over the last 2 s  +  0.05·∫|e| dt [deg·s]  +  0.05·max|e|
 i.e. mainly steady-state accuracy (the report's criterion), with dynamic and maximum error as
-tie-breakers, and a penalty on torque chattering (mean |Δτ| per control cycle relative to the
-peak torque): a controller that hammers the light, flexible SM² structure with a relay-like
-torque is not acceptable on the robot, whatever its simulated error. The search box honours
-the flexible SM² structure: the linear PD part's
-closed-loop natural frequency √(kp/J) is limited to 2π·``bandwidth_hz`` (PROPOSED 1.5 Hz,
-well below the light booms' first modes), the same limit for every controller.
+tie-breakers.
+
+Feasibility (one rule for every controller, :func:`feasible`): the report's controllers were
+tuned by engineers on the light, flexible SM², who would not accept a setting that
+
+- hunts: a sustained limit cycle at rest (:func:`fuzzyarm.friction.experiment.hunting`,
+  ≥ 4 mean crossings with excursions beyond 1e-4 rad after the motion has settled), or
+- chatters: torque ripple (:func:`fuzzyarm.friction.experiment.torque_ripple`, the rms of
+  the torque content above ≈ 2 Hz over the worst 1-s window) above ``MAX_RIPPLE`` = 5 % of
+  the joint's peak torque — a sixth of the breakaway torque, pumped into the booms' 3-Hz
+  mode and above, which an engineer sees and hears as the arm buzzing.
+
+An infeasible setting costs ``INFEASIBLE`` (1000, far above any feasible cost) plus its
+violation, so the search leaves it but still knows which way is better. The search box
+honours the flexible structure: the linear PD part's closed-loop natural frequency √(kp/J)
+is limited to 2π·``bandwidth_hz`` (PROPOSED 1.5 Hz, half the booms' 3-Hz first mode), the
+same limit for every controller.
 
 The default budget is 48 evaluations (32 Sobol points, then 16 Nelder–Mead evaluations).
 Regenerate the committed gains with ``python -m fuzzyarm.friction.tuning``.
@@ -77,11 +88,31 @@ def make_config(name: str, joint: int, plant: JointPlant, gains: dict,
                             k_fuzzy=float(plant.peak_torque[joint]), v_max=float(v_max[joint]))
 
 
+#: feasibility limit on the torque ripple, fraction of the joint's peak torque
+MAX_RIPPLE = 0.05
+#: cost added to an infeasible setting (dominates every feasible cost)
+INFEASIBLE = 1000.0
+
+
+def violation(rows: list[dict], peak: float) -> float:
+    """How far a set of runs breaks the feasibility rule (0 = feasible): per run, the
+    relative ripple excess over ``MAX_RIPPLE``·peak [N·m] plus 1 for hunting, averaged."""
+    return float(np.mean([max(0.0, r["torque_ripple"] / (MAX_RIPPLE * peak) - 1.0)
+                          + (1.0 if r["hunting"] else 0.0) for r in rows]))
+
+
+def feasible(rows: list[dict], peak: float) -> bool:
+    """True when no run hunts and no run's torque ripple exceeds ``MAX_RIPPLE``·peak."""
+    return violation(rows, peak) == 0.0
+
+
 def cost(rows: list[dict], peak: float) -> float:
-    """Tuning cost of a set of runs (degrees; see the module docstring); peak torque [N·m]."""
-    return float(np.mean([r["steady_rms_deg"] + 0.05 * r["dynamic_error"]
-                          + 0.05 * r["max_error_deg"] + 0.1 * r["chattering"] / peak
-                          for r in rows]))
+    """Tuning cost of a set of runs (degrees; see the module docstring); peak torque [N·m].
+    Infeasible settings cost ``INFEASIBLE`` + 100·violation more."""
+    perf = float(np.mean([r["steady_rms_deg"] + 0.05 * r["dynamic_error"]
+                          + 0.05 * r["max_error_deg"] for r in rows]))
+    bad = violation(rows, peak)
+    return perf if bad == 0.0 else perf + INFEASIBLE + 100.0 * bad
 
 
 def tune_joint(name: str, joint: int, plant: JointPlant | None = None,
@@ -124,7 +155,8 @@ def tune_joint(name: str, joint: int, plant: JointPlant | None = None,
                                    "initial_simplex": _simplex(best, 0.1)})
         if result.fun < min(values):
             best = np.clip(result.x, 0.0, 1.0)
-    return {"gains": gains_of(best), "cost": float(min(evaluations)),
+    best_cost = float(min(evaluations))
+    return {"gains": gains_of(best), "cost": best_cost, "feasible": best_cost < INFEASIBLE,
             "evaluations": len(evaluations), "sobol_costs": [float(v) for v in values]}
 
 
