@@ -12,6 +12,9 @@ import numpy as np
 OSCILLATION_WINDOW = 10
 """Cycles in which ≥ ``OSCILLATION_REVERSALS`` tip reversals mean oscillation ('*')."""
 OSCILLATION_REVERSALS = 4
+FLAG_THRESHOLD = 4
+"""A solver flag count ``n_flags`` ≥ FLAG_THRESHOLD is the report's detected oscillation
+(SPEC §4.6.2)."""
 
 
 def error_norm(x_ref: np.ndarray, x: np.ndarray, rows) -> np.ndarray:
@@ -75,8 +78,8 @@ def oscillation_flag(t, x_ref, x, rows, t_set: float, floor: float,
 
     A cycle reverses when the tip motion or the error change turns back (> 90°) against the
     previous cycle's, both moves longer than ``floor``. '*' oscillation: ≥ 4 reversals within
-    10 cycles, or the solver's oscillation-flag count ``n_flags`` reached ≥ 4 and the tip
-    path reversed;
+    10 cycles, or the solver's oscillation-flag count ``n_flags`` reached ``FLAG_THRESHOLD``
+    and the tip path reversed;
     '+' lighter reversals during the motion; '-' reversals only after t_set; '' none.
     """
     rows = list(rows)
@@ -86,7 +89,8 @@ def oscillation_flag(t, x_ref, x, rows, t_set: float, floor: float,
     if count == 0:
         return "", 0
     window = np.convolve(rev.astype(int), np.ones(OSCILLATION_WINDOW, dtype=int), "valid")
-    flagged = n_flags is not None and np.nanmax(np.asarray(n_flags, float), initial=0) >= 4
+    peak_flags = np.nanmax(np.asarray(n_flags, float), initial=0) if n_flags is not None else 0
+    flagged = peak_flags >= FLAG_THRESHOLD
     if (flagged and tip.any()) or (window.size and window.max() >= OSCILLATION_REVERSALS):
         return "*", count
     t_rev = t[1:-1][rev]
