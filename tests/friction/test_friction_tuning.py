@@ -1,0 +1,59 @@
+"""The tuner's feasibility rule: hunting or chattering settings are infeasible, for all."""
+
+import numpy as np
+import pytest
+
+from fuzzyarm.friction.experiment import DIRECTIONS, run_joint, torque_ripple
+from fuzzyarm.friction.plant import JointPlant
+from fuzzyarm.friction.tuning import (
+    INFEASIBLE,
+    MAX_RIPPLE,
+    TuningSetup,
+    cost,
+    feasible,
+    make_config,
+    tune_joint,
+)
+
+
+def row(ripple=0.0, hunting=False, ss=0.01):
+    return {"torque_ripple": ripple, "hunting": hunting, "steady_rms_deg": ss,
+            "dynamic_error": 0.1, "max_error_deg": 0.1}
+
+
+def test_torque_ripple_sees_fast_reversals_not_the_slow_motion_torque():
+    t = np.arange(7501) / 500.0
+    slow = 10.0 * np.sin(2 * np.pi * 0.2 * t)                # the motion's own torque
+    buzz = slow + 4.0 * np.sign(np.sin(2 * np.pi * 7.0 * t)) * (t < 5)  # a 7-Hz relay
+    assert torque_ripple(t, slow) < 0.1
+    assert torque_ripple(t, buzz) == pytest.approx(4.0, rel=0.15)
+
+
+def test_rule_is_the_same_hard_line_for_every_controller():
+    peak = 45.0
+    limit = MAX_RIPPLE * peak
+    assert feasible([row(0.99 * limit)] * 2, peak)
+    assert not feasible([row(1.01 * limit), row()], peak)
+    assert not feasible([row(hunting=True), row()], peak)
+    worst_feasible = cost([row(limit, ss=50.0)] * 2, peak)
+    best_infeasible = cost([row(hunting=True, ss=0.0), row(ss=0.0)], peak)
+    assert best_infeasible > INFEASIBLE > worst_feasible
+    # a larger violation costs more, so the search can climb out of the infeasible region
+    assert cost([row(3 * limit)] * 2, peak) > cost([row(2 * limit)] * 2, peak)
+
+
+def test_relay_like_constant_compensation_is_infeasible_and_a_soft_one_is_not():
+    """The previous optimum (τ0 = 37 % of peak, band 0.007°) chatters on SM²'s joint 1."""
+    plant = JointPlant()
+    relay = {"kp": 784.4, "kd": 38.1, "tau0": 16.5, "eps": 1.3e-4}
+    soft = {"kp": 100.0, "kd": 30.0, "tau0": 5.0, "eps": 5e-3}
+    for gains, ok in ((relay, False), (soft, True)):
+        rows = [run_joint(plant, 0, make_config("pd", 0, plant, gains), d, 5.0)
+                for d in DIRECTIONS]
+        assert feasible(rows, plant.peak_torque[0]) is ok
+
+
+def test_tuned_setting_reports_feasibility():
+    result = tune_joint("pd", 0, JointPlant(), TuningSetup(budget=6, sobol=6))
+    assert result["evaluations"] == 6
+    assert result["feasible"] == (result["cost"] < INFEASIBLE)
