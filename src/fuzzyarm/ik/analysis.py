@@ -17,6 +17,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from fuzzyarm.ik.fikm_weights import combination_weights
 
@@ -35,13 +36,13 @@ def _ideal_ratio(J: np.ndarray) -> np.ndarray:
     return ratio
 
 
-def ideal_mapping(J, dx) -> np.ndarray:
+def ideal_mapping(J: ArrayLike, dx: ArrayLike) -> np.ndarray:
     """EQ 3-25 joint step (..., n) [rad]; rows/columns without influence contribute 0."""
     ratio = _ideal_ratio(np.asarray(J, dtype=float))
     return np.einsum("...ij,...i->...j", ratio, np.asarray(dx, dtype=float))
 
 
-def p_matrix(J) -> np.ndarray:
+def p_matrix(J: ArrayLike) -> np.ndarray:
     """EQ 3-26 matrix P (..., m, m): dx̂_i = Σ_k p_ik·dx_k under the ideal mapping."""
     J = np.asarray(J, dtype=float)
     wc, wj = _sums(J)
@@ -52,7 +53,7 @@ def p_matrix(J) -> np.ndarray:
     return np.einsum("...ij,...kj->...ik", J, g) * inv_wj[..., None, :]
 
 
-def effective_inverse(J, dx, fm: Callable, l_max: float) -> np.ndarray:
+def effective_inverse(J: ArrayLike, dx: ArrayLike, fm: Callable, l_max: float) -> np.ndarray:
     """Effective inverse F (..., n, m) of the fuzzy scheme at displacement ``dx``.
 
     F_ji = k_ij · FM(c_ij / l_max, dx_i / l_max) / dx_i (secant form, exact for this dx; k_ij
@@ -69,11 +70,11 @@ def effective_inverse(J, dx, fm: Callable, l_max: float) -> np.ndarray:
     return np.swapaxes(F, -1, -2)
 
 
-def effective_jacobian(F) -> np.ndarray:
+def effective_jacobian(F: ArrayLike) -> np.ndarray:
     """J_F = F⁺ (..., m, n) (EQ 3-40; Moore–Penrose, so rank-deficient F is handled)."""
     return np.linalg.pinv(np.asarray(F, dtype=float))
 
 
-def jdn(J, J_F) -> np.ndarray:
+def jdn(J: ArrayLike, J_F: ArrayLike) -> np.ndarray:
     """Jacobian difference norm ||J − J_F||_∞ = max_i Σ_j |·| (EQ 3-42), shape (...)."""
     return np.abs(np.asarray(J, float) - np.asarray(J_F, float)).sum(axis=-1).max(axis=-1)

@@ -15,8 +15,10 @@ import math
 
 import numpy as np
 from numba import njit
+from numpy.typing import ArrayLike
 
 from fuzzyarm.errors import InputError
+from fuzzyarm.kinematics import Robot
 from fuzzyarm.kinematics.kernels import chain_fk_jac, planar_fk_jac
 
 OK, BAD_INPUT, BAD_OUTPUT = 0, 1, 2
@@ -226,7 +228,7 @@ class _JacobianSolver:
     _method = DLS
     _diagnostic_names: tuple[str, ...] = ()
 
-    def __init__(self, robot, orientation_scale: float | None = None):
+    def __init__(self, robot: Robot, orientation_scale: float | None = None) -> None:
         self.robot = robot
         scale = robot.l_max if orientation_scale is None else _positive(
             orientation_scale, "orientation_scale", self.name)
@@ -240,11 +242,11 @@ class _JacobianSolver:
         self._diag = np.zeros(3)
         self.diagnostics: dict[str, float] = {}
 
-    def reset(self, q0) -> None:
+    def reset(self, q0: ArrayLike) -> None:
         """Baselines are memoryless; clears the diagnostics."""
         self.diagnostics = {}
 
-    def step(self, q, dx) -> np.ndarray:
+    def step(self, q: ArrayLike, dx: ArrayLike) -> np.ndarray:
         """Joint increment dq (n,) [rad] for the task displacement dx (m,)."""
         q = np.ascontiguousarray(q, dtype=float)
         dx = np.ascontiguousarray(dx, dtype=float)
@@ -272,7 +274,7 @@ class PseudoInverse(_JacobianSolver):
     _method = PINV
     _diagnostic_names = ("sigma_min", "condition")
 
-    def __init__(self, robot, rcond: float = 1e-6, orientation_scale: float | None = None):
+    def __init__(self, robot: Robot, rcond: float = 1e-6, orientation_scale: float | None = None):
         super().__init__(robot, orientation_scale)
         self.rcond = _positive(rcond, "rcond", self.name)
         self._params[0] = self.rcond
@@ -285,7 +287,7 @@ class DampedLeastSquares(_JacobianSolver):
     _method = DLS
     _diagnostic_names = ("damping",)
 
-    def __init__(self, robot, damping: float | None = None,
+    def __init__(self, robot: Robot, damping: float | None = None,
                  orientation_scale: float | None = None):
         super().__init__(robot, orientation_scale)
         lam = 0.02 * robot.l_max if damping is None else damping
@@ -302,7 +304,7 @@ class AdaptiveDampedLeastSquares(_JacobianSolver):
     _method = ADAPTIVE
     _diagnostic_names = ("damping", "sigma_min", "condition")
 
-    def __init__(self, robot, epsilon: float | None = None, max_damping: float | None = None,
+    def __init__(self, robot: Robot, epsilon: float | None = None, max_damping: float | None = None,
                  orientation_scale: float | None = None):
         super().__init__(robot, orientation_scale)
         self.epsilon = _positive(0.1 * robot.l_max if epsilon is None else epsilon,
@@ -323,7 +325,7 @@ class SelectivelyDampedLeastSquares(_JacobianSolver):
     _method = SDLS
     _diagnostic_names = ("sigma_min", "condition")
 
-    def __init__(self, robot, max_angle: float = math.pi / 4,
+    def __init__(self, robot: Robot, max_angle: float = math.pi / 4,
                  orientation_scale: float | None = None):
         super().__init__(robot, orientation_scale)
         self.max_angle = _positive(max_angle, "max_angle", self.name)
@@ -338,7 +340,7 @@ class JacobianTranspose(_JacobianSolver):
     _method = TRANSPOSE
     _diagnostic_names = ("gain",)
 
-    def __init__(self, robot, gain: float | None = None,
+    def __init__(self, robot: Robot, gain: float | None = None,
                  orientation_scale: float | None = None):
         super().__init__(robot, orientation_scale)
         self.gain = None if gain is None else _positive(gain, "gain", self.name)

@@ -26,6 +26,7 @@ from dataclasses import dataclass, fields, replace
 
 import numpy as np
 from numba import njit
+from numpy.typing import ArrayLike
 
 from fuzzyarm.errors import InputError
 from fuzzyarm.fuzzy.kernels import interp2
@@ -36,6 +37,7 @@ from fuzzyarm.ik.fikm_flc import (
     element_tables,
 )
 from fuzzyarm.ik.oscillation import DEADBAND, push_sign_flag
+from fuzzyarm.kinematics import Robot
 from fuzzyarm.kinematics.kernels import chain_fk_jac, planar_fk_jac
 
 #: SM² α-row priorities (SPEC §6.4): joint 6 takes most of the orientation task.
@@ -413,7 +415,7 @@ class FIKM:
     ``dq_norm`` (rad), ``dithered``, ``finite``.
     """
 
-    def __init__(self, robot, scheme: int = 3, **params):
+    def __init__(self, robot: Robot, scheme: int = 3, **params) -> None:
         cfg = make_config(scheme, **params)
         self.robot, self.scheme, self.config = robot, int(scheme), cfg
         self.name = "fikm"
@@ -503,13 +505,13 @@ class FIKM:
         return el, amp
 
     # ---- IKSolver protocol ---------------------------------------------------------------
-    def reset(self, q0=None) -> None:
+    def reset(self, q0: ArrayLike | None = None) -> None:
         """Forget the filter, amplification and oscillation memory (start of a motion)."""
         for name in ("x_prev", "dx_prev", "app", "signs", "diag", "ring"):
             self._view(name)[:] = 0
         self._view("state")[:] = (1.0, 0.0, 0.0)
 
-    def step(self, q, dx) -> np.ndarray:
+    def step(self, q: ArrayLike, dx: ArrayLike) -> np.ndarray:
         """Joint step dq (n,) [rad] for the desired task displacement ``dx`` (m,) this cycle.
 
         Non-finite q or dx give dq = 0 (``diagnostics["finite"] == 0``), never NaN.
@@ -544,7 +546,7 @@ class FIKM:
         return dict(zip(DIAGNOSTICS, self._view("diag").tolist(), strict=True))
 
     # ---- analysis helpers ----------------------------------------------------------------
-    def element_mapping(self, c, dx) -> np.ndarray:
+    def element_mapping(self, c: ArrayLike, dx: ArrayLike) -> np.ndarray:
         """FM(c̃, dx̃) [rad] for normalised inputs (arrays broadcast), via the compiled table."""
         from scipy.interpolate import RegularGridInterpolator
 
@@ -555,7 +557,7 @@ class FIKM:
         interp = RegularGridInterpolator((cg, dg), self._dtable)
         return interp(np.stack([c, dx], axis=-1))
 
-    def coefficients(self, J) -> np.ndarray:
+    def coefficients(self, J: ArrayLike) -> np.ndarray:
         """The coefficient matrix the mapping uses for Jacobian ``J`` (orientation rows done)."""
         C = np.array(J, dtype=float)
         K, use_ori = self._view("params")[3], self._view("flags")[6]

@@ -8,10 +8,13 @@ from __future__ import annotations
 
 import importlib
 import inspect
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from fuzzyarm.errors import InputError
 from fuzzyarm.ik.base import IKSolver
+
+if TYPE_CHECKING:
+    from fuzzyarm.kinematics import Robot
 
 SOLVERS: dict[str, str] = {
     "pinv": "fuzzyarm.ik.baselines:PseudoInverse",
@@ -45,7 +48,7 @@ def solver_options(method: str) -> tuple[str, ...] | None:
     return tuple(p.name for p in params if p.kind is not inspect.Parameter.VAR_POSITIONAL)
 
 
-def make_solver(method: str, robot, **options: Any) -> IKSolver:
+def make_solver(method: str, robot: Robot, **options: Any) -> IKSolver:
     """A new solver for ``robot``; unknown methods or options raise InputError naming the valid
     ones."""
     cls = solver_class(method)

@@ -13,6 +13,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from fuzzyarm.errors import DefinitionError, InputError
 from fuzzyarm.kinematics import kernels
@@ -129,7 +130,7 @@ class Robot:
         return self.frames[0, :3, 3][list(self.cartesian)]
 
     # ---- evaluation (batched over leading axes) ------------------------------------------
-    def _q(self, q) -> np.ndarray:
+    def _q(self, q: ArrayLike) -> np.ndarray:
         q = np.asarray(q, dtype=float)
         if q.shape[-1:] != (self.n,):
             raise InputError(f"robot {self.name!r}: q must end in {self.n} joint angles, got "
@@ -145,16 +146,16 @@ class Robot:
             T = T @ _rotation_batch(self.axes[j], q[..., j]) @ self.frames[j + 1]
         return before, T
 
-    def pose(self, q) -> np.ndarray:
+    def pose(self, q: ArrayLike) -> np.ndarray:
         """TCP pose (..., 4, 4) in the base frame."""
         return self._frames_along(self._q(q))[1]
 
-    def joint_positions(self, q) -> np.ndarray:
+    def joint_positions(self, q: ArrayLike) -> np.ndarray:
         """Joint origins and TCP (..., n+1, 3), for drawing the arm."""
         before, T = self._frames_along(self._q(q))
         return np.stack([F[..., :3, 3] for F in before] + [T[..., :3, 3]], axis=-2)
 
-    def geometric_jacobian(self, q) -> np.ndarray:
+    def geometric_jacobian(self, q: ArrayLike) -> np.ndarray:
         """Geometric Jacobian (..., 6, n): rows (v_x, v_y, v_z, ω_x, ω_y, ω_z)."""
         q = self._q(q)
         before, T = self._frames_along(q)
@@ -165,7 +166,7 @@ class Robot:
             cols.append(np.concatenate([np.cross(z, p - F[..., :3, 3]), z], axis=-1))
         return np.stack(cols, axis=-1)
 
-    def fk(self, q) -> np.ndarray:
+    def fk(self, q: ArrayLike) -> np.ndarray:
         """Task vector (..., m): TCP position rows, then linear rows."""
         q = self._q(q)
         if q.ndim == 1:  # one configuration: the numba kernel is ~100× cheaper
@@ -174,7 +175,7 @@ class Robot:
         lin = q @ self.linear[:, :-1].T + self.linear[:, -1]
         return np.concatenate([p, lin], axis=-1)
 
-    def jacobian(self, q) -> np.ndarray:
+    def jacobian(self, q: ArrayLike) -> np.ndarray:
         """Analytic task Jacobian (..., m, n)."""
         q = self._q(q)
         if q.ndim == 1:
@@ -193,7 +194,7 @@ class Robot:
         """Robot arrays to pass before ``(q, x_out, J_out)`` to ``self.kernel``."""
         return self._kernel_args
 
-    def fk_jacobian(self, q) -> tuple[np.ndarray, np.ndarray]:
+    def fk_jacobian(self, q: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """Task vector (m,) and Jacobian (m, n) of one configuration (numba kernel)."""
         q = np.ascontiguousarray(q, dtype=float)
         if q.shape != (self.n,):
@@ -203,7 +204,7 @@ class Robot:
         self.kernel(*self._kernel_args, q, x, J)
         return x, J
 
-    def within_limits(self, q) -> np.ndarray:
+    def within_limits(self, q: ArrayLike) -> np.ndarray:
         """True where every joint angle lies inside [q_min, q_max]."""
         q = self._q(q)
         return np.all((q >= self.q_min) & (q <= self.q_max), axis=-1)
@@ -277,7 +278,7 @@ def _dh_table(table, name: str) -> np.ndarray:
     return np.array(rows)
 
 
-def from_dh(table, convention: str = "standard", *, name: str = "dh-arm",
+def from_dh(table: Sequence, convention: str = "standard", *, name: str = "dh-arm",
             cartesian: Sequence[int] = (0, 1, 2), linear=None, base=None, tool=None,
             q_min=None, q_max=None, q_home=None, l_max: float | None = None) -> Robot:
     """Serial revolute chain from a DH table (rows θ_off, d, a, α; lengths in the robot unit).
@@ -308,8 +309,9 @@ def from_dh(table, convention: str = "standard", *, name: str = "dh-arm",
     return replace(robot, dh=dh, convention=convention)
 
 
-def chain(frames, axes, *, name: str = "chain", cartesian: Sequence[int] = (0, 1, 2),
-          linear=None, q_min=None, q_max=None, q_home=None, l_max: float | None = None) -> Robot:
+def chain(frames: ArrayLike, axes: ArrayLike, *, name: str = "chain",
+          cartesian: Sequence[int] = (0, 1, 2), linear=None, q_min=None, q_max=None,
+          q_home=None, l_max: float | None = None) -> Robot:
     """Robot from fixed frames (n+1, 4, 4) and joint axes (n, 3) (normalised here)."""
     frames = np.array(frames, dtype=float)
     axes = np.array(axes, dtype=float).reshape(-1, 3)

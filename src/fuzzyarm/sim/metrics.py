@@ -7,7 +7,10 @@ times in seconds.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 OSCILLATION_WINDOW = 10
 """Cycles in which ≥ ``OSCILLATION_REVERSALS`` tip reversals mean oscillation ('*')."""
@@ -17,7 +20,7 @@ FLAG_THRESHOLD = 4
 (SPEC §4.6.2)."""
 
 
-def error_norm(x_ref: np.ndarray, x: np.ndarray, rows) -> np.ndarray:
+def error_norm(x_ref: np.ndarray, x: np.ndarray, rows: Sequence[int]) -> np.ndarray:
     """Position error magnitude per sample, ||x_ref − x|| over ``rows``."""
     rows = list(rows)
     return np.linalg.norm(x_ref[:, rows] - x[:, rows], axis=1)
@@ -36,7 +39,8 @@ def settling_time(t: np.ndarray, err: np.ndarray, t_set: float, tol: float) -> f
     return float(max(t[start] - t_set, 0.0))
 
 
-def path_deviation_and_lag(t, x_ref, x, rows, t_set: float) -> tuple[np.ndarray, np.ndarray]:
+def path_deviation_and_lag(t: np.ndarray, x_ref: np.ndarray, x: np.ndarray,
+                           rows: Sequence[int], t_set: float) -> tuple[np.ndarray, np.ndarray]:
     """Per sample: distance to the reference *path* and time lag behind it [s].
 
     The path is the polyline of the reference positions up to t_set; the lag is the sample's
@@ -72,8 +76,9 @@ def reversals(signal: np.ndarray, floor: float) -> np.ndarray:
     return (dots < 0) & (speed[1:] > floor) & (speed[:-1] > floor)
 
 
-def oscillation_flag(t, x_ref, x, rows, t_set: float, floor: float,
-                     n_flags=None) -> tuple[str, int]:
+def oscillation_flag(t: np.ndarray, x_ref: np.ndarray, x: np.ndarray, rows: Sequence[int],
+                     t_set: float, floor: float,
+                     n_flags: ArrayLike | None = None) -> tuple[str, int]:
     """The report's result flag (SPEC §5.5) and the number of reversing cycles.
 
     A cycle reverses when the tip motion or the error change turns back (> 90°) against the
@@ -97,8 +102,9 @@ def oscillation_flag(t, x_ref, x, rows, t_set: float, floor: float,
     return ("-" if np.all(t_rev > t_set) else "+"), count
 
 
-def tracking_metrics(t, x_ref, x, position_rows, t_set: float, tol: float = 0.01,
-                     l_max: float = 1.0, n_flags=None) -> dict:
+def tracking_metrics(t: ArrayLike, x_ref: ArrayLike, x: ArrayLike, position_rows: Sequence[int],
+                     t_set: float, tol: float = 0.01, l_max: float = 1.0,
+                     n_flags: ArrayLike | None = None) -> dict:
     """Metrics dict: max_error, integral_error (Σ‖e_k‖·T, k ≥ 1), final_error, settling_time,
     max_path_deviation, max_time_lag, oscillation, reversals, plus orientation errors [rad]
     when the task has non-position rows."""

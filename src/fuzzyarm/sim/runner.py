@@ -10,10 +10,13 @@ open-loop path increments dx_k = x_ref(t_{k+1}) − x_ref(t_k) instead.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from fuzzyarm.errors import InputError
+from fuzzyarm.ik.base import IKSolver
 from fuzzyarm.kinematics import Robot
 from fuzzyarm.sim.result import SimResult
 
@@ -24,7 +27,7 @@ MAX_CYCLES = 1_000_000
 """Upper bound on the cycles of one run (about a minute of compute and ~100 MB of records)."""
 
 
-def _times(rate, t_set, t_end, mode, steps) -> np.ndarray:
+def _times(rate: float, t_set: float, t_end: float, mode: int, steps) -> np.ndarray:
     if mode == 1:
         try:
             whole = int(steps) == steps and 1 <= steps <= MAX_CYCLES
@@ -47,7 +50,8 @@ def _times(rate, t_set, t_end, mode, steps) -> np.ndarray:
     return np.arange(cycles + 1) / rate
 
 
-def simulate(robot: Robot, solver, trajectory, q0, rate: float = 40.0,
+def simulate(robot: Robot, solver: IKSolver, trajectory: Callable[[np.ndarray], np.ndarray],
+             q0: ArrayLike, rate: float = 40.0,
              t_set: float | None = None, t_end: float = 7.0, mode: int = 2,
              steps: int | None = None, closed_loop: bool = True) -> SimResult:
     """Run ``solver`` on ``robot`` along ``trajectory`` from joint angles ``q0`` [rad].

@@ -7,9 +7,11 @@ inches, radians).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from fuzzyarm.errors import DefinitionError
 from fuzzyarm.kinematics import Robot
@@ -31,12 +33,12 @@ def _check_times(t_set: float, t_ramp: float | None = None) -> None:
                               f" got {t_ramp!r}")
 
 
-def linear_s(t, t_set: float) -> np.ndarray:
+def linear_s(t: ArrayLike, t_set: float) -> np.ndarray:
     """Normalised path parameter s ∈ [0, 1] at constant velocity: s = t/t_set, then 1."""
     return np.clip(np.asarray(t, dtype=float) / t_set, 0.0, 1.0)
 
 
-def profile_s(t, t_set: float, t_ramp: float = 1.0) -> np.ndarray:
+def profile_s(t: ArrayLike, t_set: float, t_ramp: float = 1.0) -> np.ndarray:
     """Normalised s ∈ [0, 1] with linear acceleration for t_ramp, cruise, linear deceleration.
 
     SPEC §5.3 item 2 with L = 1, v_max = 1/(t_set − t_ramp); e.g. t_set = 5, t_ramp = 1:
@@ -60,11 +62,11 @@ class Linear:
     target: np.ndarray
     t_set: float
 
-    def s(self, t) -> np.ndarray:
+    def s(self, t: ArrayLike) -> np.ndarray:
         """Normalised path parameter at time t [s]."""
         return linear_s(t, self.t_set)
 
-    def __call__(self, t) -> np.ndarray:
+    def __call__(self, t: ArrayLike) -> np.ndarray:
         s = self.s(t)
         return self.start + np.asarray(s)[..., None] * (self.target - self.start)
 
@@ -75,7 +77,8 @@ class LinearProfile(Linear):
 
     t_ramp: float = 1.0
 
-    def s(self, t) -> np.ndarray:
+    def s(self, t: ArrayLike) -> np.ndarray:
+        """Normalised path parameter at time t [s] (trapezoidal velocity)."""
         return profile_s(t, self.t_set, self.t_ramp)
 
 
@@ -121,7 +124,7 @@ class Ellipse3:
         object.__setattr__(self, "_arc", arc)
         object.__setattr__(self, "_points", points)
 
-    def __call__(self, t) -> np.ndarray:
+    def __call__(self, t: ArrayLike) -> np.ndarray:
         s = profile_s(t, self.t_set, self.t_ramp)
         out = self.start + np.asarray(s)[..., None] * (self.target - self.start)
         rows = list(self.position_rows or range(self.start.size))
@@ -144,18 +147,20 @@ class JointLinear:
 
     @property
     def start(self) -> np.ndarray:
+        """Task vector at q0."""
         return self.robot.fk(self.q0)
 
     @property
     def target(self) -> np.ndarray:
+        """Task vector at qf."""
         return self.robot.fk(self.qf)
 
-    def q_ref(self, t) -> np.ndarray:
+    def q_ref(self, t: ArrayLike) -> np.ndarray:
         """Reference joint angles [rad] at time t [s]."""
         s = profile_s(t, self.t_set, self.t_ramp) if self.profile else linear_s(t, self.t_set)
         return self.q0 + np.asarray(s)[..., None] * (self.qf - self.q0)
 
-    def __call__(self, t) -> np.ndarray:
+    def __call__(self, t: ArrayLike) -> np.ndarray:
         return self.robot.fk(self.q_ref(t))
 
 
@@ -164,7 +169,7 @@ def _same_size(a: np.ndarray, b: np.ndarray, what: str) -> None:
         raise DefinitionError(f"{what}: start has {a.size} values but target has {b.size}")
 
 
-def linear(x0, xf, t_set: float) -> Linear:
+def linear(x0: ArrayLike, xf: ArrayLike, t_set: float) -> Linear:
     """Constant-velocity straight line x0 → xf, reached at t_set [s]."""
     x0, xf = _vector(x0, "x0"), _vector(xf, "xf")
     _same_size(x0, xf, "linear")
@@ -172,7 +177,8 @@ def linear(x0, xf, t_set: float) -> Linear:
     return Linear(x0, xf, float(t_set))
 
 
-def linear_profile(x0, xf, t_set: float, t_ramp: float = 1.0) -> LinearProfile:
+def linear_profile(x0: ArrayLike, xf: ArrayLike, t_set: float,
+                   t_ramp: float = 1.0) -> LinearProfile:
     """Straight line x0 → xf with trapezoidal velocity (ramps t_ramp [s]), reached at t_set."""
     x0, xf = _vector(x0, "x0"), _vector(xf, "xf")
     _same_size(x0, xf, "linear-profile")
@@ -180,8 +186,8 @@ def linear_profile(x0, xf, t_set: float, t_ramp: float = 1.0) -> LinearProfile:
     return LinearProfile(x0, xf, float(t_set), float(t_ramp))
 
 
-def ellipse3(x0, x_via, xf, t_set: float, t_ramp: float = 1.0,
-             position_rows=None) -> Ellipse3:
+def ellipse3(x0: ArrayLike, x_via: ArrayLike, xf: ArrayLike, t_set: float,
+             t_ramp: float = 1.0, position_rows: Sequence[int] | None = None) -> Ellipse3:
     """Three-point trajectory of two quarter ellipses through ``x_via`` (SPEC §5.3 item 3).
 
     ``position_rows`` (default: all) are the task rows that follow the curve; ``x_via`` gives
@@ -197,7 +203,7 @@ def ellipse3(x0, x_via, xf, t_set: float, t_ramp: float = 1.0,
     return Ellipse3(x0, via, xf, float(t_set), float(t_ramp), rows)
 
 
-def joint_linear(robot: Robot, q0, qf, t_set: float, profile: bool = True,
+def joint_linear(robot: Robot, q0: ArrayLike, qf: ArrayLike, t_set: float, profile: bool = True,
                  t_ramp: float = 1.0) -> JointLinear:
     """Joint-space interpolation q0 → qf [rad]; the task reference is f(q_ref(t))."""
     q0, qf = _vector(q0, "q0"), _vector(qf, "qf")
