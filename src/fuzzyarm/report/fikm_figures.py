@@ -6,17 +6,19 @@ one figure and returns the list of written paths. Lengths in inches, time in sec
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from pathlib import Path
 
 import numpy as np
 
 from fuzzyarm.kinematics import preset
-from fuzzyarm.report.sim_plots import draw_errors, draw_path, new_figure, save_figure
+from fuzzyarm.report.sim_plots import PathLike, draw_errors, draw_path, new_figure, save_figure
+from fuzzyarm.sim import SimResult
 
 SCHEME_COLORS = {1: "tab:red", 2: "tab:orange", 3: "tab:blue"}
 
 
-def plot_run(result, path, title: str = "") -> Path:
+def plot_run(result: SimResult, path: PathLike, title: str = "") -> Path:
     """Reference vs actual tip path with the arm at t = 0 and t_set, the reach circle and the
     run's errors (Figures 25, 27, …)."""
     fig = new_figure(5.2, 5.0)
@@ -32,7 +34,7 @@ def plot_run(result, path, title: str = "") -> Path:
     return save_figure(fig, path)
 
 
-def plot_run_errors(result, path, title: str = "") -> Path:
+def plot_run_errors(result: SimResult, path: PathLike, title: str = "") -> Path:
     """x and y tracking errors over time (Figures 26, 28, …)."""
     fig = new_figure(6.0, 3.2)
     ax = fig.add_subplot()
@@ -41,10 +43,8 @@ def plot_run_errors(result, path, title: str = "") -> Path:
     return save_figure(fig, path)
 
 
-def example_figures(run_files, out_dir) -> list[Path]:
+def example_figures(run_files: Iterable[PathLike], out_dir: PathLike) -> list[Path]:
     """Path and error figures for each saved run (``<stem>_path.png``, ``<stem>_errors.png``)."""
-    from fuzzyarm.sim import SimResult
-
     out = []
     for f in run_files:
         result = SimResult.load(f)
@@ -54,7 +54,7 @@ def example_figures(run_files, out_dir) -> list[Path]:
     return out
 
 
-def scheme_tables(rows: list[dict], path) -> list[Path]:
+def scheme_tables(rows: list[dict], path: PathLike) -> list[Path]:
     """Tables 10/11 as grouped bars: max and integral error per trajectory and scheme."""
     robots = list(dict.fromkeys(r["robot"] for r in rows))
     fig = new_figure(5.5 * len(robots), 6.0)
@@ -78,7 +78,7 @@ def scheme_tables(rows: list[dict], path) -> list[Path]:
     return [save_figure(fig, path)]
 
 
-def frequency_figure(rows: list[dict], path) -> list[Path]:
+def frequency_figure(rows: list[dict], path: PathLike) -> list[Path]:
     """Tables 12/13: errors versus f_c for scheme 2 (filter off) and 3 (on)."""
     fig = new_figure(10, 6.5)
     axes = fig.subplots(2, 2, squeeze=False)
@@ -104,7 +104,7 @@ def frequency_figure(rows: list[dict], path) -> list[Path]:
     return [save_figure(fig, path)]
 
 
-def jdn_figure(series: list[dict], path) -> list[Path]:
+def jdn_figure(series: list[dict], path: PathLike) -> list[Path]:
     """Error / JDN ratio over time for each random trajectory (Figures 44–46, ×10⁻³)."""
     fig = new_figure(6.5, 2.4 * len(series))
     axes = fig.subplots(len(series), 1, squeeze=False)
@@ -117,7 +117,7 @@ def jdn_figure(series: list[dict], path) -> list[Path]:
     return [save_figure(fig, path)]
 
 
-def baseline_figure(rows: list[dict], path) -> list[Path]:
+def baseline_figure(rows: list[dict], path: PathLike) -> list[Path]:
     """FIKM vs baselines: integral error and peak joint speed per trajectory and method."""
     methods = list(dict.fromkeys(r["method"] for r in rows))
     cases = list(dict.fromkeys((r["robot"], r["trajectory"]) for r in rows))

@@ -8,7 +8,9 @@ robot is a preset. Lengths in inches, angles in radians, time in seconds.
 from __future__ import annotations
 
 import io
+import os
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -16,11 +18,19 @@ from fuzzyarm.cli._util import atomic_write
 from fuzzyarm.errors import InputError
 from fuzzyarm.sim.result import SimResult
 
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+    from fuzzyarm.kinematics import Robot
+
+PathLike = str | os.PathLike
+
 FORMATS = (".png", ".svg")
 AXIS_NAMES = "xyz"
 
 
-def new_figure(width: float, height: float):
+def new_figure(width: float, height: float) -> Figure:
     """A matplotlib ``Figure`` of ``width`` × ``height`` inches (object API: no pyplot state,
     no screen needed)."""
     from matplotlib.figure import Figure
@@ -28,7 +38,7 @@ def new_figure(width: float, height: float):
     return Figure(figsize=(width, height), layout="constrained")
 
 
-def save_figure(fig, path) -> Path:
+def save_figure(fig: Figure, path: PathLike) -> Path:
     """Write ``fig`` to a .png or .svg ``path`` (by extension) atomically."""
     path = Path(path)
     if path.suffix.lower() not in FORMATS:
@@ -38,7 +48,7 @@ def save_figure(fig, path) -> Path:
     return atomic_write(path, buf.getvalue())
 
 
-def _robot_for(result: SimResult, robot):
+def _robot_for(result: SimResult, robot: Robot | None) -> Robot | None:
     if robot is not None:
         return robot
     from fuzzyarm.kinematics import PRESETS, preset
@@ -54,7 +64,8 @@ def _path_axes(fig, result: SimResult, *grid):
     return fig.add_subplot(*grid, projection="3d" if _is_3d(result) else None)
 
 
-def draw_path(ax, result: SimResult, robot=None, instants: int = 5) -> None:
+def draw_path(ax: Axes, result: SimResult, robot: Robot | None = None,
+              instants: int = 5) -> None:
     """Reference (dashed) and actual path (2-D, or 3-D axes for 3 position rows); the arm at
     ``instants`` evenly spaced times in [0, t_set]."""
     rows = list(result.position_rows)
@@ -92,7 +103,7 @@ def draw_path(ax, result: SimResult, robot=None, instants: int = 5) -> None:
     ax.legend(fontsize=7, loc="best")
 
 
-def draw_errors(ax, result: SimResult) -> None:
+def draw_errors(ax: Axes, result: SimResult) -> None:
     """Per-axis position error x_ref − x and its magnitude vs time; t_set marked."""
     err = result.error
     for i, r in enumerate(result.position_rows):
@@ -106,7 +117,7 @@ def draw_errors(ax, result: SimResult) -> None:
     ax.grid(alpha=0.3)
 
 
-def draw_joints(ax, result: SimResult) -> None:
+def draw_joints(ax: Axes, result: SimResult) -> None:
     """Joint angles [rad] vs time."""
     for j in range(result.q.shape[1]):
         ax.plot(result.t, result.q[:, j], lw=1.1, label=f"θ{j + 1}")
@@ -118,28 +129,29 @@ def draw_joints(ax, result: SimResult) -> None:
     ax.grid(alpha=0.3)
 
 
-def plot_path(result: SimResult, path, robot=None, instants: int = 5) -> Path:
+def plot_path(result: SimResult, path: PathLike, robot: Robot | None = None,
+              instants: int = 5) -> Path:
     """Desired vs actual path with the arm at a few instants."""
     fig = new_figure(5.5, 5.0)
     draw_path(_path_axes(fig, result), result, robot, instants)
     return save_figure(fig, path)
 
 
-def plot_errors(result: SimResult, path) -> Path:
+def plot_errors(result: SimResult, path: PathLike) -> Path:
     """Position errors vs time."""
     fig = new_figure(6.0, 3.5)
     draw_errors(fig.add_subplot(), result)
     return save_figure(fig, path)
 
 
-def plot_joints(result: SimResult, path) -> Path:
+def plot_joints(result: SimResult, path: PathLike) -> Path:
     """Joint angles vs time."""
     fig = new_figure(6.0, 3.5)
     draw_joints(fig.add_subplot(), result)
     return save_figure(fig, path)
 
 
-def plot_result(result: SimResult, path, robot=None) -> Path:
+def plot_result(result: SimResult, path: PathLike, robot: Robot | None = None) -> Path:
     """Path, errors and joints side by side in one figure."""
     fig = new_figure(15.0, 4.6)
     draw_path(_path_axes(fig, result, 1, 3, 1), result, robot)
