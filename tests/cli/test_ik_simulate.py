@@ -84,6 +84,32 @@ def test_joint_interpolation_and_options(capsys):
     assert doc["status"] == "ok" and doc["interp"] == "joint"
 
 
+def test_final_position_in_joint_space(capsys):
+    cart = run_json(capsys, ["ik", "simulate", "--robot", "planar2", "--target-q=-1.0,1.5"])
+    joint = run_json(capsys, ["ik", "simulate", "--robot", "planar2", "--interp", "joint",
+                              "--target-q=-1.0,1.5"])
+    assert cart["interp"] == "cartesian" and joint["interp"] == "joint"
+    for doc in (cart, joint):
+        assert doc["status"] == "ok" and doc["final_error"] < 1e-3
+    assert cart["max_path_deviation"] < joint["max_path_deviation"]  # a straight line is easier
+
+
+def test_mode_1_fixed_number_of_steps(capsys):
+    doc = run_json(capsys, ["ik", "simulate", "--robot", "planar2", "--steps", "50"])
+    assert doc["mode"] == 1 and doc["cycles"] == 50 and doc["t_end"] == doc["t_set"] == 5.0
+    assert doc["rate"] == pytest.approx(10.0)
+
+
+def test_a_saved_run_is_re_evaluated_and_re_plotted(capsys, tmp_path):
+    saved = tmp_path / "run.npz"
+    fresh = run_json(capsys, [*EXAMPLE, "--method", "fikm", "--save", str(saved)])
+    plot = tmp_path / "again.svg"
+    again = run_json(capsys, ["ik", "simulate", "--load", str(saved), "--plot", str(plot)])
+    for key in ("max_error", "integral_error", "final_error", "settling_time", "oscillation"):
+        assert again[key] == fresh[key]
+    assert again["method"] == "fikm" and plot.read_text().lstrip().startswith("<?xml")
+
+
 @pytest.mark.parametrize("scheme", ["1", "2", "3"])
 @pytest.mark.parametrize("robot", ["planar2", "planar3", "sm2-planar3", "sm2"])
 def test_fikm_every_scheme_on_every_preset(capsys, robot, scheme):
@@ -119,6 +145,10 @@ def test_human_readable_output(capsys):
     (["--option", "dampnig=1"], "unknown option"),
     (["--t-end", "3"], "--t-end"),
     (["--rate", "1e9"], "cycles"),
+    (["--target", "30,30", "--target-q", "1,1"], "either"),
+    (["--interp", "joint"], "--target-q"),
+    (["--steps", "0"], "steps"),
+    (["--load", "missing.npz"], "not found"),
     (["--method", "fikm", "--option", "s=abc"], "s must be a number"),
     (["--method", "fikm", "--option", "error_breakpoints=0.01,0.02"], "3 numbers"),
 ])

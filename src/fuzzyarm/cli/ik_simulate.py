@@ -33,6 +33,9 @@ def register(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--target", metavar="X,Y[,...]",
                         help="final task position [in, rad]; with --interp joint: final joint "
                              "angles [rad]. sm2 accepts 3 values (orientation held) or 6")
+    parser.add_argument("--target-q", metavar="Q1,Q2,...",
+                        help="final position as joint angles [rad] (instead of --target); "
+                             "the Cartesian path then ends at f(q)")
     parser.add_argument("--trajectory", choices=TRAJECTORIES, default=None,
                         help="reference path (default: the preset's demo, else linear-profile)")
     parser.add_argument("--interp", choices=("cartesian", "joint"), default="cartesian",
@@ -46,6 +49,12 @@ def register(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--rate", type=float, default=40.0, help="controller rate f_c [Hz]")
     parser.add_argument("--t-set", type=float, default=5.0, help="time to reach the target [s]")
     parser.add_argument("--t-end", type=float, default=7.0, help="end of the simulation [s]")
+    parser.add_argument("--steps", type=int, metavar="N",
+                        help="mode 1: N equal steps over t_set instead of a controller at "
+                             "--rate until --t-end")
+    parser.add_argument("--load", metavar="RUN",
+                        help="re-evaluate (and with --plot re-draw) a run saved with --save "
+                             "instead of simulating; simulation options are then ignored")
     parser.add_argument("--json", action="store_true", help="print one JSON object of metrics")
     parser.add_argument("--plot", metavar="OUT.png", help="save a path/error/joint figure "
                                                           "(.png or .svg)")
@@ -129,24 +138,33 @@ def build_trajectory(robot, args, demo: dict):
     if q0.shape != (robot.n,):
         raise InputError(f"--q0: robot {robot.name!r} has {robot.n} joints, got {q0.size} "
                          "values")
+    if args.target and args.target_q:
+        raise InputError("give the final position either as --target or as --target-q")
     if args.via:
         default_kind = "ellipse3"
-    elif args.target or args.interp == "joint":  # the user's own path: a straight line
+    elif args.target or args.target_q or args.interp == "joint":  # the user's own straight path
         default_kind = "linear-profile"
     else:
         default_kind = demo.get("trajectory", "linear-profile")
     kind = args.trajectory or default_kind
     start = robot.fk(q0)
+    qf = None
+    if args.target_q or (args.interp == "joint" and args.target):
+        option = "target-q" if args.target_q else "target"
+        qf = parse_vector(args.target_q or args.target, option)
+        if len(qf) != robot.n:
+            raise InputError(f"--{option}: robot {robot.name!r} has {robot.n} joints, got "
+                             f"{len(qf)} joint angles")
     if args.interp == "joint":
         if kind == "ellipse3":
             raise InputError("--trajectory ellipse3 is Cartesian only; use --interp cartesian")
-        if not args.target:
-            raise InputError("--interp joint needs --target as final joint angles [rad]")
-        qf = parse_vector(args.target, "target")
-        if len(qf) != robot.n:
-            raise InputError(f"--target: with --interp joint, give {robot.n} joint angles")
+        if qf is None:
+            raise InputError("--interp joint needs the final joint angles [rad] as --target-q "
+                             "(or --target)")
         return joint_linear(robot, q0, qf, args.t_set, profile=kind == "linear-profile"), q0, kind
-    if args.target:
+    if qf is not None:
+        target = robot.fk(qf)
+    elif args.target:
         target = parse_vector(args.target, "target")
     elif "target" in demo:
         target = demo["target"]
@@ -166,8 +184,8 @@ def build_trajectory(robot, args, demo: dict):
     return traj, q0, kind
 
 
-def run(args: argparse.Namespace) -> int:
-    from fuzzyarm.cli._util import dumps_json
+def _simulate(args: argparse.Namespace):
+    """(result, robot, summary head) of a fresh simulation from the options."""
     from fuzzyarm.errors import InputError
     from fuzzyarm.ik import make_solver
     from fuzzyarm.sim import simulate
@@ -180,10 +198,27 @@ def run(args: argparse.Namespace) -> int:
             raise InputError("--scheme applies to --method fikm only")
         options["scheme"] = args.scheme
     solver = make_solver(args.method, robot, **options)
-    if args.t_end < args.t_set:
+    if args.steps is None and args.t_end < args.t_set:
         raise InputError(f"--t-end ({args.t_end} s) must not be before --t-set ({args.t_set} s)")
+    mode = 2 if args.steps is None else 1
     result = simulate(robot, solver, trajectory, q0, rate=args.rate, t_set=args.t_set,
-                      t_end=args.t_end)
+                      t_end=args.t_end, mode=mode, steps=args.steps)
+    head = {"robot": robot.name, "method": args.method, "trajectory": kind,
+            "interp": args.interp}
+    return result, robot, head
+
+
+def run(args: argparse.Namespace) -> int:
+    from fuzzyarm.cli._util import dumps_json
+
+    if args.load:
+        from fuzzyarm.sim import SimResult
+
+        result, robot = SimResult.load(args.load), None
+        head = {"robot": result.robot_name, "method": result.method,
+                "trajectory": result.config.get("trajectory", "?"), "interp": "saved"}
+    else:
+        result, robot, head = _simulate(args)
     metrics = result.metrics()
     if args.save:
         result.save(args.save)
@@ -191,15 +226,15 @@ def run(args: argparse.Namespace) -> int:
         from fuzzyarm.report.sim_plots import plot_result
 
         plot_result(result, args.plot, robot=robot)
-    summary = {"robot": robot.name, "method": args.method, "trajectory": kind,
-               "interp": args.interp, "rate": args.rate, "t_set": args.t_set,
-               "t_end": args.t_end, **metrics}
+    config = result.config
+    summary = {**head, "mode": config["mode"], "rate": config["rate"], "t_set": config["t_set"],
+               "t_end": config["t_end"], **metrics}
     if args.json:
         print(dumps_json(summary))
         return 0
     settle = metrics["settling_time"]
-    print(f"{robot.name} / {args.method} / {kind} ({args.interp}) at "
-          f"{args.rate:g} Hz, {metrics['cycles']} cycles: status {metrics['status']}")
+    print(f"{head['robot']} / {head['method']} / {head['trajectory']} ({head['interp']}) at "
+          f"{summary['rate']:g} Hz, {metrics['cycles']} cycles: status {metrics['status']}")
     print(f"  max error      {metrics['max_error']:.4f} in")
     print(f"  integral error {metrics['integral_error']:.4f} in·s")
     print(f"  final error    {metrics['final_error']:.4g} in")
