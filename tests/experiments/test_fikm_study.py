@@ -94,7 +94,8 @@ def test_run_all_quick_writes_tables_figures_and_verdicts(tmp_path):
     for name in ("tables_10_11.csv", "tables_12_13.csv", "steady_state.csv", "parity.csv",
                  "jdn.csv", "jdn_summary.json", "baselines.csv", "claims.json", "spatial.csv",
                  "summary.json", "fikm_tables_10_11.png", "fikm_baselines.png",
-                 "fikm_jdn_ratio.png", "fikm_planar2_7_s3_path.png"):
+                 "fikm_jdn_ratio.png", "fikm_planar2_7_s3_path.png", "fikm_steady_state.png",
+                 "fikm_parity.png", "fikm_link_compensation.png", "fikm_spatial.png"):
         assert (tmp_path / name).stat().st_size > 0, name
     claims = json.loads((tmp_path / "claims.json").read_text())
     assert claims == summary["claims"] and len(claims) >= 12

@@ -172,21 +172,22 @@ def steady_state(rows_10_11: list[dict]) -> list[dict]:
 
 def parity(rows_10_11: list[dict]) -> list[dict]:
     """3-link / 2-link error ratios per trajectory and scheme (same Cartesian paths)."""
+    return [
+        {"trajectory": r["trajectory"], "name": r["name"], "scheme": r["scheme"],
+         "max_error_2link": base["max_error"], "max_error_3link": r["max_error"],
+         "integral_error_2link": base["integral_error"],
+         "integral_error_3link": r["integral_error"],
+         "max_ratio": r["max_error"] / base["max_error"],
+         "integral_ratio": r["integral_error"] / base["integral_error"]}
+        for base, r in _parity_pairs(rows_10_11)
+    ]
+
+
+def _parity_pairs(rows_10_11: list[dict]) -> list[tuple[dict, dict]]:
+    """(2-link row, 3-link row) per trajectory and scheme, in the 3-link rows' order."""
     two = {(r["trajectory"], r["scheme"]): r for r in rows_10_11 if r["robot"] == "planar2"}
-    out = []
-    for r in rows_10_11:
-        base = two.get((r["trajectory"], r["scheme"]))
-        if r["robot"] != "planar3" or base is None:
-            continue
-        out.append({
-            "trajectory": r["trajectory"], "name": r["name"], "scheme": r["scheme"],
-            "max_error_2link": base["max_error"], "max_error_3link": r["max_error"],
-            "integral_error_2link": base["integral_error"],
-            "integral_error_3link": r["integral_error"],
-            "max_ratio": r["max_error"] / base["max_error"],
-            "integral_ratio": r["integral_error"] / base["integral_error"],
-        })
-    return out
+    return [(two[(r["trajectory"], r["scheme"])], r) for r in rows_10_11
+            if r["robot"] == "planar3" and (r["trajectory"], r["scheme"]) in two]
 
 
 class _Recorder:
@@ -638,8 +639,13 @@ def _run(name: str, out: Path, quick: bool, bar) -> dict:
             files += runs + figs.example_figures(runs, out)
         if name in ("all", "steady-state"):
             files += [_write(out, "steady_state.csv", data["steady_state"])]
+            files += figs.steady_state_figure(data["steady_state"],
+                                              out / "fikm_steady_state.png", STEADY_TOL)
         if name in ("all", "parity"):
             files += [_write(out, "parity.csv", data["parity"])]
+            files += figs.paired_figure(
+                _parity_pairs(data["tables_10_11"]), ("2-link", "3-link"),
+                "2-link vs 3-link, schemes 1-3, 40 Hz (§5.6.3 parity)", out / "fikm_parity.png")
         data["aligned"] = aligned_links()
     if "tables_12_13" in needs:
         data["tables_12_13"] = tables_12_13(quick, bar)
@@ -665,9 +671,15 @@ def _run(name: str, out: Path, quick: bool, bar) -> dict:
     if "link_compensation" in needs:
         data["link_compensation"] = link_compensation(quick, bar)
         files += [_write(out, "link_compensation.csv", data["link_compensation"])]
+        files += figs.paired_figure(
+            _pairs(data["link_compensation"], False, True, field="compensate_links"),
+            ("l_max normalisation", "per-link compensation"),
+            "3-link, scheme 3: per-link compensation (§4.3.1)",
+            out / "fikm_link_compensation.png")
     if "spatial" in needs:
         data["spatial"] = spatial(quick, bar)
         files += [_write(out, "spatial.csv", data["spatial"])]
+        files += figs.spatial_figure(data["spatial"], out / "fikm_spatial.png")
     claims = verdicts(data)
     files.append(_write(out, "claims.json", claims))
     return {"files": [str(f) for f in files], "claims": claims}

@@ -140,3 +140,71 @@ def baseline_figure(rows: list[dict], path: PathLike) -> list[Path]:
     axes[0].set_title("FIKM (scheme 3) vs baselines, 40 Hz (#9 = unreachable target)",
                       fontsize=10)
     return [save_figure(fig, path)]
+
+
+def paired_figure(pairs: list[tuple[dict, dict]], labels: tuple[str, str], title: str,
+                  path: PathLike) -> list[Path]:
+    """Max and integral error of the same runs under two settings, B against A (log-log, with
+    the line B = A): 2-link vs 3-link parity, default vs per-link compensation."""
+    fig = new_figure(9.0, 4.2)
+    for ax, key, unit in zip(fig.subplots(1, 2), ("max_error", "integral_error"), ("in", "in·s"),
+                             strict=True):
+        a = np.array([p[0][key] for p in pairs])
+        b = np.array([p[1][key] for p in pairs])
+        ax.loglog(a, b, "o", ms=5, color="tab:blue")
+        for (ra, _), x, y in zip(pairs, a, b, strict=True):
+            ax.annotate(f"#{ra['trajectory']}", (x, y), fontsize=7, xytext=(3, 3),
+                        textcoords="offset points")
+        span = [min(a.min(), b.min()) / 1.5, max(a.max(), b.max()) * 1.5]
+        ax.plot(span, span, ":", color="0.5", lw=1)
+        ax.set_xlabel(f"{labels[0]}: {key.replace('_', ' ')} [{unit}]")
+        ax.set_ylabel(f"{labels[1]} [{unit}]")
+        ax.grid(alpha=0.3, which="both")
+    fig.suptitle(title, fontsize=10)
+    return [save_figure(fig, path)]
+
+
+def steady_state_figure(rows: list[dict], path: PathLike, tol: float) -> list[Path]:
+    """Scheme-3 final error at t_end (log, acceptance ``tol`` [in] marked) and settling time
+    after t_set per benchmark (Figure 47's question: does every run converge?)."""
+    fig = new_figure(9.0, 4.0)
+    ax_err, ax_t = fig.subplots(1, 2)
+    labels = [f"{'2L' if r['robot'] == 'planar2' else '3L'}#{r['trajectory']}" for r in rows]
+    x = np.arange(len(rows))
+    ax_err.bar(x, [max(r["final_error"], 1e-16) for r in rows], color="tab:blue")
+    ax_err.axhline(tol, color="tab:red", ls="--", lw=1, label=f"{tol:g} in")
+    ax_err.set_yscale("log")
+    ax_err.set_ylabel("final error at t_end [in]")
+    ax_err.legend(fontsize=8)
+    settle = [np.nan if r["settling_time"] is None else r["settling_time"] for r in rows]
+    ax_t.bar(x, settle, color="tab:green")
+    ax_t.set_ylabel("settling time after t_set [s]")
+    for ax in (ax_err, ax_t):
+        ax.set_xticks(x, labels, fontsize=7, rotation=60)
+        ax.grid(alpha=0.3, axis="y")
+    fig.suptitle("FIKM scheme 3, 40 Hz: steady state", fontsize=10)
+    return [save_figure(fig, path)]
+
+
+def spatial_figure(rows: list[dict], path: PathLike) -> list[Path]:
+    """SM² 7-DOF: max and final position error per 6-D target, method and rate (log)."""
+    def run(r):
+        return ("dls" if r["scheme"] is None else f"fikm s{r['scheme']}", r["rate"])
+
+    fig = new_figure(10.0, 4.2)
+    runs = list(dict.fromkeys(run(r) for r in rows))
+    targets = sorted({r["target"] for r in rows})
+    by_key = {(run(r), r["target"]): r for r in rows}
+    width = 0.8 / len(runs)
+    for ax, key in zip(fig.subplots(1, 2), ("max_error", "final_error"), strict=True):
+        for k, (label, rate) in enumerate(runs):
+            vals = [max(by_key[((label, rate), t)][key], 1e-16) for t in targets]
+            ax.bar(np.arange(len(targets)) + (k - (len(runs) - 1) / 2) * width, vals, width,
+                   label=f"{label} @ {rate:g} Hz")
+        ax.set_xticks(range(len(targets)), [f"target {t}" for t in targets])
+        ax.set_yscale("log")
+        ax.set_ylabel(f"{key.replace('_', ' ')} [in]")
+        ax.grid(alpha=0.3, axis="y")
+    fig.axes[0].legend(fontsize=6, ncol=2)
+    fig.suptitle("SM² 7-DOF, 6-D targets (SPEC §6.4)", fontsize=10)
+    return [save_figure(fig, path)]
