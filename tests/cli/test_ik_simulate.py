@@ -158,6 +158,15 @@ def test_user_errors_are_one_line(capsys, argv, message):
     assert message in err and err.count("\n") == 1
 
 
+def test_unwritable_outputs_are_one_line_errors(capsys, tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    for option in ("--save", "--plot"):
+        assert main(["ik", "simulate", option, str(blocker / "run.png")]) == 2
+        err = capsys.readouterr().err
+        assert err.startswith(f"fuzzyarm: error: {option}") and err.count("\n") == 1
+
+
 def test_parse_option_types():
     assert parse_option("damping=0.5") == ("damping", 0.5)
     assert parse_option("max-steps=3") == ("max_steps", 3)

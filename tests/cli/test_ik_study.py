@@ -25,6 +25,14 @@ def test_parity_study_writes_files_and_prints_verdicts(capsys, tmp_path):
     assert any(c["claim"].startswith("2-link and 3-link") for c in claims)
 
 
+def test_unwritable_out_folder_fails_before_running(capsys, tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    assert main(["ik", "study", "spatial", "--out", str(blocker / "x"), "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert "--out" in err and err.count("\n") == 1
+
+
 def test_unknown_study_is_rejected_by_the_parser(capsys):
     with pytest.raises(SystemExit):
         main(["ik", "study", "tables-99"])

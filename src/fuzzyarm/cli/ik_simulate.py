@@ -208,6 +208,22 @@ def _simulate(args: argparse.Namespace):
     return result, robot, head
 
 
+def _write_output(option: str, path: str, result, robot) -> None:
+    """--save or --plot; an unwritable path is a one-line error naming the option."""
+    from fuzzyarm.errors import InputError
+
+    try:
+        if option == "save":
+            result.save(path)
+        else:
+            from fuzzyarm.report.sim_plots import plot_result
+
+            plot_result(result, path, robot=robot)
+    except OSError as exc:
+        raise InputError(f"--{option} {path}: cannot write {exc.filename or path} "
+                         f"({exc.strerror})") from None
+
+
 def run(args: argparse.Namespace) -> int:
     from fuzzyarm.cli._util import dumps_json
 
@@ -220,12 +236,9 @@ def run(args: argparse.Namespace) -> int:
     else:
         result, robot, head = _simulate(args)
     metrics = result.metrics()
-    if args.save:
-        result.save(args.save)
-    if args.plot:
-        from fuzzyarm.report.sim_plots import plot_result
-
-        plot_result(result, args.plot, robot=robot)
+    for option, path in (("save", args.save), ("plot", args.plot)):
+        if path:
+            _write_output(option, path, result, robot)
     config = result.config
     summary = {**head, "mode": config["mode"], "rate": config["rate"], "t_set": config["t_set"],
                "t_end": config["t_end"], **metrics}

@@ -23,10 +23,18 @@ def register(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from fuzzyarm.errors import InputError
     from fuzzyarm.experiments import fikm_study
 
-    result = fikm_study.run(args.name, args.out, quick=args.quick,
-                            progress=not args.no_progress)
+    try:  # fail before the runs, not after them
+        Path(args.out).mkdir(parents=True, exist_ok=True)
+        result = fikm_study.run(args.name, args.out, quick=args.quick,
+                                progress=not args.no_progress)
+    except OSError as exc:
+        raise InputError(f"--out {args.out}: cannot write {exc.filename or ''} "
+                         f"({exc.strerror})") from None
     for verdict in result["claims"]:
         mark = "yes" if verdict["reproduced"] else "NO "
         print(f"[{mark}] {verdict['claim']}\n       {verdict['detail']}")
