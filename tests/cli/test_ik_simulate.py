@@ -161,8 +161,8 @@ def test_user_errors_are_one_line(capsys, argv, message):
 def test_unwritable_outputs_are_one_line_errors(capsys, tmp_path):
     blocker = tmp_path / "file"
     blocker.write_text("")
-    for option in ("--save", "--plot"):
-        assert main(["ik", "simulate", option, str(blocker / "run.png")]) == 2
+    for option, name in (("--save", "run.csv"), ("--plot", "run.png")):
+        assert main(["ik", "simulate", option, str(blocker / name)]) == 2
         err = capsys.readouterr().err
         assert err.startswith(f"fuzzyarm: error: {option}") and err.count("\n") == 1
 
