@@ -3,7 +3,8 @@
     python benchmarks/friction.py
 
 Compares, at 10 kHz physics and a 500 Hz controller (fuzzy error-only, LuGre friction):
-the compiled single-joint closed loop, the same loop written as a plain NumPy/Python
+the compiled single-joint closed loop (two-mass flexible joint, one-cycle delay, encoder
+jitter; and with those effects off), the same loop written as a plain NumPy/Python
 explicit loop, and the MuJoCo SM² arm (joints 1–3 driven). Also times one full standard
 experiment (7 controllers × 2 directions × 2 durations × 3 joints) on the joint plant.
 """
@@ -22,26 +23,35 @@ PHYSICS = 10000.0
 
 
 def numpy_loop(plant: JointPlant, controller: JointController, q_ref, v_ref, a_ref) -> None:
-    """Baseline: the same plant (LuGre, explicit Euler, no numba) stepped in Python."""
+    """Baseline: the same two-mass plant (LuGre on the motor side, explicit Euler, one-cycle
+    delay, encoder jitter, no numba) stepped in Python."""
     p = plant.friction.params.as_array()[0]
     fc, fs, vs, b, s0, s1 = p[:6]
-    inertia, h = plant.joint_inertia(0), 1.0 / plant.physics_rate
-    q, v, z = float(q_ref[0]), 0.0, 0.0
+    jm, jl, k, c, _ = plant.drive(0)
+    h = 1.0 / plant.physics_rate
+    q, v, z, ql, vl = float(q_ref[0]), 0.0, 0.0, float(q_ref[0]), 0.0
     dt = h * plant.substeps
+    res = 2 * np.pi / plant.encoder_counts
+    noise = np.random.default_rng(0).normal(0.0, plant.encoder_noise * res, len(q_ref))
     controller.reset()
-    q_prev = q
-    for k in range(len(q_ref)):
-        v_meas = (q - q_prev) / dt
-        q_prev = q
-        tau = float(np.clip(controller.step(q_ref[k] - q, v_meas, v_ref[k], a_ref[k], dt),
+    q_prev, applied = q, 0.0
+    for i in range(len(q_ref)):
+        q_meas = round((q + noise[i]) / res) * res
+        v_meas = (q_meas - q_prev) / dt
+        q_prev = q_meas
+        tau = float(np.clip(controller.step(q_ref[i] - q_meas, v_meas, v_ref[i], a_ref[i], dt),
                             -45.0, 45.0))
         for _ in range(plant.substeps):
             g = fc + (fs - fc) * np.exp(-abs(v) / vs)
             zdot = v - s0 * abs(v) * z / g
             friction = s0 * z + s1 * zdot + b * v
+            spring = k * (q - ql) + c * (v - vl)
             z += h * zdot
-            v += h * (tau - friction) / inertia
+            v += h * (applied - spring - friction) / jm
+            vl += h * spring / jl
             q += h * v
+            ql += h * vl
+        applied = tau
 
 
 def speed(fn, simulated: float, repeat: int = 3) -> float:
@@ -65,7 +75,10 @@ def main() -> None:
     n_short = round(1.0 * plant.control_rate)
     baseline = speed(lambda: numpy_loop(plant, ctl, q[:n_short], v[:n_short], a[:n_short]),
                      1.0, repeat=1)
+    simple = plant.with_(flexible=False, delay_cycles=0, encoder_noise=0.0)
+    rigid = speed(lambda: simulate_joint(simple, 0, ctl, q, v, a), ref.t[-1])
     print(f"single-joint plant, compiled     : {compiled:10.0f} x real time")
+    print(f"  same, rigid/prompt/noise-free  : {rigid:10.0f} x real time")
     print(f"single-joint plant, NumPy loop   : {baseline:10.2f} x real time")
     print(f"  speed-up compiled / NumPy      : {compiled / baseline:10.0f} x")
     try:

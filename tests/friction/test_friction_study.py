@@ -38,7 +38,7 @@ def synthetic_rows(ss: dict[str, float]) -> list[dict]:
                                  "steady_state_error_deg": value * (1 + 0.5 * k) * joint,
                                  "dynamic_error": 1.0, "max_error_deg": 0.1, "effort": 1.0,
                                  "chattering": 0.0, "hunting_amplitude_deg": 0.0,
-                                 "hunting": False})
+                                 "torque_ripple": 0.5, "hunting": False})
     return rows
 
 
@@ -70,11 +70,38 @@ def test_tunability_summarises_the_random_settings():
     assert row["good_share"] == pytest.approx(0.5)
 
 
+def test_stick_band_is_breakaway_over_the_static_stiffness():
+    from fuzzyarm.friction.plant import JointPlant
+    from fuzzyarm.friction.tuning import make_config
+
+    plant = JointPlant()
+    breakaway = plant.friction.params.fs[0] * (1 + 0.04 * plant.payload)
+    band = fs.stick_band(make_config("pd", 0, plant, {"kp": 500.0}), plant)
+    assert band == pytest.approx(breakaway / 500.0, rel=0.03)  # 400-point log grid
+    # a constant compensation above breakaway leaves only its band's share
+    relay = make_config("pd", 0, plant, {"kp": 500.0, "tau0": 20.0, "eps": 1e-3})
+    assert fs.stick_band(relay, plant) == pytest.approx(breakaway / (500 + 20 / 1e-3),
+                                                         rel=0.03)
+
+
+def test_discussion_quotes_the_tuned_numbers_not_fixed_text():
+    from fuzzyarm.friction.tuning import load_tuned
+
+    tuned = copy.deepcopy(load_tuned())
+    names = ("pd", "pid", "fuzzy-e", "fuzzy-evd", "fuzzy-ev", "fuzzy-ee", "fuzzy-tune")
+    rows = synthetic_rows(dict(zip(names, (6.0, 0.7, 0.03, 0.2, 0.3, 0.4, 0.1), strict=True)))
+    tuned["controllers"]["pd"][0]["gains"]["tau0"] = 9.0
+    text = " ".join(fs.discussion(rows, tuned))
+    assert "τ0 = 9.0 N·m (20 % of peak" in text
+    assert "PD 7.500°" in text and "quantisation-level" not in text  # (6 + 9) / 2
+
+
 def test_sensitivity_reports_the_worst_small_change():
     from fuzzyarm.friction.tuning import load_tuned
 
     (row,) = fs.sensitivity(load_tuned(), names=("fuzzy-e",))
     assert row["worst_ratio"] >= 1.0
+    assert 0 <= row["infeasible_changes"] <= row["changes"] == 6
     assert row["worst_change"].split(" ")[0] in ("kp", "kd", "k_scale", "")
 
 

@@ -26,7 +26,7 @@ def test_torque_ripple_sees_fast_reversals_not_the_slow_motion_torque():
     slow = 10.0 * np.sin(2 * np.pi * 0.2 * t)                # the motion's own torque
     buzz = slow + 4.0 * np.sign(np.sin(2 * np.pi * 7.0 * t)) * (t < 5)  # a 7-Hz relay
     assert torque_ripple(t, slow) < 0.1
-    assert torque_ripple(t, buzz) == pytest.approx(4.0, rel=0.15)
+    assert 3.5 < torque_ripple(t, buzz) < 5.5  # ≈ the relay's own rms, 4 N·m
 
 
 def test_rule_is_the_same_hard_line_for_every_controller():

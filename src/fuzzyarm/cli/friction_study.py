@@ -31,6 +31,9 @@ def run(args: argparse.Namespace) -> int:
     print("Tunability (random settings in the common search box; +-10 % parameter changes)")
     print(tables["tuning"])
     print()
+    print("Plant fidelity ablation (joint 1, 5 s, controllers as tuned)")
+    print(tables["ablation"])
+    print()
     print("Why the simulation differs from the report:")
     for line in summary["discussion"]:
         print(f"  - {line}")

@@ -139,25 +139,34 @@ def robustness(tuned: dict, controllers, samples: int = 12, seed: int = 30,
 
 def tunability(tuned: dict, names=CONTROLLERS) -> list[dict]:
     """How forgiving each controller's parameters are: over the tuner's Sobol samples (random
-    settings in the common search box), the median cost and the share within 2× the best."""
+    settings in the common search box), the median cost (infeasible settings count with
+    their penalty), the share within 2× the best and the share that is feasible."""
+    from fuzzyarm.friction.tuning import INFEASIBLE
+
     rows = []
     for name in names:
         for j, entry in enumerate(tuned["controllers"][name]):
             costs = np.asarray(entry["sobol_costs"])
             rows.append({"controller": name, "joint": j + 1, "best_cost": entry["cost"],
                          "median_random_cost": float(np.median(costs)),
-                         "good_share": float(np.mean(costs <= 2 * entry["cost"]))})
+                         "good_share": float(np.mean(costs <= 2 * entry["cost"])),
+                         "feasible_share": float(np.mean(costs < INFEASIBLE))})
     return rows
 
 
 def sensitivity(tuned: dict, names=CONTROLLERS, joint: int = 0, rel: float = 0.1) -> list[dict]:
-    """Cost change when each tuned parameter is moved by ±``rel`` (joint 1, 5-s experiment):
-    the report's "performance changes significantly for small parameter changes"."""
+    """What a ±``rel`` change of each tuned parameter does (joint 1, 5-s experiment): the
+    report's "performance changes significantly for small parameter changes".
+
+    Per controller: the accuracy cost of the tuned setting, the worst performance ratio over
+    the feasible changes, how many changes make the setting infeasible, and the share of
+    changes that are significant (infeasible, or more than 1.5× the accuracy cost).
+    """
     from dataclasses import replace
 
     from fuzzyarm.friction.experiment import run_joint
     from fuzzyarm.friction.plant import JointPlant
-    from fuzzyarm.friction.tuning import cost, tuned_configs
+    from fuzzyarm.friction.tuning import feasible, performance, tuned_configs
 
     plant = JointPlant()
     peak = float(plant.peak_torque[joint])
@@ -165,18 +174,27 @@ def sensitivity(tuned: dict, names=CONTROLLERS, joint: int = 0, rel: float = 0.1
     for name in names:
         config = tuned_configs(name, tuned=tuned)[joint]
 
-        def value(c):
-            return cost([run_joint(plant, joint, c, d, 5.0) for d in DIRECTIONS], peak)
+        def runs(c):
+            return [run_joint(plant, joint, c, d, 5.0) for d in DIRECTIONS]
 
-        base = value(config)
-        worst, worst_param = 1.0, ""
+        base = performance(runs(config))
+        worst, worst_param, infeasible, significant, changes = 1.0, "", 0, 0, 0
         for param, v in config.gains.items():
             for f in (1 - rel, 1 + rel):
-                ratio = value(replace(config, gains={**config.gains, param: v * f})) / base
+                rows = runs(replace(config, gains={**config.gains, param: v * f}))
+                changes += 1
+                if not feasible(rows, peak):
+                    infeasible += 1
+                    significant += 1
+                    continue
+                ratio = performance(rows) / base
+                significant += ratio > 1.5
                 if ratio > worst:
                     worst, worst_param = ratio, f"{param} ×{f:g}"
         out.append({"controller": name, "joint": joint + 1, "cost": base,
-                    "worst_ratio": worst, "worst_change": worst_param})
+                    "worst_ratio": worst, "worst_change": worst_param,
+                    "infeasible_changes": infeasible, "changes": changes,
+                    "significant_share": significant / changes})
     return out
 
 
@@ -239,8 +257,8 @@ def averages(rows: list[dict], controller: str, duration: float = 5.0, joint: in
     mine = [r for r in rows if r["controller"] == controller and r["duration"] == duration
             and r["joint"] == joint]
     keys = ("steady_state_error_deg", "dynamic_error", "max_error_deg", "effort",
-            "chattering", "hunting_amplitude_deg")
-    out = {k: float(np.mean([r[k] for r in mine])) for k in keys}
+            "chattering", "hunting_amplitude_deg", "torque_ripple")
+    out = {k: float(np.mean([r[k] for r in mine if k in r])) for k in keys}
     out["hunting"] = any(r["hunting"] for r in mine)
     return out
 
@@ -333,19 +351,24 @@ def claims(rows: list[dict], sweep: list[dict], integrity: list[str],
         float(np.mean(diffs)) > 0.10, f"mean relative difference {100 * np.mean(diffs):.0f} %")
     if tunable:
         med = {r["controller"]: r["median_random_cost"] for r in tunable if r["joint"] == 1}
+        ok = {r["controller"]: r.get("feasible_share", 1.0) for r in tunable if r["joint"] == 1}
         add("Constant compensation is harder to tune than fuzzy error-only (criterion: median "
             "cost of random settings in the common box, joint 1, PD and PID above fuzzy-e)",
             med["pd"] > med["fuzzy-e"] and med["pid"] > med["fuzzy-e"],
             f"median random-setting cost PD {med['pd']:.3f}, PID {med['pid']:.3f}, "
-            f"fuzzy-e {med['fuzzy-e']:.3f} (degree-equivalent)")
+            f"fuzzy-e {med['fuzzy-e']:.3f} (degree-equivalent; feasible share PD "
+            f"{100 * ok['pd']:.0f} %, PID {100 * ok['pid']:.0f} %, fuzzy-e "
+            f"{100 * ok['fuzzy-e']:.0f} %)")
     if sensitive:
         worst = {r["controller"]: r for r in sensitive}
         add("Performance of the constant compensation changes strongly for small parameter "
-            "changes (criterion: worst ±10 % cost ratio, joint 1, PD above fuzzy-e)",
-            worst["pd"]["worst_ratio"] > worst["fuzzy-e"]["worst_ratio"],
-            f"PD ×{worst['pd']['worst_ratio']:.2f} ({worst['pd']['worst_change']}), PID "
-            f"×{worst['pid']['worst_ratio']:.2f}, fuzzy-e ×{worst['fuzzy-e']['worst_ratio']:.2f} "
-            f"({worst['fuzzy-e']['worst_change']})")
+            "changes (criterion: share of single ±10 % changes that make it infeasible or "
+            "> 1.5× worse, joint 1, PD above fuzzy-e)",
+            worst["pd"]["significant_share"] > worst["fuzzy-e"]["significant_share"],
+            "; ".join(f"{c} {100 * worst[c]['significant_share']:.0f} % "
+                      f"({worst[c]['infeasible_changes']} of {worst[c]['changes']} infeasible, "
+                      f"worst feasible ×{worst[c]['worst_ratio']:.2f})"
+                      for c in ("pd", "pid", "fuzzy-e")))
     hunting = [r for r in rows if r["controller"] == "pid" and r["hunting"]]
     add("Beyond the report: PID + constant compensation hunts with stiction", bool(hunting),
         f"{len(hunting)} of 12 PID runs show a limit cycle" if hunting
@@ -401,11 +424,22 @@ def format_ratios(rows: list[dict], duration: float) -> str:
     return "\n".join(lines)
 
 
+def _feasible(rows: list[dict], controller: str, duration: float) -> bool:
+    """The tuner's feasibility rule on every joint of one controller's runs."""
+    from fuzzyarm.friction.plant import JointPlant
+    from fuzzyarm.friction.tuning import feasible
+
+    peak = JointPlant().peak_torque
+    return all(feasible([r for r in rows if r["controller"] == controller
+                         and r["duration"] == duration and r["joint"] == j], peak[j - 1])
+               for j in (1, 2, 3))
+
+
 def format_all(rows: list[dict], sweep: list[dict]) -> str:
     """Every controller's joint-1..3 averages (5 s and 10 s) and the sweep statistics."""
     lines = ["Controller | dur [s] | ss J1/J2/J3 [deg] | ∫|e| J1 [deg·s] | max J1 [deg] | "
-             "hunting | chattering J1 [N·m] | sweep J1 median/max [deg]",
-             "--- | --- | --- | --- | --- | --- | --- | ---"]
+             "hunting | ripple J1 [N·m] | feasible | sweep J1 median/max [deg]",
+             "--- | --- | --- | --- | --- | --- | --- | --- | ---"]
     names = list(dict.fromkeys(r["controller"] for r in rows))
     for c in names:
         for duration in (5.0, 10.0):
@@ -420,14 +454,16 @@ def format_all(rows: list[dict], sweep: list[dict]) -> str:
             lines.append(f"{LABELS.get(c, c)} | {duration:g} | "
                          f"{t[1][2]:.3f} / {t[2][2]:.3f} / {t[3][2]:.3f} | "
                          f"{a['dynamic_error']:.3f} | {a['max_error_deg']:.3f} | "
-                         f"{'yes' if hunt else 'no'} | {a['chattering']:.3f} | {sw}")
+                         f"{'yes' if hunt else 'no'} | {a['torque_ripple']:.2f} | "
+                         f"{'yes' if _feasible(rows, c, duration) else '**no**'} | {sw}")
     return "\n".join(lines)
 
 
 def format_tuning(tunable: list[dict], sensitive: list[dict]) -> str:
     """Per controller: median cost of random settings (joints 1–3) and the ±10 % sensitivity."""
-    lines = ["Controller | median random cost J1/J2/J3 | best J1/J2/J3 | share ≤ 2×best J1 | "
-             "worst ±10 % cost ratio J1", "--- | --- | --- | --- | ---"]
+    lines = ["Controller | median random cost J1/J2/J3 | best J1/J2/J3 | feasible J1 | "
+             "share ≤ 2×best J1 | significant ±10 % changes J1",
+             "--- | --- | --- | --- | --- | ---"]
     worst = {r["controller"]: r for r in sensitive}
     for c in dict.fromkeys(r["controller"] for r in tunable):
         mine = sorted((r for r in tunable if r["controller"] == c), key=lambda r: r["joint"])
@@ -435,8 +471,11 @@ def format_tuning(tunable: list[dict], sensitive: list[dict]) -> str:
         lines.append(f"{LABELS.get(c, c)} | "
                      + " / ".join(f"{r['median_random_cost']:.3f}" for r in mine) + " | "
                      + " / ".join(f"{r['best_cost']:.4f}" for r in mine)
+                     + f" | {100 * mine[0]['feasible_share']:.0f} %"
                      + f" | {100 * mine[0]['good_share']:.0f} % | "
-                     + (f"×{s['worst_ratio']:.2f} ({s['worst_change']})" if s else ""))
+                     + (f"{100 * s['significant_share']:.0f} % ({s['infeasible_changes']}/"
+                        f"{s['changes']} infeasible; worst feasible ×{s['worst_ratio']:.2f}"
+                        f"{' ' + s['worst_change'] if s['worst_change'] else ''})" if s else ""))
     return "\n".join(lines)
 
 
@@ -478,18 +517,21 @@ def run_all(out_dir, quick: bool = False, progress: bool = True) -> dict:
     tunable = tunability(tuned)
     sensitive = sensitivity(tuned)
     verdicts = claims(rows, sweep, integrity, tunable, sensitive)
+    ablated = ablation(tuned)
     files = [out / "tuned.json"]
     files.append(atomic_write(out / "runs.json", dumps_json(rows)))
     files.append(atomic_write(out / "sweep.json", dumps_json(sweep)))
     files.append(atomic_write(out / "tunability.json",
                               dumps_json({"random_settings": tunable, "sensitivity": sensitive})))
     files.append(atomic_write(out / "runs.csv", _csv(rows)))
+    files.append(atomic_write(out / "ablation.json", dumps_json(ablated)))
     files.append(plot_steady_state(rows, REPORT_TABLES, out / "friction_steady_state.png"))
     files.append(plot_error_histories(logs, out / "friction_errors.png"))
-    notes = discussion(rows, tuned)
+    notes = discussion(rows, tuned, ablated)
     tables = {"table3": format_table(rows, 5.0), "table4": format_table(rows, 10.0),
               "table5": format_ratios(rows, 5.0), "table6": format_ratios(rows, 10.0),
-              "all": format_all(rows, sweep), "tuning": format_tuning(tunable, sensitive)}
+              "all": format_all(rows, sweep), "tuning": format_tuning(tunable, sensitive),
+              "ablation": format_ablation(ablated)}
     summary = {"claims": verdicts, "tables": tables, "discussion": notes,
                "files": [str(f) for f in files],
                "quick": quick, "tuning": setup.__dict__,
@@ -501,40 +543,142 @@ def run_all(out_dir, quick: bool = False, progress: bool = True) -> dict:
     return summary
 
 
-def discussion(rows: list[dict], tuned: dict) -> list[str]:
-    """Data-backed explanations of where and why the simulation departs from the report."""
+def stick_band(config, plant, joint: int = 0) -> float:
+    """Smallest error [rad] at which a controller at rest (v = v_ref = 0, fresh state, so
+    no integral) commands the joint's nominal breakaway torque Fs·(1 + payload gain·payload)
+    [N·m]: inside this band a stopped joint stays stopped. NaN if it never does (≤ 0.2 rad)."""
+    from fuzzyarm.friction.controllers import JointController
+
+    fr = plant.friction
+    var = fr.variation.as_array()[joint]
+    breakaway = fr.params.fs[joint] * plant.friction_scale * (1 + var[2] * plant.payload)
+    ctl = JointController(config)
+    for e in np.geomspace(1e-6, 0.2, 400):
+        ctl.reset()
+        if abs(ctl.step(float(e), 0.0, 0.0, 0.0, 1.0 / plant.control_rate)) >= breakaway:
+            return float(e)
+    return float("nan")
+
+
+#: plant variants of the fidelity ablation: label → JointPlant changes
+ABLATION = {"full plant": {}, "rigid joint": {"flexible": False},
+            "no delay": {"delay_cycles": 0}, "no encoder noise": {"encoder_noise": 0.0},
+            "rigid, no delay, no noise": {"flexible": False, "delay_cycles": 0,
+                                          "encoder_noise": 0.0}}
+
+
+def ablation(tuned: dict, names=("pd", "pid", "fuzzy-e")) -> list[dict]:
+    """The tuned controllers (left as tuned) on the plant with each fidelity effect removed:
+    rows (controller, plant, joint-1 5-s averages, feasible on every joint)."""
     from fuzzyarm.friction.plant import JointPlant
+    from fuzzyarm.friction.tuning import feasible
+
+    nominal = JointPlant()
+    out = []
+    for label, changes in ABLATION.items():
+        plant = nominal.with_(**changes)
+        for name in names:
+            rows = evaluate(name, tuned, plant, durations=(5.0,))
+            ok = all(feasible([r for r in rows if r["joint"] == j],
+                              plant.peak_torque[j - 1]) for j in (1, 2, 3))
+            out.append({"controller": name, "plant": label, "feasible": ok,
+                        **averages(rows, name)})
+    return out
+
+
+def format_ablation(rows: list[dict]) -> str:
+    """Joint-1 steady state / ripple per controller and plant variant."""
+    names = list(dict.fromkeys(r["controller"] for r in rows))
+    lines = ["Plant | " + " | ".join(f"{LABELS.get(n, n)} ss [deg] / ripple [N·m]"
+                                    for n in names),
+             "--- | " + " | ".join("---" for _ in names)]
+    for label in dict.fromkeys(r["plant"] for r in rows):
+        cells = []
+        for n in names:
+            r = next(x for x in rows if x["plant"] == label and x["controller"] == n)
+            cells.append(f"{r['steady_state_error_deg']:.3f} / {r['torque_ripple']:.2f}"
+                         + ("" if r["feasible"] else " (infeasible)"))
+        lines.append(f"{label} | " + " | ".join(cells))
+    return "\n".join(lines)
+
+
+def discussion(rows: list[dict], tuned: dict, ablated: list[dict] | None = None) -> list[str]:
+    """Data-backed explanations of where and why the simulation departs from the report.
+    Every number is computed from ``rows``/``tuned``/``ablated``; nothing is asserted."""
+    from fuzzyarm.friction.plant import JointPlant
+    from fuzzyarm.friction.tuning import INFEASIBLE, MAX_RIPPLE, tuned_configs
 
     plant = JointPlant()
+    peak = float(plant.peak_torque[0])
+    count = float(np.degrees(2 * np.pi / plant.encoder_counts))
+    ss = {c: averages(rows, c)["steady_state_error_deg"] for c in ("pd", "pid", "fuzzy-e")}
+    rep = {c: REPORT_TABLES[5.0][c][1][2] for c in ss}
+    lines = []
+    # 1. what the feasibility rule did
+    shares = {c: float(np.mean(np.asarray(tuned["controllers"][c][0]["sobol_costs"])
+                               < INFEASIBLE)) for c in CONTROLLERS}
+    bad = [c for c in CONTROLLERS if not all(e.get("feasible", True)
+                                              for e in tuned["controllers"][c])]
+    lines.append("Feasibility rule (no hunting, torque ripple ≤ "
+                 f"{100 * MAX_RIPPLE:.0f} % of peak on every joint): share of random settings "
+                 "that pass on joint 1 — " + ", ".join(f"{LABELS[c].split(' (')[0]} "
+                                                       f"{100 * v:.0f} %"
+                                                       for c, v in shares.items())
+                 + (f"; no feasible setting found for {', '.join(bad)}." if bad else
+                    "; every tuned setting is feasible."))
+    # 2. the constant compensation as tuned now
     pd = tuned["controllers"]["pd"][0]["gains"]
-    resolution = float(np.degrees(2 * np.pi / plant.encoder_counts))
-    ss = {c: averages(rows, c)["steady_state_error_deg"] for c in ("pd", "pid", "fuzzy-e",
-                                                                   "pd-vref", "pid-vref")}
+    ripple = {c: averages(rows, c)["torque_ripple"] for c in ss}
+    lines.append(f"PD's tuned constant compensation on joint 1: τ0 = {pd['tau0']:.1f} N·m "
+                 f"({100 * pd['tau0'] / peak:.0f} % of peak; static friction is 30 %), band "
+                 f"ε = {np.degrees(pd['eps']):.3f}°, kp = {pd['kp']:.0f} N·m/rad; torque "
+                 f"ripple {ripple['pd']:.2f} N·m against the {MAX_RIPPLE * peak:.2f} N·m limit "
+                 f"(PID {ripple['pid']:.2f}, fuzzy error-only {ripple['fuzzy-e']:.2f}).")
+    # 3. why the steady-state errors are what they are: the stick band at rest
+    bands = {c: stick_band(tuned_configs(c, tuned=tuned)[0], plant) for c in ("pd", "fuzzy-e")}
+    lines.append("At rest a stopped joint stays stopped while the commanded torque is below "
+                 "breakaway: the stick band (error at which the tuned law reaches the nominal "
+                 "breakaway torque; an upper bound for a stopped joint) is " + ", ".join(
+                     f"{LABELS[c].split(' (')[0]} {np.degrees(b):.3f}°"
+                     for c, b in bands.items()) + " on joint 1; simulated steady-state "
+                 "errors " + ", ".join(f"{LABELS[c].split(' (')[0]} {v:.3f}°"
+                                       for c, v in ss.items())
+                 + " (PID's integral walks out of any band, given time).")
+    fr = plant.friction
+    breakaway = fr.params.fs[0] * (1 + fr.variation.payload_gain[0] * plant.payload)
+    needed = breakaway / np.radians(rep["pd"])
+    tuned_stiffness = breakaway / bands["pd"]
+    lines.append(f"The report's PD error {rep['pd']}° means a stick band at least that wide: "
+                 f"a static stiffness at rest of at most {breakaway:.1f} N·m / {rep['pd']}° = "
+                 f"{needed:.0f} N·m/rad; the tuned PD holds {tuned_stiffness:.0f} N·m/rad "
+                 f"near zero error (kp + τ0/ε), {tuned_stiffness / needed:.0f}× stiffer — "
+                 "the shared tuning procedure chooses a much stiffer baseline than the "
+                 "report's on this plant, even with hunting and chattering settings excluded.")
+    # 4. what the plant effects change (controllers left as tuned)
+    if ablated:
+        def cell(label, c):
+            r = next(r for r in ablated if r["plant"] == label and r["controller"] == c)
+            return f"{r['steady_state_error_deg']:.3f}° / {r['torque_ripple']:.2f} N·m"
+
+        rigid = "rigid, no delay, no noise"
+        lines.append("Plant effects (tuned controllers unchanged), joint 1 steady state / "
+                     "ripple: " + "; ".join(
+                         f"{LABELS[c].split(' (')[0]} {cell('full plant', c)} on the full "
+                         f"plant, {cell(rigid, c)} on a rigid, prompt, noise-free one"
+                         for c in ss) + ".")
+    # 5. resolution caveat, only when it applies
+    spread = max(ss.values()) - min(ss.values())
+    if spread < 5 * count:
+        lines.append(f"Joint-1 steady-state errors differ by less than 5 encoder counts "
+                     f"({5 * count:.4f}°): the Tables 5–6 ratios then compare "
+                     "quantisation-level numbers.")
     unstable = [j + 1 for j, entry in enumerate(tuned["controllers"]["pid"])
-                 if entry["gains"]["kd"] * entry["gains"]["kp"]
-                 < plant.joint_inertia(j) * entry["gains"]["ki"]]  # Routh: J·s³+kd·s²+kp·s+ki
-    lines = [
-        f"The tuner gives PD a relay-like constant compensation: joint 1 τ0 = "
-        f"{pd['tau0']:.1f} N·m ({100 * pd['tau0'] / plant.peak_torque[0]:.0f} % of peak, "
-        f"static friction is 30 %) with band ε = {np.degrees(pd['eps']):.4f}°. On a rigid "
-        f"simulated joint this breaks stiction at every error, so PD reaches "
-        f"{ss['pd']:.4f}° instead of the report's 5.929°.",
-        f"A compensation that vanishes at rest (τ0·sgn(v_ref), the SPEC's variant) leaves "
-        f"PD {ss['pd-vref']:.3f}° and PID {ss['pid-vref']:.3f}° on joint 1: larger, but still "
-        f"far below the report's 5.929° / 0.730°; the report's baselines were evidently "
-        f"tuned much more softly than any optimiser would on this plant.",
-        f"Simulated steady-state errors are {min(ss.values()):.4f}–{max(ss.values()):.3f}° "
-        f"on joint 1, a few encoder counts ({resolution:.4f}° per count): the ratios of "
-        f"Tables 5–6 then compare quantisation-level numbers and are not meaningful.",
-        "The plant has no motor–link compliance, backlash, sensor noise or delay; on the "
-        "light, flexible SM² these limit how hard a relay-like compensation can be driven, "
-        "which is the report's case against the two-parameter scheme. The tuning cost's "
-        "chattering penalty is the only stand-in for them here.",
-    ]
+                if entry["gains"]["kd"] * entry["gains"]["kp"]
+                < plant.joint_inertia(j) * entry["gains"]["ki"]]  # Routh: J·s³+kd·s²+kp·s+ki
     if unstable:
         lines.append(f"The tuned PID of joint(s) {', '.join(map(str, unstable))} is unstable "
-                     "as a linear loop (kd·kp < J·ki): only friction and the relay-like "
-                     "compensation hold it (a fragile optimum).")
+                     "as a linear loop (kd·kp < J·ki): friction and the constant compensation "
+                     "hold it (a fragile optimum, though it passes the hunting test).")
     return lines
 
 
@@ -548,6 +692,8 @@ def _markdown(summary: dict) -> str:
              "## Every controller (averages over both directions)", "", t["all"], "",
              "## Tunability (random settings in the common search box; ±10 % changes)", "",
              t["tuning"], "",
+             "## Plant fidelity ablation (joint 1, 5 s, controllers as tuned)", "",
+             t["ablation"], "",
              "## Why the simulation differs from the report", "",
              *(f"- {line}" for line in summary["discussion"]), "",
              "## Claims", "", "| claim | reproduced | detail |", "|---|---|---|"]
