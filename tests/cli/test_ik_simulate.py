@@ -128,6 +128,34 @@ def test_file_robot(capsys, tmp_path):
     assert doc["status"] == "ok" and doc["robot"] == "arm"
 
 
+TREE_URDF = """<?xml version="1.0"?>
+<robot name="tree">
+  <link name="base"/><link name="upper"/><link name="fore"/><link name="camera"/>
+  <joint name="shoulder" type="revolute">
+    <parent link="base"/><child link="upper"/><axis xyz="0 0 1"/>
+    <limit lower="-3" upper="3" effort="1" velocity="1"/>
+  </joint>
+  <joint name="elbow" type="continuous">
+    <parent link="upper"/><child link="fore"/><origin xyz="40 0 0"/><axis xyz="0 0 1"/>
+  </joint>
+  <joint name="mount" type="fixed"><parent link="base"/><child link="camera"/></joint>
+</robot>
+"""
+
+
+def test_urdf_tree_needs_and_takes_a_tip(capsys, tmp_path):
+    pytest.importorskip("yourdfpy")
+    path = tmp_path / "tree.urdf"
+    path.write_text(TREE_URDF)
+    assert main(["ik", "simulate", "--robot", str(path)]) == 2
+    assert "choose a tip link" in capsys.readouterr().err
+    doc = run_json(capsys, ["ik", "simulate", "--robot", str(path), "--tip", "fore",
+                            "--q0", "0.3,0.5"])
+    assert doc["status"] == "ok" and doc["robot"] == "tree"
+    assert main(["ik", "simulate", "--tip", "fore"]) == 2
+    assert "URDF robots only" in capsys.readouterr().err
+
+
 def test_human_readable_output(capsys):
     assert main(["ik", "simulate", "--robot", "planar2", "--t-end", "6"]) == 0
     out = capsys.readouterr().out

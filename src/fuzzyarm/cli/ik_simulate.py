@@ -26,6 +26,8 @@ def register(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--robot", default="planar2", metavar="NAME|FILE",
                         help="preset (planar2, planar3, sm2-planar3, sm2) or a YAML/JSON/URDF "
                              "file (default: planar2)")
+    parser.add_argument("--tip", metavar="LINK",
+                        help="URDF robots: the end link of the chain (default: the only leaf)")
     parser.add_argument("--q0", metavar="Q1,Q2,...",
                         help="initial joint angles [rad] (default: the robot's home pose)")
     parser.add_argument("--via", metavar="X,Y[,...]",
@@ -91,14 +93,18 @@ def _scalar(text: str) -> object:
     return value
 
 
-def _robot(spec: str):
+def _robot(spec: str, tip: str | None = None):
     from pathlib import Path
 
     from fuzzyarm.errors import InputError
     from fuzzyarm.kinematics import PRESETS, load_robot, preset
 
-    if spec in PRESETS:
+    if spec in PRESETS and tip is None:
         return preset(spec)
+    if Path(spec).suffix.lower() == ".urdf":
+        return load_robot(spec, tip)
+    if tip is not None:
+        raise InputError("--tip applies to URDF robots only")
     if Path(spec).suffix:
         return load_robot(spec)
     raise InputError(f"--robot: {spec!r} is neither a preset ({', '.join(PRESETS)}) nor a "
@@ -190,7 +196,7 @@ def _simulate(args: argparse.Namespace):
     from fuzzyarm.ik import make_solver
     from fuzzyarm.sim import simulate
 
-    robot = _robot(args.robot)
+    robot = _robot(args.robot, args.tip)
     trajectory, q0, kind = build_trajectory(robot, args, DEMOS.get(args.robot, {}))
     options = dict(parse_option(text) for text in args.option)
     if args.scheme is not None:

@@ -137,8 +137,11 @@ def _load_urdf(path: Path, tip: str | None) -> Robot:
     parents = {j.parent for j in model.robot.joints}
     if tip is None:
         leaves = [name for name in links if name not in parents and name in joints]
+        if not leaves:
+            raise DefinitionError(f"{path}: the URDF has no joints")
         if len(leaves) != 1:
-            raise DefinitionError(f"{path}: the URDF has leaf links {leaves}; choose a tip link")
+            raise DefinitionError(f"{path}: the URDF has leaf links {leaves}; choose a tip link "
+                                  "(--tip)")
         tip = leaves[0]
     if tip not in links:
         raise DefinitionError(f"{path}: tip link {tip!r} not found; links: {links}")
