@@ -42,15 +42,18 @@ def register(parser: argparse.ArgumentParser) -> None:
                         help="reference path (default: the preset's demo, else linear-profile)")
     parser.add_argument("--interp", choices=("cartesian", "joint"), default="cartesian",
                         help="interpolate in Cartesian (default) or joint space")
-    parser.add_argument("--method", choices=METHODS, default="dls", help="IK solver")
+    parser.add_argument("--method", choices=METHODS, default="dls", help="IK solver (default dls)")
     parser.add_argument("--scheme", type=int, choices=(1, 2, 3), default=None,
                         help="FIKM scheme (1 amplification, 2 + oscillation detection, "
                              "3 + dx filter); --method fikm only")
     parser.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
                         help="solver option, repeatable (e.g. --option damping=0.5)")
-    parser.add_argument("--rate", type=float, default=40.0, help="controller rate f_c [Hz]")
-    parser.add_argument("--t-set", type=float, default=5.0, help="time to reach the target [s]")
-    parser.add_argument("--t-end", type=float, default=7.0, help="end of the simulation [s]")
+    parser.add_argument("--rate", type=float,
+                        default=40.0, help="controller rate f_c [Hz] (default 40)")
+    parser.add_argument("--t-set", type=float,
+                        default=5.0, help="time to reach the target [s] (default 5)")
+    parser.add_argument("--t-end", type=float,
+                        default=7.0, help="end of the simulation [s] (default 7)")
     parser.add_argument("--steps", type=int, metavar="N",
                         help="mode 1: N equal steps over t_set instead of a controller at "
                              "--rate until --t-end")
