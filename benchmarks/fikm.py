@@ -14,6 +14,7 @@ import numpy as np
 
 from fuzzyarm.ik import make_solver
 from fuzzyarm.ik.fikm import FIKM
+from fuzzyarm.ik.fikm_flc import default_tables
 from fuzzyarm.ik.fikm_weights import combination_weights
 from fuzzyarm.kinematics import planar, preset
 
@@ -23,9 +24,11 @@ class NumpyFIKM:
 
     def __init__(self, robot, like: FIKM):
         self.robot = robot
-        self.cg, self.dg = like._view("c_grid").copy(), like._view("dx_grid").copy()
-        self.table, self.eg, self.rt = like._dtable, like._view("e_grid").copy(), like._rtable
-        self.l_max, self.c, self.c_rho = like.l_max, like.config.c_dx, like.config.c_rho
+        cfg = like.config
+        (self.cg, self.dg, self.table), (self.eg, _, self.rt) = default_tables(
+            cfg.s, cfg.c_small, cfg.c_medium, cfg.error_breakpoints, cfg.rho_singletons,
+            cfg.osc_threshold, cfg.osc_length, cfg.osc_ramp)
+        self.l_max, self.c, self.c_rho = like.l_max, cfg.c_dx, cfg.c_rho
         self.pos = list(robot.position_rows)
         self.reset()
 
