@@ -54,6 +54,6 @@ def test_relay_like_constant_compensation_is_infeasible_and_a_soft_one_is_not():
 
 
 def test_tuned_setting_reports_feasibility():
-    result = tune_joint("pd", 0, JointPlant(), TuningSetup(budget=6, sobol=6))
+    result = tune_joint("pd", 0, JointPlant(), TuningSetup(budget=6, sobol=4))
     assert result["evaluations"] == 6
     assert result["feasible"] == (result["cost"] < INFEASIBLE)

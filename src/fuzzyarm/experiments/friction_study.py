@@ -376,8 +376,11 @@ def claims(rows: list[dict], sweep: list[dict], integrity: list[str],
     if any(r["controller"] == "fuzzy-e-fit" for r in rows):
         fit = averages(rows, "fuzzy-e-fit")["steady_state_error_deg"]
         add("Beyond the report: consequents fitted from logged data match Table 1 (joint 1 "
-            "steady state within ×2)", fit <= 2 * base["fuzzy-e"]["steady_state_error_deg"],
-            f"fitted {fit:.3f}° vs Table 1 {base['fuzzy-e']['steady_state_error_deg']:.3f}°",
+            "steady state within ×2, and feasible)",
+            fit <= 2 * base["fuzzy-e"]["steady_state_error_deg"]
+            and _feasible(rows, "fuzzy-e-fit", 5.0),
+            f"fitted {fit:.3f}° vs Table 1 {base['fuzzy-e']['steady_state_error_deg']:.3f}°, "
+            f"{'feasible' if _feasible(rows, 'fuzzy-e-fit', 5.0) else 'infeasible'}",
             (fit, base["fuzzy-e"]["steady_state_error_deg"]))
     return out
 
@@ -654,6 +657,14 @@ def discussion(rows: list[dict], tuned: dict, ablated: list[dict] | None = None)
                  f"near zero error (kp + τ0/ε), {tuned_stiffness / needed:.0f}× stiffer — "
                  "the shared tuning procedure chooses a much stiffer baseline than the "
                  "report's on this plant, even with hunting and chattering settings excluded.")
+    slow = [c for c in dict.fromkeys(r["controller"] for r in rows)
+            if any(r["controller"] == c and r["duration"] == 10.0 for r in rows)
+            and not _feasible(rows, c, 10.0)]
+    if slow:
+        lines.append("Tuned on the 5-s motion, these break the feasibility rule in the 10-s "
+                     "motion (slower, more stick–slip): "
+                     + ", ".join(LABELS.get(c, c).split(" (")[0] for c in slow)
+                     + " (the report, too, developed its settings on the 5-s motion).")
     # 4. what the plant effects change (controllers left as tuned)
     if ablated:
         def cell(label, c):
