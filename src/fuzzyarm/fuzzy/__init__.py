@@ -1,9 +1,17 @@
-"""The fuzzy logic controller (FLC) engine: membership functions, rules, inference, compilation."""
+"""The fuzzy logic controller (FLC) engine: membership functions, rules, inference, compilation.
 
-from fuzzyarm.fuzzy.compile import CompiledController
+Every public name of the submodules is available here. The numba kernels (``interp1``,
+``interp2``, and their batch forms) are loaded on first access, so importing the package does
+not import numba.
+"""
+
+from typing import Any
+
+from fuzzyarm.fuzzy.compile import CompiledController, exactness
 from fuzzyarm.fuzzy.fcl import dumps_fcl, loads_fcl
 from fuzzyarm.fuzzy.fis import dumps_fis, loads_fis
-from fuzzyarm.fuzzy.fit import fit_consequents
+from fuzzyarm.fuzzy.fit import design_matrix, fit_consequents
+from fuzzyarm.fuzzy.inference import term_centroid
 from fuzzyarm.fuzzy.io import load, save
 from fuzzyarm.fuzzy.membership import (
     Bell,
@@ -21,6 +29,11 @@ from fuzzyarm.fuzzy.membership import (
     Triangle,
 )
 from fuzzyarm.fuzzy.model import (
+    ACCUMULATIONS,
+    ACTIVATIONS,
+    AND_OPS,
+    DEFUZZIFIERS,
+    OR_OPS,
     And,
     Controller,
     InputVariable,
@@ -36,7 +49,14 @@ from fuzzyarm.fuzzy.model import (
 from fuzzyarm.fuzzy.plot import plot_memberships, plot_surface
 from fuzzyarm.fuzzy.rules import parse_rule, rule_table
 
+_KERNELS = ("interp1", "interp1_batch", "interp2", "interp2_batch", "interpn_batch")
+
 __all__ = [
+    "ACCUMULATIONS",
+    "ACTIVATIONS",
+    "AND_OPS",
+    "DEFUZZIFIERS",
+    "OR_OPS",
     "And",
     "Bell",
     "CompiledController",
@@ -61,9 +81,16 @@ __all__ = [
     "Term",
     "Trapezoid",
     "Triangle",
+    "design_matrix",
     "dumps_fcl",
     "dumps_fis",
+    "exactness",
     "fit_consequents",
+    "interp1",
+    "interp1_batch",
+    "interp2",
+    "interp2_batch",
+    "interpn_batch",
     "load",
     "loads_fcl",
     "loads_fis",
@@ -73,4 +100,14 @@ __all__ = [
     "plot_surface",
     "rule_table",
     "save",
+    "term_centroid",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    """The numba kernels, imported (and numba with them) on first use."""
+    if name in _KERNELS:
+        from fuzzyarm.fuzzy import kernels
+
+        return getattr(kernels, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

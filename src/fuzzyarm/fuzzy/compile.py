@@ -29,7 +29,7 @@ from fuzzyarm.errors import DefinitionError, InputError
 from fuzzyarm.fuzzy.inference import NUMBER_TYPES, _literals
 from fuzzyarm.fuzzy.membership import Constant, Singleton
 
-__all__ = ["CompiledController", "compile_controller", "exactness"]
+__all__ = ["CompiledController", "exactness"]
 
 MAX_NODES = 20_000_000  # table entries per output, a guard against runaway memory
 _TOL = 1e-12

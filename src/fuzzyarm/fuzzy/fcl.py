@@ -56,7 +56,7 @@ from fuzzyarm.fuzzy.model import (
     Term,
 )
 
-__all__ = ["dumps_fcl", "loads_fcl", "mf_from_points"]
+__all__ = ["dumps_fcl", "loads_fcl"]
 
 # FCL keyword ↔ engine name
 _METHODS = {"COGS": "wa", "COG": "cog", "COA": "bisector", "MM": "mom", "LM": "som", "RM": "lom"}

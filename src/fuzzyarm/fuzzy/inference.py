@@ -31,7 +31,7 @@ from fuzzyarm.errors import DefinitionError, InputError
 from fuzzyarm.fuzzy.membership import Constant, Linear, Singleton
 from fuzzyarm.fuzzy.model import And, Is, Not, Or
 
-__all__ = ["NUMBER_TYPES", "Plan", "term_centroid"]
+__all__ = ["term_centroid"]
 
 #: scalar types taken by the cheap single-point paths (others go through NumPy arrays)
 NUMBER_TYPES = (float, int, np.float64, np.float32, np.int64, np.int32)

@@ -10,7 +10,7 @@ from fuzzyarm.fuzzy.fcl import dumps_fcl, loads_fcl
 from fuzzyarm.fuzzy.fis import dumps_fis, loads_fis
 from fuzzyarm.fuzzy.model import Controller
 
-__all__ = ["FORMATS", "load", "save"]
+__all__ = ["load", "save"]
 
 FORMATS = {".fcl": (loads_fcl, dumps_fcl), ".fis": (loads_fis, dumps_fis)}
 
