@@ -82,7 +82,21 @@ def test_the_unmodified_text_is_valid():
             "TERM b := (0, 0) (1, 2);",
             11,
             15,
-            "degrees must be in [0, 1]",
+            "variable 'x', term 'b': degrees must be in [0, 1]",
+        ),
+        (
+            "TERM b := (0, 0) (1, 1);",
+            "TERM b := TRIANGLE 1 0.5 0;",
+            11,
+            15,
+            "variable 'x', term 'b': breakpoints must be ordered",
+        ),
+        (
+            "TERM hi := 1;",
+            "TERM hi := GAUSS 1 0;",
+            15,
+            16,
+            "variable 'y', term 'hi': gaussian sigma must be > 0",
         ),
         (
             "TERM b := (0, 0) (1, 1);",
@@ -249,6 +263,20 @@ def test_the_unmodified_fis_text_is_valid():
             13,
             5,
             "trimf takes 3 parameters, got 2",
+        ),
+        (
+            "MF1='a':'trimf',[0 0 1]",
+            "MF1='a':'trimf',[1 0 0]",
+            13,
+            5,
+            "variable 'x', term 'a' (trimf): breakpoints must be ordered",
+        ),
+        (
+            "MF1='a':'trimf',[0 0 1]",
+            "MF1='a':'gaussmf',[-1 0]",
+            13,
+            5,
+            "variable 'x', term 'a' (gaussmf): gaussian sigma must be > 0",
         ),
         (
             "MF1='a':'trimf',[0 0 1]",
