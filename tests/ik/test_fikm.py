@@ -243,6 +243,12 @@ def test_filter_order_and_rho_filter_options(planar2):
     smooth.step(q1, dx)
     s = smooth.diagnostics
     assert s["rho_filtered"] == pytest.approx(0.4 * s["rho"] + 0.6 * 1.0)
+    start = FIKM(planar2, scheme=1, rho_initial=0.5)  # ρ̄_0 (SPEC §4.6.3: 1.0) is a parameter
+    for _ in range(2):  # also after reset
+        start.step(q, dx)
+        first = start.diagnostics
+        assert first["rho"] == 1.0 and first["rho_filtered"] == pytest.approx(0.4 + 0.6 * 0.5)
+        start.reset(q)
 
 
 def test_closed_loop_servo_reaches_the_target_with_every_scheme(planar2):

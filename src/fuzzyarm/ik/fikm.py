@@ -50,6 +50,7 @@ class FIKMConfig:
 
     Steps: ``amplification``, ``rho_filter`` (EQ 3-32), ``oscillation_detection``,
     ``dx_filter`` (EQ 3-33), ``filter_first`` (swap steps 4 and 5 of §4.6.5).
+    ``c_dx``/``c_rho``: filter coefficients; ``rho_initial``: ρ̄_0 at the start of a motion.
     ``s``: dx partition scale (normalised); ``c_small``/``c_medium``: c centroids.
     ``error_breakpoints``: ρ error partition (normalised); ``rho_singletons``: Table 9 values.
     ``osc_length``/``osc_threshold``/``osc_ramp``: ring size, detection count, ramp ON/OFF;
@@ -72,6 +73,7 @@ class FIKMConfig:
     filter_first: bool = False
     c_dx: float = 0.4
     c_rho: float = 0.4
+    rho_initial: float = 1.0
     s: float = 0.005
     c_small: float = 0.3
     c_medium: float = 0.8
@@ -136,8 +138,8 @@ def make_config(scheme: int = 3, **params) -> FIKMConfig:
 
 _SWITCHES = ("amplification", "rho_filter", "oscillation_detection", "dx_filter",
              "filter_first", "osc_ramp", "compensate_links", "dither")
-_NUMBERS = ("c_dx", "c_rho", "s", "c_small", "c_medium", "osc_deadband", "dither_amplitude",
-            "dither_tol")
+_NUMBERS = ("c_dx", "c_rho", "rho_initial", "s", "c_small", "c_medium", "osc_deadband",
+            "dither_amplitude", "dither_tol")
 _OPTIONAL_NUMBERS = ("l_max", "orientation_scale")
 
 
@@ -438,7 +440,7 @@ class FIKM:
         z = np.zeros
         self._fbuf, self._ibuf = _pack(
             {"params": params_, "inv_scale": self._column_scales(robot, cfg, l_max),
-             "state": [1.0, 0.0, 0.0], "x_prev": z(m), "dx_prev": z(m), "app": z(m),
+             "state": [cfg.rho_initial, 0.0, 0.0], "x_prev": z(m), "dx_prev": z(m), "app": z(m),
              "signs": z(n), "x": z(m), "dxs": z(m), "rows": z(m), "diag": z(len(DIAGNOSTICS)),
              "c_grid": c_grid, "dx_grid": dx_grid, "e_grid": e_grid, "n_grid": n_grid},
             {"pos": pos, "ori": ori, "ring": z(cfg.osc_length), "flags": flags},
@@ -509,7 +511,7 @@ class FIKM:
         """Forget the filter, amplification and oscillation memory (start of a motion)."""
         for name in ("x_prev", "dx_prev", "app", "signs", "diag", "ring"):
             self._view(name)[:] = 0
-        self._view("state")[:] = (1.0, 0.0, 0.0)
+        self._view("state")[:] = (self.config.rho_initial, 0.0, 0.0)
 
     def step(self, q: ArrayLike, dx: ArrayLike) -> np.ndarray:
         """Joint step dq (n,) [rad] for the desired task displacement ``dx`` (m,) this cycle.
