@@ -106,11 +106,16 @@ def feasible(rows: list[dict], peak: float) -> bool:
     return violation(rows, peak) == 0.0
 
 
+def performance(rows: list[dict]) -> float:
+    """The cost's accuracy part (degrees): rms(e, last 2 s) + 0.05·∫|e| + 0.05·max|e|."""
+    return float(np.mean([r["steady_rms_deg"] + 0.05 * r["dynamic_error"]
+                          + 0.05 * r["max_error_deg"] for r in rows]))
+
+
 def cost(rows: list[dict], peak: float) -> float:
     """Tuning cost of a set of runs (degrees; see the module docstring); peak torque [N·m].
     Infeasible settings cost ``INFEASIBLE`` + 100·violation more."""
-    perf = float(np.mean([r["steady_rms_deg"] + 0.05 * r["dynamic_error"]
-                          + 0.05 * r["max_error_deg"] for r in rows]))
+    perf = performance(rows)
     bad = violation(rows, peak)
     return perf if bad == 0.0 else perf + INFEASIBLE + 100.0 * bad
 
