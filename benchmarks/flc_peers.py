@@ -1,8 +1,10 @@
 """FLC speed against peer libraries and a hand-written numba kernel, in one process.
 
-Two of the report's controllers are built in every library from the same parameters:
-the joint-1 error-only friction FLC (SPEC §3.3.1: 1 input, 7 rules) and the FIKM element
-mapping (SPEC §4.3: 2 inputs, 45 rules), both product AND + singleton weighted average.
+Two of the report's controllers, loaded from the project's example files, are rebuilt in every
+library from the same parameters (``spec_of``): the joint-1 error-only friction FLC
+(``examples/joint1_error_only.fcl``, SPEC §3.3.1: 1 input, 7 rules) and the FIKM element
+mapping (``examples/fikm_element.fcl``, SPEC §4.3: 2 inputs, 45 rules), both product AND +
+singleton weighted average.
 For each it prints the single-call latency and the throughput on 100,000 inputs, the ratios
 of fuzzyarm to each peer, and the largest output difference to fuzzyarm (exactness).
 
@@ -19,107 +21,62 @@ import argparse
 import time
 import warnings
 from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 from numba import njit
 
-from fuzzyarm.fuzzy import (
-    Controller,
-    InputVariable,
-    LeftShoulder,
-    OutputVariable,
-    RightShoulder,
-    RuleBlock,
-    Singleton,
-    Term,
-    Triangle,
-    rule_table,
-)
+from fuzzyarm.fuzzy import Controller, LeftShoulder, RightShoulder, Triangle, load
+from fuzzyarm.fuzzy.model import atoms
 
 # ------------------------------------------------------------------ the two controllers
 
-SEVEN = ("NB", "NM", "NS", "ZE", "PS", "PM", "PB")
-JOINT1 = {
-    "inputs": {
-        "e": ((-0.0873, 0.0873), (-0.0873, -0.0175, -0.0025, 0.0, 0.0026, 0.0175, 0.0873), SEVEN)
-    },
-    "output": (
-        "u",
-        (-1.0, 1.0),
-        dict(zip(SEVEN, (-1.0, -0.667, -0.333, 0.0, 0.333, 0.667, 1.0), strict=True)),
-    ),
-    "table": SEVEN,
-}
-_D = [0.005 * 2**k for k in range(4)]
-_MAG = {
-    "VS": _D[0] / 0.8,
-    "S": (_D[1] / 0.8 + _D[0] / 0.3) / 2,
-    "M": (_D[2] / 0.8 + _D[1] / 0.3) / 2,
-    "B": (_D[3] / 0.8 + _D[2] / 0.3) / 2,
-    "VB": _D[3] / 0.3,
-}
-FIKM = {
-    "inputs": {
-        "c": ((-1.0, 1.0), (-0.8, -0.3, 0.0, 0.3, 0.8), ("NM", "NS", "ZE", "PS", "PM")),
-        "dx": (
-            (-0.1, 0.1),
-            (-_D[3], -_D[2], -_D[1], -_D[0], 0.0, _D[0], _D[1], _D[2], _D[3]),
-            ("NB", "NM", "NS", "NVS", "ZE", "PVS", "PS", "PM", "PB"),
-        ),
-    },
-    "output": (
-        "dtheta",
-        (-0.2, 0.2),
-        {"ZE": 0.0, **{p + k: s * v for k, v in _MAG.items() for p, s in (("P", 1), ("N", -1))}},
-    ),
-    "table": (
-        ("PB", "PM", "PS", "PVS", "ZE", "NVS", "NS", "NM", "NB"),
-        ("PVB", "PB", "PM", "PS", "ZE", "NS", "NM", "NB", "NVB"),
-        ("ZE",) * 9,
-        ("NVB", "NB", "NM", "NS", "ZE", "PS", "PM", "PB", "PVB"),
-        ("NB", "NM", "NS", "NVS", "ZE", "PVS", "PS", "PM", "PB"),
-    ),
-}
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+CONTROLLERS = (
+    ("joint-1 error-only FLC (SPEC §3.3.1)", "joint1_error_only.fcl"),
+    ("FIKM element mapping (SPEC §4.3)", "fikm_element.fcl"),
+)
 
 
-def rules_of(spec) -> list[tuple[tuple[tuple[str, str], ...], str]]:
-    """[(((var, term), ...), output term)] from a spec's rule table."""
-    names = list(spec["inputs"])
-    rows = spec["inputs"][names[0]][2]
-    if len(names) == 1:
-        return [(((names[0], r),), o) for r, o in zip(rows, spec["table"], strict=True)]
-    cols = spec["inputs"][names[1]][2]
-    return [
-        (((names[0], r), (names[1], c)), o)
-        for r, line in zip(rows, spec["table"], strict=True)
-        for c, o in zip(cols, line, strict=True)
+def spec_of(ctl: Controller) -> dict:
+    """The parameters every peer is built from, read off a fuzzyarm controller.
+
+    The controller must be the report's form: each input a partition of shoulder–triangles–
+    shoulder terms (``"inputs"``: name → (range, term peaks, term names), input units), one
+    output of singletons (``"output"``: (name, range, {term: value})), one product-AND rule
+    per combination of input terms (``"rules"``: [(((var, term), ...), output term)]);
+    ``"table"`` holds the singleton value of each rule on the grid of term peaks.
+    """
+    inputs = {}
+    for var in ctl.inputs:
+        mfs = [t.mf for t in var.terms]
+        if not (
+            isinstance(mfs[0], LeftShoulder)
+            and isinstance(mfs[-1], RightShoulder)
+            and all(isinstance(mf, Triangle) for mf in mfs[1:-1])
+        ):
+            raise ValueError(f"input {var.name!r} is not a shoulder/triangle partition")
+        peaks = tuple(next(x for x, y in mf.points() if y == 1.0) for mf in mfs)
+        inputs[var.name] = (var.range, peaks, var.term_names)
+    (out,) = ctl.outputs
+    values = {t.name: t.mf.value for t in out.terms}
+    (block,) = ctl.blocks
+    rules = [
+        (tuple((a.variable, a.term) for a in atoms(rule.antecedent)), rule.consequents[0][1])
+        for rule in block.rules
     ]
-
-
-def build_fuzzyarm(spec) -> Controller:
-    ins = []
-    for name, (rng, pk, labels) in spec["inputs"].items():
-        terms = [Term(labels[0], LeftShoulder(pk[0], pk[1]))]
-        terms += [
-            Term(labels[i], Triangle(pk[i - 1], pk[i], pk[i + 1])) for i in range(1, len(pk) - 1)
-        ]
-        terms.append(Term(labels[-1], RightShoulder(pk[-2], pk[-1])))
-        ins.append(InputVariable(name, rng, terms))
-    oname, orange, values = spec["output"]
-    out = OutputVariable(oname, orange, [Term(k, Singleton(v)) for k, v in values.items()])
-    names = list(spec["inputs"])
-    if len(names) == 1:
-        rules = rule_table(names[0], None, oname, spec["inputs"][names[0]][2], None, spec["table"])
-    else:
-        rules = rule_table(
-            names[0],
-            names[1],
-            oname,
-            spec["inputs"][names[0]][2],
-            spec["inputs"][names[1]][2],
-            spec["table"],
-        )
-    return Controller("bench", ins, [out], [RuleBlock("rules", rules)])
+    position = {n: {t: i for i, t in enumerate(labels)} for n, (_, _, labels) in inputs.items()}
+    table = np.full([len(labels) for _, _, labels in inputs.values()], np.nan)
+    for ante, o in rules:
+        table[tuple(position[v][t] for v, t in ante)] = values[o]
+    if np.isnan(table).any() or len(rules) != table.size:
+        raise ValueError(f"{ctl.name}: expected one rule per combination of input terms")
+    return {
+        "inputs": inputs,
+        "output": (out.name, out.range, values),
+        "rules": rules,
+        "table": table,
+    }
 
 
 # ------------------------------------------------------------------ peers
@@ -153,7 +110,7 @@ def build_fuzzylite(spec):
         fl.Rule.create(
             "if " + " and ".join(f"{v} is {t}" for v, t in ante) + f" then {oname} is {o}", engine
         )
-        for ante, o in rules_of(spec)
+        for ante, o in spec["rules"]
     ]
     engine.rule_blocks = [
         fl.RuleBlock(
@@ -197,7 +154,7 @@ def build_simpful(spec):
     system.add_rules(
         [
             "IF " + " AND ".join(f"({v} IS {t})" for v, t in ante) + f" THEN ({oname} IS o_{o})"
-            for ante, o in rules_of(spec)
+            for ante, o in spec["rules"]
         ]
     )
     names = list(spec["inputs"])
@@ -232,7 +189,7 @@ def build_skfuzzy(spec):
     for k, v in values.items():
         cons[k] = fuzz.trimf(uni, [v - w, v, v + w])
     rules = []
-    for ante, o in rules_of(spec):
+    for ante, o in spec["rules"]:
         expr = ants[ante[0][0]][ante[0][1]]
         for v, t in ante[1:]:
             expr = expr & ants[v][t]
@@ -325,9 +282,8 @@ def build_hand(spec):
     saturate exactly as clamping to the range does."""
     names = list(spec["inputs"])
     peaks = [np.array(spec["inputs"][n][1]) for n in names]
-    _, _, values = spec["output"]
+    vals = spec["table"]
     if len(names) == 1:
-        vals = np.array([values[o] for o in spec["table"]])
 
         def single(x):
             return hand_1d(peaks[0], vals, x)
@@ -337,7 +293,6 @@ def build_hand(spec):
             hand_1d_batch(peaks[0], vals, x, out)
             return out
     else:
-        vals = np.array([[values[o] for o in row] for row in spec["table"]])
 
         def single(x0, x1):
             return hand_2d(peaks[0], peaks[1], vals, x0, x1)
@@ -388,12 +343,15 @@ def fmt_time(seconds: float) -> str:
     return f"{seconds:9.2f} s "
 
 
-def run(name: str, spec, n_batch: int, quick: bool) -> dict:
+def run(name: str, ctl: Controller, n_batch: int, quick: bool) -> dict:
+    """Time every evaluator of ``ctl`` on seeded uniform inputs between the outer term peaks
+    (where the rule base acts; beyond them every evaluator saturates); print and return the
+    ratios."""
+    spec = spec_of(ctl)
     rng = np.random.default_rng(0)
     names = list(spec["inputs"])
-    cols = [rng.uniform(*spec["inputs"][n][0], n_batch) for n in names]
+    cols = [rng.uniform(spec["inputs"][n][1][0], spec["inputs"][n][1][-1], n_batch) for n in names]
     singles = [tuple(float(c[k]) for c in cols) for k in range(1000)]
-    ctl = build_fuzzyarm(spec)
     comp = ctl.compile()
     budget = 0.3 if quick else 1.0
     oname = spec["output"][0]
@@ -460,7 +418,7 @@ def run(name: str, spec, n_batch: int, quick: bool) -> dict:
         peers[peer] = (s, b)
         rows.append((peer, s, b, diff, note))
 
-    print(f"\n== {name}: {len(names)} input(s), {len(rules_of(spec))} rules; batch of {n_batch:,}")
+    print(f"\n== {name}: {len(names)} input(s), {len(spec['rules'])} rules; batch of {n_batch:,}")
     print(
         f"  {'evaluator':34s} {'single call':>12s} {'batch / input':>14s} "
         f"{'batch total':>12s} {'max |Δu|':>9s}  batch path"
@@ -514,11 +472,8 @@ def main(argv=None) -> int:
     import numba
 
     print(f"numpy {np.__version__}, numba {numba.__version__}")
-    for name, spec in (
-        ("joint-1 error-only FLC (SPEC §3.3.1)", JOINT1),
-        ("FIKM element mapping (SPEC §4.3)", FIKM),
-    ):
-        run(name, spec, args.batch, args.quick)
+    for name, file in CONTROLLERS:
+        run(name, load(EXAMPLES / file), args.batch, args.quick)
     return 0
 
 
