@@ -55,3 +55,22 @@ def test_set_valued_friction_is_refused():
     plant = JointPlant(friction=JointFriction(params=sm2_friction("karnopp")))
     with pytest.raises(InputError, match="lugre"):
         ArmConfig(joint=plant)
+
+
+def test_arm_applies_the_commanded_torque_one_cycle_late():
+    """The joint plant's one-cycle delay holds on the arm too: a feed-forward torque pulse
+    commanded in cycle 0 moves the arm only after cycle 0 with the default delay."""
+    n = 10
+    q_ref = np.tile(np.asarray(Q_N1, float), (n, 1))
+    a_ref = np.zeros_like(q_ref)
+    a_ref[:, 0] = 5.0  # J·a_ref ≈ 67 N·m → saturates at 45 N·m, far above breakaway
+    first_moves = {}
+    for delay in (0, 1):
+        plant = JointPlant(delay_cycles=delay, encoder_noise=0.0)
+        arm = MujocoArm(ArmConfig(joint=plant))
+        ctl = [JointController(ControllerConfig("pd", {}, inertia=plant.joint_inertia(j)))
+               for j in range(3)]
+        out = arm.run(ctl, q_ref, np.zeros_like(q_ref), a_ref)
+        moved = np.abs(out["q"][:, 0] - Q_N1[0]) > 1e-4
+        first_moves[delay] = int(np.argmax(moved))
+    assert first_moves[1] == first_moves[0] + 1

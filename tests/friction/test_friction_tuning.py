@@ -1,7 +1,6 @@
 """The tuner's feasibility rule: hunting or chattering settings are infeasible, for all."""
 
 import numpy as np
-import pytest
 
 from fuzzyarm.friction.experiment import DIRECTIONS, run_joint, torque_ripple
 from fuzzyarm.friction.plant import JointPlant
