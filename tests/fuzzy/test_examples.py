@@ -42,7 +42,8 @@ def test_golden_table_matches_the_engine_and_its_compiled_form(stem):
             np.testing.assert_allclose(result[name], table[name], rtol=0, atol=1e-12)
 
 
-# ---- SPEC vectors, with the digits the SPEC publishes
+# ---- SPEC vectors, with the digits the SPEC publishes, on both encodings of each controller:
+# the example FCL file and the controller built in Python (tests/fuzzy/conftest.py).
 
 
 SPEED = [  # §2.6: speed [mph] -> (mu_slow, mu_medium, mu_fast)
@@ -51,7 +52,15 @@ SPEED = [  # §2.6: speed [mph] -> (mu_slow, mu_medium, mu_fast)
     (47.5, (0.5, 0.5, 0.0)),
     (80.0, (0.0, 0.0, 1.0)),
 ]
-JOINT1 = [(0.0026, 0.333), (0.001, 0.12808), (0.01, 0.49888), (-0.05, -0.82205), (0.2, 1.0)]
+JOINT1_PEAKS = (-0.0873, -0.0175, -0.0025, 0.0, 0.0026, 0.0175, 0.0873)  # e [rad]
+JOINT1_VALUES = (-1.0, -0.667, -0.333, 0.0, 0.333, 0.667, 1.0)  # u at the peaks
+JOINT1 = [  # §3.3.1: e [rad] -> (u, tau_F = 4500 u)
+    (0.0026, 0.333, 1498.5),
+    (0.001, 0.12808, 576.35),
+    (0.01, 0.49888, 2244.96),
+    (-0.05, -0.82205, -3699.23),
+    (0.2, 1.000, 4500),
+]
 FIKM = [  # §4.3.3: (c, dx) -> FM
     (-0.3, 0.01, -0.0291667),
     (0.8, 0.005, 0.00625),
@@ -59,7 +68,7 @@ FIKM = [  # §4.3.3: (c, dx) -> FM
     (-1.0, 0.01, -0.0145833),
     (0.15, 0.01, 0.0145833),
 ]
-RHO = [
+RHO = [  # §4.6.3: (error, flags) -> rho
     (0.001, 0, 1.0),
     (0.0125, 0, 2.6),
     (0.03, 0, 1.76),
@@ -67,6 +76,19 @@ RHO = [
     (0.0125, 5, 0.4),
     (0.001, 4, 0.1),
 ]
+
+
+@pytest.fixture(params=["fcl", "python"])
+def encoding(request, build):
+    """``encoding(stem)``: the example controller from its FCL file or built in Python."""
+    builders = {
+        "joint1_error_only": build.joint1,
+        "fikm_element": build.fikm,
+        "amplification": build.amplification,
+    }
+    if request.param == "fcl":
+        return lambda stem: load(EXAMPLES / f"{stem}.fcl")
+    return lambda stem: builders[stem]()
 
 
 def test_speed_vectors():
@@ -80,25 +102,33 @@ def test_speed_vectors():
             assert row[name] == pytest.approx(mu, abs=1e-12)
 
 
-def test_joint1_vectors_and_torque():
-    ctl, table = load(EXAMPLES / "joint1_error_only.fcl"), golden("joint1_error_only")
-    for e, u in JOINT1:
-        assert ctl.evaluate({"e": e})["u"] == pytest.approx(u, abs=5e-6)
+def test_joint1_vectors_and_torque(encoding):
+    ctl, table = encoding("joint1_error_only"), golden("joint1_error_only")
+    for e, u, tau in JOINT1:
+        got = ctl.evaluate({"e": e})["u"]
+        # exact: the piecewise-linear interpolation through the partition peaks
+        exact = float(np.interp(e, JOINT1_PEAKS, JOINT1_VALUES))
+        assert got == pytest.approx(exact, rel=1e-12, abs=1e-15)
+        # and the printed table, to its printed precision
+        assert got == pytest.approx(u, abs=5e-6)
+        assert 4500 * got == pytest.approx(tau, abs=0.02)
         assert lookup(table, e=e)["u"] == pytest.approx(u, abs=5e-6)
     assert 4500 * ctl.evaluate({"e": 0.001})["u"] == pytest.approx(576.35, abs=0.01)
 
 
-def test_fikm_vectors():
-    ctl, table = load(EXAMPLES / "fikm_element.fcl"), golden("fikm_element")
+def test_fikm_vectors(encoding):
+    ctl, table = encoding("fikm_element"), golden("fikm_element")
     for c, dx, fm in FIKM:
         assert ctl.evaluate({"c": c, "dx": dx})["dtheta"] == pytest.approx(fm, abs=5e-8)
         assert lookup(table, c=c, dx=dx)["dtheta"] == pytest.approx(fm, abs=5e-8)
 
 
-def test_amplification_vectors():
-    ctl, table = load(EXAMPLES / "amplification.fcl"), golden("amplification")
+def test_amplification_vectors(encoding):
+    ctl, table = encoding("amplification"), golden("amplification")
     for e, n, rho in RHO:
-        assert ctl.evaluate({"error": e, "oscillation": n})["rho"] == pytest.approx(rho, abs=1e-12)
+        got = ctl.evaluate({"error": e, "oscillation": n})["rho"]
+        assert got == pytest.approx(rho, abs=1e-12)
+        assert got == pytest.approx(rho, rel=1e-12)
         assert lookup(table, error=e, oscillation=n)["rho"] == pytest.approx(rho, abs=1e-12)
 
 
@@ -122,9 +152,7 @@ def hats(x: np.ndarray, peaks: list[float]) -> np.ndarray:
 
 def test_joint1_table_is_the_interpolation_through_the_term_peaks():
     t = golden("joint1_error_only")
-    peaks = [-0.0873, -0.0175, -0.0025, 0.0, 0.0026, 0.0175, 0.0873]
-    values = [-1.0, -0.667, -0.333, 0.0, 0.333, 0.667, 1.0]
-    np.testing.assert_allclose(t["u"], np.interp(t["e"], peaks, values), atol=1e-12)
+    np.testing.assert_allclose(t["u"], np.interp(t["e"], JOINT1_PEAKS, JOINT1_VALUES), atol=1e-12)
 
 
 def test_speed_table_from_the_figure_breakpoints():

@@ -1,4 +1,4 @@
-"""Inference: the SPEC test vectors, operators, defuzzifiers, defaults and input handling."""
+"""Inference: accumulation, operators, defuzzifiers, defaults and input handling."""
 
 from __future__ import annotations
 
@@ -25,67 +25,8 @@ from fuzzyarm.fuzzy import (
     parse_rule,
 )
 
-# ------------------------------------------------------------------ SPEC test vectors
-
-JOINT1_POINTS = (
-    (-0.0873, -1.0),
-    (-0.0175, -0.667),
-    (-0.0025, -0.333),
-    (0.0, 0.0),
-    (0.0026, 0.333),
-    (0.0175, 0.667),
-    (0.0873, 1.0),
-)
-
-
-@pytest.mark.parametrize(
-    ("e", "u", "tau"),
-    [
-        (0.0026, 0.333, 1498.5),
-        (0.001, 0.12808, 576.35),
-        (0.01, 0.49888, 2244.96),
-        (-0.05, -0.82205, -3699.23),
-        (0.2, 1.000, 4500),
-    ],
-)
-def test_joint1_vectors_spec_3_3_1(joint1, e, u, tau):
-    got = joint1.evaluate({"e": e})["u"]
-    # exact: the piecewise-linear interpolation through the partition peaks (SPEC §3.3.1)
-    xs, ys = zip(*JOINT1_POINTS, strict=True)
-    assert got == pytest.approx(float(np.interp(e, xs, ys)), rel=1e-12, abs=1e-15)
-    # and the printed table, to its printed precision
-    assert got == pytest.approx(u, abs=5e-6)
-    assert 4500 * got == pytest.approx(tau, abs=0.02)
-
-
-@pytest.mark.parametrize(
-    ("c", "dx", "fm"),
-    [
-        (-0.3, 0.01, -0.0291667),
-        (0.8, 0.005, 0.00625),
-        (0.55, 0.015, 0.0328125),
-        (-1.0, 0.01, -0.0145833),
-        (0.15, 0.01, 0.0145833),
-    ],
-)
-def test_fikm_vectors_spec_4_3_3(fikm, c, dx, fm):
-    assert fikm.evaluate({"c": c, "dx": dx})["dtheta"] == pytest.approx(fm, abs=5e-8)
-
-
-@pytest.mark.parametrize(
-    ("error", "n", "rho"),
-    [
-        (0.001, 0, 1.0),
-        (0.0125, 0, 2.6),
-        (0.03, 0, 1.76),
-        (0.1, 0, 0.8),
-        (0.0125, 5, 0.4),
-        (0.001, 4, 0.1),
-    ],
-)
-def test_amplification_vectors_spec_4_6_3(amplification, error, n, rho):
-    got = amplification.evaluate({"error": error, "oscillation": n})["rho"]
-    assert got == pytest.approx(rho, rel=1e-12)
+# ------------------------------------------------------------------ accumulation
+# (the SPEC's test vectors are in test_examples.py, on the FCL files and the Python builders)
 
 
 def test_fikm_max_accumulation_keeps_strongest_rule_per_term(build):
