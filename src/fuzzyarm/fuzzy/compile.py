@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 
 from fuzzyarm.errors import DefinitionError, InputError
-from fuzzyarm.fuzzy.inference import NUMBER_TYPES, _literals
+from fuzzyarm.fuzzy.inference import NUMBER_TYPES, _literals, check_column, input_columns
 from fuzzyarm.fuzzy.membership import Constant, Singleton
 
 __all__ = ["CompiledController", "exactness"]
@@ -96,13 +96,6 @@ class CompiledController:
         if (x < lo or x > hi) and not self._clamp:
             raise InputError(f"input {name!r} = {x:g} is outside its range [{lo:g}, {hi:g}]")
         return x
-
-    def _check_array(self, name: str, x: np.ndarray, lo: float, hi: float) -> None:
-        if not np.isfinite(x).all():
-            raise InputError(f"input {name!r} is not finite ({x[~np.isfinite(x)][0]})")
-        if not self._clamp and x.size and (x.min() < lo or x.max() > hi):
-            bad = x[(x < lo) | (x > hi)][0]
-            raise InputError(f"input {name!r} = {bad:g} is outside its range [{lo:g}, {hi:g}]")
 
     # -- evaluation -------------------------------------------------------------------------
     def _scalar(self, xs: list[float]) -> list[float]:
@@ -178,29 +171,13 @@ class CompiledController:
                     return dict(zip(self._outs, v.tolist(), strict=True))
         if not isinstance(inputs, Mapping):
             raise InputError(f"inputs must be a mapping of name to value, got {inputs!r}")
-        for n in names:
-            if n not in inputs:
-                raise InputError(f"missing input {n!r} (inputs: {', '.join(names)})")
-        for n in inputs:
-            if n not in names:
-                raise InputError(f"unknown input {n!r} (inputs: {', '.join(names)})")
-        values = [inputs[n] for n in names]
-        if all(type(v) in NUMBER_TYPES for v in values):
-            return dict(zip(self._outs, self._scalar([float(v) for v in values]), strict=True))
-        try:
-            arrays = [np.asarray(v, dtype=float) for v in values]
-        except (TypeError, ValueError):
-            raise InputError(f"inputs must be numeric, got {values!r}") from None
-        scalar = all(a.ndim == 0 for a in arrays)
-        try:
-            arrays = np.broadcast_arrays(*arrays)
-        except ValueError:
-            shapes = ", ".join(f"{n}: {a.shape}" for n, a in zip(names, arrays, strict=True))
-            raise InputError(f"input shapes do not broadcast ({shapes})") from None
-        shape = arrays[0].shape
-        cols = [np.ascontiguousarray(a.reshape(-1)) for a in arrays]
+        if len(inputs) == len(names) and all(type(inputs.get(n)) in NUMBER_TYPES for n in names):
+            values = [float(inputs[n]) for n in names]
+            return dict(zip(self._outs, self._scalar(values), strict=True))
+        cols, shape, scalar = input_columns(inputs, names)
+        cols = [np.ascontiguousarray(x) for x in cols]
         for n, x, (lo, hi) in zip(names, cols, self._ranges, strict=True):
-            self._check_array(n, x, lo, hi)
+            check_column(n, x, lo, hi, outside_ok=self._clamp)
         outs = self._batch(cols)
         if scalar:
             return {o: float(v[0]) for o, v in zip(self._outs, outs, strict=True)}

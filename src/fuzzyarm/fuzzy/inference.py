@@ -39,6 +39,47 @@ NUMBER_TYPES = (float, int, np.float64, np.float32, np.int64, np.int32)
 _SET_CHUNK = 2_000_000  # max elements of one (points × terms × resolution) work array
 
 
+def input_columns(
+    inputs: Mapping[str, Any], names: tuple[str, ...]
+) -> tuple[list[np.ndarray], tuple[int, ...], bool]:
+    """Inputs (name → number or array, in the input's unit) as flat float columns (N,) in
+    ``names`` order, their broadcast shape, and whether all were scalars.
+
+    ``InputError`` for a non-mapping, an unknown or missing name, a non-numeric value, or
+    shapes that do not broadcast.
+    """
+    if not isinstance(inputs, Mapping):
+        raise InputError(f"inputs must be a mapping of name to value, got {inputs!r}")
+    for name in inputs:
+        if name not in names:
+            raise InputError(f"unknown input {name!r} (inputs: {', '.join(names)})")
+    arrays = []
+    for name in names:
+        if name not in inputs:
+            raise InputError(f"missing input {name!r} (inputs: {', '.join(names)})")
+        try:
+            arrays.append(np.asarray(inputs[name], dtype=float))
+        except (TypeError, ValueError):
+            raise InputError(f"input {name!r} must be numeric, got {inputs[name]!r}") from None
+    scalar = all(a.ndim == 0 for a in arrays)
+    try:
+        arrays = np.broadcast_arrays(*arrays)
+    except ValueError:
+        shapes = ", ".join(f"{n}: {a.shape}" for n, a in zip(names, arrays, strict=True))
+        raise InputError(f"input shapes do not broadcast ({shapes})") from None
+    return [a.reshape(-1) for a in arrays], arrays[0].shape, scalar
+
+
+def check_column(name: str, x: np.ndarray, lo: float, hi: float, outside_ok: bool) -> None:
+    """``InputError`` if input ``name``'s values ``x`` are not finite, or (unless
+    ``outside_ok``) leave its range [lo, hi] (input unit)."""
+    if not np.isfinite(x).all():
+        raise InputError(f"input {name!r} is not finite ({x[~np.isfinite(x)][0]})")
+    if not outside_ok and x.size and (x.min() < lo or x.max() > hi):
+        bad = x[(x < lo) | (x > hi)][0]
+        raise InputError(f"input {name!r} = {bad:g} is outside its range [{lo:g}, {hi:g}]")
+
+
 def term_centroid(mf, lo: float, hi: float, resolution: int = 1001) -> float:
     """Centroid of membership function ``mf`` restricted to [lo, hi] (output unit).
 
@@ -470,40 +511,13 @@ class Plan:
     # -- input handling ---------------------------------------------------------------------
     def prepare(self, inputs: Mapping[str, Any]) -> tuple[list[np.ndarray], tuple, bool]:
         """Validate and clamp inputs: (flat float columns (N,), broadcast shape, all scalar)."""
-        if not isinstance(inputs, Mapping):
-            raise InputError(f"inputs must be a mapping of name to value, got {inputs!r}")
-        for name in inputs:
-            if name not in self.names:
-                raise InputError(f"unknown input {name!r} (inputs: {', '.join(self.names)})")
         if self._plain_numbers(inputs):
             return [np.array([x]) for x in self._scalars(inputs)], (), True
-        arrays = []
-        for name in self.names:
-            if name not in inputs:
-                raise InputError(f"missing input {name!r} (inputs: {', '.join(self.names)})")
-            try:
-                arrays.append(np.asarray(inputs[name], dtype=float))
-            except (TypeError, ValueError):
-                raise InputError(f"input {name!r} must be numeric, got {inputs[name]!r}") from None
-        scalar = all(a.ndim == 0 for a in arrays)
-        try:
-            arrays = np.broadcast_arrays(*arrays)
-        except ValueError:
-            shapes = ", ".join(f"{n}: {a.shape}" for n, a in zip(self.names, arrays, strict=True))
-            raise InputError(f"input shapes do not broadcast ({shapes})") from None
-        shape = arrays[0].shape
-        cols = []
-        for name, a, (lo, hi) in zip(self.names, arrays, self.ranges, strict=True):
-            x = a.reshape(-1)
-            if not np.all(np.isfinite(x)):
-                bad = x[~np.isfinite(x)][0]
-                raise InputError(f"input {name!r} is not finite ({bad})")
+        cols, shape, scalar = input_columns(inputs, self.names)
+        for k, (name, (lo, hi)) in enumerate(zip(self.names, self.ranges, strict=True)):
+            check_column(name, cols[k], lo, hi, outside_ok=self.clamp)
             if self.clamp:
-                x = np.minimum(np.maximum(x, lo), hi)
-            elif x.size and (x.min() < lo or x.max() > hi):
-                bad = x[(x < lo) | (x > hi)][0]
-                raise InputError(f"input {name!r} = {bad:g} is outside its range [{lo:g}, {hi:g}]")
-            cols.append(x)
+                cols[k] = np.minimum(np.maximum(cols[k], lo), hi)
         return cols, shape, scalar
 
     def _scalars(self, inputs: Mapping[str, Any]) -> list[float]:
