@@ -14,7 +14,7 @@ readers) prefix it with the variable and term names.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import ClassVar
 
 import numpy as np
@@ -48,9 +48,16 @@ def _finite(name: str, values: tuple[float, ...]) -> tuple[float, ...]:
     return out
 
 
-def _ordered(labels: str, values: tuple[float, ...]) -> None:
+def _ordered_breakpoints(mf: MembershipFunction, kind: str) -> tuple[float, ...]:
+    """Check ``mf``'s fields (its breakpoints, in order) are finite numbers in non-decreasing
+    order, store them as floats, and return them."""
+    names = [f.name for f in fields(mf)]
+    values = _finite(kind, tuple(getattr(mf, n) for n in names))
     if any(values[i] > values[i + 1] for i in range(len(values) - 1)):
-        raise DefinitionError(f"breakpoints must be ordered ({labels}), got {values}")
+        raise DefinitionError(f"breakpoints must be ordered ({' ≤ '.join(names)}), got {values}")
+    for name, value in zip(names, values, strict=True):
+        object.__setattr__(mf, name, value)
+    return values
 
 
 def _result(x, y: np.ndarray):
@@ -121,13 +128,9 @@ class Triangle(_PiecewiseLinearBase):
     c: float
 
     def __post_init__(self):
-        v = _finite("triangle", (self.a, self.b, self.c))
-        _ordered("a ≤ b ≤ c", v)
+        v = _ordered_breakpoints(self, "triangle")
         if v[0] == v[2]:
             raise DefinitionError(f"triangle needs a < c, got {v}")
-        object.__setattr__(self, "a", v[0])
-        object.__setattr__(self, "b", v[1])
-        object.__setattr__(self, "c", v[2])
 
     def points(self):
         return ((self.a, 0.0), (self.b, 1.0), (self.c, 0.0))
@@ -143,12 +146,9 @@ class Trapezoid(_PiecewiseLinearBase):
     d: float
 
     def __post_init__(self):
-        v = _finite("trapezoid", (self.a, self.b, self.c, self.d))
-        _ordered("a ≤ b ≤ c ≤ d", v)
+        v = _ordered_breakpoints(self, "trapezoid")
         if v[0] == v[3]:
             raise DefinitionError(f"trapezoid needs a < d, got {v}")
-        for name, val in zip("abcd", v, strict=True):
-            object.__setattr__(self, name, val)
 
     def points(self):
         return ((self.a, 0.0), (self.b, 1.0), (self.c, 1.0), (self.d, 0.0))
@@ -162,10 +162,7 @@ class LeftShoulder(_PiecewiseLinearBase):
     b: float
 
     def __post_init__(self):
-        v = _finite("left shoulder", (self.a, self.b))
-        _ordered("a ≤ b", v)
-        object.__setattr__(self, "a", v[0])
-        object.__setattr__(self, "b", v[1])
+        _ordered_breakpoints(self, "left shoulder")
 
     def points(self):
         return ((self.a, 1.0), (self.b, 0.0))
@@ -179,10 +176,7 @@ class RightShoulder(_PiecewiseLinearBase):
     b: float
 
     def __post_init__(self):
-        v = _finite("right shoulder", (self.a, self.b))
-        _ordered("a ≤ b", v)
-        object.__setattr__(self, "a", v[0])
-        object.__setattr__(self, "b", v[1])
+        _ordered_breakpoints(self, "right shoulder")
 
     def points(self):
         return ((self.a, 0.0), (self.b, 1.0))
@@ -196,10 +190,7 @@ class Rectangle(_PiecewiseLinearBase):
     b: float
 
     def __post_init__(self):
-        v = _finite("rectangle", (self.a, self.b))
-        _ordered("a ≤ b", v)
-        object.__setattr__(self, "a", v[0])
-        object.__setattr__(self, "b", v[1])
+        _ordered_breakpoints(self, "rectangle")
 
     def points(self):
         return ((self.a, 0.0), (self.a, 1.0), (self.b, 1.0), (self.b, 0.0))
