@@ -2,15 +2,13 @@
 
 from __future__ import annotations
 
-import json
-import math
 import subprocess
 import sys
 
 import pytest
 
 from fuzzyarm.cli import _join_negative_values, build_parser, main
-from fuzzyarm.cli._util import atomic_write, dumps_json, parse_vector
+from fuzzyarm.cli._util import parse_vector
 from fuzzyarm.errors import InputError, ParseError
 
 
@@ -62,22 +60,6 @@ def test_parse_vector():
         parse_vector("1,x", "q0")
     with pytest.raises(InputError, match="finite"):
         parse_vector("nan,1", "q0")
-
-
-def test_atomic_write_replaces_whole_file(tmp_path):
-    target = tmp_path / "sub" / "out.txt"
-    atomic_write(target, "first")
-    atomic_write(target, "second")
-    assert target.read_text() == "second"
-    assert [p.name for p in target.parent.iterdir()] == ["out.txt"]
-    assert target.stat().st_mode & 0o044 == 0o044  # readable by others (umask 022), not 0600
-
-
-def test_dumps_json_writes_null_for_nan():
-    import numpy as np
-
-    text = dumps_json({"a": math.nan, "b": np.arange(2), "c": np.float64(1.5)})
-    assert json.loads(text) == {"a": None, "b": [0, 1], "c": 1.5}
 
 
 def test_parse_error_names_location():

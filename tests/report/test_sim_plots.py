@@ -47,5 +47,6 @@ def test_custom_robot_with_and_without_arm(tmp_path):
 
 
 def test_unknown_figure_format(tmp_path, planar_run):
-    with pytest.raises(InputError, match=r"\.png or \.svg"):
-        plot_errors(planar_run, tmp_path / "errors.pdf")
+    with pytest.raises(InputError, match=r"\.png, \.svg or \.pdf"):
+        plot_errors(planar_run, tmp_path / "errors.jpg")
+    assert not list(tmp_path.iterdir())

@@ -21,8 +21,8 @@ def register(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from fuzzyarm.cli._util import dumps_json
     from fuzzyarm.errors import InputError
+    from fuzzyarm.files import dumps_json
     from fuzzyarm.fuzzy import load
 
     if args.resolution < 2:

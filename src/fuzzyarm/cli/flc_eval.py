@@ -102,8 +102,8 @@ def read_csv(path: str, names: tuple[str, ...]) -> dict:
 
 
 def run(args: argparse.Namespace) -> int:
-    from fuzzyarm.cli._util import atomic_write, dumps_json
     from fuzzyarm.errors import InputError
+    from fuzzyarm.files import atomic_write, dumps_json
     from fuzzyarm.fuzzy import load
 
     if args.out and not args.csv:

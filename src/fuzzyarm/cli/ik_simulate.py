@@ -234,7 +234,7 @@ def _write_output(option: str, path: str, result, robot) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from fuzzyarm.cli._util import dumps_json
+    from fuzzyarm.files import dumps_json
 
     if args.load:
         from fuzzyarm.sim import SimResult

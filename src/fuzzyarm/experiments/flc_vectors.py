@@ -93,7 +93,7 @@ def _check(ctl, compiled, file, source, kind, inputs, expected, tol) -> dict:
 
 def run_all(out_dir: str | Path, quick: bool = False, progress: bool = True) -> dict:
     """Check all vectors, write ``vectors.csv`` and return the claim verdicts."""
-    from fuzzyarm.cli._util import atomic_write
+    from fuzzyarm.files import atomic_write
 
     rows = check_vectors()
     buffer = io.StringIO()

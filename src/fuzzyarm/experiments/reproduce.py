@@ -7,7 +7,6 @@ at least ``{"claims": [{"claim": str, "reproduced": bool, "detail": str}, ...]}`
 from __future__ import annotations
 
 import importlib
-import json
 import time
 from collections.abc import Sequence
 from pathlib import Path
@@ -33,7 +32,7 @@ def reproduce(
     Writes ``out_dir/summary.json`` and ``out_dir/SUMMARY.md`` (atomically) and returns the
     summary: per study its output folder, wall time in seconds and claim verdicts.
     """
-    from fuzzyarm.cli._util import atomic_write, dumps_json
+    from fuzzyarm.files import atomic_write, dumps_json
 
     names = list(STUDIES) if studies is None else list(studies)
     unknown = [name for name in names if name not in STUDIES]
@@ -51,7 +50,7 @@ def reproduce(
             "claims": list(result["claims"]),
         }
     summary["report"] = str(out / "SUMMARY.md")
-    atomic_write(out / "summary.json", json.dumps(json.loads(dumps_json(summary)), indent=2))
+    atomic_write(out / "summary.json", dumps_json(summary, indent=2))
     atomic_write(out / "SUMMARY.md", _markdown(summary))
     return summary
 

@@ -7,15 +7,13 @@ robot is a preset. Lengths in inches, angles in radians, time in seconds.
 
 from __future__ import annotations
 
-import io
 import os
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from fuzzyarm.cli._util import atomic_write
-from fuzzyarm.errors import InputError
+from fuzzyarm.files import save_figure
 from fuzzyarm.sim.result import SimResult
 
 if TYPE_CHECKING:
@@ -26,7 +24,6 @@ if TYPE_CHECKING:
 
 PathLike = str | os.PathLike
 
-FORMATS = (".png", ".svg")
 AXIS_NAMES = "xyz"
 
 
@@ -36,16 +33,6 @@ def new_figure(width: float, height: float) -> Figure:
     from matplotlib.figure import Figure
 
     return Figure(figsize=(width, height), layout="constrained")
-
-
-def save_figure(fig: Figure, path: PathLike) -> Path:
-    """Write ``fig`` to a .png or .svg ``path`` (by extension) atomically."""
-    path = Path(path)
-    if path.suffix.lower() not in FORMATS:
-        raise InputError(f"figure {path}: use a .png or .svg file name")
-    buf = io.BytesIO()
-    fig.savefig(buf, format=path.suffix[1:].lower(), dpi=130)
-    return atomic_write(path, buf.getvalue())
 
 
 def _robot_for(result: SimResult, robot: Robot | None) -> Robot | None:
