@@ -24,18 +24,9 @@ DX_TERMS = ("NB", "NM", "NS", "NVS", "ZE", "PVS", "PS", "PM", "PB")
 C_TERMS = ("NM", "NS", "ZE", "PS", "PM")
 
 
-def shoulder_partition(name, rng, peaks, labels):
-    """Triangles peaking at ``peaks`` with shoulders at both ends (a partition of unity)."""
-    terms = [Term(labels[0], LeftShoulder(peaks[0], peaks[1]))]
-    for i in range(1, len(peaks) - 1):
-        terms.append(Term(labels[i], Triangle(peaks[i - 1], peaks[i], peaks[i + 1])))
-    terms.append(Term(labels[-1], RightShoulder(peaks[-2], peaks[-1])))
-    return InputVariable(name, rng, terms)
-
-
 def joint1_controller(accumulation: str = "sum") -> Controller:
     """SPEC §3.3.1: hybrid error-only friction FLC of joint 1 (e in rad, u normalised)."""
-    e = shoulder_partition(
+    e = InputVariable.partition(
         "e", (-0.0873, 0.0873), (-0.0873, -0.0175, -0.0025, 0.0, 0.0026, 0.0175, 0.0873), SEVEN
     )
     values = (-1.0, -0.667, -0.333, 0.0, 0.333, 0.667, 1.0)
@@ -75,10 +66,10 @@ TABLE8 = (
 
 def fikm_controller(s: float = 0.005, accumulation: str = "sum", and_op: str = "prod"):
     """SPEC §4.3: the 45-rule FIKM element mapping (c, dx normalised by l_max; dθ in rad)."""
-    c = shoulder_partition("c", (-1.0, 1.0), (-0.8, -0.3, 0.0, 0.3, 0.8), C_TERMS)
+    c = InputVariable.partition("c", (-1.0, 1.0), (-0.8, -0.3, 0.0, 0.3, 0.8), C_TERMS)
     d = [s * 2**k for k in range(4)]
     peaks = (-d[3], -d[2], -d[1], -d[0], 0.0, d[0], d[1], d[2], d[3])
-    dx = shoulder_partition("dx", (-0.1, 0.1), peaks, DX_TERMS)
+    dx = InputVariable.partition("dx", (-0.1, 0.1), peaks, DX_TERMS)
     out = OutputVariable(
         "dtheta", (-0.2, 0.2), [Term(k, Singleton(v)) for k, v in fikm_singletons(s).items()]
     )
@@ -138,6 +129,5 @@ def build():
         joint1=joint1_controller,
         fikm=fikm_controller,
         amplification=amplification_controller,
-        partition=shoulder_partition,
         fikm_singletons=fikm_singletons,
     )

@@ -154,6 +154,20 @@ def test_variable_validation_names_variable():
         Term("two words", Triangle(0, 1, 2))
 
 
+def test_partition_input_sums_to_one_and_names_bad_terms():
+    e = InputVariable.partition("e", (-1.0, 1.0), (-0.5, 0.0, 0.2, 0.5), ("N", "Z", "S", "P"))
+    assert e.term_names == ("N", "Z", "S", "P")
+    assert e.term("N").mf == LeftShoulder(-0.5, 0.0)
+    assert e.term("S").mf == Triangle(0.0, 0.2, 0.5)
+    assert e.term("P").mf == RightShoulder(0.2, 0.5)
+    x = np.linspace(-1.0, 1.0, 401)
+    np.testing.assert_allclose(sum(t.mf(x) for t in e.terms), 1.0, atol=1e-15)
+    with pytest.raises(DefinitionError, match=r"variable 'e', term 'Z': breakpoints must be"):
+        InputVariable.partition("e", (-1.0, 1.0), (-0.5, 0.3, 0.2, 0.5), ("N", "Z", "S", "P"))
+    with pytest.raises(DefinitionError, match="variable 'e': a partition needs two or more"):
+        InputVariable.partition("e", (-1.0, 1.0), (0.0, 0.5), ("only",))
+
+
 def _tiny(rules, **block):
     x = InputVariable(
         "x", (0, 1), [Term("LO", LeftShoulder(0, 1)), Term("HI", RightShoulder(0, 1))]

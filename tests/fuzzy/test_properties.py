@@ -11,16 +11,13 @@ from fuzzyarm.fuzzy import (
     Controller,
     InputVariable,
     Is,
-    LeftShoulder,
     Not,
     Or,
     OutputVariable,
-    RightShoulder,
     Rule,
     RuleBlock,
     Singleton,
     Term,
-    Triangle,
     parse_rule,
 )
 
@@ -38,13 +35,7 @@ def peaks(draw, lo=-1.0, hi=1.0):
 
 
 def partition(name, pts):
-    labels = [f"T{i}" for i in range(len(pts))]
-    terms = [Term(labels[0], LeftShoulder(pts[0], pts[1]))]
-    terms += [
-        Term(labels[i], Triangle(pts[i - 1], pts[i], pts[i + 1])) for i in range(1, len(pts) - 1)
-    ]
-    terms.append(Term(labels[-1], RightShoulder(pts[-2], pts[-1])))
-    return InputVariable(name, (-1.5, 1.5), terms)
+    return InputVariable.partition(name, (-1.5, 1.5), pts, [f"T{i}" for i in range(len(pts))])
 
 
 @st.composite

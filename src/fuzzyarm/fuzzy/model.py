@@ -18,13 +18,21 @@ Operator names (and their IEC 61131-7 FCL spelling):
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Any, Union
 
 from fuzzyarm.errors import DefinitionError
-from fuzzyarm.fuzzy.membership import Constant, Linear, MembershipFunction, Singleton
+from fuzzyarm.fuzzy.membership import (
+    Constant,
+    LeftShoulder,
+    Linear,
+    MembershipFunction,
+    RightShoulder,
+    Singleton,
+    Triangle,
+)
 
 __all__ = [
     "ACCUMULATIONS",
@@ -129,6 +137,32 @@ class InputVariable:
                     f"variable {self.name!r}, term {t.name!r}: inputs need membership "
                     f"functions, got {type(t.mf).__name__}"
                 )
+
+    @classmethod
+    def partition(
+        cls,
+        name: str,
+        range: tuple[float, float],
+        peaks: Sequence[float],
+        labels: Sequence[str],
+    ) -> InputVariable:
+        """The report's standard input: a left shoulder, triangles between neighbouring
+        ``peaks`` and a right shoulder (a partition of unity; peaks ascending, in the input's
+        unit), term ``labels[i]`` peaking at ``peaks[i]``."""
+        peaks, labels = tuple(peaks), tuple(labels)
+        if len(peaks) < 2 or len(labels) != len(peaks):
+            raise DefinitionError(
+                f"variable {name!r}: a partition needs two or more peaks and one label per "
+                f"peak, got {len(peaks)} peaks and {len(labels)} labels"
+            )
+        with named(name, labels[0]):
+            terms = [Term(labels[0], LeftShoulder(peaks[0], peaks[1]))]
+        for label, a, b, c in zip(labels[1:-1], peaks, peaks[1:], peaks[2:], strict=False):
+            with named(name, label):
+                terms.append(Term(label, Triangle(a, b, c)))
+        with named(name, labels[-1]):
+            terms.append(Term(labels[-1], RightShoulder(peaks[-2], peaks[-1])))
+        return cls(name, range, tuple(terms))
 
     def term(self, name: str) -> Term:
         """The term called ``name`` (``DefinitionError`` listing the terms otherwise)."""
