@@ -19,15 +19,18 @@ against the interpreter on random points and cell centres.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from fuzzyarm.errors import DefinitionError, InputError
 from fuzzyarm.fuzzy.inference import NUMBER_TYPES, _literals, check_column, input_columns
 from fuzzyarm.fuzzy.membership import Constant, Singleton
+
+if TYPE_CHECKING:
+    from fuzzyarm.fuzzy.model import Controller
 
 __all__ = ["CompiledController", "exactness"]
 
@@ -77,7 +80,7 @@ class CompiledController:
             set_(self, "_sizes", np.array([len(g) for g in self.grids]))
 
     @property
-    def kernel(self):
+    def kernel(self) -> Callable[..., Any] | None:
         """numba function ``kernel(x0[, x1])`` of floats with the tables baked in.
 
         Returns a float (one output) or an ndarray of outputs; returns NaN when an input is
@@ -314,7 +317,7 @@ def _max_reason(ctl, grids) -> str:
     return ""
 
 
-def exactness(ctl, grids=None) -> str:
+def exactness(ctl: Controller, grids: tuple[np.ndarray, ...] | None = None) -> str:
     """Reason the exact multilinear path does not apply, or "" if it does (structurally).
 
     The node check (constant denominator, bounded sums) is done by ``compile_controller``.
@@ -389,7 +392,9 @@ def _measure(compiled: CompiledController, ctl, check: dict[str, np.ndarray]) ->
     return max(float(np.max(np.abs(ref[o] - got[o]), initial=0.0)) for o in ctl.output_names)
 
 
-def compile_controller(ctl, resolution: int = 201, check_points: int = 20000) -> CompiledController:
+def compile_controller(
+    ctl: Controller, resolution: int = 201, check_points: int = 20000
+) -> CompiledController:
     """Compile ``ctl``: exact multilinear interpolation when possible, else a lookup table.
 
     ``resolution``: points per input of the lookup grid (breakpoints are added to it);

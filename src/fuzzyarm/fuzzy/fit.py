@@ -70,7 +70,7 @@ def fit_consequents(
     inputs: Mapping[str, Any],
     targets: Mapping[str, Any] | Any,
     ridge: float = 0.0,
-    bounds=None,
+    bounds: tuple[float, float] | Mapping[str, tuple[float, float]] | None = None,
 ) -> Controller:
     """A new controller whose singleton values minimise the squared output error.
 

@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 
 from fuzzyarm.errors import DefinitionError, InputError
-from fuzzyarm.fuzzy.membership import Constant, Linear, Singleton
+from fuzzyarm.fuzzy.membership import Constant, Linear, MembershipFunction, Singleton
 from fuzzyarm.fuzzy.model import And, Is, Not, Or
 
 __all__ = ["term_centroid"]
@@ -80,7 +80,7 @@ def check_column(name: str, x: np.ndarray, lo: float, hi: float, outside_ok: boo
         raise InputError(f"input {name!r} = {bad:g} is outside its range [{lo:g}, {hi:g}]")
 
 
-def term_centroid(mf, lo: float, hi: float, resolution: int = 1001) -> float:
+def term_centroid(mf: MembershipFunction, lo: float, hi: float, resolution: int = 1001) -> float:
     """Centroid of membership function ``mf`` restricted to [lo, hi] (output unit).
 
     Exact for piecewise-linear functions, trapezoidal rule on ``resolution`` points otherwise.

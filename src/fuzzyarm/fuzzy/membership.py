@@ -132,7 +132,7 @@ class Triangle(_PiecewiseLinearBase):
         if v[0] == v[2]:
             raise DefinitionError(f"triangle needs a < c, got {v}")
 
-    def points(self):
+    def points(self) -> tuple[tuple[float, float], ...]:
         return ((self.a, 0.0), (self.b, 1.0), (self.c, 0.0))
 
 
@@ -150,7 +150,7 @@ class Trapezoid(_PiecewiseLinearBase):
         if v[0] == v[3]:
             raise DefinitionError(f"trapezoid needs a < d, got {v}")
 
-    def points(self):
+    def points(self) -> tuple[tuple[float, float], ...]:
         return ((self.a, 0.0), (self.b, 1.0), (self.c, 1.0), (self.d, 0.0))
 
 
@@ -164,7 +164,7 @@ class LeftShoulder(_PiecewiseLinearBase):
     def __post_init__(self):
         _ordered_breakpoints(self, "left shoulder")
 
-    def points(self):
+    def points(self) -> tuple[tuple[float, float], ...]:
         return ((self.a, 1.0), (self.b, 0.0))
 
 
@@ -178,7 +178,7 @@ class RightShoulder(_PiecewiseLinearBase):
     def __post_init__(self):
         _ordered_breakpoints(self, "right shoulder")
 
-    def points(self):
+    def points(self) -> tuple[tuple[float, float], ...]:
         return ((self.a, 0.0), (self.b, 1.0))
 
 
@@ -192,7 +192,7 @@ class Rectangle(_PiecewiseLinearBase):
     def __post_init__(self):
         _ordered_breakpoints(self, "rectangle")
 
-    def points(self):
+    def points(self) -> tuple[tuple[float, float], ...]:
         return ((self.a, 0.0), (self.a, 1.0), (self.b, 1.0), (self.b, 0.0))
 
 
@@ -220,7 +220,7 @@ class PiecewiseLinear(_PiecewiseLinearBase):
             raise DefinitionError(f"degrees must be in [0, 1], got {tuple(p[1] for p in pts)}")
         object.__setattr__(self, "points_", pts)
 
-    def points(self):
+    def points(self) -> tuple[tuple[float, float], ...]:
         return self.points_
 
     def __repr__(self) -> str:
@@ -236,7 +236,7 @@ class Singleton(MembershipFunction):
     def __post_init__(self):
         object.__setattr__(self, "value", _finite("singleton", (self.value,))[0])
 
-    def degrees(self, x):
+    def degrees(self, x: np.ndarray) -> np.ndarray:
         return (x == self.value).astype(float)
 
 
@@ -254,7 +254,7 @@ class Gaussian(MembershipFunction):
         object.__setattr__(self, "mean", m)
         object.__setattr__(self, "sigma", s)
 
-    def degrees(self, x):
+    def degrees(self, x: np.ndarray) -> np.ndarray:
         return np.exp(-0.5 * ((x - self.mean) / self.sigma) ** 2)
 
 
@@ -274,7 +274,7 @@ class Bell(MembershipFunction):
         object.__setattr__(self, "b", b)
         object.__setattr__(self, "c", c)
 
-    def degrees(self, x):
+    def degrees(self, x: np.ndarray) -> np.ndarray:
         return 1.0 / (1.0 + np.abs((x - self.c) / self.a) ** (2.0 * self.b))
 
 
@@ -290,7 +290,7 @@ class Sigmoid(MembershipFunction):
         object.__setattr__(self, "slope", s)
         object.__setattr__(self, "center", c)
 
-    def degrees(self, x):
+    def degrees(self, x: np.ndarray) -> np.ndarray:
         z = np.clip(-self.slope * (x - self.center), -700.0, 700.0)
         return 1.0 / (1.0 + np.exp(z))
 

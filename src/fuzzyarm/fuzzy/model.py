@@ -21,7 +21,7 @@ import math
 from collections.abc import Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field
-from typing import Any, Union
+from typing import TYPE_CHECKING, Any, Union
 
 from fuzzyarm.errors import DefinitionError
 from fuzzyarm.fuzzy.membership import (
@@ -33,6 +33,10 @@ from fuzzyarm.fuzzy.membership import (
     Singleton,
     Triangle,
 )
+
+if TYPE_CHECKING:
+    from fuzzyarm.fuzzy.compile import CompiledController
+    from fuzzyarm.fuzzy.inference import Plan
 
 __all__ = [
     "ACCUMULATIONS",
@@ -489,7 +493,7 @@ class Controller:
             f"(variables: {', '.join(self.input_names + self.output_names)})"
         )
 
-    def plan(self):
+    def plan(self) -> Plan:
         """The precomputed evaluation plan (built once, on first use)."""
         if self._plan is None:
             from fuzzyarm.fuzzy.inference import Plan
@@ -504,7 +508,7 @@ class Controller:
         """
         return self.plan().evaluate(inputs)
 
-    def compile(self, resolution: int = 201, check_points: int = 20000):
+    def compile(self, resolution: int = 201, check_points: int = 20000) -> CompiledController:
         """A fast ``CompiledController`` (exact multilinear, or a lookup table).
 
         See :func:`fuzzyarm.fuzzy.compile.compile_controller`.
