@@ -174,6 +174,7 @@ class InputVariable:
 
     @property
     def term_names(self) -> tuple[str, ...]:
+        """The term names, in definition order."""
         return tuple(t.name for t in self.terms)
 
 
@@ -238,6 +239,7 @@ class OutputVariable:
 
     @property
     def term_names(self) -> tuple[str, ...]:
+        """The term names, in definition order."""
         return tuple(t.name for t in self.terms)
 
 
@@ -472,10 +474,12 @@ class Controller:
 
     @property
     def input_names(self) -> tuple[str, ...]:
+        """Input names in controller order (the order of grids, kernels and positional calls)."""
         return tuple(v.name for v in self.inputs)
 
     @property
     def output_names(self) -> tuple[str, ...]:
+        """Output names in controller order."""
         return tuple(v.name for v in self.outputs)
 
     @property
