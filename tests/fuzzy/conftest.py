@@ -15,7 +15,6 @@ from fuzzyarm.fuzzy import (
     RuleBlock,
     Singleton,
     Term,
-    Triangle,
     rule_table,
 )
 
@@ -80,15 +79,7 @@ def fikm_controller(s: float = 0.005, accumulation: str = "sum", and_op: str = "
 
 def amplification_controller() -> Controller:
     """SPEC §4.6.3: error (normalised) × oscillation flags (crisp OFF/ON at 4) → ρ."""
-    error = InputVariable(
-        "error",
-        (0.0, 0.2),
-        [
-            Term("S", LeftShoulder(0.0025, 0.0125)),
-            Term("M", Triangle(0.0025, 0.0125, 0.05)),
-            Term("B", RightShoulder(0.0125, 0.05)),
-        ],
-    )
+    error = InputVariable.partition("error", (0.0, 0.2), (0.0025, 0.0125, 0.05), ("S", "M", "B"))
     osc = InputVariable(
         "oscillation",
         (0.0, 10.0),
