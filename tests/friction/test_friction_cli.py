@@ -37,3 +37,22 @@ def test_friction_scale_changes_the_plant_not_the_controller(capsys, tmp_path):
 def test_bad_values_are_one_line_errors(capsys, args):
     assert main(["friction", "run", "--controller", "pd", *args]) == 2
     assert "error" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("name", ["run.txt", "folder", "afile/run.png"])
+def test_unwritable_plot_is_a_one_line_error_before_running(capsys, tmp_path, name):
+    (tmp_path / "folder.png").mkdir()
+    (tmp_path / "afile").write_text("not a folder")
+    target = tmp_path / ("folder.png" if name == "folder" else name)
+    assert main(["friction", "run", "--controller", "pd", "--plot", str(target)]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == ""  # rejected before any simulation output
+    assert captured.err.startswith("fuzzyarm: error: --plot") and captured.err.count("\n") == 1
+
+
+def test_unwritable_study_folder_is_a_one_line_error(capsys, tmp_path):
+    (tmp_path / "afile").write_text("not a folder")
+    out = tmp_path / "afile" / "sub"
+    assert main(["friction", "study", "--quick", "--no-progress", "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("fuzzyarm: error: --out") and err.count("\n") == 1

@@ -30,6 +30,23 @@ def register(parser: argparse.ArgumentParser) -> None:
                         help="save the joint errors against time")
 
 
+def _check_plot_path(path: str) -> None:
+    """Fail before the simulation on a --plot path that cannot take a figure."""
+    from pathlib import Path
+
+    from fuzzyarm.errors import InputError
+    from fuzzyarm.files import FIGURE_FORMATS
+
+    target = Path(path)
+    if target.suffix.lstrip(".").lower() not in FIGURE_FORMATS:
+        raise InputError(f"--plot {path}: use a .png, .svg or .pdf file name")
+    if target.is_dir():
+        raise InputError(f"--plot {path}: is a folder, not a file name")
+    folder = next(p for p in target.absolute().parents if p.exists())
+    if not folder.is_dir():
+        raise InputError(f"--plot {path}: {folder} is not a folder")
+
+
 def run(args: argparse.Namespace) -> int:
     import math
 
@@ -40,6 +57,8 @@ def run(args: argparse.Namespace) -> int:
                          f"{args.friction_scale}")
     if args.payload is not None and not (math.isfinite(args.payload) and args.payload >= 0):
         raise InputError(f"--payload must be a finite mass >= 0 kg, got {args.payload}")
+    if args.plot:
+        _check_plot_path(args.plot)
 
     from fuzzyarm.cli._util import dumps_json
     from fuzzyarm.friction.experiment import average_directions
@@ -53,7 +72,12 @@ def run(args: argparse.Namespace) -> int:
     if args.plot:
         from fuzzyarm.report.friction_figures import plot_run
 
-        plot_run(rows, args.plot, title=f"{args.controller}, {args.duration:g} s, {args.plant}")
+        try:
+            plot_run(rows, args.plot,
+                     title=f"{args.controller}, {args.duration:g} s, {args.plant}")
+        except OSError as exc:
+            raise InputError(f"--plot {args.plot}: cannot write {exc.filename or args.plot} "
+                             f"({exc.strerror})") from None
     if args.json:
         keys = ("joint", "steady_state_error_deg", "dynamic_error", "max_error_deg", "hunting",
                 "hunting_amplitude_deg", "effort", "chattering")

@@ -17,9 +17,17 @@ def register(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from fuzzyarm.errors import InputError
     from fuzzyarm.experiments.friction_study import run_all
 
-    summary = run_all(args.out, quick=args.quick, progress=not args.no_progress)
+    try:  # fail before the runs, not after them
+        Path(args.out).mkdir(parents=True, exist_ok=True)
+        summary = run_all(args.out, quick=args.quick, progress=not args.no_progress)
+    except OSError as exc:
+        raise InputError(f"--out {args.out}: cannot write {exc.filename or args.out} "
+                         f"({exc.strerror})") from None
     tables = summary["tables"]
     print("Table 3 - steady-state error [deg], 5-s node-to-node motion "
           "(simulated, report in brackets)")

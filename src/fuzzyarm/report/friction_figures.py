@@ -1,6 +1,6 @@
 """Figures of the friction study (like the report's lost Figures 11 and 12).
 
-Plain data in, PNG out (Agg backend); no physics here.
+Plain data in, a PNG/SVG/PDF out (Agg backend); no physics here.
 """
 
 from __future__ import annotations
@@ -76,14 +76,13 @@ def plot_error_histories(logs: dict[str, list[dict]], path, joint: int = 1,
 
 
 def _save(fig, path, plt) -> Path:
-    import io
+    """Write the figure atomically (.png/.svg/.pdf by extension) and release it."""
+    from fuzzyarm.files import save_figure
 
-    from fuzzyarm.cli._util import atomic_write
-
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=120)
-    plt.close(fig)
-    return atomic_write(path, buffer.getvalue())
+    try:
+        return save_figure(fig, path, dpi=120)
+    finally:
+        plt.close(fig)
 
 
 def plot_run(rows: list[dict], path, title: str = "") -> Path:
