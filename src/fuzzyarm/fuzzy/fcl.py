@@ -54,6 +54,7 @@ from fuzzyarm.fuzzy.model import (
     Rule,
     RuleBlock,
     Term,
+    named,
 )
 
 __all__ = ["dumps_fcl", "loads_fcl"]
@@ -253,11 +254,14 @@ class _Parser:
             raise self.expected(what)
         return self.next()
 
-    def number(self, what: str) -> float:
+    def at_number(self) -> bool:
+        """True if the next token is a number (``nan``/``inf`` included, rejected later)."""
         tok = self.peek()
-        if tok.kind == "number" or (tok.kind == "name" and tok.text.lower() in ("nan", "inf")):
-            self.next()
-            return float(tok.text)
+        return tok.kind == "number" or (tok.kind == "name" and tok.text.lower() in ("nan", "inf"))
+
+    def number(self, what: str) -> float:
+        if self.at_number():
+            return float(self.next().text)
         raise self.expected(what)
 
     def choice(self, table: dict[str, str], what: str) -> str:
@@ -387,42 +391,41 @@ class _Parser:
         self.sym(":=", "after TERM name")
         start = self.peek()
         try:
-            if start.text == "(":
-                points = []
-                while self.peek().text == "(":
+            with named(var.name.text, tok.text):
+                if start.text == "(":
+                    points = []
+                    while self.peek().text == "(":
+                        self.next()
+                        x = self.number("a point's x value")
+                        self.sym(",", "between a point's x and y")
+                        y = self.number("a point's y value (degree)")
+                        self.sym(")", "to close a point")
+                        points.append((x, y))
+                    var.extent = (var.extent or []) + [p[0] for p in points]
+                    mf = mf_from_points(points)
+                elif start.kind == "number":
+                    mf = Singleton(self.number("a singleton value"))
+                elif start.kind == "name" and start.text.upper() in _SHAPES:
                     self.next()
-                    x = self.number("a point's x value")
-                    self.sym(",", "between a point's x and y")
-                    y = self.number("a point's y value (degree)")
-                    self.sym(")", "to close a point")
-                    points.append((x, y))
-                var.extent = (var.extent or []) + [p[0] for p in points]
-                mf = mf_from_points(points)
-            elif start.kind == "number":
-                mf = Singleton(self.number("a singleton value"))
-            elif start.kind == "name" and start.text.upper() in _SHAPES:
-                self.next()
-                make, arity = _SHAPES[start.text.upper()]
-                values = []
-                while self.peek().kind == "number" or self.peek().text.lower() in ("nan", "inf"):
-                    values.append(self.number("a number"))
-                if arity is not None and len(values) != arity:
+                    make, arity = _SHAPES[start.text.upper()]
+                    values = []
+                    while self.at_number():
+                        values.append(self.number("a number"))
+                    if arity is not None and len(values) != arity:
+                        raise self.error(
+                            f"{start.text} takes {arity} numbers, got {len(values)}", start
+                        )
+                    mf = make(*values)
+                elif start.kind == "name":
                     raise self.error(
-                        f"{start.text} takes {arity} numbers, got {len(values)}", start
+                        f"unknown membership function {start.text!r} "
+                        f"(supported: point list, number, {', '.join(sorted(_SHAPES))})",
+                        start,
                     )
-                mf = make(*values)
-            elif start.kind == "name":
-                raise self.error(
-                    f"unknown membership function {start.text!r} "
-                    f"(supported: point list, number, {', '.join(sorted(_SHAPES))})",
-                    start,
-                )
-            else:
-                raise self.expected("a point list, a number or a shape name after ':='")
+                else:
+                    raise self.expected("a point list, a number or a shape name after ':='")
         except DefinitionError as exc:
-            raise self.error(
-                f"variable {var.name.text!r}, term {tok.text!r}: {exc}", start
-            ) from None
+            raise self.error(str(exc), start) from None
         self.sym(";", f"after the definition of term {tok.text!r}")
         return tok, mf
 
@@ -610,9 +613,10 @@ class _Parser:
         terms = []
         for tok, mf in var.terms:
             try:
-                terms.append(Term(tok.text, mf))
+                with named(name):
+                    terms.append(Term(tok.text, mf))
             except DefinitionError as exc:
-                raise self.error(f"variable {name!r}: {exc}", tok) from None
+                raise self.error(str(exc), tok) from None
         try:
             if not var.output:
                 return InputVariable(name, rng, tuple(terms))
