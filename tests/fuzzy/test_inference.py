@@ -40,14 +40,16 @@ def test_fikm_max_accumulation_keeps_strongest_rule_per_term(build):
 # ------------------------------------------------------------------ operators
 
 
-def _two_input(and_op="prod", activation="prod", defuzzifier="wa", rules=None, **out):
+def _two_input(and_op="prod", activation="prod", defuzzifier="wa", rules=None, or_op="max", **out):
     ramp = [Term("LO", LeftShoulder(0, 1)), Term("HI", RightShoulder(0, 1))]
     x = InputVariable("x", (0, 1), ramp)
     y = InputVariable("y", (0, 1), ramp)
     terms = out.pop("terms", [Term("ZERO", Singleton(0.0)), Term("ONE", Singleton(1.0))])
     u = OutputVariable("u", out.pop("range", (0.0, 1.0)), terms, defuzzifier=defuzzifier, **out)
     rules = rules or ["IF x IS HI AND y IS HI THEN u IS ONE", "IF x IS LO THEN u IS ZERO"]
-    block = RuleBlock("r", [parse_rule(r) for r in rules], and_op=and_op, activation=activation)
+    block = RuleBlock(
+        "r", [parse_rule(r) for r in rules], and_op=and_op, or_op=or_op, activation=activation
+    )
     return Controller("two", [x, y], [u], [block])
 
 
@@ -63,14 +65,11 @@ def test_product_versus_min_and():
     [("max", 0.8), ("probor", 0.5 + 0.8 - 0.4), ("bsum", 1.0)],
 )
 def test_or_operators(or_op, expected):
-    ramp = [Term("LO", LeftShoulder(0, 1)), Term("HI", RightShoulder(0, 1))]
-    x, y = InputVariable("x", (0, 1), ramp), InputVariable("y", (0, 1), ramp)
-    u = OutputVariable("u", (0, 1), [Term("ZERO", Singleton(0.0)), Term("ONE", Singleton(1.0))])
     rules = [
-        parse_rule("IF x IS HI OR y IS HI THEN u IS ONE"),
-        parse_rule("IF x IS NOT HI AND y IS NOT HI THEN u IS ZERO WITH 0.5"),
+        "IF x IS HI OR y IS HI THEN u IS ONE",
+        "IF x IS NOT HI AND y IS NOT HI THEN u IS ZERO WITH 0.5",
     ]
-    ctl = Controller("or", [x, y], [u], [RuleBlock("r", rules, or_op=or_op)])
+    ctl = _two_input(or_op=or_op, rules=rules)
     # α1 = or(0.5, 0.8); α2 = 0.5 · (0.5 · 0.2) = 0.05 (weight 0.5)
     assert ctl.evaluate({"x": 0.5, "y": 0.8})["u"] == pytest.approx(expected / (expected + 0.05))
 
