@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from fuzzyarm.cli._util import atomic_write
+from fuzzyarm.files import atomic_write
 from fuzzyarm.fuzzy import load
 
 HERE = Path(__file__).resolve().parent

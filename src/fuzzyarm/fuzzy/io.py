@@ -45,7 +45,7 @@ def save(ctl: Controller, path: str | os.PathLike) -> Path:
 
     Raises ``DefinitionError`` if the format cannot express the controller (nothing written).
     """
-    from fuzzyarm.cli._util import atomic_write
+    from fuzzyarm.files import atomic_write
 
     path = Path(path)
     _, dumps = _format(path)

@@ -6,14 +6,13 @@ is cheap. Files are written atomically; the format follows the file extension.
 
 from __future__ import annotations
 
-import io
 import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
 from fuzzyarm.errors import InputError
+from fuzzyarm.files import save_figure
 from fuzzyarm.fuzzy.membership import Constant, Linear, Singleton
 from fuzzyarm.fuzzy.model import Controller
 
@@ -27,28 +26,6 @@ def _pyplot():
     import matplotlib.pyplot as plt
 
     return plt
-
-
-def _save(fig, path: str | os.PathLike) -> Path:
-    path = Path(path)
-    fmt = path.suffix.lstrip(".").lower() or "png"
-    if fmt not in ("png", "svg", "pdf"):
-        raise InputError(f"{path}: figure format must be .png, .svg or .pdf")
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format=fmt, dpi=120, bbox_inches="tight")
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(buffer.getvalue())
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # mkstemp creates 0600; give the usual permissions
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
 
 
 def _axis_points(var, n: int = 801) -> np.ndarray:
@@ -93,7 +70,7 @@ def plot_memberships(ctl: Controller, path: str | os.PathLike) -> Path:
     fig.suptitle(f"{ctl.name}: membership functions", fontsize=11)
     fig.tight_layout()
     try:
-        return _save(fig, path)
+        return save_figure(fig, path, bbox_inches="tight")
     finally:
         plt.close(fig)
 
@@ -133,6 +110,6 @@ def plot_surface(
     ax.set_title(f"{ctl.name}: {output}" + (f" ({held})" if held else ""), fontsize=10)
     fig.tight_layout()
     try:
-        return _save(fig, path)
+        return save_figure(fig, path, bbox_inches="tight")
     finally:
         plt.close(fig)
