@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from fuzzyarm.errors import InputError
@@ -51,3 +52,31 @@ def test_plot_errors(tmp_path, joint1):
         plot_surface(joint1, tmp_path / "x.png", output="v")
     with pytest.raises(InputError, match=r"\.png, \.svg or \.pdf"):
         plot_memberships(joint1, tmp_path / "x.gif")
+
+
+def test_surface_draws_the_controller_output(tmp_path, monkeypatch, joint1, fikm):
+    """One input: a curve through the controller's outputs; two inputs: a heat map of them."""
+    import fuzzyarm.fuzzy.plot as plot
+
+    figures = []
+    real = plot.save_figure
+
+    def capture(fig, path, **options):
+        figures.append(fig)
+        return real(fig, path, **options)
+
+    monkeypatch.setattr(plot, "save_figure", capture)
+    plot_surface(joint1, tmp_path / "curve.png", points=41)
+    (line,) = figures[-1].axes[0].lines
+    e, u = line.get_xdata(), line.get_ydata()
+    assert e.min() == joint1.inputs[0].range[0] and e.max() == joint1.inputs[0].range[1]
+    np.testing.assert_allclose(u, joint1.evaluate({"e": e})["u"], rtol=0, atol=1e-15)
+
+    plot_surface(fikm, tmp_path / "surface.svg", points=21)
+    mesh = next(c for c in figures[-1].axes[0].collections if hasattr(c, "get_coordinates"))
+    c, dx = np.meshgrid(*(np.linspace(*v.range, 21) for v in fikm.inputs), indexing="ij")
+    expected = fikm.evaluate({"c": c, "dx": dx})["dtheta"]
+    np.testing.assert_allclose(
+        np.asarray(mesh.get_array()).reshape(21, 21), expected, rtol=0, atol=1e-15
+    )
+    assert b"<svg" in (tmp_path / "surface.svg").read_bytes()[:500]
