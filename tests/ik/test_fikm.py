@@ -203,6 +203,20 @@ def test_sm2_uses_orientation_priorities_and_tracks_a_6d_target():
     assert np.abs((target - robot.fk(q))[3:]).max() < 1e-3
 
 
+def test_oscillation_detector_band_is_relative_to_the_step(planar2):
+    """A sign-alternating step is an oscillation however small it is (near convergence the
+    steps shrink to ~1e-10 rad); round-off next to real steps is still ignored."""
+    q = np.array([-2.0, 2.2])
+    for size in (1.0, 1e-9):  # dx in inches; 1e-9 in gives |dθ| ~ 1e-11 rad
+        solver = FIKM(planar2, scheme=2)
+        for k in range(10):
+            dq = solver.step(q, size * np.array([1.0, 1.0]) * (-1) ** k)
+        assert np.abs(dq).max() < 0.1 * size
+        assert solver.diagnostics["n_flags"] >= 4 and solver.diagnostics["oscillating"] == 1.0
+    with pytest.raises(InputError, match="osc_deadband"):
+        FIKM(planar2, osc_deadband=1.0)
+
+
 def test_reconstruction_sanity_table_regression(planar2):
     """SPEC §5.6.4: 2-link Example 3 at 40 Hz (a run of the reconstruction, not report data)."""
     q0 = np.array([-2.0, 2.2])

@@ -54,7 +54,8 @@ class FIKMConfig:
     ``s``: dx partition scale (normalised); ``c_small``/``c_medium``: c centroids.
     ``error_breakpoints``: ρ error partition (normalised); ``rho_singletons``: Table 9 values.
     ``osc_length``/``osc_threshold``/``osc_ramp``: ring size, detection count, ramp ON/OFF;
-    ``osc_deadband`` [rad]: |dθ_j| at or below it counts as zero for the sign comparison.
+    ``osc_deadband``: joints with |dθ_j| ≤ osc_deadband·max_k |dθ_k| count as zero for the
+    sign comparison (relative; ignores round-off-sized steps of a should-be-zero column).
     ``l_max``: normalisation length (None → the robot's). ``compensate_links``: normalise
     column j by its link length ``link_lengths[j]`` instead of l_max (off, §4.3.1).
     ``dither``: aligned-links fix (§4.7.2): when every |dθ_j| ≤ ``dither_tol`` while
@@ -130,9 +131,12 @@ def make_config(scheme: int = 3, **params) -> FIKMConfig:
             and 1 <= cfg.osc_threshold <= cfg.osc_length):
         raise InputError(f"FIKM: need integers 1 <= osc_threshold <= osc_length, got "
                          f"{cfg.osc_threshold!r} and {cfg.osc_length!r}")
-    for name in ("dither_amplitude", "dither_tol", "osc_deadband"):
+    for name in ("dither_amplitude", "dither_tol"):
         if getattr(cfg, name) < 0.0:
             raise InputError(f"FIKM: {name} must be >= 0, got {getattr(cfg, name)!r}")
+    if not 0.0 <= cfg.osc_deadband < 1.0:
+        raise InputError(f"FIKM: osc_deadband (a fraction of max |dθ|) must be in [0, 1), got "
+                         f"{cfg.osc_deadband!r}")
     return cfg
 
 

@@ -5,9 +5,12 @@ If any joint changed sign a flag 1 is pushed into a ring of ``length`` entries (
 otherwise a 0. An oscillation is detected while at least ``threshold`` (default 4) flags are
 set. A zero dθ_j neither sets a flag nor updates the stored sign of joint j, and the buffer
 starts empty, so an oscillation without sign changes (EQ 3-31: +0.2, +0.4, +0.2, …) is never
-detected. Steps with |dθ_j| ≤ ``deadband`` (default 1e-9 rad) count as zero: round-off in a
-Jacobian column that should be zero (e.g. a tool-roll joint's position rows, ~1e-15 in)
-otherwise gives random ±1e-50 rad steps whose sign flips would read as oscillation.
+detected. "Zero" is relative to the step: a joint with |dθ_j| ≤ ``deadband``·max_k |dθ_k|
+(default 1e-9) counts as zero. Round-off in a Jacobian column that should be zero (e.g. a
+tool-roll joint's position rows, ~1e-15 in against ~80 in) gives random ±1e-50 rad steps whose
+sign flips would otherwise read as oscillation; the relative band ignores them at any step size,
+while a genuine oscillation is detected however small the whole step is (an absolute band in
+radians would blind the detector once the steps shrink below it near convergence).
 """
 
 from __future__ import annotations
@@ -18,19 +21,23 @@ from numba import njit
 from fuzzyarm.errors import InputError
 
 DEADBAND = 1e-9
-"""Joint steps with |dθ| ≤ DEADBAND [rad] count as zero for the sign comparison."""
+"""Joint steps with |dθ_j| ≤ DEADBAND·max_k |dθ_k| count as zero for the sign comparison."""
 
 
 @njit(cache=True)
 def push_sign_flag(dq, signs, ring, pos, deadband):
     """Update ``signs`` (n,) and ``ring`` (L,) int64 with the step ``dq`` (n,) [rad].
 
-    ``pos`` is the ring write index, ``deadband`` [rad] the zero band; returns
-    ``(flag, next_pos, n_flags)``.
+    ``pos`` is the ring write index, ``deadband`` the zero band as a fraction of max_k |dθ_k|
+    (0: only exact zeros); returns ``(flag, next_pos, n_flags)``.
     """
+    band = 0.0
+    for j in range(dq.shape[0]):
+        band = max(band, abs(dq[j]))
+    band *= deadband
     flag = 0
     for j in range(dq.shape[0]):
-        s = 1.0 if dq[j] > deadband else (-1.0 if dq[j] < -deadband else 0.0)
+        s = 1.0 if dq[j] > band else (-1.0 if dq[j] < -band else 0.0)
         if s != 0.0:
             if signs[j] != 0.0 and s != signs[j]:
                 flag = 1
