@@ -7,6 +7,7 @@ import pytest
 
 from fuzzyarm.errors import InputError
 from fuzzyarm.experiments import fikm_study as study
+from fuzzyarm.ik.fikm import FIKM
 from fuzzyarm.kinematics import preset
 
 
@@ -69,6 +70,42 @@ def test_verdicts_follow_the_data():
         {"robot": "planar2", "trajectory": 1, "final_error": 2e-3, "zero_steady_state": False,
          "settling_time": None}]})
     assert not _claim(ss, "Zero steady-state")["reproduced"]
+
+
+def test_cycle_gain_predicts_the_asymptotic_convergence_rate():
+    """The bare closed loop shrinks the error by 1 − λ_min(G) per cycle near the target, and
+    the 6-row SM² task has a much smaller λ_min than a 2-row planar arm (SPEC §6.4 study)."""
+    robot = preset("sm2")
+    q = robot.q_home.copy()
+    target = robot.fk(q + np.array([0.1, -0.1, 0.15, -0.05, 0.1, 0.2, -0.1]))
+    solver, errors = FIKM(robot, scheme=0), []
+    for _ in range(301):
+        e = target - robot.fk(q)
+        errors.append(np.linalg.norm(e))
+        q = q + solver.step(q, e)
+    measured = (errors[300] / errors[200]) ** (1 / 100)
+    gain = np.linalg.eigvals(study.cycle_gain(robot, q)).real
+    assert measured == pytest.approx(1 - gain.min(), abs=2e-3)
+    planar = preset("planar3")
+    assert study.cycle_gain(planar, planar.q_home).shape == (2, 2)
+    assert np.linalg.eigvals(study.cycle_gain(planar, planar.q_home)).real.min() > 2 * gain.min()
+
+
+def test_spatial_verdict_reports_the_convergence_mechanism():
+    def row(rate, final, gain, reached):
+        return {"method": "fikm", "scheme": 3, "rate": rate, "final_error": final,
+                "final_orientation_error": 1e-6, "gain_min": gain, "gain_max": 1.6,
+                "cycles_after_t_set": int(2 * rate), "detected_after_t_set": 5,
+                "reached_after": reached}
+
+    slow = study.verdicts({"spatial": [row(15.0, 0.4, 0.045, 6.9), row(15.0, 1e-4, 0.125, 0.7),
+                                       row(40.0, 4e-3, 0.045, 1.5)]})
+    v = _claim(slow, "The 7-DOF robot")
+    assert not v["reproduced"]
+    assert "λ_min = 0.045–0.125" in v["detail"] and "30 cycles" in v["detail"]
+    assert "1/(f·λ_min) = 0.53–1.48 s" in v["detail"] and "reached 0.7–6.9 s" in v["detail"]
+    fast = study.verdicts({"spatial": [row(15.0, 1e-3, 0.2, 0.3)]})
+    assert _claim(fast, "The 7-DOF robot")["reproduced"]
 
 
 def test_smoothness_verdict_compares_fikm_and_pinv_joint_speeds():

@@ -315,8 +315,53 @@ SPATIAL_TARGETS: tuple[tuple[float, ...], ...] = (
 (position and orientation α, β, γ), reached by a straight task-space line with profile."""
 
 
+ORIENTATION_TOL = 1e-3
+"""rad: orientation tolerance of a reached 6-D target (with ``SETTLE_TOL`` in for position)."""
+T_END_LONG = 25.0
+"""s: extended hold of the 15/40-Hz scheme-3 spatial runs, to time convergence past t_end."""
+
+
+def cycle_gain(robot, q, probe=(0.05, 1e-3), **params) -> np.ndarray:
+    """Per-cycle task-space gain G (m, m) of the bare FIKM mapping (scheme 0) at ``q`` [rad].
+
+    Column i is (f(q + dθ) − f(q)) / δ_i for the desired displacement δ_i·e_i, with δ_i =
+    ``probe[0]`` in on position rows and ``probe[1]`` rad on orientation rows (inside the
+    linear part of the element mapping). Near a target the closed loop shrinks the error by
+    about (I − ρ̄·G) per cycle, so the smallest eigenvalue of G sets the convergence rate.
+    """
+    from fuzzyarm.ik.fikm import FIKM
+
+    q = np.asarray(q, dtype=float)
+    x0 = robot.fk(q)
+    pos = set(int(i) for i in robot.position_rows)
+    G = np.zeros((robot.m, robot.m))
+    for i in range(robot.m):
+        dx = np.zeros(robot.m)
+        dx[i] = probe[0] if i in pos else probe[1]
+        G[:, i] = (robot.fk(q + FIKM(robot, scheme=0, **params).step(q, dx)) - x0) / dx[i]
+    return G
+
+
+def _reached_after(res) -> float | None:
+    """s after t_set from which position ≤ SETTLE_TOL in and orientation ≤ ORIENTATION_TOL."""
+    from fuzzyarm.sim.metrics import settling_time
+
+    err = res.x_ref - res.x
+    pos = list(res.position_rows)
+    ori = [i for i in range(err.shape[1]) if i not in pos]
+    worst = np.maximum(np.linalg.norm(err[:, pos], axis=1) / SETTLE_TOL,
+                       np.abs(err[:, ori]).max(axis=1) / ORIENTATION_TOL)
+    return settling_time(res.t, worst, T_SET, 1.0)
+
+
 def spatial(quick: bool = False, bar=None, rates=(15.0, 40.0)) -> list[dict]:
-    """FIKM schemes 1/2/3 and DLS on the SM² 7-DOF arm with 6-D targets (SPEC §6.4)."""
+    """FIKM schemes 1/2/3 and DLS on the SM² 7-DOF arm with 6-D targets (SPEC §6.4).
+
+    FIKM rows also give the convergence mechanism: ``gain_min``/``gain_max`` (extreme real
+    eigenvalues of ``cycle_gain`` at the final configuration), ``cycles_after_t_set``,
+    ``detected_after_t_set`` (cycles with the oscillation detector on) and ``rho_after_t_set``
+    (mean ρ̄); scheme-3 rows ``reached_after`` [s after t_set] in a run held to T_END_LONG.
+    """
     from fuzzyarm.ik import make_solver
     from fuzzyarm.kinematics import preset
     from fuzzyarm.sim import linear_profile, simulate
@@ -332,14 +377,30 @@ def spatial(quick: bool = False, bar=None, rates=(15.0, 40.0)) -> list[dict]:
                 res = simulate(robot, make_solver(method, robot, **options), traj, q0,
                                rate=rate, t_set=T_SET, t_end=T_END)
                 m = res.metrics(tol=SETTLE_TOL)
-                rows.append({
+                row = {
                     "robot": "sm2", "target": k, "rate": rate, "method": method,
                     "scheme": options.get("scheme"), "max_error": m["max_error"],
                     "final_error": m["final_error"],
                     "max_orientation_error": m["max_orientation_error"],
                     "final_orientation_error": m["final_orientation_error"],
                     "status": m["status"], "step_us": m["step_us"],
-                })
+                    "gain_min": None, "gain_max": None, "cycles_after_t_set": None,
+                    "detected_after_t_set": None, "rho_after_t_set": None,
+                    "reached_after": None,
+                }
+                if method == "fikm":
+                    eig = np.linalg.eigvals(cycle_gain(robot, res.q[-1])).real
+                    after = res.t[:-1] >= T_SET - 1e-9  # cycles commanded from t_set on
+                    diag = res.diagnostics
+                    row |= {"gain_min": float(eig.min()), "gain_max": float(eig.max()),
+                            "cycles_after_t_set": int(after.sum()),
+                            "detected_after_t_set": int(np.sum(diag["oscillating"][after])),
+                            "rho_after_t_set": float(np.mean(diag["rho_filtered"][after]))}
+                if options.get("scheme") == 3:
+                    long = simulate(robot, make_solver(method, robot, **options), traj, q0,
+                                    rate=rate, t_set=T_SET, t_end=T_END_LONG)
+                    row["reached_after"] = _reached_after(long)
+                rows.append(row)
                 _tick(bar)
     return rows
 
@@ -500,14 +561,7 @@ def verdicts(data: dict) -> list[dict]:
             f"{worse}/{len(pairs)} 3-link runs"))
     sp = data.get("spatial")
     if sp:
-        runs = [r for r in sp if r["method"] == "fikm" and r["scheme"] == 3 and r["rate"] == 15]
-        good = [r for r in runs if r["final_error"] < SETTLE_TOL
-                and r["final_orientation_error"] < 1e-3]
-        out.append(_verdict(
-            "The 7-DOF robot in 6-D space works at 15 Hz (§6.4): scheme 3 reaches 6-D targets "
-            "(final error < 0.01 in, < 1e-3 rad at t_end)", len(good) == len(runs) > 0,
-            f"{len(good)}/{len(runs)} targets; final position errors "
-            + ", ".join(f"{r['final_error']:.1e}" for r in runs) + " in"))
+        out.append(_spatial_verdict(sp))
     jd = data.get("jdn")
     if jd:
         s = jd["summary"]
@@ -517,6 +571,46 @@ def verdicts(data: dict) -> list[dict]:
             f"R² = {s['r2']:.3f} (Pearson {s['pearson']:.2f}, Spearman {s['spearman']:.2f}) "
             f"over {s['cycles']} cycles"))
     return out
+
+
+def _spatial_verdict(rows: list[dict]) -> dict:
+    """§6.4 verdict at 15 Hz, with the convergence mechanism measured by ``spatial``."""
+    def span(values, fmt):
+        values = [v for v in values if v is not None]
+        lo, hi = min(values), max(values)
+        return format(lo, fmt) if format(lo, fmt) == format(hi, fmt) else \
+            f"{format(lo, fmt)}–{format(hi, fmt)}"
+
+    s3 = {rate: [r for r in rows if r["method"] == "fikm" and r["scheme"] == 3
+                 and r["rate"] == rate] for rate in (15.0, 40.0)}
+    runs, fast = s3[15.0], s3[40.0]
+    good = [r for r in runs if r["final_error"] < SETTLE_TOL
+            and r["final_orientation_error"] < ORIENTATION_TOL]
+    detail = (f"{len(good)}/{len(runs)} targets; final position errors "
+              + ", ".join(f"{r['final_error']:.1e}" for r in runs) + " in")
+    if runs:
+        reached = [r["reached_after"] for r in runs]
+        detail += (
+            f". Mechanism (inherent in the reconstructed scheme): the EQ 3-22 mapping's per-cycle "
+            f"gain on the 6×7 task has smallest eigenvalue λ_min = "
+            f"{span([r['gain_min'] for r in runs], '.3f')} (largest "
+            f"{span([r['gain_max'] for r in runs], '.2f')}), so near the target the error "
+            f"shrinks by only ≈ ρ̄·λ_min per cycle: time constant 1/(f·λ_min) = "
+            f"{span([1.0 / (r['rate'] * r['gain_min']) for r in runs], '.2f')} s at 15 Hz "
+            f"against {T_END - T_SET:g} s ({runs[0]['cycles_after_t_set']} cycles) from t_set "
+            f"to t_end; the oscillation detector, tripped by sign flips of small joint steps "
+            f"as the fast modes ring, was on (ρ → S, VS) for "
+            + ", ".join(str(r["detected_after_t_set"]) for r in runs)
+            + f" of those cycles. Zero steady-state error still holds: held to "
+            f"{T_END_LONG:g} s every target is reached "
+            + (span(reached, ".1f") if None not in reached else "(not all)")
+            + " s after t_set")
+    if fast:
+        detail += (f" (40 Hz: final ≤ {max(r['final_error'] for r in fast):.0e} in, reached "
+                   f"{span([r['reached_after'] for r in fast], '.2f')} s after t_set)")
+    return _verdict(
+        "The 7-DOF robot in 6-D space works at 15 Hz (§6.4): scheme 3 reaches 6-D targets "
+        "(final error < 0.01 in, < 1e-3 rad at t_end)", len(good) == len(runs) > 0, detail)
 
 
 def aligned_links() -> dict:
