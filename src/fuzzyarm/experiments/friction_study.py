@@ -10,7 +10,6 @@ the verdict says so and the ``detail`` says why.
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import numpy as np
@@ -60,6 +59,11 @@ LABELS = {"pd": "PD", "pid": "PID", "fuzzy-e": "Fuzzy error-only (FFC)",
           "pid-vref": "PID, τ0·sgn(v_ref)", "fuzzy-e-fit": "Fuzzy e, fitted consequents"}
 
 
+def label(name: str) -> str:
+    """Short display name of a controller (without the "(FFC)" tag)."""
+    return LABELS.get(name, name).split(" (")[0]
+
+
 def integrity_check(tol_deg: float = 0.001, tol_pct: float = 0.01) -> list[str]:
     """SPEC §7 item 3: recompute averages and ratios of the stored report tables.
 
@@ -87,6 +91,11 @@ def integrity_check(tol_deg: float = 0.001, tol_pct: float = 0.01) -> list[str]:
 
 # ------------------------------------------------------------------ simulation
 
+def select(rows: list[dict], **match) -> list[dict]:
+    """The rows whose fields equal every ``match`` item, e.g. controller="pd", duration=5.0."""
+    return [r for r in rows if all(r[k] == v for k, v in match.items())]
+
+
 def evaluate(name: str, tuned: dict, plant=None, durations=(5.0, 10.0),
              keep_log: bool = False) -> list[dict]:
     """Rows (controller, duration, joint, direction, metrics) of a tuned controller."""
@@ -108,9 +117,8 @@ def table(rows: list[dict], controller: str, duration: float,
     """joint → (N1→N2, N2→N1, average) of one metric, the layout of Tables 2–4."""
     out = {}
     for joint in (1, 2, 3):
-        vals = [next(r[metric] for r in rows if r["controller"] == controller
-                     and r["duration"] == duration and r["joint"] == joint
-                     and r["direction"] == d) for d in DIRECTIONS]
+        vals = [select(rows, controller=controller, duration=duration, joint=joint,
+                       direction=d)[0][metric] for d in DIRECTIONS]
         out[joint] = (vals[0], vals[1], float(np.mean(vals)))
     return out
 
@@ -253,14 +261,12 @@ def _change(new: float, old: float) -> float:
 
 
 def averages(rows: list[dict], controller: str, duration: float = 5.0, joint: int = 1) -> dict:
-    """Mean over both directions of every metric of one controller/duration/joint."""
-    mine = [r for r in rows if r["controller"] == controller and r["duration"] == duration
-            and r["joint"] == joint]
-    keys = ("steady_state_error_deg", "dynamic_error", "max_error_deg", "effort",
-            "chattering", "hunting_amplitude_deg", "torque_ripple")
-    out = {k: float(np.mean([r[k] for r in mine if k in r])) for k in keys}
-    out["hunting"] = any(r["hunting"] for r in mine)
-    return out
+    """Mean over both directions of every metric of one controller/duration/joint (hunting:
+    any), as :func:`fuzzyarm.friction.experiment.average_directions` computes it."""
+    from fuzzyarm.friction.experiment import average_directions
+
+    return average_directions(select(rows, controller=controller, duration=duration,
+                                     joint=joint))[0]
 
 
 def sweep_stats(sweep: list[dict], controller: str, joint: int = 1) -> dict:
@@ -369,7 +375,7 @@ def claims(rows: list[dict], sweep: list[dict], integrity: list[str],
                       f"({worst[c]['infeasible_changes']} of {worst[c]['changes']} infeasible, "
                       f"worst feasible ×{worst[c]['worst_ratio']:.2f})"
                       for c in ("pd", "pid", "fuzzy-e")))
-    hunting = [r for r in rows if r["controller"] == "pid" and r["hunting"]]
+    hunting = select(rows, controller="pid", hunting=True)
     add("Beyond the report: PID + constant compensation hunts with stiction", bool(hunting),
         f"{len(hunting)} of 12 PID runs show a limit cycle" if hunting
         else "no limit cycle detected in the 12 PID runs")
@@ -398,33 +404,32 @@ def simulated_ratios(rows: list[dict], duration: float) -> dict:
     return out
 
 
+def markdown_table(head: list[str], body: list[list[str]]) -> str:
+    """A Markdown table: header cells, a rule, then one line per row of cells."""
+    return "\n".join(" | ".join(cells) for cells in [head, ["---"] * len(head), *body])
+
+
 def format_table(rows: list[dict], duration: float = 5.0,
                  controllers=("pd", "pid", "fuzzy-e")) -> str:
     """Table 3 (5 s) / Table 4 (10 s) layout, simulated value with the report's in brackets."""
     head = ["Controller"] + [f"J{j} {d}" for j in (1, 2, 3) for d in (*DIRECTIONS, "avg")]
-    lines = [" | ".join(head), " | ".join("---" for _ in head)]
+    body = []
     for c in controllers:
         sim = table(rows, c, duration)
         rep = REPORT_TABLES[duration].get(c)
-        cells = [LABELS.get(c, c)]
-        for j in (1, 2, 3):
-            for k in range(3):
-                cell = f"{sim[j][k]:.3f}"
-                if rep is not None:
-                    cell += f" ({rep[j][k]:.3f})"
-                cells.append(cell)
-        lines.append(" | ".join(cells))
-    return "\n".join(lines)
+        body.append([LABELS.get(c, c)] + [
+            f"{sim[j][k]:.3f}" + ("" if rep is None else f" ({rep[j][k]:.3f})")
+            for j in (1, 2, 3) for k in range(3)])
+    return markdown_table(head, body)
 
 
 def format_ratios(rows: list[dict], duration: float) -> str:
     """Table 5/6 layout: simulated ratio [%] with the report's in brackets."""
     sim = simulated_ratios(rows, duration)
-    lines = ["Compared | Joint 1 | Joint 2 | Joint 3", "--- | --- | --- | ---"]
-    for (num, den), rep in REPORT_RATIOS[duration].items():
-        cells = [f"{v:.2f} % ({r} %)" for v, r in zip(sim[(num, den)], rep, strict=True)]
-        lines.append(f"{LABELS[num].split(' (')[0]} / {LABELS[den]} | " + " | ".join(cells))
-    return "\n".join(lines)
+    body = [[f"{label(num)} / {LABELS[den]}"]
+            + [f"{v:.2f} % ({r} %)" for v, r in zip(sim[(num, den)], rep, strict=True)]
+            for (num, den), rep in REPORT_RATIOS[duration].items()]
+    return markdown_table(["Compared", "Joint 1", "Joint 2", "Joint 3"], body)
 
 
 def _feasible(rows: list[dict], controller: str, duration: float) -> bool:
@@ -433,53 +438,51 @@ def _feasible(rows: list[dict], controller: str, duration: float) -> bool:
     from fuzzyarm.friction.tuning import feasible
 
     peak = JointPlant().peak_torque
-    return all(feasible([r for r in rows if r["controller"] == controller
-                         and r["duration"] == duration and r["joint"] == j], peak[j - 1])
-               for j in (1, 2, 3))
+    return all(feasible(select(rows, controller=controller, duration=duration, joint=j),
+                        peak[j - 1]) for j in (1, 2, 3))
 
 
 def format_all(rows: list[dict], sweep: list[dict]) -> str:
     """Every controller's joint-1..3 averages (5 s and 10 s) and the sweep statistics."""
-    lines = ["Controller | dur [s] | ss J1/J2/J3 [deg] | ∫|e| J1 [deg·s] | max J1 [deg] | "
-             "hunting | ripple J1 [N·m] | feasible | sweep J1 median/max [deg]",
-             "--- | --- | --- | --- | --- | --- | --- | --- | ---"]
+    head = ["Controller", "dur [s]", "ss J1/J2/J3 [deg]", "∫|e| J1 [deg·s]", "max J1 [deg]",
+            "hunting", "ripple J1 [N·m]", "feasible", "sweep J1 median/max [deg]"]
+    body = []
     names = list(dict.fromkeys(r["controller"] for r in rows))
     for c in names:
         for duration in (5.0, 10.0):
             t = table(rows, c, duration)
             a = averages(rows, c, duration)
-            hunt = any(r["hunting"] for r in rows if r["controller"] == c
-                       and r["duration"] == duration)
+            hunt = any(r["hunting"] for r in select(rows, controller=c, duration=duration))
             sw = ""
             if duration == 5.0 and any(r["controller"] == c for r in sweep):
                 s = sweep_stats(sweep, c)
                 sw = f"{s['median']:.3f} / {s['max']:.3f}"
-            lines.append(f"{LABELS.get(c, c)} | {duration:g} | "
-                         f"{t[1][2]:.3f} / {t[2][2]:.3f} / {t[3][2]:.3f} | "
-                         f"{a['dynamic_error']:.3f} | {a['max_error_deg']:.3f} | "
-                         f"{'yes' if hunt else 'no'} | {a['torque_ripple']:.2f} | "
-                         f"{'yes' if _feasible(rows, c, duration) else '**no**'} | {sw}")
-    return "\n".join(lines)
+            body.append([LABELS.get(c, c), f"{duration:g}",
+                         f"{t[1][2]:.3f} / {t[2][2]:.3f} / {t[3][2]:.3f}",
+                         f"{a['dynamic_error']:.3f}", f"{a['max_error_deg']:.3f}",
+                         "yes" if hunt else "no", f"{a['torque_ripple']:.2f}",
+                         "yes" if _feasible(rows, c, duration) else "**no**", sw])
+    return markdown_table(head, body)
 
 
 def format_tuning(tunable: list[dict], sensitive: list[dict]) -> str:
     """Per controller: median cost of random settings (joints 1–3) and the ±10 % sensitivity."""
-    lines = ["Controller | median random cost J1/J2/J3 | best J1/J2/J3 | feasible J1 | "
-             "share ≤ 2×best J1 | significant ±10 % changes J1",
-             "--- | --- | --- | --- | --- | ---"]
+    head = ["Controller", "median random cost J1/J2/J3", "best J1/J2/J3", "feasible J1",
+            "share ≤ 2×best J1", "significant ±10 % changes J1"]
     worst = {r["controller"]: r for r in sensitive}
+    body = []
     for c in dict.fromkeys(r["controller"] for r in tunable):
-        mine = sorted((r for r in tunable if r["controller"] == c), key=lambda r: r["joint"])
+        mine = sorted(select(tunable, controller=c), key=lambda r: r["joint"])
         s = worst.get(c)
-        lines.append(f"{LABELS.get(c, c)} | "
-                     + " / ".join(f"{r['median_random_cost']:.3f}" for r in mine) + " | "
-                     + " / ".join(f"{r['best_cost']:.4f}" for r in mine)
-                     + f" | {100 * mine[0]['feasible_share']:.0f} %"
-                     + f" | {100 * mine[0]['good_share']:.0f} % | "
-                     + (f"{100 * s['significant_share']:.0f} % ({s['infeasible_changes']}/"
-                        f"{s['changes']} infeasible; worst feasible ×{s['worst_ratio']:.2f}"
-                        f"{' ' + s['worst_change'] if s['worst_change'] else ''})" if s else ""))
-    return "\n".join(lines)
+        body.append([LABELS.get(c, c),
+                     " / ".join(f"{r['median_random_cost']:.3f}" for r in mine),
+                     " / ".join(f"{r['best_cost']:.4f}" for r in mine),
+                     f"{100 * mine[0]['feasible_share']:.0f} %",
+                     f"{100 * mine[0]['good_share']:.0f} %",
+                     (f"{100 * s['significant_share']:.0f} % ({s['infeasible_changes']}/"
+                      f"{s['changes']} infeasible; worst feasible ×{s['worst_ratio']:.2f}"
+                      f"{' ' + s['worst_change'] if s['worst_change'] else ''})" if s else "")])
+    return markdown_table(head, body)
 
 
 # ------------------------------------------------------------------ one command
@@ -496,7 +499,9 @@ def run_all(out_dir, quick: bool = False, progress: bool = True) -> dict:
     """
     import time
 
-    from fuzzyarm.cli._util import atomic_write, dumps_json
+    from tqdm import tqdm
+
+    from fuzzyarm.files import atomic_write, dumps_json
     from fuzzyarm.friction.tuning import VARIANTS, TuningSetup, tune_all
     from fuzzyarm.report.friction_figures import plot_error_histories, plot_steady_state
 
@@ -505,11 +510,12 @@ def run_all(out_dir, quick: bool = False, progress: bool = True) -> dict:
     out.mkdir(parents=True, exist_ok=True)
     setup = TuningSetup(budget=16, sobol=8) if quick else TuningSetup()
     names = (*CONTROLLERS, *VARIANTS)
-    bar = _progress(len(names) * 3 + 3, progress)
+    bar = tqdm(total=len(names) * 3 + 3, desc="friction study", unit="step",
+               disable=not progress)
     tuned = tune_all(names, setup=setup, progress=lambda name, j: bar.update(1))
     fitted, _ = fit_from_log(tuned, out)
     tuned["controllers"].update(fitted["controllers"])
-    atomic_write(out / "tuned.json", json.dumps(json.loads(dumps_json(tuned)), indent=1))
+    atomic_write(out / "tuned.json", dumps_json(tuned, indent=1))
     rows = [r for name in STUDY_NAMES for r in evaluate(name, tuned)]
     bar.update(1)
     sweep = robustness(tuned, CONTROLLERS, samples=4 if quick else 12)
@@ -539,7 +545,7 @@ def run_all(out_dir, quick: bool = False, progress: bool = True) -> dict:
                "files": [str(f) for f in files],
                "quick": quick, "tuning": setup.__dict__,
                "seconds": round(time.perf_counter() - start, 2)}
-    atomic_write(out / "summary.json", json.dumps(json.loads(dumps_json(summary)), indent=1))
+    atomic_write(out / "summary.json", dumps_json(summary, indent=1))
     atomic_write(out / "friction_study.md", _markdown(summary))
     bar.update(1)
     bar.close()
@@ -574,35 +580,31 @@ def ablation(tuned: dict, names=("pd", "pid", "fuzzy-e")) -> list[dict]:
     """The tuned controllers (left as tuned) on the plant with each fidelity effect removed:
     rows (controller, plant, joint-1 5-s averages, feasible on every joint)."""
     from fuzzyarm.friction.plant import JointPlant
-    from fuzzyarm.friction.tuning import feasible
 
     nominal = JointPlant()
     out = []
-    for label, changes in ABLATION.items():
+    for label, changes in ABLATION.items():  # none of them changes the peak torques
         plant = nominal.with_(**changes)
         for name in names:
             rows = evaluate(name, tuned, plant, durations=(5.0,))
-            ok = all(feasible([r for r in rows if r["joint"] == j],
-                              plant.peak_torque[j - 1]) for j in (1, 2, 3))
-            out.append({"controller": name, "plant": label, "feasible": ok,
-                        **averages(rows, name)})
+            out.append({"controller": name, "plant": label,
+                        "feasible": _feasible(rows, name, 5.0), **averages(rows, name)})
     return out
 
 
 def format_ablation(rows: list[dict]) -> str:
     """Joint-1 steady state / ripple per controller and plant variant."""
     names = list(dict.fromkeys(r["controller"] for r in rows))
-    lines = ["Plant | " + " | ".join(f"{LABELS.get(n, n)} ss [deg] / ripple [N·m]"
-                                    for n in names),
-             "--- | " + " | ".join("---" for _ in names)]
-    for label in dict.fromkeys(r["plant"] for r in rows):
-        cells = []
+    body = []
+    for variant in dict.fromkeys(r["plant"] for r in rows):
+        cells = [variant]
         for n in names:
-            r = next(x for x in rows if x["plant"] == label and x["controller"] == n)
+            r = select(rows, plant=variant, controller=n)[0]
             cells.append(f"{r['steady_state_error_deg']:.3f} / {r['torque_ripple']:.2f}"
                          + ("" if r["feasible"] else " (infeasible)"))
-        lines.append(f"{label} | " + " | ".join(cells))
-    return "\n".join(lines)
+        body.append(cells)
+    return markdown_table(["Plant", *(f"{LABELS.get(n, n)} ss [deg] / ripple [N·m]"
+                                      for n in names)], body)
 
 
 def discussion(rows: list[dict], tuned: dict, ablated: list[dict] | None = None) -> list[str]:
@@ -624,7 +626,7 @@ def discussion(rows: list[dict], tuned: dict, ablated: list[dict] | None = None)
                                               for e in tuned["controllers"][c])]
     lines.append("Feasibility rule (no hunting, torque ripple ≤ "
                  f"{100 * MAX_RIPPLE:.0f} % of peak on every joint): share of random settings "
-                 "that pass on joint 1 — " + ", ".join(f"{LABELS[c].split(' (')[0]} "
+                 "that pass on joint 1 — " + ", ".join(f"{label(c)} "
                                                        f"{100 * v:.0f} %"
                                                        for c, v in shares.items())
                  + (f"; no feasible setting found for {', '.join(bad)}." if bad else
@@ -642,9 +644,9 @@ def discussion(rows: list[dict], tuned: dict, ablated: list[dict] | None = None)
     lines.append("At rest a stopped joint stays stopped while the commanded torque is below "
                  "breakaway: the stick band (error at which the tuned law reaches the nominal "
                  "breakaway torque; an upper bound for a stopped joint) is " + ", ".join(
-                     f"{LABELS[c].split(' (')[0]} {np.degrees(b):.3f}°"
+                     f"{label(c)} {np.degrees(b):.3f}°"
                      for c, b in bands.items()) + " on joint 1; simulated steady-state "
-                 "errors " + ", ".join(f"{LABELS[c].split(' (')[0]} {v:.3f}°"
+                 "errors " + ", ".join(f"{label(c)} {v:.3f}°"
                                        for c, v in ss.items())
                  + " (PID's integral walks out of any band, given time).")
     fr = plant.friction
@@ -658,23 +660,22 @@ def discussion(rows: list[dict], tuned: dict, ablated: list[dict] | None = None)
                  "the shared tuning procedure chooses a much stiffer baseline than the "
                  "report's on this plant, even with hunting and chattering settings excluded.")
     slow = [c for c in dict.fromkeys(r["controller"] for r in rows)
-            if any(r["controller"] == c and r["duration"] == 10.0 for r in rows)
-            and not _feasible(rows, c, 10.0)]
+            if select(rows, controller=c, duration=10.0) and not _feasible(rows, c, 10.0)]
     if slow:
         lines.append("Tuned on the 5-s motion, these break the feasibility rule in the 10-s "
                      "motion (slower, more stick–slip): "
-                     + ", ".join(LABELS.get(c, c).split(" (")[0] for c in slow)
+                     + ", ".join(label(c) for c in slow)
                      + " (the report, too, developed its settings on the 5-s motion).")
     # 4. what the plant effects change (controllers left as tuned)
     if ablated:
-        def cell(label, c):
-            r = next(r for r in ablated if r["plant"] == label and r["controller"] == c)
+        def cell(variant, c):
+            r = select(ablated, plant=variant, controller=c)[0]
             return f"{r['steady_state_error_deg']:.3f}° / {r['torque_ripple']:.2f} N·m"
 
         rigid = "rigid, no delay, no noise"
         lines.append("Plant effects (tuned controllers unchanged), joint 1 steady state / "
                      "ripple: " + "; ".join(
-                         f"{LABELS[c].split(' (')[0]} {cell('full plant', c)} on the full "
+                         f"{label(c)} {cell('full plant', c)} on the full "
                          f"plant, {cell(rigid, c)} on a rigid, prompt, noise-free one"
                          for c in ss) + ".")
     # 5. resolution caveat, only when it applies
@@ -720,19 +721,3 @@ def _csv(rows: list[dict]) -> str:
     for r in rows:
         lines.append(",".join(str(r[k]) for k in keys))
     return "\n".join(lines) + "\n"
-
-
-class _NoBar:
-    def update(self, n=1):
-        pass
-
-    def close(self):
-        pass
-
-
-def _progress(total: int, enabled: bool):
-    if not enabled:
-        return _NoBar()
-    from tqdm import tqdm
-
-    return tqdm(total=total, desc="friction study", unit="step")

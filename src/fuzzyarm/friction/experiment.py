@@ -218,16 +218,21 @@ def run_experiment(plant, configs, duration: float, keep_log: bool = False) -> l
                                                              keep_log)]
 
 
+#: the numeric metrics of :func:`joint_metrics` that :func:`average_directions` averages
+AVERAGED = ("steady_state_error_deg", "steady_rms_deg", "dynamic_error", "max_error_deg",
+            "hunting_amplitude_deg", "effort", "chattering", "torque_ripple")
+
+
 def average_directions(rows: list[dict]) -> list[dict]:
-    """Per joint: the mean over both directions of every numeric metric (hunting: any)."""
+    """Per joint: the mean over both directions of every numeric metric (hunting: any).
+    Metrics that the rows do not all carry are left out."""
     out = []
     for joint in sorted({r["joint"] for r in rows}):
         mine = [r for r in rows if r["joint"] == joint]
         avg = {"joint": joint}
-        for key in ("steady_state_error_deg", "steady_rms_deg", "dynamic_error",
-                    "max_error_deg", "hunting_amplitude_deg", "effort", "chattering",
-                    "torque_ripple"):
-            avg[key] = float(np.mean([r[key] for r in mine]))
+        for key in AVERAGED:
+            if all(key in r for r in mine):
+                avg[key] = float(np.mean([r[key] for r in mine]))
         avg["hunting"] = any(r["hunting"] for r in mine)
         out.append(avg)
     return out
