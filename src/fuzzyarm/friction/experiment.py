@@ -198,11 +198,18 @@ def run_joint(plant, joint: int, config, direction: str, duration: float,
     ref = reference(direction, duration, plant.control_rate)
     log = simulate_joint(plant, joint, JointController(config), ref.q[:, joint],
                          ref.v[:, joint], ref.a[:, joint], hyst0=initial_memory(ref, joint))
-    e = ref.q[:, joint] - log["q"]
-    row = {"joint": joint + 1, "direction": direction, "duration": duration,
-           **joint_metrics(ref.t, e, log["tau"], duration)}
+    return metrics_row(ref, joint, log["q"], log["tau"], keep_log)
+
+
+def metrics_row(ref: Reference, joint: int, q: np.ndarray, tau: np.ndarray,
+                keep_log: bool = False) -> dict:
+    """The row of joint ``joint`` (0-based) that followed ``ref`` with positions q [rad] and
+    torques tau [N·m] (one per control cycle), on either plant: see :func:`run_joint`."""
+    e = ref.q[:, joint] - q
+    row = {"joint": joint + 1, "direction": ref.direction, "duration": ref.duration,
+           **joint_metrics(ref.t, e, tau, ref.duration)}
     if keep_log:
-        row.update(t=ref.t, e=e, tau=log["tau"])
+        row.update(t=ref.t, e=e, tau=tau)
     return row
 
 

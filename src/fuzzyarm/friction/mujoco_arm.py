@@ -307,18 +307,10 @@ def run_direction(arm: MujocoArm, configs, direction: str, duration: float,
                   keep_log: bool = False) -> list[dict]:
     """Standard-experiment rows (as :func:`fuzzyarm.friction.experiment.run_direction`)."""
     from fuzzyarm.friction.controllers import JointController
-    from fuzzyarm.friction.experiment import joint_metrics, reference
+    from fuzzyarm.friction.experiment import metrics_row, reference
 
     ref = reference(direction, duration, arm.config.joint.control_rate)
     controllers = [JointController(c) for c in configs]
     hyst0 = -np.sign(np.diff(ref.x[[0, -1], :3], axis=0)[0])
     log = arm.run(controllers, ref.q, ref.v, ref.a, hyst0=hyst0)
-    rows = []
-    for j in range(3):
-        e = ref.q[:, j] - log["q"][:, j]
-        row = {"joint": j + 1, "direction": direction, "duration": duration,
-               **joint_metrics(ref.t, e, log["tau"][:, j], duration)}
-        if keep_log:
-            row.update(t=ref.t, e=e, tau=log["tau"][:, j])
-        rows.append(row)
-    return rows
+    return [metrics_row(ref, j, log["q"][:, j], log["tau"][:, j], keep_log) for j in range(3)]

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from fuzzyarm.friction.experiment import DIRECTIONS, run_direction
+from fuzzyarm.friction.experiment import DIRECTIONS, run_experiment
 from fuzzyarm.friction.plant import JointPlant
 from fuzzyarm.friction.tuning import load_tuned, tuned_configs
 
@@ -31,5 +31,4 @@ def run_controller(name: str, duration: float = 5.0, plant: str = "joint",
                                                         driven=driven))
         return [row for d in DIRECTIONS
                 for row in mujoco_arm.run_direction(arm, configs, d, duration, keep_log)]
-    return [row for d in DIRECTIONS
-            for row in run_direction(joint_plant, configs, d, duration, keep_log)]
+    return run_experiment(joint_plant, configs, duration, keep_log)
