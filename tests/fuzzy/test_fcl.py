@@ -156,6 +156,17 @@ def test_methods(method, defuzzifier):
     assert ctl.outputs[0].defuzzifier == defuzzifier
 
 
+def test_default_is_the_output_when_no_rule_fires_and_survives_a_round_trip():
+    text = fcl(
+        SIMPLE_IN, SIMPLE_OUT + " DEFAULT := 0.25;", rules("RULE 1 : IF x IS b THEN y IS hi;")
+    )
+    ctl = loads_fcl(text)
+    assert ctl.outputs[0].default == 0.25
+    assert ctl.evaluate({"x": 0.0})["y"] == 0.25  # b(0) = 0: nothing fires
+    assert ctl.evaluate({"x": 0.5})["y"] == 1.0
+    assert loads_fcl(dumps_fcl(ctl)).outputs[0].default == 0.25
+
+
 def test_operators_default_by_de_morgan_and_accu_may_sit_in_defuzzify():
     def block(ops: str, out_extra: str = "") -> RuleBlock:
         return loads_fcl(fcl(SIMPLE_IN, SIMPLE_OUT + out_extra, rules("", ops))).blocks[0]
