@@ -56,3 +56,16 @@ def test_unwritable_study_folder_is_a_one_line_error(capsys, tmp_path):
     assert main(["friction", "study", "--quick", "--no-progress", "--out", str(out)]) == 2
     err = capsys.readouterr().err
     assert err.startswith("fuzzyarm: error: --out") and err.count("\n") == 1
+
+
+@pytest.mark.parametrize(("text", "message"), [
+    ("{bad", ":1:2: "),                                           # file:line:column
+    ('{"controllers": {"pd": [{"gains": {}}]}}', "one entry per joint"),
+    ('{"controllers": {"pd": [{"gains": {"kp": 1}}, {}, {}]}}', "joint 1: missing gain"),
+])
+def test_bad_tuning_file_is_a_one_line_error(capsys, tmp_path, text, message):
+    path = tmp_path / "tuned.json"
+    path.write_text(text)
+    assert main(["friction", "run", "--controller", "pd", "--tuned", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1

@@ -40,7 +40,7 @@ from pathlib import Path
 
 import numpy as np
 
-from fuzzyarm.errors import InputError
+from fuzzyarm.errors import InputError, ParseError
 from fuzzyarm.friction.controllers import CONTROLLERS, TUNABLE, ControllerConfig
 from fuzzyarm.friction.experiment import DIRECTIONS, peak_speeds, run_joint
 from fuzzyarm.friction.plant import JointPlant
@@ -202,30 +202,44 @@ def load_tuned(path: str | Path = TUNED_PATH) -> dict:
     path = Path(path)
     if not path.exists():
         raise InputError(f"{path}: no tuned gains; run `python -m fuzzyarm.friction.tuning`")
-    data = json.loads(path.read_text())
-    if "controllers" not in data:
+    try:
+        data = json.loads(path.read_text())
+    except json.JSONDecodeError as exc:
+        raise ParseError(exc.msg, str(path), exc.lineno, exc.colno) from None
+    if not isinstance(data, dict) or not isinstance(data.get("controllers"), dict):
         raise InputError(f"{path}: not a tuning file (no 'controllers')")
     return data
 
 
-def tuned_configs(name: str, plant: JointPlant | None = None, tuned: dict | None = None,
+def tuned_configs(name: str, tuned: dict | None = None,
                   nominal: JointPlant | None = None) -> list[ControllerConfig]:
-    """Per-joint configs of a tuned controller (or variant). ``nominal`` (default: the default
-    plant) fixes the controller's model (inertia), so a perturbed plant does not retune it.
-    Entries may name their base ``controller`` and fixed ``config`` fields."""
+    """Per-joint configs (joints 1–3) of a tuned controller (or variant). ``nominal``
+    (default: the default plant) fixes the controller's model (inertia), so a perturbed plant
+    does not retune it. Entries may name their base ``controller`` and fixed ``config``
+    fields; each must give every tunable gain of its controller."""
     tuned = load_tuned() if tuned is None else tuned
     if name not in tuned["controllers"]:
         raise InputError(f"controller {name!r} not in the tuning file; valid: "
                          f"{', '.join(tuned['controllers'])}")
+    entries = tuned["controllers"][name]
+    if not isinstance(entries, list) or len(entries) != len(JOINTS):
+        raise InputError(f"tuning of {name!r}: need one entry per joint 1-{len(JOINTS)}")
     nominal = JointPlant() if nominal is None else nominal
-    return [replace(make_config(entry.get("controller", name), j, nominal, entry["gains"]),
-                    **entry.get("config", {}))
-            for j, entry in enumerate(tuned["controllers"][name])]
+    configs = []
+    for j, entry in enumerate(entries):
+        base = entry.get("controller", name)
+        missing = set(TUNABLE.get(base, ())) - set(entry.get("gains", {}))
+        if missing:
+            raise InputError(f"tuning of {name!r}, joint {j + 1}: missing gain "
+                             f"{sorted(missing)[0]!r}")
+        configs.append(replace(make_config(base, j, nominal, entry["gains"]),
+                               **entry.get("config", {})))
+    return configs
 
 
 def main() -> None:
     """Regenerate ``tuned.json`` next to this module (``python -m fuzzyarm.friction.tuning``)."""
-    from fuzzyarm.cli._util import atomic_write
+    from fuzzyarm.files import atomic_write
 
     data = tune_all(progress=lambda name, j: print(f"tuned {name} joint {j + 1}", flush=True))
     atomic_write(TUNED_PATH, json.dumps(data, indent=1) + "\n")
