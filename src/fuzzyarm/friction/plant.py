@@ -236,11 +236,12 @@ def _closed_loop(model, fp, var, gc, mech, peak, q_res, v_filter, payload, h, su
         log[k, 9] = st[5]
 
 
+#: source files whose njit code each cached kernel here inlines (see _jitcache)
 _HERE = Path(__file__).resolve().parent
-_INLINED = (_HERE / "models.py", _HERE / "controllers.py",
-            _HERE.parent / "fuzzy" / "kernels.py")
-for _kernel in (_physics_step, _closed_loop):
-    guard(_kernel, _INLINED)
+_PHYSICS_SOURCES = (_HERE / "models.py",)
+_LOOP_SOURCES = (*_PHYSICS_SOURCES, _HERE / "controllers.py", _HERE.parent / "fuzzy" / "kernels.py")
+guard(_physics_step, _PHYSICS_SOURCES)
+guard(_closed_loop, _LOOP_SOURCES)
 
 
 def _initial_state(plant: JointPlant, joint: int, q0: float, hyst0: float) -> np.ndarray:
@@ -299,7 +300,7 @@ def _open_loop(model, fp, var, gc, mech, payload, h, tau, st, out):
         out[k, 4], out[k, 5] = st[4], st[5]
 
 
-guard(_open_loop, _INLINED)
+guard(_open_loop, _PHYSICS_SOURCES)
 
 
 def open_loop(plant: JointPlant, joint: int, tau: np.ndarray, v0: float = 0.0,
