@@ -108,6 +108,13 @@ def test_spatial_verdict_reports_the_convergence_mechanism():
     assert _claim(fast, "The 7-DOF robot")["reproduced"]
 
 
+def test_spatial_study_passes_fikm_options_to_every_fikm_run():
+    rows = study.spatial(quick=True, rates=(40.0,), fikm_options={"amplification": False})
+    fikm = [r for r in rows if r["method"] == "fikm"]
+    assert len(fikm) == 6 and all(r["rho_after_t_set"] == 1.0 for r in fikm)
+    assert all(r["gain_min"] is None for r in rows if r["method"] == "dls")
+
+
 def test_smoothness_verdict_compares_fikm_and_pinv_joint_speeds():
     def rows(fikm, pinv):
         return [{"robot": "planar2", "trajectory": t, "name": name, "method": method,

@@ -354,8 +354,11 @@ def _reached_after(res) -> float | None:
     return settling_time(res.t, worst, T_SET, 1.0)
 
 
-def spatial(quick: bool = False, bar=None, rates=(15.0, 40.0)) -> list[dict]:
+def spatial(quick: bool = False, bar=None, rates=(15.0, 40.0),
+            fikm_options: dict | None = None) -> list[dict]:
     """FIKM schemes 1/2/3 and DLS on the SM² 7-DOF arm with 6-D targets (SPEC §6.4).
+
+    ``fikm_options``: FIKM parameters (``FIKMConfig`` names) for every FIKM run (ablations).
 
     FIKM rows also give the convergence mechanism: ``gain_min``/``gain_max`` (extreme real
     eigenvalues of ``cycle_gain`` at the final configuration), ``cycles_after_t_set``,
@@ -372,8 +375,10 @@ def spatial(quick: bool = False, bar=None, rates=(15.0, 40.0)) -> list[dict]:
     for k, offset in enumerate(SPATIAL_TARGETS[:2] if quick else SPATIAL_TARGETS, start=1):
         traj = linear_profile(robot.fk(q0), robot.fk(q0 + np.asarray(offset)), T_SET)
         for rate in rates:
-            for method, options in (("fikm", {"scheme": 1}), ("fikm", {"scheme": 2}),
-                                    ("fikm", {"scheme": 3}), ("dls", {})):
+            extra = dict(fikm_options or {})
+            for method, options in (("fikm", {"scheme": 1, **extra}),
+                                    ("fikm", {"scheme": 2, **extra}),
+                                    ("fikm", {"scheme": 3, **extra}), ("dls", {})):
                 res = simulate(robot, make_solver(method, robot, **options), traj, q0,
                                rate=rate, t_set=T_SET, t_end=T_END)
                 m = res.metrics(tol=SETTLE_TOL)
