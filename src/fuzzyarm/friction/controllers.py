@@ -72,8 +72,8 @@ FCL_FILES = {
     "fuzzy-ee": _ROOT / "examples" / "friction" / "error_velocity_error.fcl",
     "fuzzy-tune": _ROOT / "examples" / "friction" / "pd_tuning.fcl",
 }
-#: number of words of controller state
-STATE_SIZE = 4
+#: number of words of controller state: [∫e dt] (only PID integrates; the rest are static)
+STATE_SIZE = 1
 
 
 @njit(cache=True)
@@ -89,7 +89,7 @@ def control_law(kind, p, g0, g1, tab, state, e, v, v_ref, a_ref, dt):
     p (see :meth:`ControllerConfig.packed`): [kp, kd, J_nom, tau0, eps (e1 for fuzzy-tune),
     ki, K (kv for fuzzy-tune), v_max, second input, c_v, compensation (1 = sgn(v_ref))].
     g0, g1, tab: compiled FLC grids and tables (tab shape (outputs, n0, n1); 1-input FLCs
-    use n1 = 1). state: [integral of e, previous e, last τ, unused].
+    use n1 = 1). state: [∫e dt [rad·s]].
     """
     kp, kd, j_nom = p[0], p[1], p[2]
     edot = v_ref - v
@@ -113,8 +113,6 @@ def control_law(kind, p, g0, g1, tab, state, e, v, v_ref, a_ref, dt):
         gain = max(kp, p[3] / p[4] * interp2(g0, g1, tab[0], ae, vn))
         r = interp2(g0, g1, tab[1], ae, vn)
         tau += (1.0 - r) * gain * e + r * p[6] * _sgn(edot) * (p[9] + abs(edot))
-    state[1] = e
-    state[2] = tau
     return tau
 
 
@@ -223,7 +221,7 @@ class ControllerConfig:
 class JointController:
     """A runnable controller: ``reset()``, then ``step(e, v, v_ref, a_ref, dt) -> τ`` [N·m].
 
-    ``state`` (ndarray, length :data:`STATE_SIZE`) is the whole memory: [∫e dt, last e, last τ, 0].
+    ``state`` (ndarray, length :data:`STATE_SIZE`) is the whole memory: [∫e dt [rad·s]].
     """
 
     def __init__(self, config: ControllerConfig):
