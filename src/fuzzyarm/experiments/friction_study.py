@@ -10,12 +10,19 @@ the verdict says so and the ``detail`` says why.
 
 from __future__ import annotations
 
+import os
+from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from fuzzyarm.friction.controllers import CONTROLLERS
 from fuzzyarm.friction.experiment import DIRECTIONS
+
+if TYPE_CHECKING:
+    from fuzzyarm.friction.controllers import ControllerConfig
+    from fuzzyarm.friction.plant import JointPlant
 
 # ------------------------------------------------------------------ the report's data (deg)
 
@@ -96,7 +103,8 @@ def select(rows: list[dict], **match) -> list[dict]:
     return [r for r in rows if all(r[k] == v for k, v in match.items())]
 
 
-def evaluate(name: str, tuned: dict, plant=None, durations=(5.0, 10.0),
+def evaluate(name: str, tuned: dict, plant: JointPlant | None = None,
+             durations: Sequence[float] = (5.0, 10.0),
              keep_log: bool = False) -> list[dict]:
     """Rows (controller, duration, joint, direction, metrics) of a tuned controller."""
     from fuzzyarm.friction.experiment import run_experiment
@@ -123,7 +131,7 @@ def table(rows: list[dict], controller: str, duration: float,
     return out
 
 
-def robustness(tuned: dict, controllers, samples: int = 12, seed: int = 30,
+def robustness(tuned: dict, controllers: Sequence[str], samples: int = 12, seed: int = 30,
                spread: float = 0.3) -> list[dict]:
     """Seeded sweep: friction scale and payload each uniform in ±``spread`` of nominal.
 
@@ -145,7 +153,7 @@ def robustness(tuned: dict, controllers, samples: int = 12, seed: int = 30,
     return rows
 
 
-def tunability(tuned: dict, names=CONTROLLERS) -> list[dict]:
+def tunability(tuned: dict, names: Sequence[str] = CONTROLLERS) -> list[dict]:
     """How forgiving each controller's parameters are: over the tuner's Sobol samples (random
     settings in the common search box), the median cost (infeasible settings count with
     their penalty), the share within 2× the best and the share that is feasible."""
@@ -162,7 +170,8 @@ def tunability(tuned: dict, names=CONTROLLERS) -> list[dict]:
     return rows
 
 
-def sensitivity(tuned: dict, names=CONTROLLERS, joint: int = 0, rel: float = 0.1) -> list[dict]:
+def sensitivity(tuned: dict, names: Sequence[str] = CONTROLLERS, joint: int = 0,
+                rel: float = 0.1) -> list[dict]:
     """What a ±``rel`` change of each tuned parameter does (joint 1, 5-s experiment): the
     report's "performance changes significantly for small parameter changes".
 
@@ -410,7 +419,7 @@ def markdown_table(head: list[str], body: list[list[str]]) -> str:
 
 
 def format_table(rows: list[dict], duration: float = 5.0,
-                 controllers=("pd", "pid", "fuzzy-e")) -> str:
+                 controllers: Sequence[str] = ("pd", "pid", "fuzzy-e")) -> str:
     """Table 3 (5 s) / Table 4 (10 s) layout, simulated value with the report's in brackets."""
     head = ["Controller"] + [f"J{j} {d}" for j in (1, 2, 3) for d in (*DIRECTIONS, "avg")]
     body = []
@@ -490,7 +499,7 @@ def format_tuning(tunable: list[dict], sensitive: list[dict]) -> str:
 STUDY_NAMES = (*CONTROLLERS, "pd-vref", "pid-vref", "fuzzy-e-fit")
 
 
-def run_all(out_dir, quick: bool = False, progress: bool = True) -> dict:
+def run_all(out_dir: str | os.PathLike, quick: bool = False, progress: bool = True) -> dict:
     """Tune, evaluate, sweep, compare; write CSV/JSON/Markdown/PNG into ``out_dir``.
 
     quick: tuning budget 16 (8 Sobol) instead of 48 (32 Sobol) evaluations and a 4-sample
@@ -552,7 +561,7 @@ def run_all(out_dir, quick: bool = False, progress: bool = True) -> dict:
     return summary
 
 
-def stick_band(config, plant, joint: int = 0) -> float:
+def stick_band(config: ControllerConfig, plant: JointPlant, joint: int = 0) -> float:
     """Smallest error [rad] at which a controller at rest (v = v_ref = 0, fresh state, so
     no integral) commands the joint's nominal breakaway torque Fs·(1 + payload gain·payload)
     [N·m]: inside this band a stopped joint stays stopped. NaN if it never does (≤ 0.2 rad)."""
@@ -576,7 +585,7 @@ ABLATION = {"full plant": {}, "rigid joint": {"flexible": False},
                                           "encoder_noise": 0.0}}
 
 
-def ablation(tuned: dict, names=("pd", "pid", "fuzzy-e")) -> list[dict]:
+def ablation(tuned: dict, names: Sequence[str] = ("pd", "pid", "fuzzy-e")) -> list[dict]:
     """The tuned controllers (left as tuned) on the plant with each fidelity effect removed:
     rows (controller, plant, joint-1 5-s averages, feasible on every joint)."""
     from fuzzyarm.friction.plant import JointPlant

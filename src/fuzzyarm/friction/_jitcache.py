@@ -11,10 +11,13 @@ the cache, flushes that function's cache index so numba recompiles it.
 from __future__ import annotations
 
 import hashlib
+import os
+from collections.abc import Iterable
 from pathlib import Path
+from typing import Any
 
 
-def source_digest(sources) -> str:
+def source_digest(sources: Iterable[str | os.PathLike]) -> str:
     """SHA-256 over the contents of the given source files (order-independent)."""
     h = hashlib.sha256()
     for path in sorted(Path(p).resolve() for p in sources):
@@ -23,7 +26,7 @@ def source_digest(sources) -> str:
     return h.hexdigest()
 
 
-def guard(dispatcher, sources) -> bool:
+def guard(dispatcher: Any, sources: Iterable[str | os.PathLike]) -> bool:
     """Flush the on-disk cache of an njit ``dispatcher`` if any of ``sources`` changed.
 
     Call at import time, right after the function's definition (before its first call).

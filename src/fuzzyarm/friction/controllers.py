@@ -213,6 +213,7 @@ class ControllerConfig:
                          1.0 if self.compensation == "reference" else 0.0])
 
     def tables(self) -> FuzzyTables:
+        """The compiled FLC of a fuzzy controller (empty tables for pd/pid)."""
         if not self.name.startswith("fuzzy"):
             return _EMPTY
         return fuzzy_tables(self.name, None if self.fcl is None else Path(self.fcl))
@@ -233,9 +234,12 @@ class JointController:
         self.state = np.zeros(STATE_SIZE)
 
     def reset(self) -> None:
+        """Clear the memory (the integral of e)."""
         self.state[:] = 0.0
 
     def step(self, e: float, v: float, v_ref: float, a_ref: float, dt: float) -> float:
+        """Torque [N·m] for error e [rad], measured and reference velocity [rad/s],
+        reference acceleration [rad/s²] and cycle time dt [s]; NaN/inf → InputError."""
         values = (e, v, v_ref, a_ref, dt)
         if not all(np.isfinite(values)):
             raise InputError(f"controller {self.config.name}: non-finite input {values}")

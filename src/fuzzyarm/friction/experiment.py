@@ -13,12 +13,18 @@ period [s]), control effort ∫|τ| dt [N·m·s], chattering (mean |Δτ| per co
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from fuzzyarm.errors import InputError
+
+if TYPE_CHECKING:
+    from fuzzyarm.friction.controllers import ControllerConfig
+    from fuzzyarm.friction.plant import JointPlant
 
 DIRECTIONS = ("N1->N2", "N2->N1")
 #: node N1 and N2 joint configurations [rad] (SM² sm2 model; joint 1 makes the major motion,
@@ -188,7 +194,8 @@ def initial_memory(ref: Reference, joint: int) -> float:
     return float(-np.sign(ref.q[-1, joint] - ref.q[0, joint]))
 
 
-def run_joint(plant, joint: int, config, direction: str, duration: float,
+def run_joint(plant: JointPlant, joint: int, config: ControllerConfig, direction: str,
+              duration: float,
               keep_log: bool = False) -> dict:
     """One joint (0-based) of one run on the joint plant: a :func:`joint_metrics` row plus
     joint (1-based), direction and duration; ``keep_log`` adds arrays t, e [rad], tau [N·m]."""
@@ -213,13 +220,15 @@ def metrics_row(ref: Reference, joint: int, q: np.ndarray, tau: np.ndarray,
     return row
 
 
-def run_direction(plant, configs, direction: str, duration: float,
+def run_direction(plant: JointPlant, configs: Sequence[ControllerConfig], direction: str,
+                  duration: float,
                   keep_log: bool = False) -> list[dict]:
     """One direction on the joint plant, ``configs[j]`` the ControllerConfig of joint j."""
     return [run_joint(plant, j, c, direction, duration, keep_log) for j, c in enumerate(configs)]
 
 
-def run_experiment(plant, configs, duration: float, keep_log: bool = False) -> list[dict]:
+def run_experiment(plant: JointPlant, configs: Sequence[ControllerConfig], duration: float,
+                   keep_log: bool = False) -> list[dict]:
     """Both directions of the standard experiment: rows of :func:`run_direction`."""
     return [row for d in DIRECTIONS for row in run_direction(plant, configs, d, duration,
                                                              keep_log)]

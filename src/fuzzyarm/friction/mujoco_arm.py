@@ -197,6 +197,7 @@ class MujocoArm:
                                                                          self.dof[j]])
 
     def reset(self, q: np.ndarray) -> None:
+        """At rest at joint angles q [rad] (driven joints, in order)."""
         mujoco = _mujoco()
         mujoco.mj_resetData(self.model, self.data)
         for k, adr in enumerate(self.qpos):

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from fuzzyarm.friction.experiment import DIRECTIONS, run_experiment
 from fuzzyarm.friction.plant import JointPlant
 from fuzzyarm.friction.tuning import load_tuned, tuned_configs
@@ -9,8 +11,8 @@ from fuzzyarm.friction.tuning import load_tuned, tuned_configs
 
 def run_controller(name: str, duration: float = 5.0, plant: str = "joint",
                    friction_scale: float = 1.0, payload: float | None = None,
-                   tuned_path=None, keep_log: bool = False, flexible: bool = False,
-                   driven: int = 3) -> list[dict]:
+                   tuned_path: str | Path | None = None, keep_log: bool = False,
+                   flexible: bool = False, driven: int = 3) -> list[dict]:
     """Both directions of the standard experiment with the tuned controller ``name``.
 
     plant: "joint" (single-joint plants) or "mujoco" (the SM² arm; ``flexible`` and

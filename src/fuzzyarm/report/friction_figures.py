@@ -5,6 +5,7 @@ Plain data in, a PNG/SVG/PDF out (Agg backend); no physics here.
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import numpy as np
@@ -22,7 +23,8 @@ def _pyplot():
     return plt
 
 
-def plot_steady_state(rows: list[dict], report: dict, path, duration: float = 5.0) -> Path:
+def plot_steady_state(rows: list[dict], report: dict, path: str | os.PathLike,
+                      duration: float = 5.0) -> Path:
     """Figure-11-like bars: steady-state error [deg] per joint (log scale), simulated (solid)
     beside the report's value (hatched), for PD, PID and fuzzy error-only.
 
@@ -51,7 +53,7 @@ def plot_steady_state(rows: list[dict], report: dict, path, duration: float = 5.
     return _save(fig, path, plt)
 
 
-def plot_error_histories(logs: dict[str, list[dict]], path, joint: int = 1,
+def plot_error_histories(logs: dict[str, list[dict]], path: str | os.PathLike, joint: int = 1,
                          direction: str = "N1->N2") -> Path:
     """Figure-12-like: joint position error [deg] against time [s] for several controllers.
 
@@ -85,7 +87,7 @@ def _save(fig, path, plt) -> Path:
         plt.close(fig)
 
 
-def plot_run(rows: list[dict], path, title: str = "") -> Path:
+def plot_run(rows: list[dict], path: str | os.PathLike, title: str = "") -> Path:
     """Errors [deg] of joints 1–3 against time [s], one panel per direction."""
     plt = _pyplot()
     directions = list(dict.fromkeys(r["direction"] for r in rows))
