@@ -33,6 +33,7 @@ def numpy_loop(plant: JointPlant, controller: JointController, q_ref, v_ref, a_r
     dt = h * plant.substeps
     res = 2 * np.pi / plant.encoder_counts
     noise = np.random.default_rng(0).normal(0.0, plant.encoder_noise * res, len(q_ref))
+    peak = float(plant.peak_torque[0])
     controller.reset()
     q_prev, applied = q, 0.0
     for i in range(len(q_ref)):
@@ -40,7 +41,7 @@ def numpy_loop(plant: JointPlant, controller: JointController, q_ref, v_ref, a_r
         v_meas = (q_meas - q_prev) / dt
         q_prev = q_meas
         tau = float(np.clip(controller.step(q_ref[i] - q_meas, v_meas, v_ref[i], a_ref[i], dt),
-                            -45.0, 45.0))
+                            -peak, peak))
         for _ in range(plant.substeps):
             g = fc + (fs - fc) * np.exp(-abs(v) / vs)
             zdot = v - s0 * abs(v) * z / g
