@@ -214,6 +214,20 @@ def _decay(fp, v):
 
 
 @njit(cache=True)
+def _sign(x):
+    return 1.0 if x > 0.0 else (-1.0 if x < 0.0 else 0.0)
+
+
+@njit(cache=True)
+def _bristle(fp, fc, fs, s0, v, z, h):
+    """Closed-form bristle state [rad] after h [s] at constant velocity v [rad/s] (levels fc,
+    fs [N·m] and stiffness s0 [N·m/rad] already scaled); see :func:`lugre_bristle_update`."""
+    g = fc + (fs - fc) * _decay(fp, v)
+    z_ss = _sign(v) * g / s0
+    return z_ss + (z - z_ss) * np.exp(-s0 * abs(v) * h / g)
+
+
+@njit(cache=True)
 def load_multiplier(var, q, payload):
     """Configuration × payload factor of the friction levels (see :class:`Variation`)."""
     return (1.0 + var[0] * np.sin(q - var[1])) * (1.0 + var[2] * payload)
@@ -222,8 +236,7 @@ def load_multiplier(var, q, payload):
 @njit(cache=True)
 def direction_multiplier(var, v, tau):
     """Direction factor 1 ± asym by the sign of v (of the applied torque tau at rest)."""
-    direction = v if v != 0.0 else tau
-    return 1.0 + var[3] * (1.0 if direction > 0.0 else (-1.0 if direction < 0.0 else 0.0))
+    return 1.0 + var[3] * _sign(v if v != 0.0 else tau)
 
 
 @njit(cache=True)
@@ -242,16 +255,12 @@ def friction_step(model, fp, mult, inertia, v, z, tau, h):
     if model == 3:
         s0, s1 = fp[4] * mult, fp[5] * np.sqrt(mult)
         g = fc + (fs - fc) * _decay(fp, v)
-        sv = 1.0 if v > 0.0 else (-1.0 if v < 0.0 else 0.0)
         # linearised ż ≈ a·v around the current state, then implicit in v_new
-        a = 1.0 - s0 * z * sv / g
+        a = 1.0 - s0 * z * _sign(v) / g
         if a < 0.0:
             a = 0.0
         v_new = (inertia * v + h * (tau - s0 * z)) / (inertia + h * (s1 * a + b) + h * h * s0 * a)
-        g_new = fc + (fs - fc) * _decay(fp, v_new)
-        sn = 1.0 if v_new > 0.0 else (-1.0 if v_new < 0.0 else 0.0)
-        z_ss = sn * g_new / s0
-        z_new = z_ss + (z - z_ss) * np.exp(-s0 * abs(v_new) * h / g_new)
+        z_new = _bristle(fp, fc, fs, s0, v_new, z, h)
         zdot = (z_new - z) / h
         force = s0 * z_new + s1 * zdot + b * v_new
         return v_new, z_new, force
@@ -282,10 +291,7 @@ def lugre_force(fp, mult, v, z, h):
     s0, s1 = fp[4] * mult, fp[5] * np.sqrt(mult)
     if fs <= 0.0 or s0 <= 0.0:  # friction switched off
         return 0.0, b * v
-    g = fc + (fs - fc) * _decay(fp, v)
-    sv = 1.0 if v > 0.0 else (-1.0 if v < 0.0 else 0.0)
-    z_ss = sv * g / s0
-    z_new = z_ss + (z - z_ss) * np.exp(-s0 * abs(v) * h / g)
+    z_new = _bristle(fp, fc, fs, s0, v, z, h)
     return z_new, s0 * z_new + s1 * (z_new - z) / h + b * v
 
 
