@@ -41,6 +41,11 @@ MODEL_CODE = {name: i for i, name in enumerate(MODELS)}
 SM2_PEAK_TORQUE = (45.0, 28.0, 28.0)
 
 
+def _columns(*arrays) -> np.ndarray:
+    """Per-joint parameter arrays side by side (float): shape (n, len(arrays))."""
+    return np.stack([np.asarray(a, dtype=float) for a in arrays], axis=1)
+
+
 @dataclass(frozen=True)
 class FrictionParams:
     """Friction levels of ``n`` joints (each field an array of shape (n,)).
@@ -90,8 +95,8 @@ class FrictionParams:
 
     def as_array(self) -> np.ndarray:
         """Parameters packed for the numba kernels: shape (n, 8)."""
-        return np.stack([self.fc, self.fs, self.vs, self.b, self.sigma0, self.sigma1,
-                         self.delta, self.dv], axis=1)
+        return _columns(self.fc, self.fs, self.vs, self.b, self.sigma0, self.sigma1,
+                        self.delta, self.dv)
 
 
 @dataclass(frozen=True)
@@ -109,8 +114,8 @@ class Variation:
     asym: np.ndarray
 
     def as_array(self) -> np.ndarray:
-        return np.stack([np.asarray(a, dtype=float) for a in
-                         (self.cfg, self.q_cfg, self.payload_gain, self.asym)], axis=1)
+        """Packed for the numba kernels: shape (n, 4)."""
+        return _columns(self.cfg, self.q_cfg, self.payload_gain, self.asym)
 
 
 @dataclass(frozen=True)
@@ -131,9 +136,8 @@ class GravityResidual:
     play: np.ndarray
 
     def as_array(self) -> np.ndarray:
-        return np.stack([np.asarray(a, dtype=float) for a in
-                         (self.offset, self.slope, self.q_support, self.hysteresis,
-                          self.play)], axis=1)
+        """Packed for the numba kernels: shape (n, 5)."""
+        return _columns(self.offset, self.slope, self.q_support, self.hysteresis, self.play)
 
 
 def sm2_friction(model: str = "lugre", peak=SM2_PEAK_TORQUE, static_ratio: float = 0.30,
