@@ -20,6 +20,12 @@ def test_json_reports_every_driven_joint(capsys):
             assert joint[key] >= 0.0
         assert isinstance(joint["hunting"], bool)
     assert {r["direction"] for r in data["runs"]} == {"N1->N2", "N2->N1"}
+    for joint in data["joints"]:  # the joint values are the means over both directions
+        runs = [r for r in data["runs"] if r["joint"] == joint["joint"]]
+        assert len(runs) == 2
+        for key in ("steady_state_error_deg", "dynamic_error", "max_error_deg"):
+            assert joint[key] == pytest.approx((runs[0][key] + runs[1][key]) / 2)
+        assert joint["hunting"] == (runs[0]["hunting"] or runs[1]["hunting"])
 
 
 def test_friction_scale_changes_the_plant_not_the_controller(capsys, tmp_path):
