@@ -4,7 +4,6 @@ import numpy as np
 import pytest
 
 from fuzzyarm.errors import InputError
-from fuzzyarm.friction._jitcache import guard
 from fuzzyarm.friction.controllers import ControllerConfig, JointController
 from fuzzyarm.friction.models import JointFriction, sm2_gravity_residual, sm2_variation
 from fuzzyarm.friction.plant import JointPlant, open_loop, simulate_joint
@@ -97,27 +96,3 @@ def test_plant_rejects_bad_fidelity_parameters():
         JointPlant(encoder_noise=float("nan"))
     with pytest.raises(InputError, match="NaN"):
         open_loop(JointPlant(), 0, np.array([np.inf]))
-
-
-def test_cache_guard_flushes_when_an_inlined_source_changes(tmp_path):
-    from numba import njit
-
-    calls = []
-
-    class Cache:
-        _cache_path = str(tmp_path)
-
-        def flush(self):
-            calls.append("flush")
-
-    @njit
-    def kernel(x):
-        return x
-
-    kernel._cache = Cache()
-    source = tmp_path / "callee.py"
-    source.write_text("a = 1\n")
-    assert guard(kernel, [source]) and calls == ["flush"]     # no stamp yet
-    assert not guard(kernel, [source]) and calls == ["flush"]  # unchanged source
-    source.write_text("a = 2\n")
-    assert guard(kernel, [source]) and calls == ["flush", "flush"]

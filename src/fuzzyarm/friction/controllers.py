@@ -44,8 +44,8 @@ import numpy as np
 from numba import njit
 
 from fuzzyarm.errors import DefinitionError, InputError
-from fuzzyarm.friction._jitcache import guard
 from fuzzyarm.fuzzy.kernels import interp1, interp2
+from fuzzyarm.jitcache import guard
 
 CONTROLLERS = ("pd", "pid", "fuzzy-e", "fuzzy-evd", "fuzzy-ev", "fuzzy-ee", "fuzzy-tune")
 KIND = {"pd": 0, "pid": 1, "fuzzy-e": 2, "fuzzy-evd": 3, "fuzzy-ev": 3, "fuzzy-ee": 3,

@@ -35,13 +35,13 @@ import numpy as np
 from numba import njit
 
 from fuzzyarm.errors import DefinitionError, InputError
-from fuzzyarm.friction._jitcache import guard
 from fuzzyarm.friction.models import (
     direction_multiplier,
     load_multiplier,
     lugre_force,
 )
 from fuzzyarm.friction.plant import JointPlant
+from fuzzyarm.jitcache import guard
 
 INCH = 0.0254  # m
 

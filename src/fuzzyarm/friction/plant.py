@@ -31,7 +31,6 @@ import numpy as np
 from numba import njit
 
 from fuzzyarm.errors import InputError
-from fuzzyarm.friction._jitcache import guard
 from fuzzyarm.friction.controllers import JointController, control_law
 from fuzzyarm.friction.models import (
     SM2_PEAK_TORQUE,
@@ -41,6 +40,7 @@ from fuzzyarm.friction.models import (
     load_multiplier,
     model_code,
 )
+from fuzzyarm.jitcache import guard
 
 #: log columns of :func:`simulate_joint` (one row per control cycle)
 LOG_FIELDS = ("t", "q", "q_meas", "v", "v_meas", "tau", "friction", "gc", "q_link", "v_link")
@@ -236,7 +236,7 @@ def _closed_loop(model, fp, var, gc, mech, peak, q_res, v_filter, payload, h, su
         log[k, 9] = st[5]
 
 
-#: source files whose njit code each cached kernel here inlines (see _jitcache)
+#: source files whose njit code each cached kernel here inlines (see fuzzyarm.jitcache)
 _HERE = Path(__file__).resolve().parent
 _PHYSICS_SOURCES = (_HERE / "models.py",)
 _LOOP_SOURCES = (*_PHYSICS_SOURCES, _HERE / "controllers.py", _HERE.parent / "fuzzy" / "kernels.py")

@@ -18,6 +18,7 @@ from numba import njit
 from numpy.typing import ArrayLike
 
 from fuzzyarm.errors import InputError
+from fuzzyarm.jitcache import guard_module
 from fuzzyarm.kinematics import Robot
 from fuzzyarm.kinematics.kernels import chain_fk_jac, planar_fk_jac
 
@@ -345,3 +346,7 @@ class JacobianTranspose(_JacobianSolver):
         super().__init__(robot, orientation_scale)
         self.gain = None if gain is None else _positive(gain, "gain", self.name)
         self._params[0] = -1.0 if self.gain is None else self.gain
+
+
+# the cached kernels above inline these other modules' njit code (see fuzzyarm.jitcache)
+guard_module(__name__, [chain_fk_jac, planar_fk_jac])

@@ -37,6 +37,7 @@ from fuzzyarm.ik.fikm_flc import (
     element_tables,
 )
 from fuzzyarm.ik.oscillation import DEADBAND, push_sign_flag
+from fuzzyarm.jitcache import guard_module
 from fuzzyarm.kinematics import Robot
 from fuzzyarm.kinematics.kernels import chain_fk_jac, planar_fk_jac
 
@@ -570,3 +571,7 @@ class FIKM:
         for r, i in enumerate(self._view("ori")):
             C[..., i, :] = self._ori_coef[r] if use_ori else K * C[..., i, :]
         return C
+
+
+# the cached kernels above inline these other modules' njit code (see fuzzyarm.jitcache)
+guard_module(__name__, [interp2, push_sign_flag, chain_fk_jac, planar_fk_jac])

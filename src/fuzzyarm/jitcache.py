@@ -5,13 +5,16 @@ function it calls (they are compiled into it), but it checks only the timestamp 
 *defining* file. Editing a callee in another module (e.g. the control law or a friction
 kernel) would then silently leave the old code running. :func:`guard` closes that hole: it
 hashes the callees' source files and, when the hash differs from the one recorded next to
-the cache, flushes that function's cache index so numba recompiles it.
+the cache, flushes that function's cache index so numba recompiles it. :func:`guard_module`
+does it for every cached kernel of a module at once (call it at the module's end).
 """
 
 from __future__ import annotations
 
 import hashlib
+import inspect
 import os
+import sys
 from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
@@ -26,11 +29,14 @@ def source_digest(sources: Iterable[str | os.PathLike]) -> str:
     return h.hexdigest()
 
 
-def guard(dispatcher: Any, sources: Iterable[str | os.PathLike]) -> bool:
+def guard(
+    dispatcher: Any, sources: Iterable[str | os.PathLike], digest: str | None = None
+) -> bool:
     """Flush the on-disk cache of an njit ``dispatcher`` if any of ``sources`` changed.
 
     Call at import time, right after the function's definition (before its first call).
-    Returns True when the cache was flushed. Without a usable cache directory it does nothing.
+    ``digest`` may be passed precomputed (``source_digest(sources)``). Returns True when the
+    cache was flushed. Without a usable cache directory it does nothing.
     """
     cache = getattr(dispatcher, "_cache", None)
     folder = getattr(cache, "_cache_path", None)
@@ -38,7 +44,7 @@ def guard(dispatcher: Any, sources: Iterable[str | os.PathLike]) -> bool:
         return False
     func = dispatcher.py_func
     stamp = Path(folder) / f"{func.__module__.rsplit('.', 1)[-1]}.{func.__qualname__}.deps"
-    digest = source_digest(sources)
+    digest = source_digest(sources) if digest is None else digest
     try:
         if stamp.exists() and stamp.read_text() == digest:
             return False
@@ -51,3 +57,19 @@ def guard(dispatcher: Any, sources: Iterable[str | os.PathLike]) -> bool:
     except OSError:  # read-only install: numba then uses its own cache directory
         pass
     return True
+
+
+def guard_module(module_name: str, callees: Iterable[Any]) -> list[str]:
+    """:func:`guard` every njit function defined in module ``module_name``.
+
+    ``callees`` are the njit functions of other modules that this module's kernels call;
+    their source files are hashed. Returns the names of the kernels whose cache was flushed.
+    """
+    sources = sorted({inspect.getsourcefile(callee.py_func) for callee in callees})
+    digest = source_digest(sources)
+    flushed = []
+    for name, value in vars(sys.modules[module_name]).items():
+        func = getattr(value, "py_func", None)
+        if func is not None and func.__module__ == module_name and guard(value, sources, digest):
+            flushed.append(name)
+    return flushed
