@@ -5,7 +5,6 @@ from __future__ import annotations
 import math
 
 from fuzzyarm.errors import InputError
-from fuzzyarm.files import atomic_write, dumps_json  # noqa: F401  (until callers move)
 
 
 def parse_vector(text: str, name: str = "value") -> list[float]:

@@ -60,7 +60,7 @@ def run(args: argparse.Namespace) -> int:
     if args.plot:
         _check_plot_path(args.plot)
 
-    from fuzzyarm.cli._util import dumps_json
+    from fuzzyarm.files import dumps_json
     from fuzzyarm.friction.experiment import average_directions
     from fuzzyarm.friction.run import run_controller
 

@@ -664,7 +664,7 @@ def report_table(rows: list[dict], key: str, columns: str = "scheme") -> str:
 
 
 def _write(out: Path, name: str, data) -> Path:
-    from fuzzyarm.cli._util import atomic_write, dumps_json
+    from fuzzyarm.files import atomic_write, dumps_json
 
     if name.endswith(".csv"):
         return atomic_write(out / name, _csv(data))

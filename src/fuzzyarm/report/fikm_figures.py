@@ -11,8 +11,9 @@ from pathlib import Path
 
 import numpy as np
 
+from fuzzyarm.files import save_figure
 from fuzzyarm.kinematics import preset
-from fuzzyarm.report.sim_plots import PathLike, draw_errors, draw_path, new_figure, save_figure
+from fuzzyarm.report.sim_plots import PathLike, draw_errors, draw_path, new_figure
 from fuzzyarm.sim import SimResult
 
 SCHEME_COLORS = {1: "tab:red", 2: "tab:orange", 3: "tab:blue"}
