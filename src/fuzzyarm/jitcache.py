@@ -29,9 +29,7 @@ def source_digest(sources: Iterable[str | os.PathLike]) -> str:
     return h.hexdigest()
 
 
-def guard(
-    dispatcher: Any, sources: Iterable[str | os.PathLike], digest: str | None = None
-) -> bool:
+def guard(dispatcher: Any, sources: Iterable[str | os.PathLike], digest: str | None = None) -> bool:
     """Flush the on-disk cache of an njit ``dispatcher`` if any of ``sources`` changed.
 
     Call at import time, right after the function's definition (before its first call).
