@@ -56,3 +56,26 @@ def test_tuned_setting_reports_feasibility():
     result = tune_joint("pd", 0, JointPlant(), TuningSetup(budget=6, sobol=4))
     assert result["evaluations"] == 6
     assert result["feasible"] == (result["cost"] < INFEASIBLE)
+
+
+def test_worker_processes_give_the_in_process_gains_in_task_order():
+    from fuzzyarm.friction.tuning import tune_all
+
+    setup = TuningSetup(budget=3, sobol=2)
+    names = ("pd", "fuzzy-e", "pid-vref")
+    finished = []
+    alone = tune_all(names, setup=setup, jobs=1)
+    pooled = tune_all(names, setup=setup, jobs=2, progress=lambda n, j: finished.append((n, j)))
+    assert pooled == alone
+    assert list(pooled["controllers"]) == list(names)
+    assert sorted(finished) == sorted((n, j) for n in names for j in range(3))
+
+
+def test_a_worker_count_below_one_is_refused():
+    import pytest
+
+    from fuzzyarm.errors import InputError
+    from fuzzyarm.friction.tuning import Workers
+
+    with pytest.raises(InputError, match="jobs"):
+        Workers(0)

@@ -14,6 +14,9 @@ def register(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--quick", action="store_true",
                         help="smaller tuning budget and sweep (a smoke run)")
     parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+    parser.add_argument("--jobs", type=int, default=None, metavar="N",
+                        help="worker processes (default: one per CPU; 1: no workers); "
+                             "the results do not depend on it")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -22,9 +25,12 @@ def run(args: argparse.Namespace) -> int:
     from fuzzyarm.errors import InputError
     from fuzzyarm.experiments.friction_study import run_all
 
+    if args.jobs is not None and args.jobs < 1:
+        raise InputError(f"--jobs {args.jobs}: need at least 1 worker process")
     try:  # fail before the runs, not after them
         Path(args.out).mkdir(parents=True, exist_ok=True)
-        summary = run_all(args.out, quick=args.quick, progress=not args.no_progress)
+        summary = run_all(args.out, quick=args.quick, progress=not args.no_progress,
+                          jobs=args.jobs)
     except OSError as exc:
         raise InputError(f"--out {args.out}: cannot write {exc.filename or args.out} "
                          f"({exc.strerror})") from None

@@ -6,6 +6,10 @@ nominal joint plant, and on a seeded ±30 % friction/payload sweep. The report's
 stored here as data (SPEC §3.6, with a data-integrity check); each claim gets a verdict from
 a stated criterion. The simulation is reported as it is: where it disagrees with the report,
 the verdict says so and the ``detail`` says why.
+
+The simulations are independent runs; the functions that make many of them take ``jobs``
+(worker processes, or an open :class:`fuzzyarm.friction.tuning.Workers`; 1 = in this
+process, the default) and return the same rows, in the same order, whatever its value.
 """
 
 from __future__ import annotations
@@ -23,6 +27,7 @@ from fuzzyarm.friction.experiment import DIRECTIONS
 if TYPE_CHECKING:
     from fuzzyarm.friction.controllers import ControllerConfig
     from fuzzyarm.friction.plant import JointPlant
+    from fuzzyarm.friction.tuning import Workers
 
 # ------------------------------------------------------------------ the report's data (deg)
 
@@ -132,25 +137,26 @@ def table(rows: list[dict], controller: str, duration: float,
 
 
 def robustness(tuned: dict, controllers: Sequence[str], samples: int = 12, seed: int = 30,
-               spread: float = 0.3) -> list[dict]:
+               spread: float = 0.3, jobs: int | Workers | None = 1) -> list[dict]:
     """Seeded sweep: friction scale and payload each uniform in ±``spread`` of nominal.
 
     Returns rows (controller, sample, friction_scale, payload [kg], joint, direction,
     metrics) on the 5-s experiment with the controllers left as tuned.
     """
     from fuzzyarm.friction.plant import JointPlant
+    from fuzzyarm.friction.tuning import Workers
 
     nominal = JointPlant()
     rng = np.random.default_rng(seed)
     draws = rng.uniform(1 - spread, 1 + spread, size=(samples, 2))
-    rows = []
-    for k, (fs, ps) in enumerate(draws):
-        plant = nominal.with_(friction_scale=float(fs), payload=float(nominal.payload * ps))
-        for name in controllers:
-            for row in evaluate(name, tuned, plant, durations=(5.0,)):
-                rows.append({**row, "sample": k, "friction_scale": float(fs),
-                             "payload": float(nominal.payload * ps)})
-    return rows
+    plants = [nominal.with_(friction_scale=float(fs), payload=float(nominal.payload * ps))
+              for fs, ps in draws]
+    cases = [(k, name) for k in range(samples) for name in controllers]
+    with Workers.of(jobs) as workers:
+        runs = workers.map(evaluate, [(name, tuned, plants[k], (5.0,)) for k, name in cases])
+    return [{**row, "sample": k, "friction_scale": plants[k].friction_scale,
+             "payload": plants[k].payload} for (k, _), rows in zip(cases, runs, strict=True)
+            for row in rows]
 
 
 def tunability(tuned: dict, names: Sequence[str] = CONTROLLERS) -> list[dict]:
@@ -171,7 +177,7 @@ def tunability(tuned: dict, names: Sequence[str] = CONTROLLERS) -> list[dict]:
 
 
 def sensitivity(tuned: dict, names: Sequence[str] = CONTROLLERS, joint: int = 0,
-                rel: float = 0.1) -> list[dict]:
+                rel: float = 0.1, jobs: int | Workers | None = 1) -> list[dict]:
     """What a ±``rel`` change of each tuned parameter does (joint 1, 5-s experiment): the
     report's "performance changes significantly for small parameter changes".
 
@@ -179,6 +185,14 @@ def sensitivity(tuned: dict, names: Sequence[str] = CONTROLLERS, joint: int = 0,
     the feasible changes, how many changes make the setting infeasible, and the share of
     changes that are significant (infeasible, or more than 1.5× the accuracy cost).
     """
+    from fuzzyarm.friction.tuning import Workers
+
+    with Workers.of(jobs) as workers:
+        return workers.map(_sensitivity_of, [(name, tuned, joint, rel) for name in names])
+
+
+def _sensitivity_of(name: str, tuned: dict, joint: int, rel: float) -> dict:
+    """One controller's row of :func:`sensitivity`."""
     from dataclasses import replace
 
     from fuzzyarm.friction.experiment import run_joint
@@ -187,32 +201,29 @@ def sensitivity(tuned: dict, names: Sequence[str] = CONTROLLERS, joint: int = 0,
 
     plant = JointPlant()
     peak = float(plant.peak_torque[joint])
-    out = []
-    for name in names:
-        config = tuned_configs(name, tuned=tuned)[joint]
+    config = tuned_configs(name, tuned=tuned)[joint]
 
-        def runs(c):
-            return [run_joint(plant, joint, c, d, 5.0) for d in DIRECTIONS]
+    def runs(c):
+        return [run_joint(plant, joint, c, d, 5.0) for d in DIRECTIONS]
 
-        base = performance(runs(config))
-        worst, worst_param, infeasible, significant, changes = 1.0, "", 0, 0, 0
-        for param, v in config.gains.items():
-            for f in (1 - rel, 1 + rel):
-                rows = runs(replace(config, gains={**config.gains, param: v * f}))
-                changes += 1
-                if not feasible(rows, peak):
-                    infeasible += 1
-                    significant += 1
-                    continue
-                ratio = performance(rows) / base
-                significant += ratio > 1.5
-                if ratio > worst:
-                    worst, worst_param = ratio, f"{param} ×{f:g}"
-        out.append({"controller": name, "joint": joint + 1, "cost": base,
-                    "worst_ratio": worst, "worst_change": worst_param,
-                    "infeasible_changes": infeasible, "changes": changes,
-                    "significant_share": significant / changes})
-    return out
+    base = performance(runs(config))
+    worst, worst_param, infeasible, significant, changes = 1.0, "", 0, 0, 0
+    for param, v in config.gains.items():
+        for f in (1 - rel, 1 + rel):
+            rows = runs(replace(config, gains={**config.gains, param: v * f}))
+            changes += 1
+            if not feasible(rows, peak):
+                infeasible += 1
+                significant += 1
+                continue
+            ratio = performance(rows) / base
+            significant += ratio > 1.5
+            if ratio > worst:
+                worst, worst_param = ratio, f"{param} ×{f:g}"
+    return {"controller": name, "joint": joint + 1, "cost": base,
+            "worst_ratio": worst, "worst_change": worst_param,
+            "infeasible_changes": infeasible, "changes": changes,
+            "significant_share": significant / changes}
 
 
 def fit_from_log(tuned: dict, out_dir: Path) -> tuple[dict, Path]:
@@ -499,11 +510,13 @@ def format_tuning(tunable: list[dict], sensitive: list[dict]) -> str:
 STUDY_NAMES = (*CONTROLLERS, "pd-vref", "pid-vref", "fuzzy-e-fit")
 
 
-def run_all(out_dir: str | os.PathLike, quick: bool = False, progress: bool = True) -> dict:
+def run_all(out_dir: str | os.PathLike, quick: bool = False, progress: bool = True,
+            jobs: int | None = None) -> dict:
     """Tune, evaluate, sweep, compare; write CSV/JSON/Markdown/PNG into ``out_dir``.
 
     quick: tuning budget 16 (8 Sobol) instead of 48 (32 Sobol) evaluations and a 4-sample
-    sweep instead of 12.
+    sweep instead of 12. jobs: worker processes (None: one per CPU; 1: all in this process);
+    the results do not depend on it.
     Returns {"claims": [...], "tables": {...}, "files": [...], "seconds": ...}.
     """
     import time
@@ -511,7 +524,7 @@ def run_all(out_dir: str | os.PathLike, quick: bool = False, progress: bool = Tr
     from tqdm import tqdm
 
     from fuzzyarm.files import atomic_write, dumps_json
-    from fuzzyarm.friction.tuning import VARIANTS, TuningSetup, tune_all
+    from fuzzyarm.friction.tuning import VARIANTS, TuningSetup, Workers, tune_all
     from fuzzyarm.report.friction_figures import plot_error_histories, plot_steady_state
 
     start = time.perf_counter()
@@ -521,21 +534,25 @@ def run_all(out_dir: str | os.PathLike, quick: bool = False, progress: bool = Tr
     names = (*CONTROLLERS, *VARIANTS)
     bar = tqdm(total=len(names) * 3 + 3, desc="friction study", unit="step",
                disable=not progress)
-    tuned = tune_all(names, setup=setup, progress=lambda name, j: bar.update(1))
-    fitted, _ = fit_from_log(tuned, out)
-    tuned["controllers"].update(fitted["controllers"])
-    atomic_write(out / "tuned.json", dumps_json(tuned, indent=1))
-    rows = [r for name in STUDY_NAMES for r in evaluate(name, tuned)]
-    bar.update(1)
-    sweep = robustness(tuned, CONTROLLERS, samples=4 if quick else 12)
-    bar.update(1)
-    logs = {c: evaluate(c, tuned, durations=(5.0,), keep_log=True)
-            for c in ("pd", "pid", "fuzzy-e", "fuzzy-evd", "fuzzy-tune")}
+    with Workers(jobs) as workers:
+        tuned = tune_all(names, setup=setup, progress=lambda name, j: bar.update(1),
+                         jobs=workers)
+        fitted, _ = fit_from_log(tuned, out)
+        tuned["controllers"].update(fitted["controllers"])
+        atomic_write(out / "tuned.json", dumps_json(tuned, indent=1))
+        rows = [r for runs in workers.map(evaluate, [(n, tuned) for n in STUDY_NAMES])
+                for r in runs]
+        bar.update(1)
+        sweep = robustness(tuned, CONTROLLERS, samples=4 if quick else 12, jobs=workers)
+        bar.update(1)
+        logged = ("pd", "pid", "fuzzy-e", "fuzzy-evd", "fuzzy-tune")
+        logs = dict(zip(logged, workers.map(evaluate, [(c, tuned, None, (5.0,), True)
+                                                       for c in logged]), strict=True))
+        sensitive = sensitivity(tuned, jobs=workers)
+        ablated = ablation(tuned, jobs=workers)
     integrity = integrity_check()
     tunable = tunability(tuned)
-    sensitive = sensitivity(tuned)
     verdicts = claims(rows, sweep, integrity, tunable, sensitive)
-    ablated = ablation(tuned)
     files = [out / "tuned.json"]
     files.append(atomic_write(out / "runs.json", dumps_json(rows)))
     files.append(atomic_write(out / "sweep.json", dumps_json(sweep)))
@@ -552,7 +569,7 @@ def run_all(out_dir: str | os.PathLike, quick: bool = False, progress: bool = Tr
               "ablation": format_ablation(ablated)}
     summary = {"claims": verdicts, "tables": tables, "discussion": notes,
                "files": [str(f) for f in files],
-               "quick": quick, "tuning": setup.__dict__,
+               "quick": quick, "tuning": setup.__dict__, "jobs": workers.jobs,
                "seconds": round(time.perf_counter() - start, 2)}
     atomic_write(out / "summary.json", dumps_json(summary, indent=1))
     atomic_write(out / "friction_study.md", _markdown(summary))
@@ -585,20 +602,20 @@ ABLATION = {"full plant": {}, "rigid joint": {"flexible": False},
                                           "encoder_noise": 0.0}}
 
 
-def ablation(tuned: dict, names: Sequence[str] = ("pd", "pid", "fuzzy-e")) -> list[dict]:
+def ablation(tuned: dict, names: Sequence[str] = ("pd", "pid", "fuzzy-e"),
+             jobs: int | Workers | None = 1) -> list[dict]:
     """The tuned controllers (left as tuned) on the plant with each fidelity effect removed:
     rows (controller, plant, joint-1 5-s averages, feasible on every joint)."""
     from fuzzyarm.friction.plant import JointPlant
+    from fuzzyarm.friction.tuning import Workers
 
-    nominal = JointPlant()
-    out = []
-    for label, changes in ABLATION.items():  # none of them changes the peak torques
-        plant = nominal.with_(**changes)
-        for name in names:
-            rows = evaluate(name, tuned, plant, durations=(5.0,))
-            out.append({"controller": name, "plant": label,
-                        "feasible": _feasible(rows, name, 5.0), **averages(rows, name)})
-    return out
+    nominal = JointPlant()  # none of the variants changes the peak torques
+    cases = [(label, name) for label in ABLATION for name in names]
+    with Workers.of(jobs) as workers:
+        runs = workers.map(evaluate, [(name, tuned, nominal.with_(**ABLATION[label]), (5.0,))
+                                      for label, name in cases])
+    return [{"controller": name, "plant": label, "feasible": _feasible(rows, name, 5.0),
+             **averages(rows, name)} for (label, name), rows in zip(cases, runs, strict=True)]
 
 
 def format_ablation(rows: list[dict]) -> str:
