@@ -218,7 +218,8 @@ class Workers:
     ``jobs`` = number of processes (None: ``os.cpu_count()``); ``jobs=1`` runs every task in
     this process. Processes are started with "spawn" (safe with numba and threads); before
     they start, the parent compiles or loads the cached numba kernels once, so the workers
-    only load them from the disk cache. Use as a context manager; reuse one for many maps."""
+    only load them from the disk cache. Use as a context manager; reuse one for many maps.
+    As with any "spawn" pool, a calling script needs ``if __name__ == "__main__":``."""
 
     def __init__(self, jobs: int | None = None):
         jobs = (os.cpu_count() or 1) if jobs is None else jobs
@@ -240,8 +241,14 @@ class Workers:
     def __enter__(self) -> Workers:
         if self._owned and self.jobs > 1 and self._pool is None:
             import multiprocessing
+            import sys
             from concurrent.futures import ProcessPoolExecutor
 
+            main = getattr(sys.modules.get("__main__"), "__file__", None)
+            if main is not None and not os.path.exists(main):
+                raise InputError(f"jobs={self.jobs}: worker processes cannot re-import the "
+                                 f"main program {main!r} (stdin?); run it from a file or use "
+                                 "jobs=1")
             warm_up()
             self._pool = ProcessPoolExecutor(self.jobs,
                                              mp_context=multiprocessing.get_context("spawn"))
