@@ -231,7 +231,8 @@ class Workers:
 
     @classmethod
     def of(cls, jobs: int | Workers | None) -> Workers:
-        """``jobs`` itself when it is an open pool (left open on exit), else a new one."""
+        """A view of ``jobs`` when it is a Workers (its pool stays open on exit), else a new
+        pool of ``jobs`` processes."""
         if isinstance(jobs, Workers):
             borrowed = cls(jobs.jobs)
             borrowed._pool, borrowed._owned = jobs._pool, False
