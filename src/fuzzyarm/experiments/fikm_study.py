@@ -24,7 +24,6 @@ from __future__ import annotations
 import csv
 import io
 import itertools
-import json
 import math
 from collections.abc import Iterable
 from dataclasses import dataclass
@@ -670,7 +669,7 @@ def _write(out: Path, name: str, data) -> Path:
         return atomic_write(out / name, _csv(data))
     if name.endswith(".md"):
         return atomic_write(out / name, data)
-    return atomic_write(out / name, json.dumps(json.loads(dumps_json(data)), indent=2) + "\n")
+    return atomic_write(out / name, dumps_json(data, indent=2) + "\n")
 
 
 def _example_results(out: Path) -> list[Path]:
