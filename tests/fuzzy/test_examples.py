@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from fuzzyarm.experiments.flc_vectors import VECTORS as SPEC_VECTORS
 from fuzzyarm.fuzzy import load
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
@@ -61,20 +62,11 @@ JOINT1 = [  # §3.3.1: e [rad] -> (u, tau_F = 4500 u)
     (-0.05, -0.82205, -3699.23),
     (0.2, 1.000, 4500),
 ]
-FIKM = [  # §4.3.3: (c, dx) -> FM
-    (-0.3, 0.01, -0.0291667),
-    (0.8, 0.005, 0.00625),
-    (0.55, 0.015, 0.0328125),
-    (-1.0, 0.01, -0.0145833),
-    (0.15, 0.01, 0.0145833),
+FIKM = [  # §4.3.3: (c, dx) -> FM, from the project's one table of SPEC vectors
+    (x["c"], x["dx"], fm) for _, x, fm, _ in SPEC_VECTORS["fikm_element.fcl"][1]
 ]
 RHO = [  # §4.6.3: (error, flags) -> rho
-    (0.001, 0, 1.0),
-    (0.0125, 0, 2.6),
-    (0.03, 0, 1.76),
-    (0.1, 0, 0.8),
-    (0.0125, 5, 0.4),
-    (0.001, 4, 0.1),
+    (x["error"], x["oscillation"], rho) for _, x, rho, _ in SPEC_VECTORS["amplification.fcl"][1]
 ]
 
 

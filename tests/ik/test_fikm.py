@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from fuzzyarm.errors import InputError
+from fuzzyarm.experiments.flc_vectors import VECTORS as SPEC_VECTORS
 from fuzzyarm.fuzzy import load
 from fuzzyarm.ik import make_solver
 from fuzzyarm.ik.base import IKSolver
@@ -21,16 +22,11 @@ from fuzzyarm.sim import ellipse3, simulate
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
-FM_VECTORS = [  # SPEC §4.3.3: (c̃, dx̃, FM)
-    (-0.3, 0.01, -0.0291667),
-    (0.8, 0.005, 0.00625),
-    (0.55, 0.015, 0.0328125),
-    (-1.0, 0.01, -0.0145833),
-    (0.15, 0.01, 0.0145833),
+FM_VECTORS = [  # SPEC §4.3.3: (c̃, dx̃, FM), from the project's one table of SPEC vectors
+    (x["c"], x["dx"], fm) for _, x, fm, _ in SPEC_VECTORS["fikm_element.fcl"][1]
 ]
 RHO_VECTORS = [  # SPEC §4.6.3: (ẽ, n_flags, ρ)
-    (0.001, 0, 1.0), (0.0125, 0, 2.6), (0.03, 0, 1.76), (0.1, 0, 0.8), (0.0125, 5, 0.4),
-    (0.001, 4, 0.1),
+    (x["error"], x["oscillation"], rho) for _, x, rho, _ in SPEC_VECTORS["amplification.fcl"][1]
 ]
 
 
