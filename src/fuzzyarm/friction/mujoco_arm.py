@@ -63,7 +63,10 @@ class ArmConfig:
     velocity filter and control rate (a :class:`JointPlant`); driven: 3 or 7 hinges;
     link_mass [kg] per link; flexible: mid-link spring–damper in links 2 and 3
     (flex_stiffness [N·m/rad], flex_damping [N·m·s/rad]); GC residual: gc_xy [N],
-    gc_z_stiffness [N/m], gc_z_drag [N], gc_play [m]; physics_rate [Hz].
+    gc_z_stiffness [N/m], gc_z_drag [N], gc_play [m]; physics_rate [Hz]. Wrist joints 4–7
+    (driven=7, friction-free): rotor inertia ``wrist_armature`` [kg·m²] each and a PID servo
+    with three closed-loop poles at ``wrist_bandwidth`` Hz (PROPOSED: small harmonic drives,
+    a servo stiff enough to hold the wrist against the GC residual while the booms move).
     """
 
     joint: JointPlant = field(default_factory=JointPlant)
@@ -77,6 +80,8 @@ class ArmConfig:
     gc_z_drag: float = 3.0
     gc_play: float = 0.0127
     physics_rate: float = 2000.0
+    wrist_armature: float = 0.05
+    wrist_bandwidth: float = 5.0
 
     def __post_init__(self):
         if self.driven not in (3, 7):
@@ -89,6 +94,10 @@ class ArmConfig:
         if self.physics_rate < 1000 or abs(substeps - round(substeps)) > 1e-9:
             raise InputError("MuJoCo arm: physics_rate must be >= 1000 Hz and an integer "
                              "multiple of the control rate")
+        if not (self.wrist_armature >= 0 and 0 < self.wrist_bandwidth
+                <= self.joint.control_rate / 20):
+            raise InputError("MuJoCo arm: wrist_armature must be >= 0 kg·m² and "
+                             "wrist_bandwidth in (0, control_rate/20] Hz")
 
 
 def _rot(axis: str, angle: float) -> np.ndarray:
@@ -185,9 +194,12 @@ class MujocoArm:
         self._calibrate_armature()
 
     def _calibrate_armature(self) -> None:
-        """Rotor inertia so that M_jj at the start pose equals the lumped joint inertia."""
+        """Rotor inertia of joints 1–3 so that M_jj at the start pose equals the lumped joint
+        inertia; the wrist joints get ``wrist_armature``."""
         mujoco = _mujoco()
         plant = self.config.joint
+        for d in self.dof[3:]:
+            self.model.dof_armature[d] = self.config.wrist_armature
         self.reset(self.q_start)
         full = np.zeros((self.model.nv, self.model.nv))
         mujoco.mj_fullM(self.model, self.data, full)
@@ -219,89 +231,146 @@ class MujocoArm:
 
         Returns arrays t [s], q [rad] (cycles × driven), tau [N·m] (cycles × 3), tip [m].
         """
-        mujoco = _mujoco()
-        c, plant = self.config, self.config.joint
-        n_cycles, h = len(q_ref), 1.0 / c.physics_rate
-        substeps = round(c.physics_rate / plant.control_rate)
-        dt = h * substeps
-        fr = plant.friction
-        params = fr.params.scaled(plant.friction_scale)
-        fp = np.ascontiguousarray(params.as_array()[:3])
-        var = np.ascontiguousarray(fr.variation.as_array()[:3])
-        self.reset(q_ref[0])
-        for ctl in controllers:
-            ctl.reset()
-        q_res = 2 * np.pi / plant.encoder_counts
-        z, fric = np.zeros(3), np.zeros(3)
-        memory = np.zeros(3) if hyst0 is None else np.asarray(hyst0, float).copy()
-        tip_prev = self.data.xpos[self.tip].copy()
-        z_support = tip_prev[2]
-        rng = [np.random.default_rng((plant.noise_seed, j)) for j in range(3)]
-        noise = np.stack([g.normal(0.0, plant.encoder_noise * q_res, n_cycles) for g in rng],
-                         axis=1)
-        q_meas = np.round((q_ref[0, :3] + noise[0]) / q_res) * q_res
-        v_meas = np.zeros(3)
-        pending = np.zeros((plant.delay_cycles + 1, 3))  # commanded torques, ring buffer
-        alpha = dt / (plant.velocity_filter + dt)
-        log_q = np.zeros((n_cycles, c.driven))
+        servo = ArmServo(self, controllers, q_ref[0], hyst0)
+        n_cycles = len(q_ref)
+        log_q = np.zeros((n_cycles, self.config.driven))
         log_tau = np.zeros((n_cycles, 3))
         log_tip = np.zeros((n_cycles, 3))
-        peak = np.asarray(plant.peak_torque, dtype=float)
-        servo = self._servo_gains()
-        frc, trq = np.zeros(3), np.zeros(3)
-        qfrc_gc = np.zeros(self.model.nv)
-        driven = np.array(self.dof[:3])
-        wrist = np.array(self.dof[3:], dtype=int)
-        positions = np.array(self.qpos[:3])
         for k in range(n_cycles):
-            q_now = np.array([self.data.qpos[a] for a in self.qpos])
-            new_meas = np.round((q_now[:3] + noise[k]) / q_res) * q_res
-            if k > 0:
-                v_meas += alpha * ((new_meas - q_meas) / dt - v_meas)
-            q_meas = new_meas
-            tau = np.array([ctl.step(q_ref[k, j] - q_meas[j], v_meas[j], v_ref[k, j],
-                                     a_ref[k, j], dt) for j, ctl in enumerate(controllers)])
-            tau = np.clip(tau, -peak, peak)
-            pending[k % len(pending)] = tau
-            applied = pending[(k + 1) % len(pending)] if k >= plant.delay_cycles else 0.0 * tau
-            extra = np.zeros(c.driven - 3)
-            if c.driven == 7:  # held-by-servo wrist joints 4–7
-                qv = np.array([self.data.qvel[d] for d in self.dof[3:]])
-                extra = servo[0] * (q_ref[k, 3:] - q_now[3:]) + servo[1] * (v_ref[k, 3:] - qv)
-            # residual GC force: updated once per control cycle (it varies slowly)
-            tip = self.data.xpos[self.tip].copy()
-            memory = np.clip(memory + (tip - tip_prev) / c.gc_play, -1.0, 1.0)
-            tip_prev = tip
-            frc[:] = (-c.gc_xy * memory[0], -c.gc_xy * memory[1],
-                      -c.gc_z_stiffness * (tip[2] - z_support) - c.gc_z_drag * memory[2])
-            qfrc_gc[:] = 0.0
-            mujoco.mj_applyFT(self.model, self.data, frc, trq, tip, self.tip, qfrc_gc)
-            drive = qfrc_gc[driven] + applied
-            held = qfrc_gc.copy()
-            held[wrist] += extra
-            for _ in range(substeps):
-                _arm_friction(fp, var, self.data.qvel[driven], z, drive, plant.payload,
-                              self.data.qpos[positions], h, fric)
-                held[driven] = drive - fric
-                self.data.qfrc_applied[:] = held
-                mujoco.mj_step(self.model, self.data)
-            log_q[k] = [self.data.qpos[a] for a in self.qpos]
-            log_tau[k] = tau
-            log_tip[k] = self.data.xpos[self.tip]
+            servo.cycle(q_ref[k], v_ref[k], a_ref[k])
+            log_q[k], log_tau[k], log_tip[k] = servo.q, servo.tau, servo.tip
         if not np.all(np.isfinite(log_q)):
             raise InputError("MuJoCo arm: simulation diverged (NaN)")
-        return {"t": np.arange(n_cycles) * dt, "q": log_q, "tau": log_tau, "tip": log_tip}
+        return {"t": np.arange(n_cycles) * servo.dt, "q": log_q, "tau": log_tau, "tip": log_tip}
 
-    def _servo_gains(self) -> tuple[np.ndarray, np.ndarray]:
-        """PD gains of the wrist servo (driven=7): 3 Hz, critically damped on each joint's
-        effective inertia 1/(M⁻¹)_jj (the coupled arm is lighter than M_jj suggests)."""
+    def _servo_gains(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """PID gains (kp, kd, ki) of the wrist servo (driven=7): three coincident closed-loop
+        poles at ``wrist_bandwidth`` Hz on each joint's effective inertia 1/(M⁻¹)_jj at the
+        current pose (the coupled arm is lighter than M_jj suggests), wrist armature
+        included: kp = 3Jω², kd = 3Jω, ki = Jω³."""
         mujoco = _mujoco()
         full = np.zeros((self.model.nv, self.model.nv))
         mujoco.mj_fullM(self.model, self.data, full)
         inverse = np.linalg.inv(full)
         m = np.array([1.0 / inverse[d, d] for d in self.dof[3:]])
-        w = 2 * np.pi * 3.0
-        return m * w**2, 2 * m * w
+        w = 2 * np.pi * self.config.wrist_bandwidth
+        return 3 * m * w**2, 3 * m * w, m * w**3
+
+class ArmServo:
+    """The arm's joint servos run one control cycle at a time (batch runs and teleoperation).
+
+    Starts at rest at ``q0`` [rad] (one value per driven joint; longer vectors are cut) with
+    the controllers reset; ``hyst0`` ∈ [−1, 1]³ is the initial GC direction memory. Each
+    :meth:`cycle` measures joints 1–3 (encoder jitter and quantisation, filtered backward-
+    difference velocity), computes the controllers' torques (saturated at peak, applied after
+    the plant's delay), adds the wrist servo (``driven=7``), LuGre friction and the GC residual,
+    and steps the physics ``substeps`` times. Afterwards ``q`` [rad] (true angles of the driven
+    joints), ``q_meas`` [rad] (measured joints 1–3), ``tau`` [N·m] and ``tip`` [m] (TCP in the
+    base frame) describe the arm; ``time`` [s] counts the cycles run.
+    """
+
+    NOISE_BLOCK = 256
+    """Encoder jitter drawn per joint in blocks (the same stream as one draw per cycle)."""
+
+    def __init__(self, arm: MujocoArm, controllers, q0, hyst0=None):
+        c, plant = arm.config, arm.config.joint
+        self.arm, self.controllers = arm, list(controllers)
+        self.substeps = round(c.physics_rate / plant.control_rate)
+        self.h = 1.0 / c.physics_rate
+        self.dt = self.h * self.substeps
+        params = plant.friction.params.scaled(plant.friction_scale)
+        self._fp = np.ascontiguousarray(params.as_array()[:3])
+        self._var = np.ascontiguousarray(plant.friction.variation.as_array()[:3])
+        arm.reset(np.asarray(q0, dtype=float))
+        for ctl in self.controllers:
+            ctl.reset()
+        self._q_res = 2 * np.pi / plant.encoder_counts
+        self._z, self._fric = np.zeros(3), np.zeros(3)
+        self._memory = np.zeros(3) if hyst0 is None else np.asarray(hyst0, float).copy()
+        self._tip_prev = arm.data.xpos[arm.tip].copy()
+        self._z_support = self._tip_prev[2]
+        self._rng = [np.random.default_rng((plant.noise_seed, j)) for j in range(3)]
+        self._noise, self._noise_start = np.zeros((0, 3)), 0
+        self._k = 0
+        self.q_meas = self._measure(np.asarray(q0, dtype=float)[:3])
+        self._v_meas = np.zeros(3)
+        self._pending = np.zeros((plant.delay_cycles + 1, 3))  # commanded torques, ring buffer
+        self._alpha = self.dt / (plant.velocity_filter + self.dt)
+        self._peak = np.asarray(plant.peak_torque, dtype=float)
+        self._servo = arm._servo_gains()
+        self._wrist_integral = np.zeros(max(c.driven - 3, 0))
+        self._frc, self._trq = np.zeros(3), np.zeros(3)
+        self._qfrc_gc = np.zeros(arm.model.nv)
+        self._driven = np.array(arm.dof[:3])
+        self._wrist = np.array(arm.dof[3:], dtype=int)
+        self._positions = np.array(arm.qpos[:3])
+        self.tau = np.zeros(3)
+        self.q = self._angles()
+        self.tip = self._tip_prev.copy()
+
+    @property
+    def time(self) -> float:
+        """Simulated time [s]: cycles run × control period."""
+        return self._k * self.dt
+
+    def _angles(self) -> np.ndarray:
+        return np.array([self.arm.data.qpos[a] for a in self.arm.qpos])
+
+    def _measure(self, q: np.ndarray) -> np.ndarray:
+        """Encoder reading of joints 1–3 in cycle ``self._k`` (jitter, then quantisation)."""
+        row = self._k - self._noise_start
+        if row >= len(self._noise):
+            sigma = self.arm.config.joint.encoder_noise * self._q_res
+            self._noise = np.stack([g.normal(0.0, sigma, self.NOISE_BLOCK) for g in self._rng],
+                                   axis=1)
+            self._noise_start, row = self._k, 0
+        return np.round((q + self._noise[row]) / self._q_res) * self._q_res
+
+    def cycle(self, q_ref: np.ndarray, v_ref: np.ndarray, a_ref: np.ndarray) -> None:
+        """One control cycle towards the references of joints 1..7 [rad, rad/s, rad/s²]."""
+        mujoco = _mujoco()
+        arm, c, plant, dt = self.arm, self.arm.config, self.arm.config.joint, self.dt
+        q_now = self._angles()
+        new_meas = self._measure(q_now[:3])
+        if self._k > 0:
+            self._v_meas += self._alpha * ((new_meas - self.q_meas) / dt - self._v_meas)
+        self.q_meas = new_meas
+        tau = np.array([ctl.step(q_ref[j] - new_meas[j], self._v_meas[j], v_ref[j], a_ref[j],
+                                 dt) for j, ctl in enumerate(self.controllers)])
+        tau = np.clip(tau, -self._peak, self._peak)
+        k, pending = self._k, self._pending
+        pending[k % len(pending)] = tau
+        applied = pending[(k + 1) % len(pending)] if k >= plant.delay_cycles else 0.0 * tau
+        extra = np.zeros(c.driven - 3)
+        if c.driven == 7:  # wrist joints 4–7: the PID servo
+            qv = np.array([arm.data.qvel[d] for d in arm.dof[3:]])
+            e = q_ref[3:7] - q_now[3:]
+            self._wrist_integral += e * dt
+            kp, kd, ki = self._servo
+            extra = kp * e + kd * (v_ref[3:7] - qv) + ki * self._wrist_integral
+        # residual GC force: updated once per control cycle (it varies slowly)
+        tip = arm.data.xpos[arm.tip].copy()
+        self._memory = np.clip(self._memory + (tip - self._tip_prev) / c.gc_play, -1.0, 1.0)
+        self._tip_prev = tip
+        memory = self._memory
+        self._frc[:] = (-c.gc_xy * memory[0], -c.gc_xy * memory[1],
+                        -c.gc_z_stiffness * (tip[2] - self._z_support) - c.gc_z_drag * memory[2])
+        self._qfrc_gc[:] = 0.0
+        mujoco.mj_applyFT(arm.model, arm.data, self._frc, self._trq, tip, arm.tip,
+                          self._qfrc_gc)
+        drive = self._qfrc_gc[self._driven] + applied
+        held = self._qfrc_gc.copy()
+        held[self._wrist] += extra
+        for _ in range(self.substeps):
+            _arm_friction(self._fp, self._var, arm.data.qvel[self._driven], self._z, drive,
+                          plant.payload, arm.data.qpos[self._positions], self.h, self._fric)
+            held[self._driven] = drive - self._fric
+            arm.data.qfrc_applied[:] = held
+            mujoco.mj_step(arm.model, arm.data)
+        self._k += 1
+        self.tau = tau
+        self.q = self._angles()
+        self.tip = arm.data.xpos[arm.tip].copy()
 
 
 def run_direction(arm: MujocoArm, configs, direction: str, duration: float,
