@@ -1,0 +1,173 @@
+"""The arms the teleoperation loop drives, behind one small interface.
+
+An arm is reset to joint angles q0 [rad] with the loop period [s], receives joint setpoints
+with ``command(q)``, and ``advance(dt)`` simulates dt seconds, returning the measured joint
+angles [rad]. ``tip()`` is the true tip position [in, base frame] when the arm knows more than
+its joint angles (flexible booms), else None.
+
+- :class:`KinematicArm`: executes every setpoint ideally (the simulator's mode 2, SPEC §5.4);
+- :class:`MujocoTeleopArm`: the 7-DOF SM² in MuJoCo (:mod:`fuzzyarm.friction.mujoco_arm`)
+  with lumped boom flexibility, LuGre joint friction and the gravity-compensation residual;
+  its joint servos run at their own rate with a friction-study controller on joints 1–3
+  (the report's structure: fuzzy friction compensation in the servo path) and follow the
+  loop's setpoints interpolated linearly over one loop period.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Protocol
+
+import numpy as np
+
+from fuzzyarm.errors import InputError
+from fuzzyarm.kinematics import Robot
+
+SERVOS = ("pd", "pid", "fuzzy-e")
+"""Servo controllers of the MuJoCo arm's joints 1–3 (tuned gains of the friction study)."""
+
+
+class Arm(Protocol):
+    n: int
+    time: float
+
+    def reset(self, q0: np.ndarray, period: float) -> np.ndarray:
+        """At rest at q0 [rad]; setpoints will arrive every ``period`` s. Returns measured q."""
+
+    def command(self, q: np.ndarray) -> None:
+        """New joint setpoint [rad] at the arm's current time."""
+
+    def advance(self, dt: float) -> np.ndarray:
+        """Simulate ``dt`` seconds; returns the measured joint angles [rad]."""
+
+    def tip(self) -> np.ndarray | None:
+        """True tip position (3,) [in] in the base frame, or None (use the kinematics)."""
+
+
+class KinematicArm:
+    """Executes setpoints ideally: the measured angles after any advance are the command."""
+
+    def __init__(self, n: int) -> None:
+        self.n, self.time = int(n), 0.0
+        self._q = np.zeros(self.n)
+
+    def reset(self, q0: np.ndarray, period: float) -> np.ndarray:
+        self._q, self.time = np.array(q0, dtype=float), 0.0
+        return self._q.copy()
+
+    def command(self, q: np.ndarray) -> None:
+        self._q = np.array(q, dtype=float)
+
+    def advance(self, dt: float) -> np.ndarray:
+        self.time += dt
+        return self._q.copy()
+
+    def tip(self) -> None:
+        return None
+
+
+class MujocoTeleopArm:
+    """The SM² in MuJoCo, driven by setpoints of the ``sm2`` (7 joints) or ``sm2-planar3``
+    (joints 2–4; joints 1, 5, 6, 7 held at ``fixed``) robot.
+
+    ``servo``: controller of joints 1–3 (``SERVOS``, gains from the friction study's tuning
+    file ``tuned``; joints 4–7 have the arm's friction-free 3-Hz PD servo); ``servo_rate``
+    [Hz]; ``flexible``: the booms' lumped mid-link springs; ``physics_rate`` [Hz] (None: the
+    smallest multiple of the servo rate ≥ 2 kHz); ``plant``: a
+    :class:`~fuzzyarm.friction.plant.JointPlant` for the drives and friction (its control rate
+    is replaced by ``servo_rate``).
+    """
+
+    def __init__(self, robot: Robot, servo: str = "fuzzy-e", servo_rate: float = 500.0,
+                 flexible: bool = True, physics_rate: float | None = None, tuned=None,
+                 plant=None, fixed=(0.0, 0.0, 0.0, 0.0)) -> None:
+        from fuzzyarm.friction.controllers import JointController
+        from fuzzyarm.friction.mujoco_arm import ArmConfig, MujocoArm
+        from fuzzyarm.friction.plant import JointPlant
+        from fuzzyarm.friction.tuning import tuned_configs
+
+        if robot.name not in ("sm2", "sm2-planar3") or robot.n not in (7, 3):
+            raise InputError(f"the MuJoCo arm is the SM²: use robot sm2 or sm2-planar3, not "
+                             f"{robot.name!r}")
+        if servo not in SERVOS:
+            raise InputError(f"servo {servo!r}; valid: {', '.join(SERVOS)}")
+        if not (math.isfinite(servo_rate) and 40.0 <= servo_rate <= 20000.0):
+            raise InputError(f"servo rate must be 40 … 20000 Hz, got {servo_rate!r}")
+        if physics_rate is None:
+            physics_rate = servo_rate * math.ceil(2000.0 / servo_rate)
+        plant = (JointPlant() if plant is None else plant).with_(control_rate=float(servo_rate))
+        self.robot, self.n, self.servo_name = robot, robot.n, servo
+        self.time = 0.0
+        self._joints = np.arange(7) if robot.n == 7 else np.array([1, 2, 3])
+        self._fixed = np.asarray(fixed, dtype=float)
+        if self._fixed.shape != (4,) or not np.all(np.isfinite(self._fixed)):
+            raise InputError("fixed: need the angles of joints 1, 5, 6, 7 [rad]")
+        self._config = ArmConfig(joint=plant, driven=7, flexible=bool(flexible),
+                                 physics_rate=float(physics_rate))
+        self._controllers = [JointController(c) for c in tuned_configs(servo, tuned=tuned)]
+        self._mujoco = MujocoArm(self._config, q_start=self._embed(robot.q_home))
+        self._servo = None
+        self._period = 1.0
+        self._ramp = (0.0, np.zeros(7), np.zeros(7))  # start time, start reference, setpoint
+
+    def _embed(self, q: np.ndarray) -> np.ndarray:
+        """The 7 SM² joint angles of robot joint angles q."""
+        out = np.empty(7)
+        out[[0, 4, 5, 6]] = self._fixed
+        out[self._joints] = q
+        return out
+
+    def reset(self, q0: np.ndarray, period: float) -> np.ndarray:
+        from fuzzyarm.friction.mujoco_arm import ArmServo
+
+        if not (math.isfinite(period) and period > 0):
+            raise InputError(f"loop period must be > 0 s, got {period!r}")
+        q7 = self._embed(np.asarray(q0, dtype=float))
+        self._servo = ArmServo(self._mujoco, self._controllers, q7)
+        self._period, self.time = float(period), 0.0
+        self._ramp = (0.0, q7, q7)
+        return self._measured()
+
+    def _reference(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """Servo reference [rad] and its velocity [rad/s] at arm time t."""
+        t0, start, goal = self._ramp
+        u = (t - t0) / self._period
+        if u >= 1.0:
+            return goal, np.zeros(7)
+        return start + max(u, 0.0) * (goal - start), (goal - start) / self._period
+
+    def command(self, q: np.ndarray) -> None:
+        start, _ = self._reference(self.time)
+        self._ramp = (self.time, start, self._embed(np.asarray(q, dtype=float)))
+
+    def advance(self, dt: float) -> np.ndarray:
+        servo = self._servo
+        end = self.time + dt
+        zeros = np.zeros(7)
+        while servo.time < end - 1e-9 * servo.dt:
+            q_ref, v_ref = self._reference(servo.time)
+            servo.cycle(q_ref, v_ref, zeros)
+        self.time = end
+        q = self._measured()
+        if not np.all(np.isfinite(q)):
+            raise InputError("MuJoCo arm: simulation diverged (NaN)")
+        return q
+
+    def _measured(self) -> np.ndarray:
+        """Measured robot joint angles: encoders on joints 1–3, true angles of joints 4–7."""
+        servo = self._servo
+        q7 = np.concatenate([servo.q_meas, servo.q[3:]])
+        return q7[self._joints]
+
+    def tip(self) -> np.ndarray:
+        from fuzzyarm.friction.mujoco_arm import INCH
+
+        return self._servo.tip / INCH
+
+    @property
+    def deflection(self) -> np.ndarray:
+        """Mid-boom spring angles [rad] of links 2 and 3 (zeros for rigid booms)."""
+        data, model = self._mujoco.data, self._mujoco.model
+        if not self._config.flexible:
+            return np.zeros(2)
+        return np.array([data.qpos[model.joint(f"flex{i}").qposadr[0]] for i in (2, 3)])

@@ -1,0 +1,79 @@
+"""Clocks of the teleoperation loop: wall-clock real time, or simulated time as fast as possible.
+
+A clock gives the session time ``now()`` [s since ``start()``], blocks in ``wait_until(t)``
+until the session time reaches ``t``, and measures compute time with ``perf()`` [s, any
+origin]. Tests substitute their own clock with the same four methods.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Protocol
+
+
+class Clock(Protocol):
+    realtime: bool
+
+    def start(self) -> None:
+        """Session time 0 is now."""
+
+    def now(self) -> float:
+        """Session time [s]."""
+
+    def wait_until(self, t: float) -> float:
+        """Block until the session time is at least ``t`` [s]; returns the session time."""
+
+    def perf(self) -> float:
+        """A high-resolution counter [s] for measuring compute time."""
+
+
+class WallClock:
+    """Real time: ``time.perf_counter``; ``wait_until`` sleeps, then spins the last ``spin``
+    seconds. A sleeping thread wakes 0.05–2 ms late (measured on a 2-core VM: up to 2.2 ms
+    with 0.5 ms of spin, 35 µs when spinning throughout), so loops with a period below
+    ``spin`` (default 2 ms: 500 Hz and faster) keep one core busy and never sleep."""
+
+    realtime = True
+
+    def __init__(self, spin: float = 2e-3) -> None:
+        self.spin = float(spin)
+        self._t0 = time.perf_counter()
+
+    def start(self) -> None:
+        self._t0 = time.perf_counter()
+
+    def now(self) -> float:
+        return time.perf_counter() - self._t0
+
+    def wait_until(self, t: float) -> float:
+        target = self._t0 + t
+        remaining = target - time.perf_counter()
+        if remaining > self.spin:
+            time.sleep(remaining - self.spin)
+        while (now := time.perf_counter()) < target:
+            pass
+        return now - self._t0
+
+    perf = staticmethod(time.perf_counter)
+
+
+class SimulatedClock:
+    """Simulated time (``--no-realtime``): ``wait_until`` jumps to the deadline at once, so a
+    session runs as fast as the computer allows and its results do not depend on load."""
+
+    realtime = False
+
+    def __init__(self) -> None:
+        self._t = 0.0
+
+    def start(self) -> None:
+        self._t = 0.0
+
+    def now(self) -> float:
+        return self._t
+
+    def wait_until(self, t: float) -> float:
+        self._t = max(self._t, float(t))
+        return self._t
+
+    perf = staticmethod(time.perf_counter)

@@ -1,0 +1,143 @@
+"""A teleoperation session from one configuration: robot, solver, input, arm, clock.
+
+``build_loop(SessionConfig(...))`` assembles a :class:`~fuzzyarm.teleop.loop.TeleopLoop`;
+``run_session(config, duration)`` runs it and returns the log. The command line, the study
+and the browser page all start sessions this way.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from fuzzyarm.errors import InputError
+from fuzzyarm.teleop.inputs import BirdConfig, BirdEmulator, InputSource, ReplaySource
+from fuzzyarm.teleop.loop import TeleopLoop
+from fuzzyarm.teleop.safety import SafetyConfig, joint_limits
+from fuzzyarm.teleop.workspace import InputMap, TaskMap
+
+ROBOTS = ("sm2", "sm2-planar3", "planar2", "planar3")
+"""Robot presets that can be teleoperated (the report's are sm2 and sm2-planar3)."""
+ARMS = ("kinematic", "mujoco")
+INPUTS = ("bird", "replay", "browser", "program")
+
+
+@dataclass(frozen=True)
+class SessionConfig:
+    """Everything a session needs (units: Hz, s, rad, in).
+
+    ``method`` any registered IK solver; ``scheme`` the FIKM preset (fikm only);
+    ``solver_options`` further solver keywords. ``input``: "bird" (the emulator, ``bird`` and
+    ``seed``), "replay" (the CSV ``replay``), "browser" or "program" (a source given to
+    :func:`build_loop`). ``input_map``: device → robot coordinates (None: the bird's device
+    origin at the home tip pose, identity for the others). ``arm``: "kinematic" or "mujoco"
+    (``servo``, ``servo_rate``, ``flexible`` booms). ``feedback``: the IK sees "commanded" or
+    "measured" joint angles. ``q0``: start pose (None: the robot's home pose).
+    """
+
+    robot: str = "sm2"
+    method: str = "fikm"
+    scheme: int | None = 3
+    solver_options: dict = field(default_factory=dict)
+    rate: float = 40.0
+    input: str = "bird"
+    replay: str | None = None
+    bird: BirdConfig = field(default_factory=BirdConfig)
+    seed: int = 0
+    input_map: InputMap | None = None
+    arm: str = "kinematic"
+    servo: str = "fuzzy-e"
+    servo_rate: float = 500.0
+    flexible: bool = True
+    feedback: str = "commanded"
+    realtime: bool = False
+    safety: SafetyConfig = field(default_factory=SafetyConfig)
+    q0: tuple | None = None
+    projection: str = "radial"
+
+    def with_(self, **changes) -> SessionConfig:
+        return replace(self, **changes)
+
+
+def make_robot(name: str):
+    from fuzzyarm.kinematics import preset
+
+    if name not in ROBOTS:
+        raise InputError(f"robot {name!r} cannot be teleoperated; valid: {', '.join(ROBOTS)}")
+    return preset(name)
+
+
+def make_ik(config: SessionConfig, robot):
+    """The session's IK solver."""
+    from fuzzyarm.ik import make_solver
+
+    options = dict(config.solver_options)
+    if config.method == "fikm":
+        options.setdefault("scheme", 3 if config.scheme is None else config.scheme)
+    elif config.scheme is not None:
+        raise InputError("--scheme applies to --method fikm only")
+    return make_solver(config.method, robot, **options)
+
+
+def make_arm(config: SessionConfig, robot):
+    from fuzzyarm.teleop.arms import KinematicArm, MujocoTeleopArm
+
+    if config.arm == "kinematic":
+        return KinematicArm(robot.n)
+    if config.arm == "mujoco":
+        return MujocoTeleopArm(robot, servo=config.servo, servo_rate=config.servo_rate,
+                               flexible=config.flexible)
+    raise InputError(f"arm {config.arm!r}; valid: {', '.join(ARMS)}")
+
+
+def default_input_map(config: SessionConfig, task_map: TaskMap, q0: np.ndarray) -> InputMap:
+    """The bird's device origin sits at the start pose's tip; other inputs are in the robot
+    frame already."""
+    if config.input_map is not None:
+        return config.input_map
+    if config.input == "bird":
+        return InputMap(offset=tuple(task_map.pose(task_map.robot.fk(q0))))
+    return InputMap()
+
+
+def build_loop(config: SessionConfig, source: InputSource | None = None,
+               clock=None) -> TeleopLoop:
+    """A ready loop for ``config``; ``source`` is required for "browser"/"program" inputs."""
+    from fuzzyarm.teleop.clock import SimulatedClock, WallClock
+
+    robot = make_robot(config.robot)
+    q0 = np.array(robot.q_home if config.q0 is None else config.q0, dtype=float).reshape(-1)
+    if q0.shape != (robot.n,) or not np.all(np.isfinite(q0)):
+        raise InputError(f"q0 must be {robot.n} finite joint angles [rad] for {robot.name!r}")
+    task_map = TaskMap(robot, projection=config.projection,
+                       margin=config.safety.workspace_margin)
+    input_map = default_input_map(config, task_map, q0)
+    if source is None:
+        if config.input == "bird":
+            source = BirdEmulator(task_map, config.bird, input_map, seed=config.seed,
+                                  q_start=q0,
+                                  joint_limits=joint_limits(robot, config.safety.joint_margin))
+        elif config.input == "replay":
+            if not config.replay:
+                raise InputError("--input replay needs a stream file: --input replay FILE")
+            source = ReplaySource.from_file(config.replay)
+        else:
+            raise InputError(f"input {config.input!r} needs a source object")
+    if clock is None:
+        clock = WallClock() if config.realtime else SimulatedClock()
+    meta = {"method": config.method,
+            "scheme": (3 if config.scheme is None else config.scheme)
+            if config.method == "fikm" else None,
+            "arm": config.arm, "servo": config.servo if config.arm == "mujoco" else None,
+            "servo_rate": config.servo_rate if config.arm == "mujoco" else None,
+            "input": config.input, "seed": config.seed}
+    return TeleopLoop(robot, make_ik(config, robot), source, make_arm(config, robot),
+                      rate=config.rate, clock=clock, input_map=input_map, task_map=task_map,
+                      safety=config.safety, feedback=config.feedback, q0=q0, meta=meta)
+
+
+def run_session(config: SessionConfig, duration: float, source: InputSource | None = None,
+                clock=None):
+    """Run one session for ``duration`` s; returns its :class:`SessionLog`."""
+    return build_loop(config, source, clock).run(duration)
