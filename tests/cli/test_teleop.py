@@ -1,0 +1,154 @@
+"""`fuzzyarm teleop`: headless sessions, JSON fields, replay with a gap, logs, plots, errors."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from fuzzyarm.cli import main
+from fuzzyarm.cli.teleop import ROBOTS
+from fuzzyarm.teleop import SessionLog, TaskMap
+from fuzzyarm.teleop.session import ROBOTS as SESSION_ROBOTS
+
+FIELDS = ("rate_hz", "cycles", "missed_deadlines", "compute_us_p50", "compute_us_p99",
+          "jitter_us_p99", "max_error", "rms_error", "final_error", "watchdog_trips",
+          "limit_hits", "status")
+
+
+def test_robot_names_mirror_the_session_module():
+    assert ROBOTS == SESSION_ROBOTS
+
+
+def run_json(capsys, *argv):
+    assert main(["teleop", *argv, "--json"]) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_headless_bird_session_reports_every_field(capsys):
+    out = run_json(capsys, "--robot", "sm2", "--headless", "--input", "bird", "--rate", "40",
+                   "--duration", "2", "--no-realtime")
+    for name in FIELDS:
+        assert name in out, name
+    assert out["cycles"] == 80 and out["missed_deadlines"] == 0 and out["status"] == "ok"
+    assert out["rms_error"] < 2.0 and out["watchdog_trips"] == 0
+
+
+def test_real_time_session_at_40_hz_misses_no_deadline(capsys):
+    out = run_json(capsys, "--robot", "sm2", "--headless", "--rate", "40", "--duration", "1")
+    assert out["realtime"] is True and out["missed_deadlines"] == 0
+    assert out["cycles"] == 40 and abs(out["rate_hz"] - 40.0) < 0.5
+
+
+def write_stream(path, robot_name="sm2-planar3", gap=(1.0, 2.0), t_end=3.0):
+    from fuzzyarm.kinematics import preset
+
+    robot = preset(robot_name)
+    tm = TaskMap(robot)
+    x0 = robot.fk(robot.q_home)
+    lines = ["t,x,y,z,alpha,gamma"]
+    for t in np.arange(0.0, t_end, 0.05):
+        if gap[0] <= t < gap[1]:
+            continue
+        pose = tm.pose(x0 + np.array([2.0, 1.0]) * t / t_end)
+        lines.append(",".join(repr(float(v)) for v in (t, *pose)))
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def test_replayed_gap_trips_the_watchdog_and_holds_the_arm_still(tmp_path, capsys):
+    stream = write_stream(tmp_path / "gap.csv")
+    log_path = tmp_path / "session.csv"
+    out = run_json(capsys, "--robot", "sm2-planar3", "--headless", "--input", "replay",
+                   str(stream), "--no-realtime", "--rate", "40", "--log", str(log_path))
+    assert out["watchdog_trips"] == 2  # the gap, and the end of the file 1 s before the end
+    log = SessionLog.load(log_path)
+    t, hold = log.column("t"), log.column("watchdog") > 0
+    gap = hold & (t > 1.2) & (t < 1.95)
+    assert gap.sum() >= 25
+    q = np.column_stack([log.column(f"q{j}") for j in (1, 2, 3)])[gap]
+    assert np.ptp(q, axis=0).max() == 0.0
+    assert log.cycles == 158  # the file's 2.95 s + 1 s = 3.95 s at 40 Hz
+
+
+def test_log_replays_as_input_and_plots(tmp_path, capsys):
+    log_path = tmp_path / "bird.csv"
+    first = run_json(capsys, "--robot", "sm2", "--headless", "--no-realtime", "--duration",
+                     "3", "--log", str(log_path))
+    again = run_json(capsys, "--robot", "sm2", "--headless", "--no-realtime", "--duration",
+                     "3", "--input", "replay", str(log_path))
+    assert again["max_error"] == first["max_error"]
+    assert again["final_error"] == first["final_error"]
+    figure = tmp_path / "fig.png"
+    assert main(["teleop", "plot", str(log_path), "-o", str(figure)]) == 0
+    assert figure.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_text_summary_and_other_methods(capsys):
+    assert main(["teleop", "--robot", "sm2-planar3", "--headless", "--no-realtime",
+                 "--duration", "1", "--method", "dls", "--singularity", "17,30",
+                 "--bird-noise", "noisy", "--feedback", "measured"]) == 0
+    out = capsys.readouterr().out
+    assert "sm2-planar3 / dls / bird -> kinematic at 40 Hz (simulated time)" in out
+    assert "tracking error max" in out
+
+
+@pytest.mark.parametrize("argv,message", [
+    (["--input", "replay"], "exactly one FILE"),
+    (["--input", "bird", "x.csv"], "takes no file"),
+    (["--input", "joystick"], "use bird, replay FILE or browser"),
+    (["--input", "browser", "--headless"], "drop --headless"),
+    (["--method", "dls", "--scheme", "2"], "--scheme applies"),
+    (["--rate", "nan"], "--rate must be a positive"),
+    (["--rate", "-5"], "--rate must be a positive"),
+    (["--rate", "1e9"], "loop rate must be in"),
+    (["--singularity", "30,17"], "singularity thresholds"),
+    (["--singularity", "17"], "two condition numbers"),
+    (["--scale", "0"], "non-zero"),
+    (["--offset", "1,2"], "--offset 5 values"),
+    (["--q0", "0,0"], "q0 must be 7"),
+    (["--q0", "0,0,9,0,0,0,0"], "outside the joint limits"),
+    (["--watchdog", "0"], "watchdog timeout"),
+    (["--log", "out.txt"], ".csv or .npz"),
+    (["--option", "c_dx=7"], "c_dx must be in"),
+])
+def test_user_mistakes_are_one_line_errors(capsys, argv, message):
+    code = main(["teleop", "--headless", "--no-realtime", "--duration", "1", *argv])
+    err = capsys.readouterr().err
+    assert code == 2 and message in err and "Traceback" not in err
+    assert len(err.strip().splitlines()) == 1
+
+
+def test_no_realtime_without_a_duration_is_refused(capsys):
+    assert main(["teleop", "--headless", "--no-realtime"]) == 2
+    assert "--duration" in capsys.readouterr().err
+
+
+def test_bad_replay_and_log_files_name_the_line(tmp_path, capsys):
+    bad = tmp_path / "bad.csv"
+    bad.write_text("t,x,y,z,alpha,gamma\n0,1,2,3,4,5\n0.1,1,2,oops,4,5\n")
+    assert main(["teleop", "--headless", "--input", "replay", str(bad)]) == 2
+    assert f"{bad}:3:" in capsys.readouterr().err
+    assert main(["teleop", "plot", str(bad)]) == 2
+    assert "not a teleoperation log" in capsys.readouterr().err
+    assert main(["teleop", "plot", str(tmp_path / "none.csv")]) == 2
+    assert "no such log" in capsys.readouterr().err
+
+
+def test_unwritable_log_is_a_clear_error(tmp_path, capsys):
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    assert main(["teleop", "--headless", "--no-realtime", "--duration", "1", "--log",
+                 str(blocker / "log.csv")]) == 2
+    assert "--log" in capsys.readouterr().err
+
+
+def test_study_quick_writes_claims_and_figures(tmp_path, capsys):
+    assert main(["teleop", "study", "--quick", "--out", str(tmp_path), "--no-progress"]) == 0
+    out = capsys.readouterr().out
+    assert "3-link teleoperation" in out and "7-DOF teleoperation" in out
+    claims = json.loads((tmp_path / "claims.json").read_text())
+    assert len(claims) == 7
+    assert (tmp_path / "teleop_planar_kinematic.png").is_file()
+    assert (tmp_path / "teleop_study.md").read_text().startswith("# Teleoperation study")
