@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 
 COMMAND = ("reproduce",)
-HELP = "reproduce the report's studies (FLC vectors, FIKM, friction) into one results folder"
+HELP = "reproduce the report's studies (FLC vectors, FIKM, friction, teleop) into one folder"
 
 
 def register(parser: argparse.ArgumentParser) -> None:
@@ -16,7 +16,7 @@ def register(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--only",
         default=None,
-        help="comma-separated subset of studies: flc, fikm, friction (default: all)",
+        help="comma-separated subset of studies: flc, fikm, friction, teleop (default: all)",
     )
     parser.add_argument("--no-progress", action="store_true", help="hide progress bars")
 

@@ -18,6 +18,7 @@ STUDIES: dict[str, str] = {
     "flc": "fuzzyarm.experiments.flc_vectors",
     "fikm": "fuzzyarm.experiments.fikm_study",
     "friction": "fuzzyarm.experiments.friction_study",
+    "teleop": "fuzzyarm.experiments.teleop_study",
 }
 
 

@@ -1,0 +1,34 @@
+"""``fuzzyarm teleop study``: the report's teleoperation observations (§6.3-6.5) with verdicts."""
+
+from __future__ import annotations
+
+import argparse
+
+COMMAND = ("teleop", "study")
+HELP = "re-run the report's teleoperation observations (3-link 30 Hz, 7-DOF 15 Hz, ...)"
+
+
+def register(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--out", default="results/teleop", metavar="DIR",
+                        help="output folder (default: results/teleop)")
+    parser.add_argument("--quick", action="store_true", help="fewer runs (a smoke run)")
+    parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+
+
+def run(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from fuzzyarm.errors import InputError
+    from fuzzyarm.experiments.teleop_study import run_all
+
+    try:  # fail before the runs, not after them
+        Path(args.out).mkdir(parents=True, exist_ok=True)
+        result = run_all(args.out, quick=args.quick, progress=not args.no_progress)
+    except OSError as exc:
+        raise InputError(f"--out {args.out}: cannot write {exc.filename or ''} "
+                         f"({exc.strerror})") from None
+    for verdict in result["claims"]:
+        mark = "yes" if verdict["reproduced"] else "NO "
+        print(f"[{mark}] {verdict['claim']}\n       {verdict['detail']}")
+    print(f"{len(result['files'])} files written to {args.out} ({result['seconds']:.0f} s)")
+    return 0
