@@ -20,7 +20,7 @@ def test_kinematic_arm_executes_setpoints_ideally():
     np.testing.assert_array_equal(arm.reset(np.array([0.1, 0.2, 0.3]), 0.025), [0.1, 0.2, 0.3])
     arm.command(np.array([1.0, 2.0, 3.0]))
     np.testing.assert_array_equal(arm.advance(0.025), [1.0, 2.0, 3.0])
-    assert arm.time == pytest.approx(0.025) and arm.tip() is None
+    assert arm.period == 0.025 and arm.tip() is None
 
 
 def test_incremental_servo_cycles_equal_the_batch_run():

@@ -51,6 +51,9 @@ class FakeClock:
     def advance(self, dt):
         self.t += dt
 
+    def stop(self):
+        self.started = False
+
 
 class Slow:
     """Wraps a solver; step k of the session costs ``costs(k)`` seconds of the fake clock
@@ -358,3 +361,52 @@ def test_measured_feedback_and_singularity_slow_down_run():
     log = run_session(config, 3.0)
     assert math.isfinite(log.summary()["rms_error"])
     assert np.all((log.column("scale") >= 0.0) & (log.column("scale") <= 1.0))
+
+
+def test_rate_and_arm_change_mid_session():
+    robot = preset("sm2-planar3")
+    loop = TeleopLoop(robot, make_solver("dls", robot), fixed_target(robot),
+                      KinematicArm(robot.n), rate=40.0)
+    cycles = []
+
+    def control(snap):
+        cycles.append(snap["t"])
+        if len(cycles) == 10:
+            loop.set_rate(100.0)
+        if len(cycles) == 30:
+            loop.set_arm(KinematicArm(robot.n))
+
+    log = loop.run(1.0, on_cycle=control)
+    dt = np.diff(log.column("t"))
+    np.testing.assert_allclose(dt[:9], 0.025)
+    np.testing.assert_allclose(dt[10:], 0.01)
+    assert log.cycles == 10 + round((1.0 - 0.25) * 100)
+    with pytest.raises(InputError, match="loop rate"):
+        loop.set_rate(-1.0)
+
+
+def test_a_held_browser_target_is_fresh_while_its_client_is_connected():
+    from fuzzyarm.teleop.browser import BrowserTarget
+
+    robot = preset("sm2-planar3")
+    tm = TaskMap(robot)
+    target = BrowserTarget(tm.pose(robot.fk(robot.q_home)))
+    target.connected(True)
+    loop = TeleopLoop(robot, make_solver("dls", robot), target, KinematicArm(robot.n),
+                      rate=50.0, safety=SafetyConfig(watchdog_timeout=0.1))
+
+    def control(snap):
+        if abs(snap["t"] - 0.5) < 1e-9:
+            assert target.set(tm.pose(robot.fk(robot.q_home) + np.array([3.0, 0.0])), 2.0)
+            assert not target.set(tm.pose(robot.fk(robot.q_home)), 1.0)  # older stamp
+        if abs(snap["t"] - 1.0) < 1e-9:
+            target.connected(False)  # the last client leaves
+        if abs(snap["t"] - 1.5) < 1e-9:
+            target.connected(True)
+
+    log = loop.run(2.0, on_cycle=control)
+    t, hold = log.column("t"), log.column("watchdog") > 0
+    assert not hold[(t > 0.0) & (t < 1.09)].any()  # a still target is not stale
+    assert hold[(t > 1.12) & (t <= 1.5)].all() and not hold[t > 1.52].any()
+    assert log.meta["watchdog_trips"] == 1
+    assert log.meta["samples_received"] == 2

@@ -72,6 +72,9 @@ def register(parser: argparse.ArgumentParser) -> None:
                              "default off)")
     parser.add_argument("--workspace-margin", type=float, default=0.0, metavar="IN",
                         help="clamp targets this far inside the reach [in] (default 0)")
+    parser.add_argument("--rt-priority", type=int, default=None, metavar="N",
+                        help="run the loop under SCHED_FIFO priority N (1-99; Linux, root or "
+                             "CAP_SYS_NICE): steadier deadlines beside a busy browser")
     parser.add_argument("--host", default="127.0.0.1",
                         help="browser page: interface to listen on (default 127.0.0.1)")
     parser.add_argument("--port", type=int, default=None,
@@ -138,7 +141,7 @@ def session_config(args):
         input=kind, replay=replay, bird=bird_config(args.bird_noise), seed=args.seed,
         input_map=input_map, arm=args.arm, servo=args.servo, servo_rate=args.servo_rate,
         flexible=not args.rigid, feedback=args.feedback, realtime=not args.no_realtime,
-        safety=safety, q0=q0, projection=args.projection)
+        priority=args.rt_priority, safety=safety, q0=q0, projection=args.projection)
 
 
 def print_summary(summary: dict, log_path: str | None) -> None:

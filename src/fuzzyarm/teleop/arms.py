@@ -1,9 +1,10 @@
 """The arms the teleoperation loop drives, behind one small interface.
 
-An arm is reset to joint angles q0 [rad] with the loop period [s], receives joint setpoints
-with ``command(q)``, and ``advance(dt)`` simulates dt seconds, returning the measured joint
-angles [rad]. ``tip()`` is the true tip position [in, base frame] when the arm knows more than
-its joint angles (flexible booms), else None.
+An arm is reset to joint angles q0 [rad] with the loop period [s] (``period``, which the loop
+updates when its rate changes), receives joint setpoints with ``command(q)``, and
+``advance(dt)`` simulates dt seconds, returning the measured joint angles [rad]. ``tip()`` is
+the true tip position [in, base frame] when the arm knows more than its joint angles (flexible
+booms), else None.
 
 - :class:`KinematicArm`: executes every setpoint ideally (the simulator's mode 2, SPEC §5.4);
 - :class:`MujocoTeleopArm`: the 7-DOF SM² in MuJoCo (:mod:`fuzzyarm.friction.mujoco_arm`)
@@ -23,13 +24,23 @@ import numpy as np
 from fuzzyarm.errors import InputError
 from fuzzyarm.kinematics import Robot
 
+
+def have_mujoco() -> bool:
+    """True when the optional MuJoCo dependency (``fuzzyarm[sim]``) is importable."""
+    try:
+        import mujoco  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
 SERVOS = ("pd", "pid", "fuzzy-e")
 """Servo controllers of the MuJoCo arm's joints 1–3 (tuned gains of the friction study)."""
 
 
 class Arm(Protocol):
     n: int
-    time: float
+    period: float
 
     def reset(self, q0: np.ndarray, period: float) -> np.ndarray:
         """At rest at q0 [rad]; setpoints will arrive every ``period`` s. Returns measured q."""
@@ -48,18 +59,17 @@ class KinematicArm:
     """Executes setpoints ideally: the measured angles after any advance are the command."""
 
     def __init__(self, n: int) -> None:
-        self.n, self.time = int(n), 0.0
+        self.n, self.period = int(n), 0.025
         self._q = np.zeros(self.n)
 
     def reset(self, q0: np.ndarray, period: float) -> np.ndarray:
-        self._q, self.time = np.array(q0, dtype=float), 0.0
+        self._q, self.period = np.array(q0, dtype=float), float(period)
         return self._q.copy()
 
     def command(self, q: np.ndarray) -> None:
         self._q = np.array(q, dtype=float)
 
     def advance(self, dt: float) -> np.ndarray:
-        self.time += dt
         return self._q.copy()
 
     def tip(self) -> None:
@@ -107,7 +117,8 @@ class MujocoTeleopArm:
         self._controllers = [JointController(c) for c in tuned_configs(servo, tuned=tuned)]
         self._mujoco = MujocoArm(self._config, q_start=self._embed(robot.q_home))
         self._servo = None
-        self._period = 1.0
+        self.period = 1.0
+        """Setpoint interpolation time [s] (the loop period)."""
         self._ramp = (0.0, np.zeros(7), np.zeros(7))  # start time, start reference, setpoint
 
     def _embed(self, q: np.ndarray) -> np.ndarray:
@@ -124,17 +135,17 @@ class MujocoTeleopArm:
             raise InputError(f"loop period must be > 0 s, got {period!r}")
         q7 = self._embed(np.asarray(q0, dtype=float))
         self._servo = ArmServo(self._mujoco, self._controllers, q7)
-        self._period, self.time = float(period), 0.0
+        self.period, self.time = float(period), 0.0
         self._ramp = (0.0, q7, q7)
         return self._measured()
 
     def _reference(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """Servo reference [rad] and its velocity [rad/s] at arm time t."""
         t0, start, goal = self._ramp
-        u = (t - t0) / self._period
+        u = (t - t0) / self.period
         if u >= 1.0:
             return goal, np.zeros(7)
-        return start + max(u, 0.0) * (goal - start), (goal - start) / self._period
+        return start + max(u, 0.0) * (goal - start), (goal - start) / self.period
 
     def command(self, q: np.ndarray) -> None:
         start, _ = self._reference(self.time)

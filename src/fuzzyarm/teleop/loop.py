@@ -19,6 +19,7 @@ from __future__ import annotations
 import gc
 import math
 import threading
+from collections import deque
 from collections.abc import Callable
 
 import numpy as np
@@ -68,6 +69,7 @@ class TeleopLoop:
             raise InputError(f"feedback {feedback!r}; valid: {', '.join(FEEDBACK)}")
         self.robot, self.solver, self.source, self.arm = robot, solver, source, arm
         self.rate, self.period = float(rate), 1.0 / float(rate)
+        arm.period = self.period
         self.clock = SimulatedClock() if clock is None else clock
         self.safety = SafetyConfig() if safety is None else safety
         self.input_map = InputMap() if input_map is None else input_map
@@ -92,8 +94,10 @@ class TeleopLoop:
         self._estop = False
         self._estop_cleared = False
         self._homing = False
-        self._pending_solver: IKSolver | None = None
+        self._pending: dict = {}  # solver, rate or arm changes for the next cycle
         self._snapshot: dict = {}
+        self._recent: deque = deque(maxlen=600)
+        self._initial_rate = self.rate
         self._rows = list(robot.position_rows)
         self._columns = log_columns(self.task_map.names, robot.n)
 
@@ -118,25 +122,40 @@ class TeleopLoop:
     def set_solver(self, solver: IKSolver) -> None:
         """Switch the IK solver at the next cycle (it restarts from the current pose)."""
         with self._lock:
-            self._pending_solver = solver
+            self._pending["solver"] = solver
+
+    def set_rate(self, rate: float) -> None:
+        """Change the loop rate [Hz] from the next cycle on."""
+        if not (isinstance(rate, (int, float)) and math.isfinite(rate)
+                and 0 < rate <= MAX_RATE):
+            raise InputError(f"loop rate must be in (0, {MAX_RATE:g}] Hz, got {rate!r}")
+        with self._lock:
+            self._pending["rate"] = float(rate)
+
+    def set_arm(self, arm: Arm) -> None:
+        """Drive another arm from the next cycle on; it starts at rest at the commanded pose."""
+        with self._lock:
+            self._pending["arm"] = arm
 
     def snapshot(self) -> dict:
-        """The latest cycle's state (time, target, joints, tip, error, status …)."""
+        """The latest cycle's state (time, target, joints, tip, error, status …) and
+        ``recent``: (start time [s], compute [µs], error [in]) of the last cycles."""
         with self._lock:
-            return dict(self._snapshot)
+            return {**self._snapshot, "recent": list(self._recent)}
 
     # ---- the session -------------------------------------------------------------------------
     def run(self, duration: float | None = None, stop: threading.Event | None = None,
             on_cycle: Callable[[dict], None] | None = None) -> SessionLog:
         """Run until ``duration`` [s] of session time (None: until ``stop`` is set or Ctrl-C).
 
-        Cycles run at t_k < duration; the arm is then simulated to ``duration``. A
-        KeyboardInterrupt ends the session cleanly (the log so far is returned).
-        ``on_cycle(snapshot)`` is called after every cycle (keep it short).
+        Cycles run at deadlines before ``duration``; the arm is then simulated to it. A
+        KeyboardInterrupt ends the session cleanly (the log so far is returned), so does an
+        arm fault (``meta["fault"]``). ``on_cycle(snapshot)`` is called after every cycle
+        (keep it short).
         """
         if duration is not None and not (math.isfinite(duration) and duration > 0):
             raise InputError(f"duration must be > 0 s, got {duration!r}")
-        robot, clock, arm, T = self.robot, self.clock, self.arm, self.period
+        robot, clock = self.robot, self.clock
         rec = Recorder(self._columns)
         ix = rec.index
         n, m, n_pos = robot.n, robot.m, len(self._rows)
@@ -150,10 +169,11 @@ class TeleopLoop:
         x_fb, J, J_scratch = np.empty(m), np.empty((m, n)), np.empty((m, n))
         zeros = np.zeros(n)
         self._warm_up()
-        q_meas = np.asarray(arm.reset(self.q0, T), dtype=float)
+        q_meas = np.asarray(self.arm.reset(self.q0, self.period), dtype=float)
+        arm_at = 0.0  # session time of the arm's state
         q_cmd = self.q0.copy()
         self.solver.reset(q_cmd.copy())
-        last_seq = None
+        last_seq = accepted_seq = None
         sample: Sample | None = None  # newest accepted sample
         in_pose = np.full(5, np.nan)  # robot frame
         target = None
@@ -161,14 +181,27 @@ class TeleopLoop:
         gc.freeze()  # objects made so far stay out of the cycle collector's pauses
         clock.start()
         self.source.start(clock)
-        k = 0
-        limit_k = math.inf if duration is None else math.ceil(duration * self.rate - 1e-9)
+        t_base, k = 0.0, 0  # deadline of cycle k: t_base + k·T (rebased on a rate change)
+        deadline = 0.0
+        end_time = math.inf if duration is None else duration
         try:
-            while k < limit_k and not (stop is not None and stop.is_set()):
-                deadline = k * T
+            while deadline < end_time - 1e-9 * self.period and not (stop is not None
+                                                                   and stop.is_set()):
                 now = clock.wait_until(deadline)
-                if arm.time < deadline - 1e-12:  # after an overrun: the arm lived on meanwhile
-                    q_meas = np.asarray(arm.advance(deadline - arm.time), dtype=float)
+                with self._lock:
+                    estop, cleared, homing = self._estop, self._estop_cleared, self._homing
+                    pending, self._pending, self._estop_cleared = self._pending, {}, False
+                if "arm" in pending:  # the new arm starts at rest at the commanded pose
+                    self.arm = pending["arm"]
+                    q_meas = np.asarray(self.arm.reset(q_cmd, self.period), dtype=float)
+                    arm_at = deadline
+                if "rate" in pending:
+                    self._retime(pending["rate"])
+                    t_base, k = deadline, 0
+                T, arm = self.period, self.arm
+                if arm_at < deadline - 1e-12:  # after an overrun: the arm lived on meanwhile
+                    q_meas = np.asarray(arm.advance(deadline - arm_at), dtype=float)
+                    arm_at = deadline
                 row = rec.next_row()
                 # 1. input: validate new samples, map, clamp
                 p_in = clock.perf()
@@ -182,17 +215,15 @@ class TeleopLoop:
                         counters["samples_rejected"] += 1
                     else:
                         in_pose, clamped_target, clamped = accepted
-                        sample, target = raw, clamped_target
+                        sample, target, accepted_seq = raw, clamped_target, raw.seq
                         counters["samples_clamped"] += int(clamped)
-                with self._lock:
-                    estop, cleared, homing = self._estop, self._estop_cleared, self._homing
-                    pending, self._pending_solver, self._estop_cleared = (self._pending_solver,
-                                                                          None, False)
+                elif raw is not None and raw.seq == accepted_seq and raw.t > sample.t:
+                    sample = raw  # a held input (the browser's target) confirmed again
                 holding = self.watchdog.check(now, None if sample is None else sample.t)
                 q_fb = q_cmd if self.feedback == "commanded" else q_meas
-                if pending is not None:
-                    self.solver = pending
-                if pending is not None or cleared or self.watchdog.resumed:
+                if "solver" in pending:
+                    self.solver = pending["solver"]
+                if pending or cleared or self.watchdog.resumed:
                     self.solver.reset(q_fb.copy())
                 # 2. the step
                 status, scale, limited = "ok", 1.0, False
@@ -241,6 +272,7 @@ class TeleopLoop:
                     x_meas[self._rows] = self.task_map.position(tip_p)
                 q_meas_seen = q_meas
                 q_meas = np.asarray(arm.advance(T), dtype=float)
+                arm_at = deadline + T
                 p2 = clock.perf()
                 # 4. log
                 row[0], row[1] = deadline, now
@@ -262,43 +294,55 @@ class TeleopLoop:
                     row[ix["oscillating"]] = diag.get("oscillating", np.nan)
                 # 5. deadline accounting: skip what was missed, never burst
                 end = clock.now() if clock.realtime else deadline
-                k_next = k + 1
-                if end > k_next * T:
-                    k_next = math.floor(end / T) + 1
-                row[ix["missed"]] = k_next - k - 1
-                k = k_next
-                snap = {"t": deadline, "status": status, "target": target, "q": q_cmd,
-                        "q_meas": q_meas_seen, "x": x_meas, "error": row[ix["error"]],
+                skipped = max(0, math.floor((end - deadline) / T - 1e-9)) if end > deadline + T \
+                    else 0
+                row[ix["missed"]] = skipped
+                k += 1 + skipped
+                snap = {"t": deadline, "status": status, "target": target,
+                        "q": q_cmd, "q_meas": q_meas_seen, "x": x_meas,
+                        "tip": None if tip_p is None else tip_p, "error": row[ix["error"]],
                         "compute_us": row[ix["compute_us"]], "watchdog": holding,
                         "estop": estop, "rho": row[ix["rho"]],
                         "oscillating": row[ix["oscillating"]], "limit": limited,
-                        "cycles": rec.rows, "trips": self.watchdog.trips}
+                        "rate": self.rate, "cycles": rec.rows, "trips": self.watchdog.trips}
                 with self._lock:
                     self._snapshot = snap
+                    self._recent.append((now, row[ix["compute_us"]], row[ix["error"]]))
                 if on_cycle is not None:
                     on_cycle(snap)
+                deadline = t_base + k * T
         except KeyboardInterrupt:
             ending["interrupted"] = True
         except FuzzyarmError as exc:  # e.g. the simulated arm diverged: keep the log so far
             ending["fault"] = str(exc)
-        end_time = k * T if duration is None else duration
-        if arm.time < end_time - 1e-12 and "fault" not in ending:
-            q_meas = np.asarray(arm.advance(end_time - arm.time), dtype=float)
+        finally:
+            clock.stop()
+        stop_time = deadline if duration is None else duration
+        if arm_at < stop_time - 1e-12 and "fault" not in ending:
+            q_meas = np.asarray(self.arm.advance(stop_time - arm_at), dtype=float)
         final_error = None
         if target is not None:
-            tip_p = arm.tip()
+            tip_p = self.arm.tip()
             x_end = robot.fk(q_meas)
             if tip_p is not None:
                 x_end[self._rows] = self.task_map.position(tip_p)
             final_error = float(np.linalg.norm(target[self._rows] - x_end[self._rows]))
         self.q_cmd, self.q_meas = q_cmd, q_meas
-        meta = {**self.meta, "robot": robot.name, "rate": self.rate,
+        meta = {**self.meta, "robot": robot.name, "rate": self._initial_rate,
                 "realtime": bool(clock.realtime), "duration": duration,
                 "feedback": self.feedback, "q0": self.q0.tolist(),
                 "watchdog_timeout": self.watchdog.timeout,
                 "watchdog_trips": self.watchdog.trips, "final_error": final_error, **counters,
                 **ending}
         return rec.log(meta)
+
+    def _retime(self, rate: float) -> None:
+        """Loop rate [Hz] and what depends on it: period, per-cycle speed limit, the arm's
+        setpoint interpolation."""
+        self.rate, self.period = rate, 1.0 / rate
+        speed = np.broadcast_to(np.asarray(self.safety.max_joint_speed, float), (self.robot.n,))
+        self.max_step = speed * self.period
+        self.arm.period = self.period
 
     def _warm_up(self) -> None:
         """Compile or load every numba kernel of a cycle before the clock starts."""

@@ -52,6 +52,7 @@ class SessionConfig:
     flexible: bool = True
     feedback: str = "commanded"
     realtime: bool = False
+    priority: int | None = None
     safety: SafetyConfig = field(default_factory=SafetyConfig)
     q0: tuple | None = None
     projection: str = "radial"
@@ -101,17 +102,23 @@ def default_input_map(config: SessionConfig, task_map: TaskMap, q0: np.ndarray) 
     return InputMap()
 
 
-def build_loop(config: SessionConfig, source: InputSource | None = None,
-               clock=None) -> TeleopLoop:
-    """A ready loop for ``config``; ``source`` is required for "browser"/"program" inputs."""
-    from fuzzyarm.teleop.clock import SimulatedClock, WallClock
-
+def geometry(config: SessionConfig):
+    """(robot, task map, start pose q0 [rad]) of a session."""
     robot = make_robot(config.robot)
     q0 = np.array(robot.q_home if config.q0 is None else config.q0, dtype=float).reshape(-1)
     if q0.shape != (robot.n,) or not np.all(np.isfinite(q0)):
         raise InputError(f"q0 must be {robot.n} finite joint angles [rad] for {robot.name!r}")
     task_map = TaskMap(robot, projection=config.projection,
                        margin=config.safety.workspace_margin)
+    return robot, task_map, q0
+
+
+def build_loop(config: SessionConfig, source: InputSource | None = None,
+               clock=None) -> TeleopLoop:
+    """A ready loop for ``config``; ``source`` is required for "browser"/"program" inputs."""
+    from fuzzyarm.teleop.clock import SimulatedClock, WallClock
+
+    robot, task_map, q0 = geometry(config)
     input_map = default_input_map(config, task_map, q0)
     if source is None:
         if config.input == "bird":
@@ -125,7 +132,7 @@ def build_loop(config: SessionConfig, source: InputSource | None = None,
         else:
             raise InputError(f"input {config.input!r} needs a source object")
     if clock is None:
-        clock = WallClock() if config.realtime else SimulatedClock()
+        clock = WallClock(priority=config.priority) if config.realtime else SimulatedClock()
     meta = {"method": config.method,
             "scheme": (3 if config.scheme is None else config.scheme)
             if config.method == "fikm" else None,
