@@ -1,0 +1,126 @@
+"""The teleoperation page in a real headless browser (Debian's chromium driven by Playwright).
+
+Server-side state is asserted, with generous time limits (software WebGL on 2 cores is slow):
+the target typed into the page's fields reaches the loop and the arm's tip moves to it;
+E-STOP holds the arm; closing the last client trips the watchdog. ``.ci/run`` sets
+FUZZYARM_BROWSER_TESTS=1 so that a missing browser fails there instead of skipping.
+Set FUZZYARM_SCREENSHOTS=DIR to keep the screenshot (the README's picture).
+"""
+
+from __future__ import annotations
+
+import io
+import os
+import shutil
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+REQUIRED = os.environ.get("FUZZYARM_BROWSER_TESTS") == "1"
+CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
+FLAGS = ["--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
+         "--disable-background-networking", "--disable-component-update", "--disable-sync",
+         "--no-first-run"]
+
+
+def need(condition: bool, why: str) -> None:
+    if not condition:
+        if REQUIRED:
+            pytest.fail(f"browser test required but {why}")
+        pytest.skip(why)
+
+
+def wait_for(predicate, timeout: float, what: str):
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        value = predicate()
+        if value:
+            return value
+        time.sleep(0.05)
+    what = what() if callable(what) else what
+    raise AssertionError(f"timed out after {timeout} s waiting for {what}")
+
+
+@pytest.fixture()
+def page_session():
+    try:
+        import viser  # noqa: F401
+        from playwright.sync_api import sync_playwright
+    except ImportError as exc:
+        need(False, f"{exc.name} is not installed (pip install -e '.[ui,test]')")
+    need(Path(CHROMIUM).exists(), f"no chromium at {CHROMIUM} (apt-get install chromium)")
+    from fuzzyarm.teleop import SessionConfig
+    from fuzzyarm.teleop.browser import TeleopPage
+
+    page = TeleopPage(SessionConfig(robot="sm2", input="browser", rate=40.0))
+    stop = threading.Event()
+    result = {}
+    runner = threading.Thread(target=lambda: result.setdefault("log", page.run(stop=stop)))
+    runner.start()
+    try:
+        with sync_playwright() as p:
+            browser = p.chromium.launch(executable_path=CHROMIUM, headless=True, args=FLAGS)
+            yield page, browser, result
+            if browser.is_connected():
+                browser.close()
+    finally:
+        stop.set()
+        runner.join(timeout=10)
+
+
+def test_page_drives_the_arm_holds_on_estop_and_on_a_lost_client(page_session):
+    page, browser, _ = page_session
+    tab = browser.new_page(viewport={"width": 1280, "height": 800})
+    tab.goto(page.url)
+    wait_for(lambda: page.server.get_clients(), 60, "the page to connect")
+    loop = page.loop
+    start = wait_for(lambda: loop.snapshot().get("x") is not None and loop.snapshot(), 10,
+                     "the loop")
+    goal = start["x"][:3] + np.array([-10.0, 8.0, 6.0])
+    for label, value in zip(("x [in]", "y [in]", "z [in]"), goal, strict=True):
+        field = tab.get_by_label(label)
+        field.fill(f"{value:.4f}")
+        field.press("Enter")
+
+    def reached():
+        snap = loop.snapshot()
+        target = snap["target"]
+        return (target is not None and np.allclose(target[:3], goal, atol=1e-3)
+                and np.linalg.norm(snap["x"][:3] - goal) < 0.5)
+
+    wait_for(reached, 30, lambda: f"the tip to reach the typed target {goal} (target "
+                              f"{loop.snapshot()['target']}, tip {loop.snapshot()['x']}, "
+                              f"fields {[f.value for f in page.fields]})")
+    assert np.linalg.norm(start["x"][:3] - goal) > 10.0  # it really moved there
+
+    tab.get_by_role("button", name="E-STOP").click()
+    wait_for(lambda: loop.snapshot()["status"] == "e-stop", 10, "the e-stop")
+    held = loop.snapshot()["q"].copy()
+    field = tab.get_by_label("x [in]")
+    field.fill(f"{goal[0] + 12:.4f}")
+    field.press("Enter")
+    time.sleep(1.5)
+    snap = loop.snapshot()
+    assert snap["status"] == "e-stop" and snap["estop"]
+    np.testing.assert_array_equal(snap["q"], held)  # the arm holds
+
+    close = tab.locator(".mantine-Notification-closeButton")  # viser's software-WebGL notice
+    for k in range(close.count()):
+        close.nth(k).click()
+    picture = tab.screenshot()
+    keep = os.environ.get("FUZZYARM_SCREENSHOTS")
+    if keep:
+        Path(keep).mkdir(parents=True, exist_ok=True)
+        (Path(keep) / "teleop_page.png").write_bytes(picture)
+    from matplotlib.image import imread
+
+    pixels = imread(io.BytesIO(picture), format="png")[..., :3]
+    assert pixels.std() > 0.05  # not blank
+    blue = (pixels[..., 2] > 0.6) & (pixels[..., 0] < 0.45)
+    assert blue.mean() > 0.001  # the arm's links are drawn
+
+    browser.close()  # the last client leaves: the watchdog trips, the arm holds
+    wait_for(lambda: loop.snapshot()["watchdog"], 10, "the watchdog after the client left")
