@@ -32,6 +32,8 @@ from pathlib import Path
 
 import numpy as np
 
+from fuzzyarm.teleop.arms import have_mujoco
+
 MOVE_TIME, REST_TIME = 3.0, 2.0
 """s per scripted move and per rest after it."""
 PLANAR_MOVES = ((10.0, 0, 0, 0, 0), (0, 0, 15.0, 0, 0), (-20.0, 0, 0, 0, 0), (0, 0, -15.0, 0, 0))
@@ -56,14 +58,6 @@ RATES = (15.0, 30.0, 60.0, 120.0, 240.0)
 REALTIME_RATES = (40.0, 250.0, 1000.0, 2000.0, 4000.0)
 RESAMPLE = 100.0
 """Hz: the tip is resampled at this rate before differentiating (rate-independent roughness)."""
-
-
-def _have_mujoco() -> bool:
-    try:
-        import mujoco  # noqa: F401
-    except ImportError:
-        return False
-    return True
 
 
 def script(robot_name: str, moves, start_rest: float = 1.0):
@@ -150,7 +144,7 @@ def _tick(bar) -> None:
 
 
 def _arms(quick: bool) -> tuple[str, ...]:
-    return ("kinematic", "mujoco") if _have_mujoco() else ("kinematic",)
+    return ("kinematic", "mujoco") if have_mujoco() else ("kinematic",)
 
 
 def planar(quick: bool = False, bar=None, logs: dict | None = None) -> list[dict]:
@@ -268,10 +262,11 @@ def deflection(log) -> np.ndarray:
 
 
 def full_stretch(quick: bool = False, bar=None) -> dict:
-    """Boom vibration (rms deflection about its mean in the hold) for targets at 90 % … 105 %
-    of the reach, FIKM scheme 3 at 30 Hz on the flexible dynamic arm."""
+    """Boom vibration for targets at 90 % … 105 % of the reach, FIKM scheme 3 at 30 Hz on the
+    flexible dynamic arm: rms deflection about its mean in the hold, peak-to-peak deflection
+    in the 4 s of the way back."""
     rows, traces = [], {}
-    if not _have_mujoco():
+    if not have_mujoco():
         return {"rows": rows, "traces": traces}
     for fraction in (0.90, 1.00) if quick else STRETCH_FRACTIONS:
         points, duration, (h0, h1) = _stretch_waypoints(fraction)
@@ -280,9 +275,11 @@ def full_stretch(quick: bool = False, bar=None) -> dict:
         t = log.column("t")
         d = deflection(log)
         hold = (t >= h0) & (t < h1)
+        back = (t >= h1) & (t < h1 + 4.0)
         q = _joints(log)[1:]
         rows.append({"reach_fraction": fraction,
                      "deflection_rms": float(np.std(d[hold])),
+                     "return_deflection_ptp": float(np.ptp(d[back])),
                      "tip_speed_rms": float(np.sqrt(np.mean(np.sum(np.diff(np.column_stack(
                          [log.column("tip_X"), log.column("tip_Y")])[hold], axis=0) ** 2,
                          axis=1))) * log.meta["rate"]),
@@ -309,7 +306,7 @@ def rates(quick: bool = False, bar=None) -> list[dict]:
     """Dynamic arm, 3-link example, FIKM scheme 3 at each loop rate: commanded feedback
     (default), measured feedback (the controller sees the lagging robot), and commanded with
     the dx filter's time constant held at its 15-Hz value (ablation of the per-cycle filter)."""
-    if not _have_mujoco():
+    if not have_mujoco():
         return []
     variants = {"commanded": ("commanded", False), "measured": ("measured", False),
                 "commanded, filter per second": ("commanded", True)}
@@ -460,7 +457,9 @@ def verdicts(data: dict) -> list[dict]:
             f"{r['reach_fraction']:.0%}: {r['deflection_rms'] * 1000:.1f} mil" for r in fs)
             + f" (×{full / base:.1f} at full stretch; criterion ×2); commanded joints chatter "
               f"{by[max(by)]['joint_ptp']:.3f} rad peak-to-peak against "
-              f"{by[0.90]['joint_ptp']:.4f} at 90 %")
+              f"{by[0.90]['joint_ptp']:.4f} at 90 %; leaving the stretch shakes the booms "
+            + ", ".join(f"{r['return_deflection_ptp']:.2f}" for r in fs)
+            + " in peak-to-peak")
         out.append(_verdict(claim, ok, detail))
     rr = data.get("rates")
     claim = ("Low control rates are not a disadvantage: on the dynamic arm higher loop rates "
@@ -526,7 +525,7 @@ def _markdown(claims: list[dict], data: dict) -> str:
 def plan_size(quick: bool) -> int:
     """Number of sessions the study runs (for the progress bar)."""
     arms = len(_arms(quick))
-    mujoco = _have_mujoco()
+    mujoco = have_mujoco()
     if quick:
         return arms + arms + 2 + (2 + 3 if mujoco else 0) + 2
     return (2 * arms + 2 * 3 * arms + 3 + (len(STRETCH_FRACTIONS) + 3 * len(RATES) if mujoco

@@ -100,6 +100,16 @@ def vibration_figure(traces: dict[str, tuple[np.ndarray, np.ndarray]], path: Pat
     return save_figure(fig, path)
 
 
+def _rate_axis(ax, rates) -> None:
+    """A logarithmic loop-rate axis labelled at the rates themselves."""
+    from matplotlib.ticker import NullLocator
+
+    ax.set_xscale("log")
+    ax.xaxis.set_minor_locator(NullLocator())
+    ax.set_xticks(rates, [f"{r:g}" for r in rates])
+    ax.set_xlabel("loop rate [Hz]")
+
+
 def rate_figure(rows: list[dict], path: PathLike) -> Path:
     """Tip roughness (rms acceleration) and rms tracking error against the loop rate."""
     fig = new_figure(8.0, 3.2)
@@ -109,9 +119,9 @@ def rate_figure(rows: list[dict], path: PathLike) -> Path:
         rates = [r["rate"] for r in sub]
         rough.plot(rates, [r["tip_accel_rms"] for r in sub], "o-", label=variant)
         error.plot(rates, [r["rms_error"] for r in sub], "o-", label=variant)
+    rates = sorted({r["rate"] for r in rows})
     for ax, label in ((rough, "tip rms acceleration [in/s²]"), (error, "rms error [in]")):
-        ax.set_xscale("log")
-        ax.set_xlabel("loop rate [Hz]")
+        _rate_axis(ax, rates)
         ax.set_ylabel(label)
     rough.legend(fontsize=7)
     fig.suptitle("Dynamic arm: smoothness and tracking against the loop rate (§6.5)",
@@ -132,7 +142,7 @@ def sustained_rate_figure(rows: list[dict], path: PathLike) -> Path:
                         fontsize=7)
     for report in (15.0, 30.0):
         ax.axvline(report, color="tab:red", lw=0.8, ls="--")
-    ax.set_xscale("log")
+    _rate_axis(ax, sorted({*rates, 15.0, 30.0}))
     ax.set_yscale("log")
     ax.set_xlabel("loop rate [Hz] (dashed: the report's 15 and 30 Hz)")
     ax.set_ylabel("µs")
