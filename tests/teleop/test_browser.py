@@ -44,6 +44,33 @@ def wait_for(predicate, timeout: float, what: str):
     raise AssertionError(f"timed out after {timeout} s waiting for {what}")
 
 
+def screen_point(camera, point, width: int, height: int) -> tuple[float, float]:
+    """Pixel of a scene point for the client's camera (viser's OpenCV convention: z forward,
+    y down; vertical field of view ``fov``)."""
+    w, x, y, z = camera.wxyz
+    R = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+                  [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+                  [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+    p = R.T @ (np.asarray(point, dtype=float) - np.asarray(camera.position))
+    f = (height / 2) / np.tan(camera.fov / 2)
+    return width / 2 + f * p[0] / p[2], height / 2 + f * p[1] / p[2]
+
+
+def type_into(tab, label: str, value: float, arrived) -> None:
+    """Type a number into the page's field; like a person, look whether it took, else again
+    (a fast typist can beat the page's re-render)."""
+    for _ in range(5):
+        field = tab.get_by_label(label)
+        field.fill(f"{value:.4f}")
+        field.press("Enter")
+        try:
+            wait_for(arrived, 2.0, f"{label} = {value}")
+            return
+        except AssertionError:
+            continue
+    wait_for(arrived, 0.0, f"{label} = {value} reaching the server")
+
+
 @pytest.fixture()
 def page_session():
     try:
@@ -79,11 +106,28 @@ def test_page_drives_the_arm_holds_on_estop_and_on_a_lost_client(page_session):
     loop = page.loop
     start = wait_for(lambda: loop.snapshot().get("x") is not None and loop.snapshot(), 10,
                      "the loop")
+    time.sleep(2.0)  # let the page draw the gizmo
+
+    # drag the gizmo's x arrow with the mouse (the page's camera is fixed at connection)
+    camera = next(iter(page.server.get_clients().values())).camera
+    centre = np.asarray(page._gizmo.position, dtype=float)
+    x0 = page.source.pose[0]
+    a = screen_point(camera, centre + [0.15, 0.0, 0.0], 1280, 800)
+    b = screen_point(camera, centre + [0.35, 0.0, 0.0], 1280, 800)
+    tab.mouse.move(*a)
+    tab.mouse.down()
+    for k in range(1, 21):
+        tab.mouse.move(a[0] + (b[0] - a[0]) * k / 20, a[1] + (b[1] - a[1]) * k / 20)
+        time.sleep(0.03)
+    tab.mouse.up()
+    wait_for(lambda: page.source.pose[0] > x0 + 2.0, 20, "the dragged gizmo to move the target")
+    dragged = page.source.pose[:3].copy()
+    wait_for(lambda: np.linalg.norm(loop.snapshot()["x"][:3] - dragged) < 0.5, 30,
+             "the tip to follow the dragged target")
+
     goal = start["x"][:3] + np.array([-10.0, 8.0, 6.0])
-    for label, value in zip(("x [in]", "y [in]", "z [in]"), goal, strict=True):
-        field = tab.get_by_label(label)
-        field.fill(f"{value:.4f}")
-        field.press("Enter")
+    for k, (label, value) in enumerate(zip(("x [in]", "y [in]", "z [in]"), goal, strict=True)):
+        type_into(tab, label, value, lambda: abs(page.source.pose[k] - value) < 1e-3)
 
     def reached():
         snap = loop.snapshot()
@@ -99,9 +143,7 @@ def test_page_drives_the_arm_holds_on_estop_and_on_a_lost_client(page_session):
     tab.get_by_role("button", name="E-STOP").click()
     wait_for(lambda: loop.snapshot()["status"] == "e-stop", 10, "the e-stop")
     held = loop.snapshot()["q"].copy()
-    field = tab.get_by_label("x [in]")
-    field.fill(f"{goal[0] + 12:.4f}")
-    field.press("Enter")
+    type_into(tab, "x [in]", goal[0] + 12, lambda: page.source.pose[0] > goal[0] + 11)
     time.sleep(1.5)
     snap = loop.snapshot()
     assert snap["status"] == "e-stop" and snap["estop"]
