@@ -112,8 +112,8 @@ def test_page_drives_the_arm_holds_on_estop_and_on_a_lost_client(page_session):
     camera = next(iter(page.server.get_clients().values())).camera
     centre = np.asarray(page._gizmo.position, dtype=float)
     x0 = page.source.pose[0]
-    a = screen_point(camera, centre + [0.15, 0.0, 0.0], 1280, 800)
-    b = screen_point(camera, centre + [0.35, 0.0, 0.0], 1280, 800)
+    a = screen_point(camera, centre + np.array([0.15, 0.0, 0.0]), 1280, 800)
+    b = screen_point(camera, centre + np.array([0.35, 0.0, 0.0]), 1280, 800)
     tab.mouse.move(*a)
     tab.mouse.down()
     for k in range(1, 21):
