@@ -127,7 +127,8 @@ def test_page_drives_the_arm_holds_on_estop_and_on_a_lost_client(page_session):
 
     goal = start["x"][:3] + np.array([-10.0, 8.0, 6.0])
     for k, (label, value) in enumerate(zip(("x [in]", "y [in]", "z [in]"), goal, strict=True)):
-        type_into(tab, label, value, lambda: abs(page.source.pose[k] - value) < 1e-3)
+        type_into(tab, label, value,
+                  lambda k=k, value=value: abs(page.source.pose[k] - value) < 1e-3)
 
     def reached():
         snap = loop.snapshot()
