@@ -18,3 +18,37 @@ def parse_vector(text: str, name: str = "value") -> list[float]:
     if not all(math.isfinite(v) for v in values):
         raise InputError(f"--{name}: values must be finite, got {text!r}")
     return values
+
+
+def add_executor_options(parser, default: str = "local") -> None:
+    """--executor serial|local|dask, --workers N and --scheduler ADDRESS."""
+    parser.add_argument("--executor", choices=("serial", "local", "dask"), default=default,
+                        help=f"where tasks run: this process, local worker processes or Dask "
+                             f"(default {default}); the results do not depend on it")
+    parser.add_argument("--workers", type=int, default=None, metavar="N",
+                        help="local processes or LocalCluster workers (default: one per CPU)")
+    parser.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
+                        help="--executor dask: a running Dask scheduler (default: start a "
+                             "LocalCluster here)")
+
+
+def executor_from(args):
+    """The :class:`fuzzyarm.executor.Executor` of the options of ``add_executor_options``."""
+    from fuzzyarm.executor import make_executor
+
+    return make_executor(args.executor, args.workers, args.scheduler)
+
+
+def out_folder(path: str):
+    """An output folder that exists and is writable (one-line error otherwise)."""
+    from pathlib import Path
+
+    folder = Path(path)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        probe = folder / ".fuzzyarm-write-test"
+        probe.write_text("")
+        probe.unlink()
+    except OSError as exc:
+        raise InputError(f"--out {path}: cannot write there ({exc.strerror})") from None
+    return folder
