@@ -75,7 +75,7 @@ def test_a_worker_count_below_one_is_refused():
     import pytest
 
     from fuzzyarm.errors import InputError
-    from fuzzyarm.friction.tuning import Workers
+    from fuzzyarm.friction.tuning import tune_all
 
     with pytest.raises(InputError, match="jobs"):
-        Workers(0)
+        tune_all(("pd",), jobs=0)

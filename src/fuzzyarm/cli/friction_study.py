@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 
+from fuzzyarm.cli._util import add_executor_options
+
 COMMAND = ("friction", "study")
 HELP = "tune every friction controller, regenerate Tables 2-6 and judge the report's claims"
 
@@ -15,22 +17,32 @@ def register(parser: argparse.ArgumentParser) -> None:
                         help="smaller tuning budget and sweep (a smoke run)")
     parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     parser.add_argument("--jobs", type=int, default=None, metavar="N",
-                        help="worker processes (default: one per CPU; 1: no workers); "
-                             "the results do not depend on it")
+                        help="local worker processes (1: none); the same as --executor local "
+                             "--workers N")
+    add_executor_options(parser)
 
 
 def run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
+    from fuzzyarm.cli._util import executor_from
     from fuzzyarm.errors import InputError
+    from fuzzyarm.executor import executor_of
     from fuzzyarm.experiments.friction_study import run_all
 
-    if args.jobs is not None and args.jobs < 1:
-        raise InputError(f"--jobs {args.jobs}: need at least 1 worker process")
+    if args.jobs is not None:
+        if args.jobs < 1:
+            raise InputError(f"--jobs {args.jobs}: need at least 1 worker process")
+        if args.executor == "dask" or args.workers is not None:
+            raise InputError("--jobs is --executor local --workers N: give one or the other")
+        executor = executor_of(args.jobs)
+    else:
+        executor = executor_from(args)
     try:  # fail before the runs, not after them
         Path(args.out).mkdir(parents=True, exist_ok=True)
-        summary = run_all(args.out, quick=args.quick, progress=not args.no_progress,
-                          jobs=args.jobs)
+        with executor:
+            summary = run_all(args.out, quick=args.quick, progress=not args.no_progress,
+                              jobs=executor)
     except OSError as exc:
         raise InputError(f"--out {args.out}: cannot write {exc.filename or args.out} "
                          f"({exc.strerror})") from None

@@ -8,8 +8,8 @@ a stated criterion. The simulation is reported as it is: where it disagrees with
 the verdict says so and the ``detail`` says why.
 
 The simulations are independent runs; the functions that make many of them take ``jobs``
-(worker processes, or an open :class:`fuzzyarm.friction.tuning.Workers`; 1 = in this
-process, the default) and return the same rows, in the same order, whatever its value.
+(worker processes, or an open :class:`fuzzyarm.executor.Executor`; 1 = in this process,
+the default) and return the same rows, in the same order, whatever its value.
 """
 
 from __future__ import annotations
@@ -25,9 +25,9 @@ from fuzzyarm.friction.controllers import CONTROLLERS
 from fuzzyarm.friction.experiment import DIRECTIONS
 
 if TYPE_CHECKING:
+    from fuzzyarm.executor import Executor
     from fuzzyarm.friction.controllers import ControllerConfig
     from fuzzyarm.friction.plant import JointPlant
-    from fuzzyarm.friction.tuning import Workers
 
 # ------------------------------------------------------------------ the report's data (deg)
 
@@ -137,14 +137,14 @@ def table(rows: list[dict], controller: str, duration: float,
 
 
 def robustness(tuned: dict, controllers: Sequence[str], samples: int = 12, seed: int = 30,
-               spread: float = 0.3, jobs: int | Workers | None = 1) -> list[dict]:
+               spread: float = 0.3, jobs: int | Executor | None = 1) -> list[dict]:
     """Seeded sweep: friction scale and payload each uniform in ±``spread`` of nominal.
 
     Returns rows (controller, sample, friction_scale, payload [kg], joint, direction,
     metrics) on the 5-s experiment with the controllers left as tuned.
     """
     from fuzzyarm.friction.plant import JointPlant
-    from fuzzyarm.friction.tuning import Workers
+    from fuzzyarm.friction.tuning import executor
 
     nominal = JointPlant()
     rng = np.random.default_rng(seed)
@@ -152,8 +152,8 @@ def robustness(tuned: dict, controllers: Sequence[str], samples: int = 12, seed:
     plants = [nominal.with_(friction_scale=float(fs), payload=float(nominal.payload * ps))
               for fs, ps in draws]
     cases = [(k, name) for k in range(samples) for name in controllers]
-    with Workers.of(jobs) as workers:
-        runs = workers.map(evaluate, [(name, tuned, plants[k], (5.0,)) for k, name in cases])
+    with executor(jobs) as ex:
+        runs = ex.map(evaluate, [(name, tuned, plants[k], (5.0,)) for k, name in cases])
     return [{**row, "sample": k, "friction_scale": plants[k].friction_scale,
              "payload": plants[k].payload} for (k, _), rows in zip(cases, runs, strict=True)
             for row in rows]
@@ -177,7 +177,7 @@ def tunability(tuned: dict, names: Sequence[str] = CONTROLLERS) -> list[dict]:
 
 
 def sensitivity(tuned: dict, names: Sequence[str] = CONTROLLERS, joint: int = 0,
-                rel: float = 0.1, jobs: int | Workers | None = 1) -> list[dict]:
+                rel: float = 0.1, jobs: int | Executor | None = 1) -> list[dict]:
     """What a ±``rel`` change of each tuned parameter does (joint 1, 5-s experiment): the
     report's "performance changes significantly for small parameter changes".
 
@@ -185,10 +185,10 @@ def sensitivity(tuned: dict, names: Sequence[str] = CONTROLLERS, joint: int = 0,
     the feasible changes, how many changes make the setting infeasible, and the share of
     changes that are significant (infeasible, or more than 1.5× the accuracy cost).
     """
-    from fuzzyarm.friction.tuning import Workers
+    from fuzzyarm.friction.tuning import executor
 
-    with Workers.of(jobs) as workers:
-        return workers.map(_sensitivity_of, [(name, tuned, joint, rel) for name in names])
+    with executor(jobs) as ex:
+        return ex.map(_sensitivity_of, [(name, tuned, joint, rel) for name in names])
 
 
 def _sensitivity_of(name: str, tuned: dict, joint: int, rel: float) -> dict:
@@ -511,12 +511,12 @@ STUDY_NAMES = (*CONTROLLERS, "pd-vref", "pid-vref", "fuzzy-e-fit")
 
 
 def run_all(out_dir: str | os.PathLike, quick: bool = False, progress: bool = True,
-            jobs: int | None = None) -> dict:
+            jobs: int | Executor | None = None) -> dict:
     """Tune, evaluate, sweep, compare; write CSV/JSON/Markdown/PNG into ``out_dir``.
 
     quick: tuning budget 16 (8 Sobol) instead of 48 (32 Sobol) evaluations and a 4-sample
-    sweep instead of 12. jobs: worker processes (None: one per CPU; 1: all in this process);
-    the results do not depend on it.
+    sweep instead of 12. jobs: worker processes (None: one per CPU; 1: all in this process)
+    or an open :class:`~fuzzyarm.executor.Executor`; the results do not depend on it.
     Returns {"claims": [...], "tables": {...}, "files": [...], "seconds": ...}.
     """
     import time
@@ -524,7 +524,7 @@ def run_all(out_dir: str | os.PathLike, quick: bool = False, progress: bool = Tr
     from tqdm import tqdm
 
     from fuzzyarm.files import atomic_write, dumps_json
-    from fuzzyarm.friction.tuning import VARIANTS, TuningSetup, Workers, tune_all
+    from fuzzyarm.friction.tuning import VARIANTS, TuningSetup, executor, tune_all
     from fuzzyarm.report.friction_figures import plot_error_histories, plot_steady_state
 
     start = time.perf_counter()
@@ -534,7 +534,7 @@ def run_all(out_dir: str | os.PathLike, quick: bool = False, progress: bool = Tr
     names = (*CONTROLLERS, *VARIANTS)
     bar = tqdm(total=len(names) * 3 + 3, desc="friction study", unit="step",
                disable=not progress)
-    with Workers(jobs) as workers:
+    with executor(jobs) as workers:
         tuned = tune_all(names, setup=setup, progress=lambda name, j: bar.update(1),
                          jobs=workers)
         fitted, _ = fit_from_log(tuned, out)
@@ -569,7 +569,8 @@ def run_all(out_dir: str | os.PathLike, quick: bool = False, progress: bool = Tr
               "ablation": format_ablation(ablated)}
     summary = {"claims": verdicts, "tables": tables, "discussion": notes,
                "files": [str(f) for f in files],
-               "quick": quick, "tuning": setup.__dict__, "jobs": workers.jobs,
+               "quick": quick, "tuning": setup.__dict__, "executor": workers.kind,
+               "jobs": workers.workers,
                "seconds": round(time.perf_counter() - start, 2)}
     atomic_write(out / "summary.json", dumps_json(summary, indent=1))
     atomic_write(out / "friction_study.md", _markdown(summary))
@@ -603,16 +604,16 @@ ABLATION = {"full plant": {}, "rigid joint": {"flexible": False},
 
 
 def ablation(tuned: dict, names: Sequence[str] = ("pd", "pid", "fuzzy-e"),
-             jobs: int | Workers | None = 1) -> list[dict]:
+             jobs: int | Executor | None = 1) -> list[dict]:
     """The tuned controllers (left as tuned) on the plant with each fidelity effect removed:
     rows (controller, plant, joint-1 5-s averages, feasible on every joint)."""
     from fuzzyarm.friction.plant import JointPlant
-    from fuzzyarm.friction.tuning import Workers
+    from fuzzyarm.friction.tuning import executor
 
     nominal = JointPlant()  # none of the variants changes the peak torques
     cases = [(label, name) for label in ABLATION for name in names]
-    with Workers.of(jobs) as workers:
-        runs = workers.map(evaluate, [(name, tuned, nominal.with_(**ABLATION[label]), (5.0,))
+    with executor(jobs) as ex:
+        runs = ex.map(evaluate, [(name, tuned, nominal.with_(**ABLATION[label]), (5.0,))
                                       for label, name in cases])
     return [{"controller": name, "plant": label, "feasible": _feasible(rows, name, 5.0),
              **averages(rows, name)} for (label, name), rows in zip(cases, runs, strict=True)]

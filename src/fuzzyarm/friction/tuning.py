@@ -30,23 +30,23 @@ same limit for every controller.
 The default budget is 48 evaluations (32 Sobol points, then 16 Nelder–Mead evaluations).
 Regenerate the committed gains with ``python -m fuzzyarm.friction.tuning``.
 
-Parallel runs (:class:`Workers`): the (controller, joint) tunings are independent, each seeded
-by its joint alone, so they run in worker processes and give bit-for-bit the gains of the
-in-process run (``jobs=1``); results are collected in task order, not finishing order.
+Parallel runs (:mod:`fuzzyarm.executor`): the (controller, joint) tunings are independent,
+each seeded by its joint alone, so they run on any executor and give bit-for-bit the gains
+of the in-process run (``jobs=1``); results come in task order, not finishing order.
 """
 
 from __future__ import annotations
 
 import json
 import math
-import os
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
 
 from fuzzyarm.errors import InputError, ParseError
+from fuzzyarm.executor import Executor, executor_of
 from fuzzyarm.friction.controllers import CONTROLLERS, TUNABLE, ControllerConfig
 from fuzzyarm.friction.experiment import DIRECTIONS, peak_speeds, run_joint
 from fuzzyarm.friction.plant import JointPlant
@@ -196,94 +196,42 @@ def _tune_entry(name: str, joint: int, plant: JointPlant, setup: TuningSetup) ->
 def tune_all(controllers: Sequence[str] = (*CONTROLLERS, *VARIANTS),
              plant: JointPlant | None = None, setup: TuningSetup = TuningSetup(),
              progress: Callable[[str, int], None] | None = None,
-             jobs: int | Workers | None = 1) -> dict:
+             jobs: int | Executor | None = 1) -> dict:
     """Tune every controller (and variant) on joints 1–3: the data stored in ``tuned.json``.
 
     ``jobs``: worker processes (None: one per CPU; 1: in this process) or an open
-    :class:`Workers`; the result does not depend on it. ``progress(name, joint)`` is called
-    as each (controller, joint) tuning finishes, in finishing order."""
+    :class:`~fuzzyarm.executor.Executor`; the result does not depend on it.
+    ``progress(name, joint)`` is called as each (controller, joint) tuning finishes, in
+    finishing order."""
     plant = JointPlant() if plant is None else plant
     tasks = [(name, j, plant, setup) for name in controllers for j in JOINTS]
-    with Workers.of(jobs) as workers:
-        entries = workers.map(_tune_entry, tasks, None if progress is None
-                              else lambda i: progress(*tasks[i][:2]))
+    with executor(jobs) as ex:
+        entries = ex.map(_tune_entry, tasks, done=None if progress is None
+                         else lambda i, _: progress(*tasks[i][:2]))
     it = iter(entries)
     return {"setup": setup.__dict__,
             "controllers": {name: [next(it) for _ in JOINTS] for name in controllers}}
 
 
-class Workers:
-    """Worker processes that map a module-level function over argument tuples, in order.
+def executor(jobs: int | Executor | None) -> Executor:
+    """The executor of a ``jobs`` argument (:func:`fuzzyarm.executor.executor_of`), with the
+    closed-loop kernels compiled here first when tasks will run in other processes."""
+    ex = executor_of(jobs)
+    if ex.kind != "serial":
+        warm_up()
+    return ex
 
-    ``jobs`` = number of processes (None: ``os.cpu_count()``); ``jobs=1`` runs every task in
-    this process. Processes are started with "spawn" (safe with numba and threads); before
-    they start, the parent compiles or loads the cached numba kernels once, so the workers
-    only load them from the disk cache. Use as a context manager; reuse one for many maps.
-    As with any "spawn" pool, a calling script needs ``if __name__ == "__main__":``."""
 
-    def __init__(self, jobs: int | None = None):
-        jobs = (os.cpu_count() or 1) if jobs is None else jobs
-        if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
-            raise InputError(f"jobs: need a whole number of worker processes >= 1, got {jobs!r}")
-        self.jobs = jobs
-        self._pool = None
-        self._owned = True
-
-    @classmethod
-    def of(cls, jobs: int | Workers | None) -> Workers:
-        """A view of ``jobs`` when it is a Workers (its pool stays open on exit), else a new
-        pool of ``jobs`` processes."""
-        if isinstance(jobs, Workers):
-            borrowed = cls(jobs.jobs)
-            borrowed._pool, borrowed._owned = jobs._pool, False
-            return borrowed
-        return cls(jobs)
-
-    def __enter__(self) -> Workers:
-        if self._owned and self.jobs > 1 and self._pool is None:
-            import multiprocessing
-            import sys
-            from concurrent.futures import ProcessPoolExecutor
-
-            main = getattr(sys.modules.get("__main__"), "__file__", None)
-            if main is not None and not os.path.exists(main):
-                raise InputError(f"jobs={self.jobs}: worker processes cannot re-import the "
-                                 f"main program {main!r} (stdin?); run it from a file or use "
-                                 "jobs=1")
-            warm_up()
-            self._pool = ProcessPoolExecutor(self.jobs,
-                                             mp_context=multiprocessing.get_context("spawn"))
-        return self
-
-    def __exit__(self, *exc) -> None:
-        if self._owned and self._pool is not None:
-            self._pool.shutdown(cancel_futures=exc[0] is not None)
-        self._pool = None
-
-    def map(self, fn: Callable, tasks: Iterable[tuple],
-            done: Callable[[int], None] | None = None) -> list:
-        """``[fn(*t) for t in tasks]``; ``done(i)`` is called as task ``i`` finishes."""
-        tasks = list(tasks)
-        if self._pool is None:
-            out = []
-            for i, t in enumerate(tasks):
-                out.append(fn(*t))
-                if done is not None:
-                    done(i)
-            return out
-        from concurrent.futures import as_completed
-
-        futures = {self._pool.submit(fn, *t): i for i, t in enumerate(tasks)}
-        for future in as_completed(futures):
-            future.result()  # re-raise a worker's error here, at once
-            if done is not None:
-                done(futures[future])
-        return [f.result() for f in futures]
+_WARM = False
 
 
 def warm_up() -> None:
     """Compile (or load from numba's disk cache) the closed-loop kernels once, in this
     process, so worker processes started afterwards find a complete cache."""
+    global _WARM
+    if _WARM:
+        return
+    _WARM = True
     plant = JointPlant()
     for name in CONTROLLERS:
         gains = {p: lo for p, lo, _ in search_space(name, 0, plant)}
