@@ -138,48 +138,26 @@ def tracking(log, windows, arm: str) -> dict:
             "compute_us_p99": summary["compute_us_p99"]}
 
 
-def _tick(bar) -> None:
-    if bar is not None:
-        bar.update(1)
-
-
-def _arms(quick: bool) -> tuple[str, ...]:
+def _arms() -> tuple[str, ...]:
     return ("kinematic", "mujoco") if have_mujoco() else ("kinematic",)
 
 
-def planar(quick: bool = False, bar=None, logs: dict | None = None) -> list[dict]:
-    """3-link teleoperation at 30 Hz, FIKM scheme 3 against DLS, both arms."""
-    rows = []
-    for arm in _arms(quick):
-        for method in ("fikm",) if quick else ("fikm", "dls"):
-            log, windows = session("sm2-planar3", PLANAR_MOVES, method=method, rate=30.0,
-                                   arm=arm)
-            rows.append({"robot": "sm2-planar3", "example": 1, "rate": 30.0, "arm": arm,
-                         "method": method, **tracking(log, windows, arm)})
-            if logs is not None and method == "fikm":
-                logs[f"planar_{arm}"] = log
-            _tick(bar)
-    return rows
+# ---- the parts: each evaluates one session into {"row": ..., "log"/"trace": ...} --------------
+def planar(arm: str, method: str) -> dict:
+    """3-link teleoperation at 30 Hz (Example 1) with ``method`` on ``arm``."""
+    log, windows = session("sm2-planar3", PLANAR_MOVES, method=method, rate=30.0, arm=arm)
+    return {"row": {"robot": "sm2-planar3", "example": 1, "rate": 30.0, "arm": arm,
+                    "method": method, **tracking(log, windows, arm)},
+            "log": log if method == "fikm" else None}
 
 
-def spatial(quick: bool = False, bar=None, logs: dict | None = None) -> list[dict]:
-    """7-DOF teleoperation in 6-D at 15 Hz (and 40 Hz), Examples 1 and 2."""
-    rows = []
-    examples = (1,) if quick else (1, 2)
-    for example in examples:
-        for arm in _arms(quick):
-            plan = [("fikm", 15.0)] if quick else [("fikm", 15.0), ("dls", 15.0),
-                                                   ("fikm", 40.0)]
-            for method, rate in plan:
-                log, windows = session("sm2", SPATIAL_EXAMPLES[example], method=method,
-                                       rate=rate, arm=arm)
-                rows.append({"robot": "sm2", "example": example, "rate": rate, "arm": arm,
-                             "method": method, **tracking(log, windows, arm),
-                             **axis_errors(log)})
-                if logs is not None and method == "fikm" and rate == 15.0:
-                    logs[f"spatial{example}_{arm}"] = log
-                _tick(bar)
-    return rows
+def spatial(example: int, arm: str, method: str, rate: float) -> dict:
+    """7-DOF teleoperation in 6-D, Example ``example``."""
+    log, windows = session("sm2", SPATIAL_EXAMPLES[example], method=method, rate=rate,
+                           arm=arm)
+    return {"row": {"robot": "sm2", "example": example, "rate": rate, "arm": arm,
+                    "method": method, **tracking(log, windows, arm), **axis_errors(log)},
+            "log": log if method == "fikm" and rate == 15.0 else None}
 
 
 def axis_errors(log) -> dict:
@@ -210,7 +188,7 @@ def smoothness(log) -> dict:
 
 def _stretch_waypoints(fraction: float, hold: float = 6.0):
     """Out from the home tip to ``fraction`` of the reach along the home direction, a hold,
-    back (robot-frame bird waypoints for sm2-planar3) and the duration."""
+    back (robot-frame bird waypoints for sm2-planar3), the duration and the hold window."""
     from fuzzyarm.kinematics import preset
     from fuzzyarm.teleop import TaskMap
 
@@ -226,25 +204,20 @@ def _stretch_waypoints(fraction: float, hold: float = 6.0):
     return points, t_back + 6.0, (t_out + 2.0, t_back)
 
 
-def stretched(quick: bool = False, bar=None) -> dict:
-    """FIKM against pinv and DLS on the same noisy stream to 99 % of the reach (kinematic
-    arm, 30 Hz): rows and the joint-speed traces for the figure."""
+def stretched(method: str) -> dict:
+    """``method`` on the noisy stream to 99 % of the reach (kinematic arm, 30 Hz): the row and
+    the largest commanded joint speed over time."""
     from fuzzyarm.teleop import BIRD_PRESETS
 
     points, duration, _ = _stretch_waypoints(STRETCH_NEAR)
-    rows, traces = [], {}
-    for method in ("fikm", "pinv") if quick else ("fikm", "pinv", "dls"):
-        log, _ = session("sm2-planar3", waypoints=points, duration=duration, method=method,
-                         rate=30.0, bird=BIRD_PRESETS["noisy"])
-        summary = log.summary()
-        rows.append({"method": method, "reach_fraction": STRETCH_NEAR,
-                     **smoothness(log), "rms_error": summary["rms_error"],
-                     "max_error": summary["max_error"]})
-        q = _joints(log)
-        traces[method] = (log.column("t"),
-                          np.abs(np.diff(q, axis=0)).max(axis=1) * log.meta["rate"])
-        _tick(bar)
-    return {"rows": rows, "traces": traces}
+    log, _ = session("sm2-planar3", waypoints=points, duration=duration, method=method,
+                     rate=30.0, bird=BIRD_PRESETS["noisy"])
+    summary = log.summary()
+    q = _joints(log)
+    return {"row": {"method": method, "reach_fraction": STRETCH_NEAR, **smoothness(log),
+                    "rms_error": summary["rms_error"], "max_error": summary["max_error"]},
+            "trace": (log.column("t"),
+                      np.abs(np.diff(q, axis=0)).max(axis=1) * log.meta["rate"])}
 
 
 def deflection(log) -> np.ndarray:
@@ -261,34 +234,28 @@ def deflection(log) -> np.ndarray:
     return np.linalg.norm(tip - kin, axis=1)
 
 
-def full_stretch(quick: bool = False, bar=None) -> dict:
-    """Boom vibration for targets at 90 % … 105 % of the reach, FIKM scheme 3 at 30 Hz on the
+def full_stretch(fraction: float) -> dict:
+    """Boom vibration for a target at ``fraction`` of the reach, FIKM scheme 3 at 30 Hz on the
     flexible dynamic arm: rms deflection about its mean in the hold, peak-to-peak deflection
-    in the 4 s of the way back."""
-    rows, traces = [], {}
-    if not have_mujoco():
-        return {"rows": rows, "traces": traces}
-    for fraction in (0.90, 1.00) if quick else STRETCH_FRACTIONS:
-        points, duration, (h0, h1) = _stretch_waypoints(fraction)
-        log, _ = session("sm2-planar3", waypoints=points, duration=duration, method="fikm",
-                         rate=30.0, arm="mujoco")
-        t = log.column("t")
-        d = deflection(log)
-        hold = (t >= h0) & (t < h1)
-        back = (t >= h1) & (t < h1 + 4.0)
-        q = _joints(log)[1:]
-        rows.append({"reach_fraction": fraction,
-                     "deflection_rms": float(np.std(d[hold])),
-                     "return_deflection_ptp": float(np.ptp(d[back])),
-                     "tip_speed_rms": float(np.sqrt(np.mean(np.sum(np.diff(np.column_stack(
-                         [log.column("tip_X"), log.column("tip_Y")])[hold], axis=0) ** 2,
-                         axis=1))) * log.meta["rate"]),
-                     "joint_ptp": float(np.ptp(q[hold], axis=0).max()),
-                     "oscillation_share": float(np.nanmean(log.column("oscillating")[hold])),
-                     "final_error": log.summary()["final_error"]})
-        traces[f"{fraction:.0%} of reach"] = (t, d - np.mean(d[hold]))
-        _tick(bar)
-    return {"rows": rows, "traces": traces}
+    in the 4 s of the way back; and the deflection trace."""
+    points, duration, (h0, h1) = _stretch_waypoints(fraction)
+    log, _ = session("sm2-planar3", waypoints=points, duration=duration, method="fikm",
+                     rate=30.0, arm="mujoco")
+    t = log.column("t")
+    d = deflection(log)
+    hold = (t >= h0) & (t < h1)
+    back = (t >= h1) & (t < h1 + 4.0)
+    q = _joints(log)[1:]
+    tip = np.column_stack([log.column("tip_X"), log.column("tip_Y")])[hold]
+    return {"row": {"reach_fraction": fraction, "deflection_rms": float(np.std(d[hold])),
+                    "return_deflection_ptp": float(np.ptp(d[back])),
+                    "tip_speed_rms": float(np.sqrt(np.mean(np.sum(np.diff(tip, axis=0) ** 2,
+                                                                  axis=1)))
+                                           * log.meta["rate"]),
+                    "joint_ptp": float(np.ptp(q[hold], axis=0).max()),
+                    "oscillation_share": float(np.nanmean(log.column("oscillating")[hold])),
+                    "final_error": log.summary()["final_error"]},
+            "trace": (t, d - np.mean(d[hold]))}
 
 
 def roughness(log) -> float:
@@ -302,33 +269,65 @@ def roughness(log) -> float:
     return float(np.sqrt(np.mean(np.sum(acc**2, axis=1))))
 
 
-def rates(quick: bool = False, bar=None) -> list[dict]:
-    """Dynamic arm, 3-link example, FIKM scheme 3 at each loop rate: commanded feedback
-    (default), measured feedback (the controller sees the lagging robot), and commanded with
-    the dx filter's time constant held at its 15-Hz value (ablation of the per-cycle filter)."""
-    if not have_mujoco():
-        return []
-    variants = {"commanded": ("commanded", False), "measured": ("measured", False),
-                "commanded, filter per second": ("commanded", True)}
-    if quick:
-        variants = {"commanded": variants["commanded"]}
-    rows = []
-    for label, (feedback, per_second) in variants.items():
-        for rate in (15.0, 60.0, 240.0) if quick else RATES:
-            options = {}
-            if per_second:  # same time constant as c = 0.4 per cycle at 15 Hz
-                options["c_dx"] = 1.0 - (1.0 - 0.4) ** (15.0 / rate)
-            log, _ = session("sm2-planar3", PLANAR_MOVES, method="fikm", rate=rate,
-                             arm="mujoco", feedback=feedback, solver_options=options)
-            summary = log.summary()
-            rows.append({"variant": label, "rate": rate, "tip_accel_rms": roughness(log),
-                         "rms_error": summary["rms_error"],
-                         "peak_joint_speed": smoothness(log)["peak_joint_speed"]})
-            _tick(bar)
-    return rows
+RATE_VARIANTS = {"commanded": ("commanded", False), "measured": ("measured", False),
+                 "commanded, filter per second": ("commanded", True)}
+"""Feedback of the rate runs, and whether the dx filter keeps its 15-Hz time constant."""
 
 
-def realtime(quick: bool = False, bar=None, seconds: float | None = None) -> list[dict]:
+def rates(variant: str, rate: float) -> dict:
+    """Dynamic arm, 3-link example, FIKM scheme 3 at ``rate``: commanded feedback (default),
+    measured feedback (the controller sees the lagging robot), or commanded with the dx
+    filter's time constant held at its 15-Hz value (ablation of the per-cycle filter)."""
+    feedback, per_second = RATE_VARIANTS[variant]
+    options = {"c_dx": 1.0 - (1.0 - 0.4) ** (15.0 / rate)} if per_second else {}
+    log, _ = session("sm2-planar3", PLANAR_MOVES, method="fikm", rate=rate, arm="mujoco",
+                     feedback=feedback, solver_options=options)
+    summary = log.summary()
+    return {"row": {"variant": variant, "rate": rate, "tip_accel_rms": roughness(log),
+                    "rms_error": summary["rms_error"],
+                    "peak_joint_speed": smoothness(log)["peak_joint_speed"]}}
+
+
+PARTS = {"planar": planar, "spatial": spatial, "stretched": stretched,
+         "full_stretch": full_stretch, "rates": rates}
+
+
+def study_task(part: str, params: dict) -> dict:
+    """One session of the study (a task for the executor)."""
+    return PARTS[part](**params)
+
+
+def plan(quick: bool = False) -> list[tuple[str, dict]]:
+    """Every simulated session of the study as (part, parameters)."""
+    tasks = [("planar", {"arm": arm, "method": method}) for arm in _arms()
+             for method in (("fikm",) if quick else ("fikm", "dls"))]
+    runs = [("fikm", 15.0)] if quick else [("fikm", 15.0), ("dls", 15.0), ("fikm", 40.0)]
+    tasks += [("spatial", {"example": example, "arm": arm, "method": m, "rate": r})
+              for example in ((1,) if quick else (1, 2)) for arm in _arms()
+              for m, r in runs]
+    tasks += [("stretched", {"method": m})
+              for m in (("fikm", "pinv") if quick else ("fikm", "pinv", "dls"))]
+    if have_mujoco():
+        tasks += [("full_stretch", {"fraction": f})
+                  for f in ((0.90, 1.00) if quick else STRETCH_FRACTIONS)]
+        tasks += [("rates", {"variant": v, "rate": r})
+                  for v in (("commanded",) if quick else RATE_VARIANTS)
+                  for r in ((15.0, 60.0, 240.0) if quick else RATES)]
+    return tasks
+
+
+def warm_up() -> None:
+    """Compile (or load) the kernels of every session kind here, so workers find the cache."""
+    from fuzzyarm.teleop import SessionConfig, run_session
+
+    for arm in _arms():
+        for method in ("fikm", "dls", "pinv"):
+            run_session(SessionConfig(robot="sm2-planar3", method=method,
+                                      scheme=3 if method == "fikm" else None, arm=arm),
+                        0.2)
+
+
+def realtime(quick: bool = False, seconds: float | None = None) -> list[dict]:
     """Real-time sessions (wall clock) of the 7-DOF FIKM loop on the kinematic arm at rising
     rates; missed deadlines, compute and jitter per rate."""
     from fuzzyarm.teleop import SessionConfig, run_session
@@ -343,7 +342,6 @@ def realtime(quick: bool = False, bar=None, seconds: float | None = None) -> lis
                      "compute_us_p50": s["compute_us_p50"],
                      "compute_us_p99": s["compute_us_p99"],
                      "jitter_us_p99": s["jitter_us_p99"], "rate_hz": s["rate_hz"]})
-        _tick(bar)
     return rows
 
 
@@ -522,38 +520,46 @@ def _markdown(claims: list[dict], data: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def plan_size(quick: bool) -> int:
-    """Number of sessions the study runs (for the progress bar)."""
-    arms = len(_arms(quick))
-    mujoco = have_mujoco()
-    if quick:
-        return arms + arms + 2 + (2 + 3 if mujoco else 0) + 2
-    return (2 * arms + 2 * 3 * arms + 3 + (len(STRETCH_FRACTIONS) + 3 * len(RATES) if mujoco
-                                           else 0) + len(REALTIME_RATES))
+def run_all(out_dir, quick: bool = False, progress: bool = True, jobs=None) -> dict:
+    """Every part into ``out_dir`` (CSV, NPZ logs, PNG, Markdown); returns files and claims.
 
-
-def run_all(out_dir, quick: bool = False, progress: bool = True) -> dict:
-    """Every part into ``out_dir`` (CSV, NPZ logs, PNG, Markdown); returns files and claims."""
+    The real-time runs go first, alone in this process; the simulated sessions then run on
+    ``jobs`` (worker processes, None: one per CPU, 1: here; or an open executor) with the
+    same results whatever it is."""
     import time
 
     from tqdm import tqdm
 
+    from fuzzyarm.executor import executor_of
     from fuzzyarm.files import atomic_write, dumps_json
     from fuzzyarm.report import teleop_figures as figs
 
     start = time.perf_counter()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    logs: dict = {}
-    data: dict = {}
-    with tqdm(total=plan_size(quick), desc="teleop study", unit="run",
-              disable=not progress) as bar:
-        data["realtime"] = realtime(quick, bar)  # first, while nothing else runs
-        data["planar"] = planar(quick, bar, logs)
-        data["spatial"] = spatial(quick, bar, logs)
-        data["stretched"] = stretched(quick, bar)
-        data["full_stretch"] = full_stretch(quick, bar)
-        data["rates"] = rates(quick, bar)
+    tasks = plan(quick)
+    data: dict = {"realtime": realtime(quick)}  # first, while nothing else runs
+    with tqdm(total=len(tasks), desc="teleop study", unit="run",
+              disable=not progress) as bar, executor_of(jobs) as ex:
+        if ex.kind != "serial":
+            warm_up()
+        results = ex.map(study_task, tasks, done=lambda i, r: bar.update(1))
+    logs, traces = {}, {}
+    for name in PARTS:
+        data[name] = [r["row"] for (part, _), r in zip(tasks, results, strict=True)
+                      if part == name]
+    for (part, params), r in zip(tasks, results, strict=True):
+        if r.get("log") is not None:
+            key = (f"planar_{params['arm']}" if part == "planar"
+                   else f"spatial{params['example']}_{params['arm']}")
+            logs[key] = r["log"]
+        if r.get("trace") is not None:
+            label = (params["method"] if part == "stretched"
+                     else f"{params['fraction']:.0%} of reach")
+            traces.setdefault(part, {})[label] = r["trace"]
+    data["stretched"] = {"rows": data["stretched"], "traces": traces.get("stretched", {})}
+    data["full_stretch"] = {"rows": data["full_stretch"],
+                            "traces": traces.get("full_stretch", {})}
     files = []
     for name in ("planar", "spatial", "rates", "realtime"):
         if data[name]:
