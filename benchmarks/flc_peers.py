@@ -2,8 +2,8 @@
 
 Two of the report's controllers, loaded from the project's example files, are rebuilt in every
 library from the same parameters (``spec_of``): the joint-1 error-only friction FLC
-(``examples/joint1_error_only.fcl``, SPEC §3.3.1: 1 input, 7 rules) and the FIKM element
-mapping (``examples/fikm_element.fcl``, SPEC §4.3: 2 inputs, 45 rules), both product AND +
+(shipped ``joint1_error_only.fcl``, SPEC §3.3.1: 1 input, 7 rules) and the FIKM element
+mapping (shipped ``fikm_element.fcl``, SPEC §4.3: 2 inputs, 45 rules), both product AND +
 singleton weighted average.
 For each it prints the single-call latency and the throughput on 100,000 inputs, the ratios
 of fuzzyarm to each peer, and the largest output difference to fuzzyarm (exactness).
@@ -21,17 +21,17 @@ import argparse
 import time
 import warnings
 from collections.abc import Callable
-from pathlib import Path
 
 import numpy as np
 from numba import njit
 
+from fuzzyarm import shipped
 from fuzzyarm.fuzzy import Controller, LeftShoulder, RightShoulder, Triangle, load
 from fuzzyarm.fuzzy.model import atoms
 
 # ------------------------------------------------------------------ the two controllers
 
-EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+EXAMPLES = shipped.DATA / "controllers"
 CONTROLLERS = (
     ("joint-1 error-only FLC (SPEC §3.3.1)", "joint1_error_only.fcl"),
     ("FIKM element mapping (SPEC §4.3)", "fikm_element.fcl"),

@@ -1,7 +1,7 @@
 """Quick start: load the report's joint-1 friction compensator, evaluate it, compile it, and
 write a controller built in code to FCL and MATLAB .fis.
 
-Run from the repository root: ``python examples/flc_quickstart.py``
+Run: ``python examples/flc_quickstart.py`` (from anywhere).
 """
 
 from __future__ import annotations
@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
+from fuzzyarm import shipped
 from fuzzyarm.fuzzy import (
     Controller,
     InputVariable,
@@ -27,10 +28,9 @@ from fuzzyarm.fuzzy import (
 )
 from fuzzyarm.fuzzy.rules import parse_rule
 
-HERE = Path(__file__).resolve().parent
-
-# 1. A controller file: input e [rad] (joint position error), output u in [-1, 1].
-joint1 = load(HERE / "joint1_error_only.fcl")
+# 1. A controller file (a shipped one: `fuzzyarm flc examples` lists them): input e [rad]
+#    (joint position error), output u in [-1, 1].
+joint1 = load(shipped.controller("joint1_error_only"))
 u = joint1.evaluate({"e": 0.001})["u"]
 print(f"u(e = 0.001 rad) = {u:.5f}  ->  tau_F = 4500 u = {4500 * u:.2f}")
 

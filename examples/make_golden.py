@@ -1,6 +1,6 @@
-"""Regenerate the golden reference tables ``examples/golden/<stem>.csv`` from the engine.
+"""Regenerate the shipped golden reference tables (``src/fuzzyarm/data/golden/<stem>.csv``).
 
-Run ``python examples/make_golden.py`` after a deliberate change to an example controller;
+Run ``python examples/make_golden.py`` after a deliberate change to a shipped controller;
 ``tests/fuzzy/test_examples.py`` checks the tables against the engine, against the SPEC's
 published test vectors and against an independent re-computation.
 
@@ -21,7 +21,7 @@ import numpy as np
 from fuzzyarm.files import atomic_write
 from fuzzyarm.fuzzy import load
 
-HERE = Path(__file__).resolve().parent
+DATA = Path(__file__).resolve().parents[1] / "src" / "fuzzyarm" / "data"  # the checkout's
 EVEN_POINTS = {1: 101, 2: 11}  # evenly spaced points per input, by number of inputs
 
 # Inputs of the SPEC test vectors (§2.6, §3.3.1, §4.3.3, §4.6.3), always in the grid.
@@ -48,8 +48,8 @@ def axis(var, n_inputs: int, extra=()) -> np.ndarray:
 
 
 def table(stem: str) -> str:
-    """The golden CSV text of ``examples/<stem>.fcl``."""
-    ctl = load(HERE / f"{stem}.fcl")
+    """The golden CSV text of the shipped ``<stem>.fcl``."""
+    ctl = load(DATA / "controllers" / f"{stem}.fcl")
     extra = SPEC_INPUTS.get(stem, {})
     axes = [
         np.arange(v.range[0], v.range[1] + 1.0)
@@ -69,8 +69,8 @@ def table(stem: str) -> str:
 
 def main() -> int:
     for stem in SPEC_INPUTS:
-        path = atomic_write(HERE / "golden" / f"{stem}.csv", table(stem))
-        print(f"wrote {path.relative_to(HERE.parent)}")
+        path = atomic_write(DATA / "golden" / f"{stem}.csv", table(stem))
+        print(f"wrote {path}")
     return 0
 
 

@@ -77,5 +77,5 @@ def test_reader_closing_the_pipe_is_not_an_error(monkeypatch):
             raise BrokenPipeError(32, "Broken pipe")
 
     monkeypatch.setattr(sys, "stdout", ClosedPipe())
-    code = main(["flc", "eval", "examples/joint1_error_only.fcl", "--input", "e=0.001"])
+    code = main(["flc", "eval", "joint1_error_only", "--input", "e=0.001"])
     assert code == 0

@@ -9,10 +9,11 @@ from pathlib import Path
 
 import pytest
 
+from fuzzyarm import shipped
 from fuzzyarm.cli import main
 from fuzzyarm.fuzzy import load
 
-EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+EXAMPLES = shipped.DATA / "controllers"
 JOINT1 = str(EXAMPLES / "joint1_error_only.fcl")
 FIKM = str(EXAMPLES / "fikm_element.fcl")
 

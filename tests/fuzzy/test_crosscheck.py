@@ -16,11 +16,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from fuzzyarm import shipped
 from fuzzyarm.fuzzy import load
 
 simpful = pytest.importorskip("simpful")
 
-EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+EXAMPLES = shipped.DATA / "controllers"
 DATA = Path(__file__).parent / "data"
 
 

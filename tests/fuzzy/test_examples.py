@@ -9,15 +9,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from fuzzyarm import shipped
 from fuzzyarm.experiments.flc_vectors import VECTORS as SPEC_VECTORS
 from fuzzyarm.fuzzy import load
 
-EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+EXAMPLES = shipped.DATA / "controllers"
 STEMS = ["speed", "joint1_error_only", "fikm_element", "amplification"]
 
 
 def golden(stem: str) -> dict[str, np.ndarray]:
-    with open(EXAMPLES / "golden" / f"{stem}.csv", newline="") as handle:
+    with open(shipped.golden(stem), newline="") as handle:
         rows = list(csv.reader(handle))
     return {name: np.array([float(r[i]) for r in rows[1:]]) for i, name in enumerate(rows[0])}
 
@@ -200,7 +201,9 @@ def test_quickstart_script_runs():
     import sys
 
     proc = subprocess.run(
-        [sys.executable, str(EXAMPLES / "flc_quickstart.py")], capture_output=True, text=True
+        [sys.executable, str(Path(__file__).resolve().parents[2] / "examples"
+                             / "flc_quickstart.py")],
+        capture_output=True, text=True,
     )
     assert proc.returncode == 0, proc.stderr
     assert "u(e = 0.001 rad) = 0.12808  ->  tau_F = 4500 u = 576.35" in proc.stdout

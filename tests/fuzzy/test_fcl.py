@@ -10,6 +10,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from fuzzyarm import shipped
 from fuzzyarm.errors import DefinitionError
 from fuzzyarm.fuzzy import (
     And,
@@ -40,7 +41,7 @@ from fuzzyarm.fuzzy import (
 )
 from fuzzyarm.fuzzy.fcl import mf_from_points, tokenize
 
-EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+EXAMPLES = shipped.DATA / "controllers"
 DATA = Path(__file__).parent / "data"
 
 

@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from fuzzyarm import shipped
 from fuzzyarm.errors import DefinitionError
 from fuzzyarm.fuzzy import (
     And,
@@ -34,7 +35,7 @@ from fuzzyarm.fuzzy import (
     loads_fis,
 )
 
-EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+EXAMPLES = shipped.DATA / "controllers"
 DATA = Path(__file__).parent / "data"
 
 

@@ -8,10 +8,11 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from fuzzyarm import shipped
 from fuzzyarm.errors import FuzzyarmError, InputError, ParseError
 from fuzzyarm.fuzzy import load, loads_fcl, loads_fis, save
 
-EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+EXAMPLES = shipped.DATA / "controllers"
 
 GOOD_FCL = """FUNCTION_BLOCK t
 VAR_INPUT

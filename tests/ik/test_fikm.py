@@ -1,10 +1,10 @@
 """The FIKM solver (SPEC §4): FM vectors, the single-step example, schemes, guards, spatial case."""
 
-from pathlib import Path
 
 import numpy as np
 import pytest
 
+from fuzzyarm import shipped
 from fuzzyarm.errors import InputError
 from fuzzyarm.experiments.flc_vectors import VECTORS as SPEC_VECTORS
 from fuzzyarm.fuzzy import load
@@ -20,7 +20,7 @@ from fuzzyarm.ik.fikm_flc import (
 from fuzzyarm.kinematics import preset
 from fuzzyarm.sim import ellipse3, simulate
 
-EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+EXAMPLES = shipped.DATA / "controllers"
 
 FM_VECTORS = [  # SPEC §4.3.3: (c̃, dx̃, FM), from the project's one table of SPEC vectors
     (x["c"], x["dx"], fm) for _, x, fm, _ in SPEC_VECTORS["fikm_element.fcl"][1]

@@ -9,7 +9,9 @@ HELP = "compile a controller to an interpolating evaluator; print its kind, max 
 
 
 def register(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("file", metavar="FILE", help="controller file (.fcl or .fis)")
+    parser.add_argument("file", metavar="FILE",
+                        help="controller file (.fcl or .fis), or a shipped controller's name "
+                             "(fuzzyarm flc examples)")
     parser.add_argument(
         "--resolution",
         type=int,
@@ -24,10 +26,11 @@ def run(args: argparse.Namespace) -> int:
     from fuzzyarm.errors import InputError
     from fuzzyarm.files import dumps_json
     from fuzzyarm.fuzzy import load
+    from fuzzyarm.shipped import controller_file
 
     if args.resolution < 2:
         raise InputError(f"--resolution must be at least 2, got {args.resolution}")
-    ctl = load(args.file)
+    ctl = load(controller_file(args.file))
     compiled = ctl.compile(resolution=args.resolution)
     info = {
         "controller": ctl.name,

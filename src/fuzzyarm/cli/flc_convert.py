@@ -9,14 +9,16 @@ HELP = "convert a controller file between FCL (.fcl) and MATLAB (.fis), either d
 
 
 def register(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("source", metavar="A", help="input controller file (.fcl or .fis)")
+    parser.add_argument("source", metavar="A",
+                        help="input controller file (.fcl or .fis) or a shipped name")
     parser.add_argument("target", metavar="B", help="output controller file (.fcl or .fis)")
 
 
 def run(args: argparse.Namespace) -> int:
     from fuzzyarm.fuzzy import load, save
+    from fuzzyarm.shipped import controller_file
 
-    ctl = load(args.source)
+    ctl = load(controller_file(args.source))
     path = save(ctl, args.target)
     print(
         f"wrote {path}: {ctl.name} ({len(ctl.inputs)} in, {len(ctl.outputs)} out, "

@@ -10,7 +10,9 @@ HELP = "evaluate a controller file (.fcl/.fis) for given inputs or for every row
 
 
 def register(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("file", metavar="FILE", help="controller file (.fcl or .fis)")
+    parser.add_argument("file", metavar="FILE",
+                        help="controller file (.fcl or .fis), or a shipped controller's name "
+                             "(fuzzyarm flc examples)")
     parser.add_argument(
         "--input",
         action="append",
@@ -105,12 +107,13 @@ def run(args: argparse.Namespace) -> int:
     from fuzzyarm.errors import InputError
     from fuzzyarm.files import atomic_write, dumps_json
     from fuzzyarm.fuzzy import load
+    from fuzzyarm.shipped import controller_file
 
     if args.out and not args.csv:
         raise InputError("--out needs --csv (it names the batch output file)")
     if args.csv and (args.input or args.json):
         raise InputError("--csv evaluates a batch: use it without --input and --json")
-    ctl = load(args.file)
+    ctl = load(controller_file(args.file))
     if args.csv:
         columns = read_csv(args.csv, ctl.input_names)
         outputs = ctl.evaluate(columns) if len(next(iter(columns.values()))) else {}

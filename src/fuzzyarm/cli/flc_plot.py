@@ -9,7 +9,9 @@ HELP = "plot the membership functions (OUT) and the control surface (OUT_surface
 
 
 def register(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("file", metavar="FILE", help="controller file (.fcl or .fis)")
+    parser.add_argument("file", metavar="FILE",
+                        help="controller file (.fcl or .fis), or a shipped controller's name "
+                             "(fuzzyarm flc examples)")
     parser.add_argument(
         "-o",
         "--out",
@@ -27,8 +29,9 @@ def run(args: argparse.Namespace) -> int:
 
     from fuzzyarm.fuzzy import load
     from fuzzyarm.fuzzy.plot import plot_memberships, plot_surface
+    from fuzzyarm.shipped import controller_file
 
-    ctl = load(args.file)
+    ctl = load(controller_file(args.file))
     out = Path(args.out)
     surface = out.with_name(f"{out.stem}_surface{out.suffix}")
     plot_surface(ctl, surface, output=args.output)  # validates --output before writing

@@ -1,7 +1,7 @@
 """The report's fuzzy controllers, checked against the SPEC's published test vectors.
 
-Loads the example FCL files (``examples/*.fcl``) through the engine's reader, evaluates them
-with the interpreter and the compiled evaluator, and compares with the values the report
+Loads the shipped FCL files (:mod:`fuzzyarm.shipped`) through the engine's reader, evaluates
+them with the interpreter and the compiled evaluator, and compares with the values the report
 states or the SPEC reconstructs (SPEC §2.6, §3.3.1, §4.3.3, §4.6.3).
 """
 
@@ -12,9 +12,10 @@ import io
 import json
 from pathlib import Path
 
+from fuzzyarm import shipped
 from fuzzyarm.errors import DefinitionError
 
-EXAMPLES = Path(__file__).resolve().parents[3] / "examples"
+EXAMPLES = shipped.DATA / "controllers"
 
 #: example file -> (source in the SPEC, [(quantity, inputs, expected value, tolerance), ...]);
 #: quantity is "output:NAME" or "membership:VARIABLE:TERM".

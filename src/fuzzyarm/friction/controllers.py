@@ -8,8 +8,8 @@ name           law                                                              
 =============  =====================================================================  ========
 ``pd``         kp·e + kd·ė + τ_ID + τ_FC(e)                                            §3.2
 ``pid``        kp·e + ki·∫e + kd·ė + τ_ID + τ_FC(e)                                     §3.2
-``fuzzy-e``    kp·e + kd·ė + τ_ID + K·FLC(e)             (examples/joint1_error_only.fcl) §3.3.1
-``fuzzy-evd``  … + K·FLC(e, v_ref/v_max)                 (examples/friction/…)            §3.3.2
+``fuzzy-e``    kp·e + kd·ė + τ_ID + K·FLC(e)             (joint1_error_only.fcl)       §3.3.1
+``fuzzy-evd``  … + K·FLC(e, v_ref/v_max)                 (friction/….fcl)                 §3.3.2
 ``fuzzy-ev``   … + K·FLC(e, v/v_max)                     measured velocity               §3.3.2
 ``fuzzy-ee``   … + K·FLC(e, ė/v_max)                     velocity error                  §3.3.2
 ``fuzzy-tune`` (1 − r)·kp(|e|)·e + r·kv·sgn(ė)·(c + |ė|) + τ_ID, kp and r from an FLC   §3.4
@@ -43,6 +43,7 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
+from fuzzyarm import shipped
 from fuzzyarm.errors import DefinitionError, InputError
 from fuzzyarm.fuzzy.kernels import interp1, interp2
 from fuzzyarm.jitcache import guard
@@ -63,14 +64,13 @@ TUNABLE: dict[str, tuple[str, ...]] = {
     "fuzzy-tune": ("kp", "kv", "tau0"),
 }
 
-_ROOT = Path(__file__).resolve().parents[3]
-#: FCL files of the fuzzy parts (joint-1 error-only file is the interchange engineer's)
+#: shipped FCL files of the fuzzy parts (:mod:`fuzzyarm.shipped`)
 FCL_FILES = {
-    "fuzzy-e": _ROOT / "examples" / "joint1_error_only.fcl",
-    "fuzzy-evd": _ROOT / "examples" / "friction" / "error_velocity.fcl",
-    "fuzzy-ev": _ROOT / "examples" / "friction" / "error_velocity.fcl",
-    "fuzzy-ee": _ROOT / "examples" / "friction" / "error_velocity_error.fcl",
-    "fuzzy-tune": _ROOT / "examples" / "friction" / "pd_tuning.fcl",
+    "fuzzy-e": shipped.controller("joint1_error_only"),
+    "fuzzy-evd": shipped.controller("friction/error_velocity"),
+    "fuzzy-ev": shipped.controller("friction/error_velocity"),
+    "fuzzy-ee": shipped.controller("friction/error_velocity_error"),
+    "fuzzy-tune": shipped.controller("friction/pd_tuning"),
 }
 #: number of words of controller state: [∫e dt] (only PID integrates; the rest are static)
 STATE_SIZE = 1

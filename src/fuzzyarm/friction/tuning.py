@@ -45,13 +45,14 @@ from pathlib import Path
 
 import numpy as np
 
+from fuzzyarm import shipped
 from fuzzyarm.errors import InputError, ParseError
 from fuzzyarm.executor import Executor, executor_of
 from fuzzyarm.friction.controllers import CONTROLLERS, TUNABLE, ControllerConfig
 from fuzzyarm.friction.experiment import DIRECTIONS, peak_speeds, run_joint
 from fuzzyarm.friction.plant import JointPlant
 
-TUNED_PATH = Path(__file__).with_name("tuned.json")
+TUNED_PATH = shipped.TUNED
 JOINTS = (0, 1, 2)
 
 

@@ -8,8 +8,9 @@
   error / l_max) and ``oscillation`` (set flags, 0 … length), output ``rho`` with the singletons
   ONE, B, M, S, VS, VVS and the 2×3 rules of Table 9.
 
-``examples/fikm_element.fcl`` and ``examples/amplification.fcl`` hold the same controllers with
-the default parameters; these builders exist for non-default parameters (s, breakpoints).
+The shipped ``fikm_element.fcl`` and ``amplification.fcl`` (:mod:`fuzzyarm.shipped`) hold the
+same controllers with the default parameters; these builders exist for non-default
+parameters (s, breakpoints).
 ``compiled_tables`` caches the compiled (grids, table) arrays the numba cycle interpolates.
 """
 
