@@ -54,20 +54,22 @@ def test_no_motion_below_breakaway(model, flexible):
     plant = plain_plant(model, flexible)
     p = plant.friction.params
     breakaway = p.fc[0] if model == "coulomb" else p.fs[0]
-    still = open_loop(plant, 0, np.full(5000, 0.95 * breakaway))  # 1 s at 5 kHz
+    second = int(plant.physics_rate)
+    still = open_loop(plant, 0, np.full(second, 0.95 * breakaway))
     assert np.max(np.abs(still["q"])) == 0.0
-    moving = open_loop(plant, 0, np.full(5000, 1.05 * breakaway))
+    moving = open_loop(plant, 0, np.full(second, 1.05 * breakaway))
     assert moving["q"][-1] > 1e-3
 
 
 def test_lugre_only_presliding_below_coulomb_level_and_breaks_away_above_static():
     plant = plain_plant("lugre")
     p = plant.friction.params
-    ramp = np.concatenate([np.linspace(0, 0.65 * p.fs[0], 2500), np.full(2500, 0.65 * p.fs[0])])
+    half = int(0.5 * plant.physics_rate)  # 0.5-s ramp, then 0.5 s held
+    ramp = np.concatenate([np.linspace(0, 0.65 * p.fs[0], half), np.full(half, 0.65 * p.fs[0])])
     still = open_loop(plant, 0, ramp)
     assert np.max(np.abs(still["q"])) <= 1.5 * p.fs[0] / p.sigma0[0]  # presliding only
     assert abs(still["v"][-1]) < 1e-5 and abs(still["z"][-1]) <= p.fs[0] / p.sigma0[0]
-    moving = open_loop(plant, 0, np.full(5000, 1.05 * p.fs[0]))
+    moving = open_loop(plant, 0, np.full(2 * half, 1.05 * p.fs[0]))
     assert moving["q"][-1] > 1e-2
 
 
@@ -84,7 +86,7 @@ def test_energy_is_dissipated_while_coasting(model):
 @pytest.mark.parametrize("model", ["stribeck", "lugre"])
 def test_flexible_joint_dissipates_its_total_energy(model):
     plant = plain_plant(model, flexible=True)
-    out = open_loop(plant, 0, np.zeros(20000), v0=0.5, deflection=2e-3)
+    out = open_loop(plant, 0, np.zeros(int(4 * plant.physics_rate)), v0=0.5, deflection=2e-3)
     p = plant.friction.params
     energy = (0.5 * plant.rotor_inertia[0] * out["v"] ** 2
               + 0.5 * plant.link_inertia(0) * out["v_link"] ** 2
@@ -144,7 +146,7 @@ def test_lugre_stick_slip_benchmark_canudas_de_wit_1995():
     x = v = z = 0.0
     xs, vs = np.zeros(n + 1), np.zeros(n + 1)
     for i in range(n):
-        v, z, _ = friction_step(3, fp, 1.0, 1.0, v, z, 2.0 * (0.1 * i * h - x), h)
+        v, z, _, _ = friction_step(3, fp, 1.0, 1.0, 1.0, v, z, 2.0 * (0.1 * i * h - x), h)
         x += h * v
         xs[i + 1], vs[i + 1] = x, v
     t_sim, f_sim = slip_onsets(np.arange(n + 1) * h, xs, vs)

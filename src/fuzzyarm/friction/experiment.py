@@ -13,12 +13,14 @@ period [s]), control effort ∫|τ| dt [N·m·s], chattering (mean |Δτ| per co
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import TYPE_CHECKING
 
 import numpy as np
+from numba import njit
 
 from fuzzyarm.errors import InputError
 
@@ -125,15 +127,32 @@ def peak_speeds(duration: float = 5.0) -> np.ndarray:
                   axis=0)
 
 
-def hunting(t: np.ndarray, e: np.ndarray, t_from: float, threshold: float) -> dict:
-    """Detect a limit cycle in e(t) [rad] after ``t_from`` [s].
+@njit(cache=True)
+def _slips(e, t, t_from, threshold, still, min_rest):
+    """Rest positions and times of e(t) after ``t_from`` (see :func:`hunting`): a rest starts
+    once e stays within ``still`` of a value for ``min_rest`` seconds; returns (times [s],
+    positions [rad]) of every rest, the first one included."""
+    times, values = [], []
+    anchor, since, resting = e[0], t[0], False
+    for k in range(e.shape[0]):
+        if t[k] < t_from:
+            anchor, since = e[k], t[k]
+            continue
+        if abs(e[k] - anchor) > (threshold if resting else still):
+            anchor, since, resting = e[k], t[k], False  # moving (a slip, or still settling)
+        elif not resting and t[k] - since >= min_rest:
+            resting = True
+            times.append(since)
+            values.append(anchor)
+    return np.array(times), np.array(values)
 
-    Hunting = at least 4 crossings of the window mean with excursions beyond ``threshold``
-    [rad] on both sides (hysteresis). Returns hunting (bool), amplitude [rad] (half the
-    peak-to-peak), period [s] (NaN without hunting).
-    """
+
+def oscillation(t: np.ndarray, e: np.ndarray, t_from: float, threshold: float) -> dict:
+    """A sustained oscillation of e(t) [rad] after ``t_from`` [s]: at least 4 crossings of the
+    window mean with excursions beyond ``threshold`` [rad] on both sides (hysteresis).
+    Returns found (bool), amplitude [rad] (half the peak-to-peak), period [s] (NaN if none)."""
     w = t >= t_from
-    tw, ew = t[w], e[w] - np.mean(e[w])
+    tw, ew = t[w], e[w] - np.mean(e[w]) if np.any(w) else e[w]
     crossings, side = [], 0
     for ti, ei in zip(tw, ew, strict=True):
         new = 1 if ei > threshold else (-1 if ei < -threshold else side)
@@ -142,9 +161,37 @@ def hunting(t: np.ndarray, e: np.ndarray, t_from: float, threshold: float) -> di
         side = new
     amplitude = 0.5 * float(np.ptp(ew)) if len(ew) else 0.0
     if len(crossings) >= 4:
-        return {"hunting": True, "amplitude": amplitude,
+        return {"found": True, "amplitude": amplitude,
                 "period": float(2 * np.mean(np.diff(crossings)))}
-    return {"hunting": False, "amplitude": amplitude, "period": float("nan")}
+    return {"found": False, "amplitude": amplitude, "period": float("nan")}
+
+
+def hunting(t: np.ndarray, e: np.ndarray, t_from: float, threshold: float,
+            min_rest: float = 0.2) -> dict:
+    """Detect hunting (a limit cycle at rest) in e(t) [rad] after the motion ends at
+    ``t_from`` [s], over the whole hold, in either of two forms:
+
+    - stick–slip: the joint rests (e within ``threshold``/4 of a value for ``min_rest`` s),
+      slips (moves more than ``threshold`` — the friction's presliding range — away from that
+      rest), rests again, …: at least two slips after the first rest, the last two in opposite
+      directions (the integrator winding up on either side of the target); the period is
+      twice the mean time between slips, the amplitude half the spread of the later rests;
+    - a smooth oscillation (:func:`oscillation`) from 2 s after the motion on.
+
+    Returns hunting (bool), amplitude [rad], period [s] (NaN without hunting) and slips (the
+    number of slips after the first rest).
+    """
+    times, rests = _slips(np.ascontiguousarray(e, dtype=float), np.ascontiguousarray(t, float),
+                          float(t_from), float(threshold), 0.25 * float(threshold),
+                          float(min_rest))
+    steps = np.diff(rests)
+    slips = len(steps)
+    if slips >= 2 and steps[-1] * steps[-2] < 0.0:
+        return {"hunting": True, "amplitude": 0.5 * float(np.ptp(rests[1:])),
+                "period": float(2.0 * np.mean(np.diff(times))), "slips": slips}
+    smooth = oscillation(t, e, t_from + 2.0, 0.5 * threshold)
+    return {"hunting": smooth["found"], "amplitude": smooth["amplitude"],
+            "period": smooth["period"], "slips": slips}
 
 
 def torque_ripple(t: np.ndarray, tau: np.ndarray, smooth: float = 0.2,
@@ -169,20 +216,26 @@ def torque_ripple(t: np.ndarray, tau: np.ndarray, smooth: float = 0.2,
 
 
 def joint_metrics(t: np.ndarray, e: np.ndarray, tau: np.ndarray, duration: float,
-                  threshold: float = 1e-4) -> dict:
-    """Metrics of one joint's run: e [rad], tau [N·m] sampled at t [s]. Output in degrees."""
+                  threshold: float = 2e-4) -> dict:
+    """Metrics of one joint's run: e [rad], tau [N·m] sampled at t [s]. Output in degrees.
+
+    The steady-state error is |e| at ``T_END`` = 15 s (the report's protocol, also when the
+    log holds longer); hunting (:func:`hunting`, ``threshold`` = the presliding range [rad])
+    is judged over the whole hold after the motion; the steady rms over the last 2 s."""
     dt = float(t[1] - t[0])
     ae = np.abs(e)
-    hunt = hunting(t, e, duration + 2.0, threshold)
+    hunt = hunting(t, e, duration, threshold)
     tail = t >= t[-1] - 2.0
+    at_15 = min(round(T_END / dt), len(e) - 1)
     return {
-        "steady_state_error_deg": float(np.degrees(ae[-1])),
+        "steady_state_error_deg": float(np.degrees(ae[at_15])),
         "steady_rms_deg": float(np.degrees(np.sqrt(np.mean(e[tail] ** 2)))),
         "dynamic_error": float(np.degrees(np.trapezoid(ae, t))),
         "max_error_deg": float(np.degrees(ae.max())),
         "hunting": bool(hunt["hunting"]),
         "hunting_amplitude_deg": float(np.degrees(hunt["amplitude"])),
         "hunting_period_s": hunt["period"],
+        "slips": hunt["slips"],
         "effort": float(np.sum(np.abs(tau)) * dt),
         "chattering": float(np.mean(np.abs(np.diff(tau)))),
         "torque_ripple": torque_ripple(t, tau),
@@ -194,44 +247,55 @@ def initial_memory(ref: Reference, joint: int) -> float:
     return float(-np.sign(ref.q[-1, joint] - ref.q[0, joint]))
 
 
+def presliding(plant: JointPlant, joint: int) -> float:
+    """The joint's presliding range Fs/σ0 [rad] (the slip threshold of :func:`hunting`)."""
+    p = plant.friction.params
+    return float(p.fs[joint] / p.sigma0[joint]) if p.sigma0[joint] > 0 else 2e-4
+
+
 def run_joint(plant: JointPlant, joint: int, config: ControllerConfig, direction: str,
-              duration: float,
-              keep_log: bool = False) -> dict:
+              duration: float, keep_log: bool = False, hold: float = T_END) -> dict:
     """One joint (0-based) of one run on the joint plant: a :func:`joint_metrics` row plus
-    joint (1-based), direction and duration; ``keep_log`` adds arrays t, e [rad], tau [N·m]."""
+    joint (1-based), direction and duration; ``keep_log`` adds arrays t, e [rad], tau [N·m].
+    ``hold`` [s]: the log's end (≥ 15 s; longer holds let slow hunting show). The error is the
+    sensed side's (``plant.sensor``)."""
     from fuzzyarm.friction.controllers import JointController
     from fuzzyarm.friction.plant import simulate_joint
 
-    ref = reference(direction, duration, plant.control_rate)
+    if not (math.isfinite(hold) and T_END <= hold <= 3600.0):
+        raise InputError(f"hold must be {T_END:g} … 3600 s, got {hold!r}")
+    ref = reference(direction, duration, plant.control_rate, t_end=float(hold))
     log = simulate_joint(plant, joint, JointController(config), ref.q[:, joint],
                          ref.v[:, joint], ref.a[:, joint], hyst0=initial_memory(ref, joint))
-    return metrics_row(ref, joint, log["q"], log["tau"], keep_log)
+    q = log["q_link"] if plant.sensed_index == 4 else log["q"]
+    return metrics_row(ref, joint, q, log["tau"], keep_log, presliding(plant, joint))
 
 
 def metrics_row(ref: Reference, joint: int, q: np.ndarray, tau: np.ndarray,
-                keep_log: bool = False) -> dict:
+                keep_log: bool = False, threshold: float = 2e-4) -> dict:
     """The row of joint ``joint`` (0-based) that followed ``ref`` with positions q [rad] and
-    torques tau [N·m] (one per control cycle), on either plant: see :func:`run_joint`."""
+    torques tau [N·m] (one per control cycle), on either plant: see :func:`run_joint`;
+    ``threshold`` [rad]: the slip threshold of the hunting test."""
     e = ref.q[:, joint] - q
     row = {"joint": joint + 1, "direction": ref.direction, "duration": ref.duration,
-           **joint_metrics(ref.t, e, tau, ref.duration)}
+           **joint_metrics(ref.t, e, tau, ref.duration, threshold)}
     if keep_log:
         row.update(t=ref.t, e=e, tau=tau)
     return row
 
 
 def run_direction(plant: JointPlant, configs: Sequence[ControllerConfig], direction: str,
-                  duration: float,
-                  keep_log: bool = False) -> list[dict]:
+                  duration: float, keep_log: bool = False, hold: float = T_END) -> list[dict]:
     """One direction on the joint plant, ``configs[j]`` the ControllerConfig of joint j."""
-    return [run_joint(plant, j, c, direction, duration, keep_log) for j, c in enumerate(configs)]
+    return [run_joint(plant, j, c, direction, duration, keep_log, hold)
+            for j, c in enumerate(configs)]
 
 
 def run_experiment(plant: JointPlant, configs: Sequence[ControllerConfig], duration: float,
-                   keep_log: bool = False) -> list[dict]:
+                   keep_log: bool = False, hold: float = T_END) -> list[dict]:
     """Both directions of the standard experiment: rows of :func:`run_direction`."""
     return [row for d in DIRECTIONS for row in run_direction(plant, configs, d, duration,
-                                                             keep_log)]
+                                                             keep_log, hold)]
 
 
 #: the numeric metrics of :func:`joint_metrics` that :func:`average_directions` averages

@@ -52,7 +52,8 @@ class FrictionParams:
 
     fc, fs: Coulomb and static level [N·m]; vs: Stribeck velocity [rad/s]; delta: Stribeck
     exponent (1 Tustin, 2 Gaussian); b: viscous [N·m·s/rad]; sigma0: bristle stiffness
-    [N·m/rad]; sigma1: bristle damping [N·m·s/rad]; dv: Karnopp band [rad/s].
+    [N·m/rad]; sigma1: bristle damping [N·m·s/rad]; dv: Karnopp band [rad/s]; elastic:
+    LuGre's purely elastic presliding range as a fraction of fc/σ0 (0 = the classic model).
     """
 
     fc: np.ndarray
@@ -64,6 +65,7 @@ class FrictionParams:
     delta: np.ndarray
     dv: np.ndarray
     model: str = "lugre"
+    elastic: float = 0.0
 
     def __post_init__(self):
         if self.model not in MODELS:
@@ -81,6 +83,8 @@ class FrictionParams:
             raise DefinitionError("friction: static level fs must be >= Coulomb level fc")
         if np.any(self.vs <= 0) or np.any(self.delta <= 0):
             raise DefinitionError("friction: vs and delta must be > 0")
+        if not 0.0 <= self.elastic < 1.0:
+            raise DefinitionError(f"friction: elastic must be in [0, 1), got {self.elastic!r}")
 
     @property
     def n(self) -> int:
@@ -94,9 +98,9 @@ class FrictionParams:
                        sigma0=self.sigma0 * f, sigma1=self.sigma1 * np.sqrt(f))
 
     def as_array(self) -> np.ndarray:
-        """Parameters packed for the numba kernels: shape (n, 8)."""
+        """Parameters packed for the numba kernels: shape (n, 9)."""
         return _columns(self.fc, self.fs, self.vs, self.b, self.sigma0, self.sigma1,
-                        self.delta, self.dv)
+                        self.delta, self.dv, np.full_like(self.fc, self.elastic))
 
 
 @dataclass(frozen=True)
@@ -223,12 +227,52 @@ def _sign(x):
 
 
 @njit(cache=True)
+def _alpha(z, v, z_ba, z_max):
+    """Elasto-plastic weight of the bristle's plastic flow (Dupont et al. 2002): 0 while the
+    bristle is inside its elastic range or unloading, 1 beyond z_max, a sine blend between."""
+    if z_ba <= 0.0:
+        return 1.0
+    if z * v <= 0.0:
+        return 0.0
+    a = abs(z)
+    if a <= z_ba:
+        return 0.0
+    if a >= z_max:
+        return 1.0
+    return 0.5 * np.sin(np.pi * (a - 0.5 * (z_max + z_ba)) / (z_max - z_ba)) + 0.5
+
+
+@njit(cache=True)
 def _bristle(fp, fc, fs, s0, v, z, h):
-    """Closed-form bristle state [rad] after h [s] at constant velocity v [rad/s] (levels fc,
-    fs [N·m] and stiffness s0 [N·m/rad] already scaled); see :func:`lugre_bristle_update`."""
+    """Bristle state [rad] after h [s] at constant velocity v [rad/s] (levels fc, fs [N·m] and
+    stiffness s0 [N·m/rad] already scaled). Classic LuGre (``elastic`` = 0): the closed form of
+    :func:`lugre_bristle_update`. Elasto-plastic: dz/ds = 1 − α(z)·z/z_ss along the
+    displacement s = v·t, exact through the elastic range, RK4 beyond it."""
     g = fc + (fs - fc) * _decay(fp, v)
     z_ss = _sign(v) * g / s0
-    return z_ss + (z - z_ss) * np.exp(-s0 * abs(v) * h / g)
+    z_ba = fp[8] * fc / s0
+    if z_ba <= 0.0:
+        return z_ss + (z - z_ss) * np.exp(-s0 * abs(v) * h / g)
+    ds = v * h
+    if z * v <= 0.0 or abs(z) < z_ba:  # elastic until |z| reaches z_ba in the motion's sign
+        reach = _sign(v) * z_ba - z
+        if abs(ds) <= abs(reach):
+            return z + ds
+        z = _sign(v) * z_ba
+        ds -= reach
+    z_max = g / s0
+    n = 4
+    step = ds / n
+    for _ in range(n):
+        k1 = 1.0 - _alpha(z, v, z_ba, z_max) * z / z_ss
+        z2 = z + 0.5 * step * k1
+        k2 = 1.0 - _alpha(z2, v, z_ba, z_max) * z2 / z_ss
+        z3 = z + 0.5 * step * k2
+        k3 = 1.0 - _alpha(z3, v, z_ba, z_max) * z3 / z_ss
+        z4 = z + step * k3
+        k4 = 1.0 - _alpha(z4, v, z_ba, z_max) * z4 / z_ss
+        z += step * (k1 + 2.0 * k2 + 2.0 * k3 + k4) / 6.0
+    return z
 
 
 @njit(cache=True)
@@ -244,55 +288,74 @@ def direction_multiplier(var, v, tau):
 
 
 @njit(cache=True)
-def friction_step(model, fp, mult, inertia, v, z, tau, h):
+def friction_step(model, fp, load, direction, inertia, v, z, tau, h):
     """Advance one joint's velocity and bristle state by ``h`` seconds under friction.
 
-    model: 0 coulomb, 1 stribeck, 2 karnopp, 3 lugre; fp: packed FrictionParams row (8,);
-    mult: level multiplier; inertia [kg·m²]; v [rad/s]; z bristle [rad]; tau: every other
-    torque on the joint [N·m]. Returns (v_new, z_new, friction torque [N·m] acting against
-    motion, i.e. J·(v_new − v)/h = tau − F).
+    model: 0 coulomb, 1 stribeck, 2 karnopp, 3 lugre; fp: packed FrictionParams row (9,);
+    load, direction: multipliers of the friction levels (:func:`load_multiplier`,
+    :func:`direction_multiplier`); the LuGre bristles' stiffness and damping follow the load
+    only, so no force jumps when the motion reverses (a direction-dependent stiffness made the
+    presliding vibration ratchet the joint, a creep that shrank with the step size);
+    inertia [kg·m²]; v [rad/s]; z bristle [rad]; tau: every other torque on the joint [N·m].
+    Returns (v_new, z_new, friction torque [N·m] acting against motion over the step, i.e.
+    J·(v_new − v)/h = tau − F, and the mean velocity over the step [rad/s] for the position
+    update). The set-valued models stop exactly where the velocity reaches zero inside the
+    step (the rest of the step stuck, or sliding back if the torque breaks away); LuGre's
+    position follows v_new (implicit).
     """
+    mult = load * direction
     fc, fs, b = fp[0] * mult, fp[1] * mult, fp[3] * mult
-    if fs <= 0.0 or (model == 3 and fp[4] * mult <= 0.0):  # friction switched off
+    if fs <= 0.0 or (model == 3 and fp[4] * load <= 0.0):  # friction switched off
         v_new = (inertia * v + h * tau) / (inertia + h * b)
-        return v_new, 0.0, b * v_new
+        return v_new, 0.0, b * v_new, 0.5 * (v + v_new)
     if model == 3:
-        s0, s1 = fp[4] * mult, fp[5] * np.sqrt(mult)
+        s0, s1 = fp[4] * load, fp[5] * np.sqrt(load)
         g = fc + (fs - fc) * _decay(fp, v)
         # linearised ż ≈ a·v around the current state, then implicit in v_new
-        a = 1.0 - s0 * z * _sign(v) / g
+        a = 1.0 - _alpha(z, v, fp[8] * fc / s0, g / s0) * s0 * z * _sign(v) / g
         if a < 0.0:
             a = 0.0
         v_new = (inertia * v + h * (tau - s0 * z)) / (inertia + h * (s1 * a + b) + h * h * s0 * a)
         z_new = _bristle(fp, fc, fs, s0, v_new, z, h)
         zdot = (z_new - z) / h
         force = s0 * z_new + s1 * zdot + b * v_new
-        return v_new, z_new, force
-    # set-valued models: implicit step with the sliding level evaluated at the current speed
+        return v_new, z_new, force, v_new
+    # set-valued models: the sliding level evaluated at the current speed
     level = fc if model == 0 else fc + (fs - fc) * _decay(fp, v)
     breakaway = fc if model == 0 else fs
     band = fp[7] if model == 2 else 0.0
     if v == 0.0 or abs(v) <= band:
         if abs(tau) <= breakaway:  # stick: friction balances the torque and absorbs momentum
-            return 0.0, 0.0, tau + inertia * v / h
-        st = 1.0 if tau > 0.0 else -1.0
+            return 0.0, 0.0, tau + inertia * v / h, 0.0
+        st = _sign(tau)
         v_new = (inertia * v + h * (tau - breakaway * st)) / (inertia + h * b)
-        return v_new, 0.0, breakaway * st + b * v_new
-    sv = 1.0 if v > 0.0 else -1.0
+        return v_new, 0.0, tau - inertia * (v_new - v) / h, 0.5 * (v + v_new)
+    sv = _sign(v)
     v_new = (inertia * v + h * (tau - level * sv)) / (inertia + h * b)
-    if v_new * sv < 0.0:  # friction cannot reverse the motion: the joint stops this step
-        return 0.0, 0.0, tau + inertia * v / h
-    return v_new, 0.0, level * sv + b * v_new
+    if v_new * sv >= 0.0:
+        return v_new, 0.0, tau - inertia * (v_new - v) / h, 0.5 * (v + v_new)
+    # friction cannot reverse the motion: the joint stops at t* inside the step
+    t_stop = h * v / (v - v_new)
+    travel = 0.5 * v * t_stop
+    rest = h - t_stop
+    if abs(tau) <= breakaway or rest <= 0.0:  # stuck for the rest of the step
+        return 0.0, 0.0, tau + inertia * v / h, travel / h
+    st = _sign(tau)  # breaks away the other way for the rest of the step
+    v_new = rest * (tau - breakaway * st) / (inertia + rest * b)
+    return v_new, 0.0, tau - inertia * (v_new - v) / h, (travel + 0.5 * v_new * rest) / h
 
 
 @njit(cache=True)
-def lugre_force(fp, mult, v, z, h):
+def lugre_force(fp, load, direction, v, z, h):
     """Explicit LuGre torque for an external integrator (e.g. MuJoCo) at velocity v [rad/s].
 
     The bristle state moves by the closed-form update over h [s]; returns (z_new, F [N·m]).
+    Levels follow ``load × direction``, the bristles' stiffness and damping ``load`` only
+    (see :func:`friction_step`).
     """
+    mult = load * direction
     fc, fs, b = fp[0] * mult, fp[1] * mult, fp[3] * mult
-    s0, s1 = fp[4] * mult, fp[5] * np.sqrt(mult)
+    s0, s1 = fp[4] * load, fp[5] * np.sqrt(load)
     if fs <= 0.0 or s0 <= 0.0:  # friction switched off
         return 0.0, b * v
     z_new = _bristle(fp, fc, fs, s0, v, z, h)

@@ -169,9 +169,8 @@ def build_mjcf(config: ArmConfig, q_start: np.ndarray) -> str:
 def _arm_friction(fp, var, v, z, tau, payload, q, h, out):
     """LuGre torques of the driven joints (rows of fp/var), bristle states z updated in place."""
     for j in range(out.shape[0]):
-        mult = load_multiplier(var[j], q[j], payload) * direction_multiplier(var[j], v[j],
-                                                                             tau[j])
-        z[j], out[j] = lugre_force(fp[j], mult, v[j], z[j], h)
+        z[j], out[j] = lugre_force(fp[j], load_multiplier(var[j], q[j], payload),
+                                   direction_multiplier(var[j], v[j], tau[j]), v[j], z[j], h)
 
 
 guard(_arm_friction, [Path(__file__).with_name("models.py")])
@@ -377,10 +376,11 @@ def run_direction(arm: MujocoArm, configs, direction: str, duration: float,
                   keep_log: bool = False) -> list[dict]:
     """Standard-experiment rows (as :func:`fuzzyarm.friction.experiment.run_direction`)."""
     from fuzzyarm.friction.controllers import JointController
-    from fuzzyarm.friction.experiment import metrics_row, reference
+    from fuzzyarm.friction.experiment import metrics_row, presliding, reference
 
     ref = reference(direction, duration, arm.config.joint.control_rate)
     controllers = [JointController(c) for c in configs]
     hyst0 = -np.sign(np.diff(ref.x[[0, -1], :3], axis=0)[0])
     log = arm.run(controllers, ref.q, ref.v, ref.a, hyst0=hyst0)
-    return [metrics_row(ref, j, log["q"][:, j], log["tau"][:, j], keep_log) for j in range(3)]
+    return [metrics_row(ref, j, log["q"][:, j], log["tau"][:, j], keep_log,
+                        presliding(arm.config.joint, j)) for j in range(3)]

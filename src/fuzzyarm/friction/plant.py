@@ -3,9 +3,10 @@
 Each joint of SM² is a two-mass system (on by default, ``flexible=False`` makes it rigid):
 
 - the motor/gear side: reflected rotor inertia ``rotor_inertia`` [kg·m²]; the joint friction
-  (:mod:`fuzzyarm.friction.models`) and the drive torque act here, and the joint encoder
-  measures here (SM²'s joint encoders sit at the drive, before the flexible boom), so the
-  tracking error of the study is the motor-side error;
+  (:mod:`fuzzyarm.friction.models`) and the drive torque act here, and by default the joint
+  encoder measures here (SM²'s joint encoders sit at the drive, before the flexible boom),
+  so the tracking error of the study is the motor-side error (``sensor="link"`` moves the
+  encoder, and the error, behind the compliance);
 - the link side: the boom + payload inertia ``inertia − rotor_inertia + payload·r²``, on
   which the residual gravity-compensation torque acts;
 - a torsional spring–damper between them (harmonic-drive + boom compliance lumped at the
@@ -18,7 +19,8 @@ k + delay on); an incremental encoder with ``encoder_noise`` counts rms of seede
 jitter before quantisation (velocity = filtered backward difference, so the velocity is noisy
 too). Physics runs at ``physics_rate`` Hz, an integer multiple of the controller's
 ``control_rate`` Hz (zero-order hold between control cycles), symplectic Euler for the
-spring, the implicit friction step of :func:`~fuzzyarm.friction.models.friction_step`.
+spring, the friction step of :func:`~fuzzyarm.friction.models.friction_step` (implicit LuGre;
+exact stops for the set-valued models).
 """
 
 from __future__ import annotations
@@ -61,7 +63,10 @@ class JointPlant:
     encoder_noise [counts rms]; noise_seed; velocity_filter time constant [s]; payload [kg];
     friction_scale multiplies every friction level; flex_frequency [Hz] and flex_damping
     (ratio) of the joint/boom compliance, ``flexible`` switches it; delay_cycles (≥ 0) of
-    computation/actuation delay; rates in Hz.
+    computation/actuation delay; rates in Hz; ``sensor``: where the encoder (and the study's
+    error) sits, "motor" (the drive side, SM²'s, default) or "link" (after the compliance).
+    The default 5-kHz physics keeps every metric of the standard experiment within 2 % or
+    one encoder count of the 10-kHz result (``tests/friction/test_friction_convergence.py``).
 
     PROPOSED values (not from the report): 3 Hz first mode — the light 1-m booms carry the
     payload 1.4–1.8 m out on a small harmonic drive; k = J_link·(2π·3 Hz)² ≈ 4.6 kN·m/rad on
@@ -88,6 +93,7 @@ class JointPlant:
     delay_cycles: int = 1
     physics_rate: float = 5000.0
     control_rate: float = 500.0
+    sensor: str = "motor"
 
     def __post_init__(self):
         n = len(self.inertia)
@@ -112,6 +118,8 @@ class JointPlant:
                 / self.physics_rate > 0.2:
             raise InputError("plant: physics_rate too low for the flexible mode "
                              "(need > 30 steps per period)")
+        if self.sensor not in ("motor", "link"):
+            raise InputError(f"plant: sensor must be 'motor' or 'link', got {self.sensor!r}")
         if not (isinstance(self.delay_cycles, int) and 0 <= self.delay_cycles <= 100):
             raise InputError(f"plant: delay_cycles must be an integer 0..100, got "
                              f"{self.delay_cycles!r}")
@@ -122,6 +130,11 @@ class JointPlant:
     @property
     def n(self) -> int:
         return len(self.inertia)
+
+    @property
+    def sensed_index(self) -> int:
+        """Index of the encoder's position in the physics state (0 motor, 4 link)."""
+        return 4 if self.sensor == "link" and self.flexible else 0
 
     @property
     def substeps(self) -> int:
@@ -181,10 +194,11 @@ def _physics_step(model, fp, var, gc, mech, payload, h, tau, st):
     else:
         ts = 0.0
         drive = tau + tgc
-    mult = load_multiplier(var, q, payload) * direction_multiplier(var, v, drive)
-    v_new, z, f = friction_step(model, fp, mult, mech[0], v, z, drive, h)
+    v_new, z, f, v_mean = friction_step(model, fp, load_multiplier(var, q, payload),
+                                        direction_multiplier(var, v, drive), mech[0], v, z,
+                                        drive, h)
     q_old_link = ql
-    q += h * v_new
+    q += h * v_mean
     if flexible:
         vl += h * (ts + tgc) / mech[1]
         ql += h * vl
@@ -198,20 +212,21 @@ def _physics_step(model, fp, var, gc, mech, payload, h, tau, st):
 
 @njit(cache=True)
 def _closed_loop(model, fp, var, gc, mech, peak, q_res, v_filter, payload, h, substeps,
-                 q_ref, v_ref, a_ref, noise, delay, st, kind, cp, g0, g1, tab, state, log):
+                 q_ref, v_ref, a_ref, noise, delay, sensed, st, kind, cp, g0, g1, tab, state, log):
     """Run one joint: control at every row of q_ref (period substeps·h), physics in between.
 
+    sensed: the index in ``st`` the encoder reads (0 motor side, 4 link side).
     noise: encoder jitter [rad] per cycle; delay: cycles between computing and applying a
     torque; st: initial physics state (see :func:`_physics_step`). log rows: t, q, q_meas,
     v, v_meas, tau (commanded, saturated), mean friction, mean GC torque, q_link, v_link.
     """
     dt = h * substeps
-    q_meas = np.round((st[0] + noise[0]) / q_res) * q_res
+    q_meas = np.round((st[sensed] + noise[0]) / q_res) * q_res
     v_meas = 0.0
     alpha = dt / (v_filter + dt)
     pending = np.zeros(delay + 1)  # ring buffer of commanded torques
     for k in range(q_ref.shape[0]):
-        q_new_meas = np.round((st[0] + noise[k]) / q_res) * q_res
+        q_new_meas = np.round((st[sensed] + noise[k]) / q_res) * q_res
         v_meas += alpha * ((q_new_meas - q_meas) / dt - v_meas) if k > 0 else 0.0
         q_meas = q_new_meas
         tau = control_law(kind, cp, g0, g1, tab, state, q_ref[k] - q_meas, v_meas, v_ref[k],
@@ -286,7 +301,8 @@ def simulate_joint(plant: JointPlant, joint: int, controller: JointController,
                  fr.variation.as_array()[joint], fr.gravity.as_array()[joint],
                  plant.drive(joint), float(plant.peak_torque[joint]), q_res,
                  plant.velocity_filter, plant.payload, 1.0 / plant.physics_rate, plant.substeps,
-                 q_ref, v_ref, a_ref, noise, plant.delay_cycles, st, controller.kind,
+                 q_ref, v_ref, a_ref, noise, plant.delay_cycles, plant.sensed_index, st,
+                 controller.kind,
                  controller.params, controller.grid0, controller.grid1, controller.table,
                  controller.state, log)
     return {name: log[:, i].copy() for i, name in enumerate(LOG_FIELDS)}
