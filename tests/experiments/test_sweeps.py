@@ -141,9 +141,12 @@ def test_plant_parameters_map_onto_the_joint_plant():
     assert plant.encoder_counts == 4096 and plant.control_rate == 300.0
     assert plant.physics_rate % plant.control_rate == 0 and plant.physics_rate >= 5000
     assert plant_at({"friction_model": "karnopp"}).friction.params.model == "karnopp"
+    assert parse_param("sensor=motor,link") == ("sensor", ("motor", "link"))
+    assert plant_at({"sensor": "link"}).sensed_index == 4
     for text, message in (("friction_scale", "expected NAME"), ("mass=1:2:3", "valid names"),
                           ("payload=1:2:0", "LO:HI:N"), ("payload=a,b", "LO:HI:N"),
-                          ("friction_model=ice", "not a model"), ("payload=nan", "finite")):
+                          ("friction_model=ice", "'ice' is not valid"), ("payload=nan", "finite"),
+                          ("sensor=elbow", "valid: motor, link")):
         with pytest.raises(InputError, match=message):
             parse_param(text)
 

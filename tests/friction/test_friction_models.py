@@ -49,7 +49,7 @@ def test_invalid_parameters_are_rejected():
 
 
 @pytest.mark.parametrize("flexible", [False, True])
-@pytest.mark.parametrize("model", ["coulomb", "stribeck", "karnopp"])
+@pytest.mark.parametrize("model", ["coulomb", "stribeck", "karnopp", "stick-slip"])
 def test_no_motion_below_breakaway(model, flexible):
     plant = plain_plant(model, flexible)
     p = plant.friction.params

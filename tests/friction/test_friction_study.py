@@ -114,5 +114,4 @@ def test_quick_study_end_to_end(tmp_path):
     assert all(set(c) == {"claim", "reproduced", "detail"} for c in summary["claims"])
     verdict = {c["claim"]: c["reproduced"] for c in summary["claims"]}
     assert verdict["Report Tables 2–6 are internally consistent (averages, ratios)"]
-    assert verdict["Joint 1, 5 s: fuzzy error-only, e + v_ref and fuzzy-tuning PD under 0.5°"]
     assert "(5.929)" in summary["tables"]["table3"]

@@ -1,7 +1,12 @@
-"""The tuner's feasibility rule: hunting or chattering settings are infeasible, for all."""
+"""The tuner's feasibility rule: hunting, chattering or too stiff at rest is infeasible, for
+all controllers alike."""
+
+import math
 
 import numpy as np
+import pytest
 
+from fuzzyarm.friction.controllers import CONTROLLERS
 from fuzzyarm.friction.experiment import DIRECTIONS, run_joint, torque_ripple
 from fuzzyarm.friction.plant import JointPlant
 from fuzzyarm.friction.tuning import (
@@ -11,7 +16,11 @@ from fuzzyarm.friction.tuning import (
     cost,
     feasible,
     make_config,
+    rest_stiffness,
+    search_space,
+    stiffness_limit,
     tune_joint,
+    with_stiffness,
 )
 
 
@@ -50,6 +59,37 @@ def test_relay_like_constant_compensation_is_infeasible_and_a_soft_one_is_not():
         rows = [run_joint(plant, 0, make_config("pd", 0, plant, gains), d, 5.0)
                 for d in DIRECTIONS]
         assert feasible(rows, plant.peak_torque[0]) is ok
+
+
+def test_rest_stiffness_of_a_pd_is_kp_plus_the_compensation_band_slope():
+    plant = JointPlant()
+    count = 2 * math.pi / plant.encoder_counts
+    wide = make_config("pd", 0, plant, {"kp": 100.0, "kd": 30.0, "tau0": 5.0, "eps": 5e-3})
+    narrow = make_config("pd", 0, plant, {"kp": 100.0, "kd": 30.0, "tau0": 5.0, "eps": 1e-5})
+    assert rest_stiffness(wide, plant, 0) == pytest.approx(100.0 + 5.0 / 5e-3)
+    assert rest_stiffness(narrow, plant, 0) == pytest.approx(100.0 + 5.0 / count)
+    # the limit: a 1.5-Hz loop on the joint's inertia
+    assert stiffness_limit(plant, 0) == pytest.approx(plant.joint_inertia(0) * (3 * math.pi) ** 2)
+
+
+@pytest.mark.parametrize("name", CONTROLLERS)
+def test_stiffness_cap_applies_to_every_controller(name):
+    """The same settings with every stiffness-setting gain (kp, τ0, k_scale) scaled up past
+    the limit break the rule, whatever the scheme; the rest stiffness scales with them."""
+    plant = JointPlant()
+    peak = float(plant.peak_torque[0])
+    limit = stiffness_limit(plant, 0)
+    gains = {p: math.sqrt(lo * hi) for p, lo, hi in search_space(name, 0, plant)}
+    calm = [row(), row()]  # runs that neither hunt nor chatter
+    base = make_config(name, 0, plant, gains)
+    k = rest_stiffness(base, plant, 0)
+    factor = max(2.0, 2.0 * limit / k)
+    stiff = make_config(name, 0, plant, {p: v * factor if p in ("kp", "tau0", "k_scale") else v
+                                         for p, v in gains.items()})
+    assert rest_stiffness(stiff, plant, 0) == pytest.approx(factor * k, rel=1e-3)  # PID: ki·dt
+    assert not feasible(with_stiffness(calm, stiff, plant, 0), peak)
+    assert feasible(with_stiffness(calm, base, plant, 0), peak) == (k <= limit)
+    assert cost(with_stiffness(calm, stiff, plant, 0), peak) > INFEASIBLE
 
 
 def test_tuned_setting_reports_feasibility():

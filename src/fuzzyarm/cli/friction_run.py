@@ -20,6 +20,15 @@ def register(parser: argparse.ArgumentParser) -> None:
                         help="multiply every friction level (controllers stay as tuned)")
     parser.add_argument("--payload", type=float, default=None,
                         help="payload at the tip in kg (default: the nominal 2 kg)")
+    parser.add_argument("--friction-model", default=None, metavar="MODEL",
+                        help="joint plant friction: lugre (default), stick-slip (exact), "
+                             "stribeck, karnopp, coulomb")
+    parser.add_argument("--sensor", default="motor", choices=("motor", "link"),
+                        help="joint plant: encoder on the drive (motor, default) or after the "
+                             "compliance (link)")
+    parser.add_argument("--hold", type=float, default=15.0, metavar="S",
+                        help="end of each run [s] (default 15, the report's protocol; e.g. 60 "
+                             "to see slow hunting; the steady-state error stays read at 15 s)")
     parser.add_argument("--flexible", action="store_true",
                         help="MuJoCo arm: lumped spring-damper flexibility in links 2 and 3")
     parser.add_argument("--driven", type=int, default=3, choices=(3, 7),
@@ -59,6 +68,9 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"--payload must be a finite mass >= 0 kg, got {args.payload}")
     if args.plot:
         _check_plot_path(args.plot)
+    if args.plant == "mujoco" and (args.friction_model not in (None, "lugre")
+                                   or args.sensor != "motor"):
+        raise InputError("--plant mujoco: only the LuGre model and the motor-side sensor")
 
     from fuzzyarm.files import dumps_json
     from fuzzyarm.friction.experiment import average_directions
@@ -67,7 +79,8 @@ def run(args: argparse.Namespace) -> int:
     rows = run_controller(args.controller, args.duration, plant=args.plant,
                           friction_scale=args.friction_scale, payload=args.payload,
                           tuned_path=args.tuned, keep_log=args.plot is not None,
-                          flexible=args.flexible, driven=args.driven)
+                          flexible=args.flexible, driven=args.driven, hold=args.hold,
+                          friction_model=args.friction_model, sensor=args.sensor)
     averaged = average_directions(rows)
     if args.plot:
         from fuzzyarm.report.friction_figures import plot_run
@@ -80,19 +93,24 @@ def run(args: argparse.Namespace) -> int:
                              f"({exc.strerror})") from None
     if args.json:
         keys = ("joint", "steady_state_error_deg", "dynamic_error", "max_error_deg", "hunting",
-                "hunting_amplitude_deg", "effort", "chattering")
+                "hunting_amplitude_deg", "slips", "effort", "chattering")
         print(dumps_json({"controller": args.controller, "duration": args.duration,
                           "plant": args.plant, "friction_scale": args.friction_scale,
+                          "friction_model": args.friction_model or "lugre",
+                          "sensor": args.sensor, "hold": args.hold,
                           "joints": [{k: a[k] for k in keys} for a in averaged],
                           "runs": [{k: r[k] for k in (*keys, "direction")
                                     if not hasattr(r[k], "shape")} for r in rows]}))
         return 0
     print(f"{args.controller}, {args.duration:g}-s node-to-node motion, {args.plant} plant, "
-          f"friction x{args.friction_scale:g}")
+          f"{args.friction_model or 'lugre'} friction x{args.friction_scale:g}, "
+          f"{args.sensor}-side encoder, {args.hold:g}-s runs")
     print(f"{'joint':>5} {'direction':>9} {'ss err [deg]':>12} {'int|e| [deg s]':>14} "
-          f"{'max [deg]':>9} {'hunting':>7}")
+          f"{'max [deg]':>9} {'hunting':>14}")
     for r in [*rows, *({**a, "direction": "average"} for a in averaged)]:
+        period = r.get("hunting_period_s", float("nan"))
+        hunt = (f"yes, {period:.1f} s" if r["hunting"] and period == period
+                else ("yes" if r["hunting"] else "no"))
         print(f"{r['joint']:>5} {r['direction']:>9} {r['steady_state_error_deg']:>12.4f} "
-              f"{r['dynamic_error']:>14.4f} {r['max_error_deg']:>9.4f} "
-              f"{'yes' if r['hunting'] else 'no':>7}")
+              f"{r['dynamic_error']:>14.4f} {r['max_error_deg']:>9.4f} {hunt:>14}")
     return 0

@@ -16,7 +16,7 @@ def register(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--param", action="append", default=[], metavar="NAME=LO:HI:N",
                         help="a grid axis, repeatable: NAME=LO:HI:N or NAME=V1,V2,...; names: "
                              "friction_scale, payload, encoder_counts, encoder_bits, "
-                             "control_rate, friction_model, delay_cycles, encoder_noise, "
+                             "control_rate, friction_model, sensor, delay_cycles, encoder_noise, "
                              "flex_frequency")
     parser.add_argument("--retune", action="store_true",
                         help="retune every controller at every grid point (the study's tuner)")

@@ -110,18 +110,21 @@ def select(rows: list[dict], **match) -> list[dict]:
 
 def evaluate(name: str, tuned: dict, plant: JointPlant | None = None,
              durations: Sequence[float] = (5.0, 10.0),
-             keep_log: bool = False) -> list[dict]:
-    """Rows (controller, duration, joint, direction, metrics) of a tuned controller."""
+             keep_log: bool = False, hold: float = 15.0) -> list[dict]:
+    """Rows (controller, duration, joint, direction, metrics, rest stiffness) of a tuned
+    controller (see :func:`fuzzyarm.friction.tuning.with_stiffness`); runs end at ``hold``
+    [s] (the steady state is read at 15 s whatever the hold)."""
     from fuzzyarm.friction.experiment import run_experiment
     from fuzzyarm.friction.plant import JointPlant
-    from fuzzyarm.friction.tuning import tuned_configs
+    from fuzzyarm.friction.tuning import tuned_configs, with_stiffness
 
     plant = JointPlant() if plant is None else plant
     configs = tuned_configs(name, tuned=tuned)
     rows = []
     for duration in durations:
-        for row in run_experiment(plant, configs, duration, keep_log):
-            rows.append({"controller": name, **row})
+        for row in run_experiment(plant, configs, duration, keep_log, hold):
+            j = row["joint"] - 1
+            rows.extend(with_stiffness([{"controller": name, **row}], configs[j], plant, j))
     return rows
 
 
@@ -638,7 +641,13 @@ def discussion(rows: list[dict], tuned: dict, ablated: list[dict] | None = None)
     """Data-backed explanations of where and why the simulation departs from the report.
     Every number is computed from ``rows``/``tuned``/``ablated``; nothing is asserted."""
     from fuzzyarm.friction.plant import JointPlant
-    from fuzzyarm.friction.tuning import INFEASIBLE, MAX_RIPPLE, tuned_configs
+    from fuzzyarm.friction.tuning import (
+        INFEASIBLE,
+        MAX_RIPPLE,
+        rest_stiffness,
+        stiffness_limit,
+        tuned_configs,
+    )
 
     plant = JointPlant()
     peak = float(plant.peak_torque[0])
@@ -652,7 +661,8 @@ def discussion(rows: list[dict], tuned: dict, ablated: list[dict] | None = None)
     bad = [c for c in CONTROLLERS if not all(e.get("feasible", True)
                                               for e in tuned["controllers"][c])]
     lines.append("Feasibility rule (no hunting, torque ripple ≤ "
-                 f"{100 * MAX_RIPPLE:.0f} % of peak on every joint): share of random settings "
+                 f"{100 * MAX_RIPPLE:.0f} % of peak, rest stiffness ≤ J·(2π·1.5 Hz)² on every "
+                 "joint): share of random settings "
                  "that pass on joint 1 — " + ", ".join(f"{label(c)} "
                                                        f"{100 * v:.0f} %"
                                                        for c, v in shares.items())
@@ -679,13 +689,15 @@ def discussion(rows: list[dict], tuned: dict, ablated: list[dict] | None = None)
     fr = plant.friction
     breakaway = fr.params.fs[0] * (1 + fr.variation.payload_gain[0] * plant.payload)
     needed = breakaway / np.radians(rep["pd"])
-    tuned_stiffness = breakaway / bands["pd"]
+    limit = stiffness_limit(plant, 0)
+    held = {c: rest_stiffness(tuned_configs(c, tuned=tuned)[0], plant, 0)
+            for c in ("pd", "pid", "fuzzy-e")}
     lines.append(f"The report's PD error {rep['pd']}° means a stick band at least that wide: "
                  f"a static stiffness at rest of at most {breakaway:.1f} N·m / {rep['pd']}° = "
-                 f"{needed:.0f} N·m/rad; the tuned PD holds {tuned_stiffness:.0f} N·m/rad "
-                 f"near zero error (kp + τ0/ε), {tuned_stiffness / needed:.0f}× stiffer — "
-                 "the shared tuning procedure chooses a much stiffer baseline than the "
-                 "report's on this plant, even with hunting and chattering settings excluded.")
+                 f"{needed:.0f} N·m/rad. Every controller's rest stiffness is capped at "
+                 f"{limit:.0f} N·m/rad on joint 1 (a 1.5-Hz loop on the joint's inertia); as "
+                 "tuned: " + ", ".join(f"{label(c)} {k:.0f} N·m/rad" for c, k in held.items())
+                 + f" — the PD is {held['pd'] / needed:.1f}× the report's implied stiffness.")
     slow = [c for c in dict.fromkeys(r["controller"] for r in rows)
             if select(rows, controller=c, duration=10.0) and not _feasible(rows, c, 10.0)]
     if slow:

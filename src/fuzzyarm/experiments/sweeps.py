@@ -205,7 +205,8 @@ PLANT_PARAMS = {
     "encoder_counts": "encoder counts per revolution",
     "encoder_bits": "encoder resolution as 2^bits counts per revolution",
     "control_rate": "servo rate [Hz] (physics at a multiple ≥ 5 kHz)",
-    "friction_model": "friction model (coulomb, stribeck, karnopp, lugre)",
+    "friction_model": "friction model (coulomb, stribeck, karnopp, lugre, stick-slip)",
+    "sensor": "encoder location: motor (drive side) or link (after the compliance)",
     "delay_cycles": "computation/actuation delay [control cycles]",
     "encoder_noise": "encoder jitter [counts rms]",
     "flex_frequency": "joint/boom first mode [Hz]",
@@ -226,15 +227,16 @@ def parse_param(text: str) -> tuple[str, tuple]:
     if name not in PLANT_PARAMS and name not in fields:
         raise InputError(f"--param {name!r}: valid names: {', '.join(PLANT_PARAMS)} (or a "
                          f"JointPlant field)")
-    if name == "friction_model":
+    if name in ("friction_model", "sensor"):
         from fuzzyarm.friction.models import MODELS
 
-        models = tuple(v.strip() for v in values.split(",") if v.strip())
-        bad = [m for m in models if m not in MODELS]
-        if not models or bad:
-            raise InputError(f"--param friction_model: {bad[0] if bad else values!r} is not "
-                             f"a model; valid: {', '.join(MODELS)}")
-        return name, models
+        valid = MODELS if name == "friction_model" else ("motor", "link")
+        words = tuple(v.strip() for v in values.split(",") if v.strip())
+        bad = [w for w in words if w not in valid]
+        if not words or bad:
+            raise InputError(f"--param {name}: {bad[0] if bad else values!r} is not valid; "
+                             f"valid: {', '.join(valid)}")
+        return name, words
     try:
         if ":" in values:
             lo, hi, n = values.split(":")
@@ -266,6 +268,8 @@ def plant_at(point: dict):
             changes["friction"] = replace(plant.friction, params=sm2_friction(value))
         elif name == "encoder_bits":
             changes["encoder_counts"] = round(2 ** value)
+        elif name == "sensor":
+            changes["sensor"] = str(value)
         elif name in ("encoder_counts", "delay_cycles"):
             changes[name] = round(value)
         elif name == "control_rate":

@@ -253,6 +253,13 @@ def presliding(plant: JointPlant, joint: int) -> float:
     return float(p.fs[joint] / p.sigma0[joint]) if p.sigma0[joint] > 0 else 2e-4
 
 
+def checked_hold(hold: float) -> float:
+    """A run's end time [s], checked: from the protocol's 15 s up to an hour."""
+    if not (isinstance(hold, (int, float)) and math.isfinite(hold) and T_END <= hold <= 3600.0):
+        raise InputError(f"hold must be {T_END:g} … 3600 s, got {hold!r}")
+    return float(hold)
+
+
 def run_joint(plant: JointPlant, joint: int, config: ControllerConfig, direction: str,
               duration: float, keep_log: bool = False, hold: float = T_END) -> dict:
     """One joint (0-based) of one run on the joint plant: a :func:`joint_metrics` row plus
@@ -262,9 +269,7 @@ def run_joint(plant: JointPlant, joint: int, config: ControllerConfig, direction
     from fuzzyarm.friction.controllers import JointController
     from fuzzyarm.friction.plant import simulate_joint
 
-    if not (math.isfinite(hold) and T_END <= hold <= 3600.0):
-        raise InputError(f"hold must be {T_END:g} … 3600 s, got {hold!r}")
-    ref = reference(direction, duration, plant.control_rate, t_end=float(hold))
+    ref = reference(direction, duration, plant.control_rate, t_end=checked_hold(hold))
     log = simulate_joint(plant, joint, JointController(config), ref.q[:, joint],
                          ref.v[:, joint], ref.a[:, joint], hyst0=initial_memory(ref, joint))
     q = log["q_link"] if plant.sensed_index == 4 else log["q"]
@@ -300,7 +305,8 @@ def run_experiment(plant: JointPlant, configs: Sequence[ControllerConfig], durat
 
 #: the numeric metrics of :func:`joint_metrics` that :func:`average_directions` averages
 AVERAGED = ("steady_state_error_deg", "steady_rms_deg", "dynamic_error", "max_error_deg",
-            "hunting_amplitude_deg", "effort", "chattering", "torque_ripple")
+            "hunting_amplitude_deg", "slips", "effort", "chattering", "torque_ripple",
+            "rest_stiffness", "stiffness_ratio")
 
 
 def average_directions(rows: list[dict]) -> list[dict]:

@@ -7,7 +7,9 @@ Models (``FrictionParams.model``):
 
 - ``"coulomb"``  Coulomb + viscous, ``F = Fc·sgn(v) + b·v``; sticks while ``|τ| ≤ Fc``.
 - ``"stribeck"`` Tustin/Stribeck exponential curve
-  ``F = sgn(v)·[Fc + (Fs − Fc)·exp(−(|v|/vs)^δ)] + b·v``; sticks while ``|τ| ≤ Fs``.
+  ``F = sgn(v)·[Fc + (Fs − Fc)·exp(−(|v|/vs)^δ)] + b·v``; sticks while ``|τ| ≤ Fs``: exact
+  stick–slip (the static level held exactly at zero velocity, the Stribeck curve when
+  sliding); ``"stick-slip"`` is the same model under the name the friction study uses.
 - ``"karnopp"``  the Stribeck curve with Karnopp's zero-velocity band ``|v| < dv``.
 - ``"lugre"``    LuGre (Canudas de Wit et al. 1995): bristle state ``z``,
   ``ż = v − σ0·|v|·z/g(v)``, ``F = σ0·z + σ1·ż + σ2·v`` with ``g`` the Stribeck curve
@@ -34,8 +36,9 @@ from fuzzyarm.errors import DefinitionError
 #: commands; with this unit they equal the joints' peak torques 45/28/28 N·m).
 COMMAND_UNIT = 0.01
 
-MODELS = ("coulomb", "stribeck", "karnopp", "lugre")
-MODEL_CODE = {name: i for i, name in enumerate(MODELS)}
+MODELS = ("coulomb", "stribeck", "karnopp", "lugre", "stick-slip")
+#: "stick-slip" is the exact stick–slip model of the friction study: the Stribeck model
+MODEL_CODE = {"coulomb": 0, "stribeck": 1, "karnopp": 2, "lugre": 3, "stick-slip": 1}
 
 #: SM² joints 1–3: peak torques [N·m] (= 4500/2800/2800 command units).
 SM2_PEAK_TORQUE = (45.0, 28.0, 28.0)

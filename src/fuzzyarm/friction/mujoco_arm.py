@@ -373,12 +373,14 @@ class ArmServo:
 
 
 def run_direction(arm: MujocoArm, configs, direction: str, duration: float,
-                  keep_log: bool = False) -> list[dict]:
-    """Standard-experiment rows (as :func:`fuzzyarm.friction.experiment.run_direction`)."""
+                  keep_log: bool = False, hold: float = 15.0) -> list[dict]:
+    """Standard-experiment rows (as :func:`fuzzyarm.friction.experiment.run_direction`);
+    ``hold`` [s]: the run's end (≥ 15 s)."""
     from fuzzyarm.friction.controllers import JointController
-    from fuzzyarm.friction.experiment import metrics_row, presliding, reference
+    from fuzzyarm.friction.experiment import checked_hold, metrics_row, presliding, reference
 
-    ref = reference(direction, duration, arm.config.joint.control_rate)
+    ref = reference(direction, duration, arm.config.joint.control_rate,
+                    t_end=checked_hold(hold))
     controllers = [JointController(c) for c in configs]
     hyst0 = -np.sign(np.diff(ref.x[[0, -1], :3], axis=0)[0])
     log = arm.run(controllers, ref.q, ref.v, ref.a, hyst0=hyst0)

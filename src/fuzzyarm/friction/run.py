@@ -12,17 +12,27 @@ from fuzzyarm.friction.tuning import load_tuned, tuned_configs
 def run_controller(name: str, duration: float = 5.0, plant: str = "joint",
                    friction_scale: float = 1.0, payload: float | None = None,
                    tuned_path: str | Path | None = None, keep_log: bool = False,
-                   flexible: bool = False, driven: int = 3) -> list[dict]:
+                   flexible: bool = False, driven: int = 3, hold: float = 15.0,
+                   friction_model: str | None = None, sensor: str = "motor") -> list[dict]:
     """Both directions of the standard experiment with the tuned controller ``name``.
 
     plant: "joint" (single-joint plants) or "mujoco" (the SM² arm; ``flexible`` and
-    ``driven`` = 3 or 7 apply there); friction_scale multiplies every friction level and
-    payload [kg] replaces the nominal one, with the controllers left as tuned.
+    ``driven`` = 3 or 7 apply there); friction_scale multiplies every friction level,
+    payload [kg] replaces the nominal one, friction_model (default: LuGre) and sensor
+    ("motor" or "link" side encoder, joint plant) change the plant, with the controllers
+    left as tuned; hold [s]: the runs' end (≥ 15 s, the report's protocol; longer holds let
+    slow hunting show).
     """
+    from dataclasses import replace
+
+    from fuzzyarm.friction.models import sm2_friction
+
     nominal = JointPlant()
-    changes = {"friction_scale": float(friction_scale)}
+    changes = {"friction_scale": float(friction_scale), "sensor": sensor}
     if payload is not None:
         changes["payload"] = float(payload)
+    if friction_model is not None:
+        changes["friction"] = replace(nominal.friction, params=sm2_friction(friction_model))
     joint_plant = nominal.with_(**changes)
     tuned = load_tuned() if tuned_path is None else load_tuned(tuned_path)
     configs = tuned_configs(name, tuned=tuned)
@@ -32,5 +42,5 @@ def run_controller(name: str, duration: float = 5.0, plant: str = "joint",
         arm = mujoco_arm.MujocoArm(mujoco_arm.ArmConfig(joint=joint_plant, flexible=flexible,
                                                         driven=driven))
         return [row for d in DIRECTIONS
-                for row in mujoco_arm.run_direction(arm, configs, d, duration, keep_log)]
-    return run_experiment(joint_plant, configs, duration, keep_log)
+                for row in mujoco_arm.run_direction(arm, configs, d, duration, keep_log, hold)]
+    return run_experiment(joint_plant, configs, duration, keep_log, hold)

@@ -14,18 +14,23 @@ tie-breakers.
 Feasibility (one rule for every controller, :func:`feasible`): the report's controllers were
 tuned by engineers on the light, flexible SM², who would not accept a setting that
 
-- hunts: a sustained limit cycle at rest (:func:`fuzzyarm.friction.experiment.hunting`,
-  ≥ 4 mean crossings with excursions beyond 1e-4 rad after the motion has settled), or
+- hunts: a limit cycle at rest (:func:`fuzzyarm.friction.experiment.hunting`: stick–slip
+  events beyond the presliding range, alternating, or a smooth oscillation, after the
+  motion), or
 - chatters: torque ripple (:func:`fuzzyarm.friction.experiment.torque_ripple`, the rms of
   the torque content above ≈ 2 Hz over the worst 1-s window) above ``MAX_RIPPLE`` = 5 % of
   the joint's peak torque — a sixth of the breakaway torque, pumped into the booms' 3-Hz
-  mode and above, which an engineer sees and hears as the arm buzzing.
+  mode and above, which an engineer sees and hears as the arm buzzing, or
+- is too stiff at rest: the small-signal stiffness the stopped joint sees
+  (:func:`rest_stiffness`, the slope of the control law across ±1 encoder count: PD/PID
+  kp + τ0/ε, or τ0/count when the band ε is narrower than a count; the fuzzy schemes kp + the
+  slope of their FLC output at e = 0) above :func:`stiffness_limit` = J·(2π·1.5 Hz)², the
+  stiffness of a 1.5-Hz loop on the joint's inertia J — half the booms' 3-Hz first mode.
+  The same limit caps the linear kp of the search box, so no controller can put its rest
+  loop on the flexible mode through a steep compensation band that kp alone may not have.
 
 An infeasible setting costs ``INFEASIBLE`` (1000, far above any feasible cost) plus its
-violation, so the search leaves it but still knows which way is better. The search box
-honours the flexible structure: the linear PD part's closed-loop natural frequency √(kp/J)
-is limited to 2π·``bandwidth_hz`` (PROPOSED 1.5 Hz, half the booms' 3-Hz first mode), the
-same limit for every controller.
+violation, so the search leaves it but still knows which way is better.
 
 The default budget is 48 evaluations (32 Sobol points, then 16 Nelder–Mead evaluations).
 Regenerate the committed gains with ``python -m fuzzyarm.friction.tuning``.
@@ -56,6 +61,10 @@ TUNED_PATH = shipped.TUNED
 JOINTS = (0, 1, 2)
 
 
+#: bandwidth [Hz] that bounds kp and the rest stiffness (PROPOSED: half the 3-Hz first mode)
+BANDWIDTH_HZ = 1.5
+
+
 @dataclass(frozen=True)
 class TuningSetup:
     """Tuning procedure: evaluations per (controller, joint), Sobol share, seed, bandwidth [Hz]."""
@@ -63,12 +72,12 @@ class TuningSetup:
     budget: int = 48
     sobol: int = 32
     seed: int = 1995
-    bandwidth_hz: float = 1.5
+    bandwidth_hz: float = BANDWIDTH_HZ
     duration: float = 5.0
 
 
 def search_space(name: str, joint: int, plant: JointPlant,
-                 bandwidth_hz: float = 1.5) -> list[tuple[str, float, float]]:
+                 bandwidth_hz: float = BANDWIDTH_HZ) -> list[tuple[str, float, float]]:
     """(parameter, low, high) in physical units; every range is searched log-uniformly."""
     inertia = plant.joint_inertia(joint)
     w = 2 * math.pi * bandwidth_hz
@@ -80,7 +89,7 @@ def search_space(name: str, joint: int, plant: JointPlant,
         "ki": (0.002 * inertia * w**3, 0.5 * inertia * w**3),    # N·m/(rad·s)
         "tau0": (0.005 * peak, 0.6 * peak),                     # N·m
         "eps": (1e-4, 0.02),                                    # rad
-        "k_scale": (0.1, 4.0),                                  # × K_j
+        "k_scale": (0.02, 4.0),                                 # × K_j
         "kv": (0.01 * peak / c_v, 1.0 * peak / c_v),            # N·m·s/rad
     }
     return [(p, *box[p]) for p in TUNABLE[name]]
@@ -101,15 +110,50 @@ MAX_RIPPLE = 0.05
 INFEASIBLE = 1000.0
 
 
+def rest_stiffness(config: ControllerConfig, plant: JointPlant, joint: int) -> float:
+    """Small-signal stiffness of a controller at rest [N·m/rad]: (τ(+δ) − τ(−δ))/2δ with
+    v = v_ref = a_ref = 0 and a fresh state, δ one encoder count of ``plant`` (the smallest
+    error the stopped loop can see)."""
+    from fuzzyarm.friction.controllers import JointController
+
+    delta = 2 * math.pi / plant.encoder_counts
+    ctl = JointController(config)
+    dt = 1.0 / plant.control_rate
+    torques = []
+    for e in (delta, -delta):
+        ctl.reset()
+        torques.append(ctl.step(e, 0.0, 0.0, 0.0, dt))
+    return (torques[0] - torques[1]) / (2 * delta)
+
+
+def stiffness_limit(plant: JointPlant, joint: int, bandwidth_hz: float = BANDWIDTH_HZ) -> float:
+    """The feasible rest stiffness of joint ``joint`` [N·m/rad]: J·(2π·bandwidth)², J the
+    joint's inertia with payload [kg·m²]."""
+    return plant.joint_inertia(joint) * (2 * math.pi * bandwidth_hz) ** 2
+
+
+def with_stiffness(rows: list[dict], config: ControllerConfig, plant: JointPlant, joint: int,
+                   bandwidth_hz: float = BANDWIDTH_HZ) -> list[dict]:
+    """The runs of ``config`` on ``joint`` with its ``rest_stiffness`` [N·m/rad] and
+    ``stiffness_ratio`` (to :func:`stiffness_limit`) added, as :func:`violation` reads them."""
+    k = rest_stiffness(config, plant, joint)
+    ratio = k / stiffness_limit(plant, joint, bandwidth_hz)
+    return [{**r, "rest_stiffness": k, "stiffness_ratio": ratio} for r in rows]
+
+
 def violation(rows: list[dict], peak: float) -> float:
     """How far a set of runs breaks the feasibility rule (0 = feasible): per run, the
-    relative ripple excess over ``MAX_RIPPLE``·peak [N·m] plus 1 for hunting, averaged."""
+    relative ripple excess over ``MAX_RIPPLE``·peak [N·m], plus 1 for hunting, plus the
+    relative excess of the rest stiffness over its limit (rows' ``stiffness_ratio``, see
+    :func:`with_stiffness`; rows without it are not judged on stiffness), averaged."""
     return float(np.mean([max(0.0, r["torque_ripple"] / (MAX_RIPPLE * peak) - 1.0)
-                          + (1.0 if r["hunting"] else 0.0) for r in rows]))
+                          + (1.0 if r["hunting"] else 0.0)
+                          + max(0.0, r.get("stiffness_ratio", 0.0) - 1.0) for r in rows]))
 
 
 def feasible(rows: list[dict], peak: float) -> bool:
-    """True when no run hunts and no run's torque ripple exceeds ``MAX_RIPPLE``·peak."""
+    """True when no run hunts, no run's torque ripple exceeds ``MAX_RIPPLE``·peak and the
+    rest stiffness is within its limit."""
     return violation(rows, peak) == 0.0
 
 
@@ -151,7 +195,8 @@ def tune_joint(name: str, joint: int, plant: JointPlant | None = None,
         if len(evaluations) >= setup.budget:
             return 1e9  # budget spent: refuse further evaluations
         config = replace(make_config(name, joint, plant, gains_of(u), v_max), **config_changes)
-        rows = [run_joint(plant, joint, config, d, setup.duration) for d in DIRECTIONS]
+        rows = with_stiffness([run_joint(plant, joint, config, d, setup.duration)
+                               for d in DIRECTIONS], config, plant, joint, setup.bandwidth_hz)
         value = cost(rows, float(plant.peak_torque[joint]))
         evaluations.append(value)
         return value
