@@ -1,6 +1,7 @@
 """The study's stored report data, its comparison tables and claim verdicts."""
 
 import copy
+import json
 
 import pytest
 
@@ -113,5 +114,16 @@ def test_quick_study_end_to_end(tmp_path):
         assert (tmp_path / name).stat().st_size > 0
     assert all(set(c) == {"claim", "reproduced", "detail"} for c in summary["claims"])
     verdict = {c["claim"]: c["reproduced"] for c in summary["claims"]}
-    assert verdict["Report Tables 2–6 are internally consistent (averages, ratios)"]
+    for name in fs.SETS:  # every claim judged at both parameter sets, and says which
+        assert verdict[f"Report Tables 2–6 are internally consistent (averages, ratios) "
+                       f"[{name} set]"]
+        assert len(summary["by_set"][name]["claims"]) == len(summary["claims"]) // 2
     assert "(5.929)" in summary["tables"]["table3"]
+    best = summary["sets"]["most consistent"]
+    consistent = json.loads((tmp_path / "consistent" / "summary.json").read_text())
+    assert consistent["plant"]["encoder_counts"] == round(2 ** best["encoder_bits"])
+    assert consistent["plant"]["sensor"] == best["sensor"]
+    text = (tmp_path / "friction_study.md").read_text()
+    assert "## The map of unmeasured parameters" in text
+    assert "## Claims at each parameter set" in text
+    assert (tmp_path / "map" / "friction_map.png").stat().st_size > 0

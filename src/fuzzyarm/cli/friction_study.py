@@ -19,6 +19,15 @@ def register(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--jobs", type=int, default=None, metavar="N",
                         help="local worker processes (1: none); the same as --executor local "
                              "--workers N")
+    parser.add_argument("--hold", type=float, default=15.0, metavar="S",
+                        help="end of the evaluation runs [s] (default 15, the report's "
+                             "protocol; e.g. 60 to see slow hunting)")
+    parser.add_argument("--map", default=None, metavar="PATH",
+                        help="friction map to pick the most consistent set from: a folder of "
+                             "`fuzzyarm friction study map` or its table (default: the "
+                             "committed map)")
+    parser.add_argument("--default-only", action="store_true",
+                        help="skip the rerun at the map's most consistent set")
     add_executor_options(parser)
 
 
@@ -42,11 +51,15 @@ def run(args: argparse.Namespace) -> int:
         Path(args.out).mkdir(parents=True, exist_ok=True)
         with executor:
             summary = run_all(args.out, quick=args.quick, progress=not args.no_progress,
-                              jobs=executor)
+                              jobs=executor, hold=args.hold, map_path=args.map,
+                              consistent=not args.default_only)
     except OSError as exc:
         raise InputError(f"--out {args.out}: cannot write {exc.filename or args.out} "
                          f"({exc.strerror})") from None
     tables = summary["tables"]
+    by_set = summary["by_set"]
+    sets = summary["sets"]
+    print(f"Default set: {_describe(sets['default'])}")
     print("Table 3 - steady-state error [deg], 5-s node-to-node motion "
           "(simulated, report in brackets)")
     print(tables["table3"])
@@ -64,10 +77,31 @@ def run(args: argparse.Namespace) -> int:
     for line in summary["discussion"]:
         print(f"  - {line}")
     print()
-    ok = sum(c["reproduced"] for c in summary["claims"])
-    print(f"Claims: {ok}/{len(summary['claims'])} reproduced")
-    for c in summary["claims"]:
-        print(f"  [{'yes' if c['reproduced'] else 'NO '}] {c['claim']}: {c['detail']}")
-    print(f"files in {args.out} (friction_study.md, runs.csv, tuned.json, PNGs); "
-          f"{summary['seconds']:.1f} s")
+    m = summary["map"]
+    print(f"Map of unmeasured parameters ({m['points']} points, committed or --map): ordering "
+          f"fuzzy < PID < PD at {m['order_5s']} (5 s) / {m['order_10s']} (10 s) points; all "
+          f"Table 3-4 averages within x3 at {m['all_within']}; most consistent set: "
+          f"{_describe(m['best']['set'])} (score {m['best']['score']:.2f})")
+    if "most consistent" in by_set:
+        print()
+        print(f"Table 3 at the most consistent set ({_describe(sets['most consistent'])})")
+        print(by_set["most consistent"]["tables"]["table3"])
+    print()
+    for name, result in by_set.items():
+        ok = sum(c["reproduced"] for c in result["claims"])
+        print(f"Claims at the {name} set: {ok}/{len(result['claims'])} reproduced")
+    names = list(by_set)
+    print(f"  [{' | '.join(n[:7] for n in names)}] claim: detail at the default set")
+    for i, c in enumerate(by_set["default"]["claims"]):
+        marks = " | ".join(("yes" if by_set[n]["claims"][i]["reproduced"] else "NO ").ljust(7)
+                           for n in names)
+        print(f"  [{marks}] {c['claim']}: {c['detail']}")
+    print(f"files in {args.out} (friction_study.md, runs.csv, tuned.json, PNGs; map/, "
+          f"consistent/); {summary['seconds']:.1f} s")
     return 0
+
+
+def _describe(point: dict) -> str:
+    from fuzzyarm.experiments.friction_map import describe
+
+    return describe(point)

@@ -119,7 +119,7 @@ def evaluate(name: str, tuned: dict, plant: JointPlant | None = None,
     from fuzzyarm.friction.tuning import tuned_configs, with_stiffness
 
     plant = JointPlant() if plant is None else plant
-    configs = tuned_configs(name, tuned=tuned)
+    configs = tuned_configs(name, tuned=tuned, nominal=plant)
     rows = []
     for duration in durations:
         for row in run_experiment(plant, configs, duration, keep_log, hold):
@@ -140,8 +140,10 @@ def table(rows: list[dict], controller: str, duration: float,
 
 
 def robustness(tuned: dict, controllers: Sequence[str], samples: int = 12, seed: int = 30,
-               spread: float = 0.3, jobs: int | Executor | None = 1) -> list[dict]:
-    """Seeded sweep: friction scale and payload each uniform in ±``spread`` of nominal.
+               spread: float = 0.3, jobs: int | Executor | None = 1,
+               plant: JointPlant | None = None) -> list[dict]:
+    """Seeded sweep: friction scale and payload each uniform in ±``spread`` of the nominal
+    ``plant`` (default: the default plant).
 
     Returns rows (controller, sample, friction_scale, payload [kg], joint, direction,
     metrics) on the 5-s experiment with the controllers left as tuned.
@@ -149,7 +151,7 @@ def robustness(tuned: dict, controllers: Sequence[str], samples: int = 12, seed:
     from fuzzyarm.friction.plant import JointPlant
     from fuzzyarm.friction.tuning import executor
 
-    nominal = JointPlant()
+    nominal = JointPlant() if plant is None else plant
     rng = np.random.default_rng(seed)
     draws = rng.uniform(1 - spread, 1 + spread, size=(samples, 2))
     plants = [nominal.with_(friction_scale=float(fs), payload=float(nominal.payload * ps))
@@ -180,7 +182,8 @@ def tunability(tuned: dict, names: Sequence[str] = CONTROLLERS) -> list[dict]:
 
 
 def sensitivity(tuned: dict, names: Sequence[str] = CONTROLLERS, joint: int = 0,
-                rel: float = 0.1, jobs: int | Executor | None = 1) -> list[dict]:
+                rel: float = 0.1, jobs: int | Executor | None = 1,
+                plant: JointPlant | None = None) -> list[dict]:
     """What a ±``rel`` change of each tuned parameter does (joint 1, 5-s experiment): the
     report's "performance changes significantly for small parameter changes".
 
@@ -191,23 +194,25 @@ def sensitivity(tuned: dict, names: Sequence[str] = CONTROLLERS, joint: int = 0,
     from fuzzyarm.friction.tuning import executor
 
     with executor(jobs) as ex:
-        return ex.map(_sensitivity_of, [(name, tuned, joint, rel) for name in names])
+        return ex.map(_sensitivity_of, [(name, tuned, joint, rel, plant) for name in names])
 
 
-def _sensitivity_of(name: str, tuned: dict, joint: int, rel: float) -> dict:
+def _sensitivity_of(name: str, tuned: dict, joint: int, rel: float,
+                    plant: JointPlant | None = None) -> dict:
     """One controller's row of :func:`sensitivity`."""
     from dataclasses import replace
 
     from fuzzyarm.friction.experiment import run_joint
     from fuzzyarm.friction.plant import JointPlant
-    from fuzzyarm.friction.tuning import feasible, performance, tuned_configs
+    from fuzzyarm.friction.tuning import feasible, performance, tuned_configs, with_stiffness
 
-    plant = JointPlant()
+    plant = JointPlant() if plant is None else plant
     peak = float(plant.peak_torque[joint])
-    config = tuned_configs(name, tuned=tuned)[joint]
+    config = tuned_configs(name, tuned=tuned, nominal=plant)[joint]
 
     def runs(c):
-        return [run_joint(plant, joint, c, d, 5.0) for d in DIRECTIONS]
+        return with_stiffness([run_joint(plant, joint, c, d, 5.0) for d in DIRECTIONS], c,
+                              plant, joint)
 
     base = performance(runs(config))
     worst, worst_param, infeasible, significant, changes = 1.0, "", 0, 0, 0
@@ -229,7 +234,8 @@ def _sensitivity_of(name: str, tuned: dict, joint: int, rel: float) -> dict:
             "significant_share": significant / changes}
 
 
-def fit_from_log(tuned: dict, out_dir: Path) -> tuple[dict, Path]:
+def fit_from_log(tuned: dict, out_dir: Path,
+                 plant: JointPlant | None = None) -> tuple[dict, Path]:
     """Fit the error-only FLC's singletons from logged plant data ("obtained directly from
     experiments"), one file per joint.
 
@@ -246,8 +252,8 @@ def fit_from_log(tuned: dict, out_dir: Path) -> tuple[dict, Path]:
     from fuzzyarm.fuzzy import fit_consequents, load
     from fuzzyarm.fuzzy.io import save
 
-    plant = JointPlant()
-    configs = tuned_configs("fuzzy-e", tuned=tuned)
+    plant = JointPlant() if plant is None else plant
+    configs = tuned_configs("fuzzy-e", tuned=tuned, nominal=plant)
     base = load(FCL_FILES["fuzzy-e"])
     folder = Path(out_dir) / "fitted"
     folder.mkdir(parents=True, exist_ok=True)
@@ -304,12 +310,15 @@ def sweep_stats(sweep: list[dict], controller: str, joint: int = 1) -> dict:
 
 
 def claims(rows: list[dict], sweep: list[dict], integrity: list[str],
-           tunable: list[dict] | None = None, sensitive: list[dict] | None = None) -> list[dict]:
-    """Verdict per claim of the report (and a few beyond it), each with its criterion."""
+           tunable: list[dict] | None = None, sensitive: list[dict] | None = None,
+           plant: JointPlant | None = None) -> list[dict]:
+    """Verdict per claim of the report (and a few beyond it), each with its criterion;
+    ``plant``: the nominal plant the rows ran on (its encoder count sets significance)."""
     from fuzzyarm.friction.plant import JointPlant
 
     out = []
-    count = float(np.degrees(2 * np.pi / JointPlant().encoder_counts))
+    plant = JointPlant() if plant is None else plant
+    count = float(np.degrees(2 * np.pi / plant.encoder_counts))
 
     def add(claim, ok, detail, compared=()):
         if compared and max(compared) - min(compared) < 5 * count:
@@ -513,13 +522,19 @@ def format_tuning(tunable: list[dict], sensitive: list[dict]) -> str:
 STUDY_NAMES = (*CONTROLLERS, "pd-vref", "pid-vref", "fuzzy-e-fit")
 
 
-def run_all(out_dir: str | os.PathLike, quick: bool = False, progress: bool = True,
-            jobs: int | Executor | None = None) -> dict:
-    """Tune, evaluate, sweep, compare; write CSV/JSON/Markdown/PNG into ``out_dir``.
+def run_set(out_dir: str | os.PathLike, quick: bool = False, progress: bool = True,
+            jobs: int | Executor | None = None, hold: float = 15.0,
+            plant: JointPlant | None = None, label: str = "the default set") -> dict:
+    """Tune, evaluate, sweep, compare on one parameter set; write CSV/JSON/Markdown/PNG into
+    ``out_dir``.
 
     quick: tuning budget 16 (8 Sobol) instead of 48 (32 Sobol) evaluations and a 4-sample
     sweep instead of 12. jobs: worker processes (None: one per CPU; 1: all in this process)
     or an open :class:`~fuzzyarm.executor.Executor`; the results do not depend on it.
+    hold [s]: end of every run, the tuner's too (15 s, the report's protocol; longer holds let
+    slow hunting show and rule it out; the errors are still read up to 15 s). plant: the
+    set's nominal plant (default: the default :class:`~fuzzyarm.friction.plant.JointPlant`),
+    named ``label`` in the outputs.
     Returns {"claims": [...], "tables": {...}, "files": [...], "seconds": ...}.
     """
     import time
@@ -527,35 +542,42 @@ def run_all(out_dir: str | os.PathLike, quick: bool = False, progress: bool = Tr
     from tqdm import tqdm
 
     from fuzzyarm.files import atomic_write, dumps_json
+    from fuzzyarm.friction.experiment import checked_hold
+    from fuzzyarm.friction.plant import JointPlant
     from fuzzyarm.friction.tuning import VARIANTS, TuningSetup, executor, tune_all
     from fuzzyarm.report.friction_figures import plot_error_histories, plot_steady_state
 
     start = time.perf_counter()
+    hold = checked_hold(hold)
+    plant = JointPlant() if plant is None else plant
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    setup = TuningSetup(budget=16, sobol=8) if quick else TuningSetup()
+    setup = TuningSetup(budget=16, sobol=8, hold=hold) if quick else TuningSetup(hold=hold)
     names = (*CONTROLLERS, *VARIANTS)
-    bar = tqdm(total=len(names) * 3 + 3, desc="friction study", unit="step",
+    bar = tqdm(total=len(names) * 3 + 3, desc=f"friction study ({label})", unit="step",
                disable=not progress)
     with executor(jobs) as workers:
-        tuned = tune_all(names, setup=setup, progress=lambda name, j: bar.update(1),
-                         jobs=workers)
-        fitted, _ = fit_from_log(tuned, out)
+        tuned = tune_all(names, plant=plant, setup=setup,
+                         progress=lambda name, j: bar.update(1), jobs=workers)
+        fitted, _ = fit_from_log(tuned, out, plant)
         tuned["controllers"].update(fitted["controllers"])
         atomic_write(out / "tuned.json", dumps_json(tuned, indent=1))
-        rows = [r for runs in workers.map(evaluate, [(n, tuned) for n in STUDY_NAMES])
+        rows = [r for runs in workers.map(evaluate, [(n, tuned, plant, (5.0, 10.0), False, hold)
+                                                     for n in STUDY_NAMES])
                 for r in runs]
         bar.update(1)
-        sweep = robustness(tuned, CONTROLLERS, samples=4 if quick else 12, jobs=workers)
+        sweep = robustness(tuned, CONTROLLERS, samples=4 if quick else 12, jobs=workers,
+                           plant=plant)
         bar.update(1)
         logged = ("pd", "pid", "fuzzy-e", "fuzzy-evd", "fuzzy-tune")
-        logs = dict(zip(logged, workers.map(evaluate, [(c, tuned, None, (5.0,), True)
+        logs = dict(zip(logged, workers.map(evaluate, [(c, tuned, plant, (5.0,), True, hold)
                                                        for c in logged]), strict=True))
-        sensitive = sensitivity(tuned, jobs=workers)
-        ablated = ablation(tuned, jobs=workers)
+        sensitive = sensitivity(tuned, jobs=workers, plant=plant)
+        ablated = ablation(tuned, jobs=workers, plant=plant)
+        held = long_hold(tuned, jobs=workers, plant=plant, hold=max(hold, LONG_HOLD))
     integrity = integrity_check()
     tunable = tunability(tuned)
-    verdicts = claims(rows, sweep, integrity, tunable, sensitive)
+    verdicts = claims(rows, sweep, integrity, tunable, sensitive, plant)
     files = [out / "tuned.json"]
     files.append(atomic_write(out / "runs.json", dumps_json(rows)))
     files.append(atomic_write(out / "sweep.json", dumps_json(sweep)))
@@ -563,14 +585,16 @@ def run_all(out_dir: str | os.PathLike, quick: bool = False, progress: bool = Tr
                               dumps_json({"random_settings": tunable, "sensitivity": sensitive})))
     files.append(atomic_write(out / "runs.csv", _csv(rows)))
     files.append(atomic_write(out / "ablation.json", dumps_json(ablated)))
+    files.append(atomic_write(out / "long_hold.json", dumps_json(held)))
     files.append(plot_steady_state(rows, REPORT_TABLES, out / "friction_steady_state.png"))
     files.append(plot_error_histories(logs, out / "friction_errors.png"))
-    notes = discussion(rows, tuned, ablated)
+    notes = discussion(rows, tuned, ablated, plant, held)
     tables = {"table3": format_table(rows, 5.0), "table4": format_table(rows, 10.0),
               "table5": format_ratios(rows, 5.0), "table6": format_ratios(rows, 10.0),
               "all": format_all(rows, sweep), "tuning": format_tuning(tunable, sensitive),
               "ablation": format_ablation(ablated)}
-    summary = {"claims": verdicts, "tables": tables, "discussion": notes,
+    summary = {"set": label, "plant": plant_summary(plant), "hold": hold,
+               "claims": verdicts, "tables": tables, "discussion": notes,
                "files": [str(f) for f in files],
                "quick": quick, "tuning": setup.__dict__, "executor": workers.kind,
                "jobs": workers.workers,
@@ -580,6 +604,87 @@ def run_all(out_dir: str | os.PathLike, quick: bool = False, progress: bool = Tr
     bar.update(1)
     bar.close()
     return summary
+
+
+SETS = ("default", "most consistent")
+
+
+def run_all(out_dir: str | os.PathLike, quick: bool = False, progress: bool = True,
+            jobs: int | Executor | None = None, hold: float = 15.0,
+            map_path: str | os.PathLike | None = None, consistent: bool = True) -> dict:
+    """The whole friction study: :func:`run_set` at the default parameter set into
+    ``out_dir``, the map of unmeasured parameters (:mod:`fuzzyarm.experiments.friction_map`,
+    read from ``map_path`` or the committed map, not recomputed) into ``out_dir/map``, and —
+    unless ``consistent`` is False — :func:`run_set` again at the map's most consistent set
+    into ``out_dir/consistent``. Every claim names the set it was judged on.
+
+    Writes ``out_dir/friction_study.md`` and ``summary.json`` covering all three; returns
+    {"claims", "tables", "discussion", "sets", "map", "files", "seconds", ...}.
+    """
+    import time
+
+    from fuzzyarm.experiments import friction_map as fmap
+    from fuzzyarm.files import atomic_write, dumps_json
+    from fuzzyarm.friction.tuning import executor
+
+    start = time.perf_counter()
+    out = Path(out_dir)
+    mapped = fmap.write_report(fmap.load_map(map_path), out / "map")
+    best = mapped["best"]["set"]
+    runs = {}
+    with executor(jobs) as workers:
+        runs["default"] = run_set(out, quick, progress, workers, hold,
+                                  fmap.plant_of(fmap.DEFAULT_SET),
+                                  f"the default set ({fmap.describe(fmap.DEFAULT_SET)})")
+        if consistent:
+            runs["most consistent"] = run_set(
+                out / "consistent", quick, progress, workers, hold, fmap.plant_of(best),
+                f"the most consistent set ({fmap.describe(best)})")
+    verdicts = [{**c, "claim": f"{c['claim']} [{name} set]"}
+                for name, result in runs.items() for c in result["claims"]]
+    summary = {**runs["default"], "claims": verdicts,
+               "sets": {"default": fmap.DEFAULT_SET, "most consistent": best},
+               "map": {k: v for k, v in mapped.items() if k not in ("verdicts", "markdown")},
+               "by_set": {name: {"claims": r["claims"], "tables": r["tables"],
+                                 "discussion": r["discussion"], "plant": r["plant"],
+                                 "out_dir": str(out if name == "default" else out / "consistent")}
+                          for name, r in runs.items()},
+               "files": [*runs["default"]["files"], *mapped["files"],
+                         *(runs["most consistent"]["files"] if consistent else [])],
+               "seconds": round(time.perf_counter() - start, 2)}
+    atomic_write(out / "summary.json", dumps_json(summary, indent=1))
+    text = _markdown(runs["default"]) + "\n" + mapped["markdown"] + "\n" + _side_by_side(runs)
+    atomic_write(out / "friction_study.md", text)
+    return summary
+
+
+def _side_by_side(runs: dict[str, dict]) -> str:
+    """Markdown: every claim's verdict at each set, the set named in the header."""
+    names = list(runs)
+    head = ["claim", *(f"{n} set" for n in names)]
+    first = runs[names[0]]["claims"]
+    body = []
+    for i, c in enumerate(first):
+        body.append([c["claim"], *("yes" if runs[n]["claims"][i]["reproduced"] else "**no**"
+                                   for n in names)])
+    totals = ", ".join(f"{sum(c['reproduced'] for c in runs[n]['claims'])}/"
+                       f"{len(runs[n]['claims'])} at {runs[n]['set']}" for n in names)
+    parts = ["## Claims at each parameter set", "", f"Reproduced: {totals}.", "",
+             markdown_table(head, body), ""]
+    if len(names) > 1:
+        other = runs[names[1]]
+        parts += [f"### Table 3 at {other['set']}", "", other["tables"]["table3"], "",
+                  f"### Table 4 at {other['set']}", "", other["tables"]["table4"], "",
+                  f"Full study at that set: `{Path(other['files'][0]).parent}/friction_study.md`.",
+                  ""]
+    return "\n".join(parts)
+
+
+def plant_summary(plant: JointPlant) -> dict:
+    """The unmeasured parameters of a plant (those the map varies), JSON-ready."""
+    return {"encoder_counts": int(plant.encoder_counts), "control_rate": float(plant.control_rate),
+            "sensor": plant.sensor, "friction_model": plant.friction.params.model,
+            "physics_rate": float(plant.physics_rate)}
 
 
 def stick_band(config: ControllerConfig, plant: JointPlant, joint: int = 0) -> float:
@@ -607,19 +712,47 @@ ABLATION = {"full plant": {}, "rigid joint": {"flexible": False},
 
 
 def ablation(tuned: dict, names: Sequence[str] = ("pd", "pid", "fuzzy-e"),
-             jobs: int | Executor | None = 1) -> list[dict]:
+             jobs: int | Executor | None = 1, plant: JointPlant | None = None) -> list[dict]:
     """The tuned controllers (left as tuned) on the plant with each fidelity effect removed:
     rows (controller, plant, joint-1 5-s averages, feasible on every joint)."""
     from fuzzyarm.friction.plant import JointPlant
     from fuzzyarm.friction.tuning import executor
 
-    nominal = JointPlant()  # none of the variants changes the peak torques
+    nominal = JointPlant() if plant is None else plant  # no variant changes the peak torques
     cases = [(label, name) for label in ABLATION for name in names]
     with executor(jobs) as ex:
         runs = ex.map(evaluate, [(name, tuned, nominal.with_(**ABLATION[label]), (5.0,))
                                       for label, name in cases])
     return [{"controller": name, "plant": label, "feasible": _feasible(rows, name, 5.0),
              **averages(rows, name)} for (label, name), rows in zip(cases, runs, strict=True)]
+
+
+LONG_HOLD = 60.0
+
+
+def long_hold(tuned: dict, names: Sequence[str] = ("pd", "pid", "fuzzy-e"),
+              jobs: int | Executor | None = 1, plant: JointPlant | None = None,
+              hold: float = LONG_HOLD) -> list[dict]:
+    """The hunting check over a ``hold``-s run [s] with the controllers as tuned, on the
+    set's plant and, when it is not already, with exact stick–slip friction: rows
+    (controller, friction_model, joint, direction, hunting, hunting_period_s, slips)."""
+    from dataclasses import replace
+
+    from fuzzyarm.friction.models import sm2_friction
+    from fuzzyarm.friction.plant import JointPlant
+    from fuzzyarm.friction.tuning import executor
+
+    nominal = JointPlant() if plant is None else plant
+    models = dict.fromkeys((nominal.friction.params.model, "stick-slip"))
+    plants = {m: nominal.with_(friction=replace(nominal.friction, params=sm2_friction(m)))
+              for m in models}
+    cases = [(m, name) for m in models for name in names]
+    with executor(jobs) as ex:
+        runs = ex.map(evaluate, [(name, tuned, plants[m], (5.0,), False, hold)
+                                 for m, name in cases])
+    keys = ("joint", "direction", "hunting", "hunting_period_s", "slips")
+    return [{"controller": name, "friction_model": m, **{k: r[k] for k in keys}}
+            for (m, name), rows in zip(cases, runs, strict=True) for r in rows]
 
 
 def format_ablation(rows: list[dict]) -> str:
@@ -637,7 +770,8 @@ def format_ablation(rows: list[dict]) -> str:
                                       for n in names)], body)
 
 
-def discussion(rows: list[dict], tuned: dict, ablated: list[dict] | None = None) -> list[str]:
+def discussion(rows: list[dict], tuned: dict, ablated: list[dict] | None = None,
+               plant: JointPlant | None = None, held: list[dict] | None = None) -> list[str]:
     """Data-backed explanations of where and why the simulation departs from the report.
     Every number is computed from ``rows``/``tuned``/``ablated``; nothing is asserted."""
     from fuzzyarm.friction.plant import JointPlant
@@ -649,7 +783,7 @@ def discussion(rows: list[dict], tuned: dict, ablated: list[dict] | None = None)
         tuned_configs,
     )
 
-    plant = JointPlant()
+    plant = JointPlant() if plant is None else plant
     peak = float(plant.peak_torque[0])
     count = float(np.degrees(2 * np.pi / plant.encoder_counts))
     ss = {c: averages(rows, c)["steady_state_error_deg"] for c in ("pd", "pid", "fuzzy-e")}
@@ -677,7 +811,8 @@ def discussion(rows: list[dict], tuned: dict, ablated: list[dict] | None = None)
                  f"ripple {ripple['pd']:.2f} N·m against the {MAX_RIPPLE * peak:.2f} N·m limit "
                  f"(PID {ripple['pid']:.2f}, fuzzy error-only {ripple['fuzzy-e']:.2f}).")
     # 3. why the steady-state errors are what they are: the stick band at rest
-    bands = {c: stick_band(tuned_configs(c, tuned=tuned)[0], plant) for c in ("pd", "fuzzy-e")}
+    bands = {c: stick_band(tuned_configs(c, tuned=tuned, nominal=plant)[0], plant)
+             for c in ("pd", "fuzzy-e")}
     lines.append("At rest a stopped joint stays stopped while the commanded torque is below "
                  "breakaway: the stick band (error at which the tuned law reaches the nominal "
                  "breakaway torque; an upper bound for a stopped joint) is " + ", ".join(
@@ -690,14 +825,14 @@ def discussion(rows: list[dict], tuned: dict, ablated: list[dict] | None = None)
     breakaway = fr.params.fs[0] * (1 + fr.variation.payload_gain[0] * plant.payload)
     needed = breakaway / np.radians(rep["pd"])
     limit = stiffness_limit(plant, 0)
-    held = {c: rest_stiffness(tuned_configs(c, tuned=tuned)[0], plant, 0)
+    stiff = {c: rest_stiffness(tuned_configs(c, tuned=tuned, nominal=plant)[0], plant, 0)
             for c in ("pd", "pid", "fuzzy-e")}
     lines.append(f"The report's PD error {rep['pd']}° means a stick band at least that wide: "
                  f"a static stiffness at rest of at most {breakaway:.1f} N·m / {rep['pd']}° = "
                  f"{needed:.0f} N·m/rad. Every controller's rest stiffness is capped at "
                  f"{limit:.0f} N·m/rad on joint 1 (a 1.5-Hz loop on the joint's inertia); as "
-                 "tuned: " + ", ".join(f"{label(c)} {k:.0f} N·m/rad" for c, k in held.items())
-                 + f" — the PD is {held['pd'] / needed:.1f}× the report's implied stiffness.")
+                 "tuned: " + ", ".join(f"{label(c)} {k:.0f} N·m/rad" for c, k in stiff.items())
+                 + f" — the PD is {stiff['pd'] / needed:.1f}× the report's implied stiffness.")
     slow = [c for c in dict.fromkeys(r["controller"] for r in rows)
             if select(rows, controller=c, duration=10.0) and not _feasible(rows, c, 10.0)]
     if slow:
@@ -717,7 +852,20 @@ def discussion(rows: list[dict], tuned: dict, ablated: list[dict] | None = None)
                          f"{label(c)} {cell('full plant', c)} on the full "
                          f"plant, {cell(rigid, c)} on a rigid, prompt, noise-free one"
                          for c in ss) + ".")
-    # 5. resolution caveat, only when it applies
+    # 5. hunting that the report's 15-s window cannot see
+    if held:
+        parts = []
+        for c in dict.fromkeys(r["controller"] for r in held):
+            for m in dict.fromkeys(r["friction_model"] for r in held):
+                mine = [r for r in held if r["controller"] == c and r["friction_model"] == m]
+                hunting = sorted({r["joint"] for r in mine if r["hunting"]})
+                periods = [r["hunting_period_s"] for r in mine if r["hunting"]]
+                parts.append(f"{label(c)} with {m} friction: " + (
+                    f"hunts on joint(s) {', '.join(map(str, hunting))} (periods "
+                    f"{min(periods):.0f}–{max(periods):.0f} s)" if hunting else "no hunting"))
+        lines.append(f"Over a {LONG_HOLD:g}-s hold (slip events after the motion; the "
+                     "controllers as tuned): " + "; ".join(parts) + ".")
+    # 6. resolution caveat, only when it applies
     spread = max(ss.values()) - min(ss.values())
     if spread < 5 * count:
         lines.append(f"Joint-1 steady-state errors differ by less than 5 encoder counts "
@@ -735,7 +883,12 @@ def discussion(rows: list[dict], tuned: dict, ablated: list[dict] | None = None)
 
 def _markdown(summary: dict) -> str:
     t = summary["tables"]
-    parts = ["# Friction study (simulated, report value in brackets)", "",
+    p = summary.get("plant", {})
+    parts = [f"# Friction study at {summary.get('set', 'the default set')} "
+             "(simulated, report value in brackets)", "",
+             f"Plant: {p.get('encoder_counts')} counts/rev encoder on the {p.get('sensor')} "
+             f"side, {p.get('control_rate', 0):g} Hz servo, {p.get('friction_model')} friction; "
+             f"runs held {summary.get('hold', 15.0):g} s (steady state read at 15 s).", "",
              "## Table 3 — steady-state error [deg], 5 s", "", t["table3"], "",
              "## Table 4 — steady-state error [deg], 10 s", "", t["table4"], "",
              "## Table 5 — ratios of averages, 5 s", "", t["table5"], "",

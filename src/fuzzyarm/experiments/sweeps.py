@@ -7,7 +7,7 @@
 - :class:`FrictionSweep`: a grid over plant parameters × controllers, tuned once (the
   committed gains) or retuned at every grid point with the study's tuner; one row per grid
   point and controller (steady-state, dynamic and max error per joint and direction [deg,
-  deg·s], hunting flags, torque ripple [N·m]).
+  deg·s], hunting flags, torque ripple [N·m], feasibility by the tuner's rule, the gains).
 
 :func:`run_sweep` runs the tasks on any executor, records a task that raises as a row with
 its parameters, ``status = "error"`` and the message, appends rows to ``DIR/parts`` in
@@ -287,7 +287,8 @@ def plant_at(point: dict):
 class FrictionSweep:
     """A friction sweep: ``controllers`` × the grid of ``params`` ((name, values) pairs);
     ``retune`` with the study's tuner and ``budget`` evaluations per joint (Sobol 2/3), or the
-    committed gains; the standard experiment of ``duration`` s."""
+    committed gains; the standard experiment of ``duration`` s, and with the same gains of
+    each ``extra_durations`` s (columns with a ``_{d}s`` suffix, e.g. ``ss_deg_j1_10s``)."""
 
     controllers: tuple[str, ...] = ("pd", "pid", "fuzzy-e")
     params: tuple[tuple[str, tuple], ...] = ()
@@ -295,6 +296,7 @@ class FrictionSweep:
     duration: float = 5.0
     budget: int = 48
     tuned: dict | None = field(default=None, compare=False, repr=False)
+    extra_durations: tuple[float, ...] = ()
 
     def __post_init__(self) -> None:
         from fuzzyarm.friction.controllers import CONTROLLERS
@@ -303,9 +305,10 @@ class FrictionSweep:
         if not self.controllers or bad:
             raise InputError(f"--controller {bad[0] if bad else ''!r}: valid: "
                              f"{', '.join(CONTROLLERS)}")
-        if self.duration not in (5.0, 10.0):
-            raise InputError(f"--duration must be 5 or 10 s (the report's experiments), got "
-                             f"{self.duration!r}")
+        for d in (self.duration, *self.extra_durations):
+            if d not in (5.0, 10.0):
+                raise InputError(f"--duration must be 5 or 10 s (the report's experiments), "
+                                 f"got {d!r}")
         if not (isinstance(self.budget, int) and 3 <= self.budget <= 10_000):
             raise InputError(f"--budget must be a whole number >= 3, got {self.budget!r}")
         names = [n for n, _ in self.params]
@@ -327,8 +330,17 @@ class FrictionSweep:
 
 def friction_task(spec: FrictionSweep, key: str, g: int, controller: str) -> dict:
     """One grid point with one controller: the sweep's row."""
+    import json
+
     from fuzzyarm.friction.experiment import run_experiment
-    from fuzzyarm.friction.tuning import TuningSetup, load_tuned, tune_all, tuned_configs
+    from fuzzyarm.friction.tuning import (
+        TuningSetup,
+        feasible,
+        load_tuned,
+        tune_all,
+        tuned_configs,
+        with_stiffness,
+    )
 
     point = spec.points()[g]
     plant = plant_at(point)
@@ -338,18 +350,30 @@ def friction_task(spec: FrictionSweep, key: str, g: int, controller: str) -> dic
         tuned = tune_all((controller,), plant=plant, setup=setup, jobs=1)
         configs = tuned_configs(controller, tuned=tuned, nominal=plant)
     else:
-        configs = tuned_configs(controller, tuned=spec.tuned or load_tuned())
-    rows = run_experiment(plant, configs, spec.duration)
+        tuned = spec.tuned or load_tuned()
+        configs = tuned_configs(controller, tuned=tuned)
     out = {"task": key, "point": g, **point, "controller": controller,
            "retuned": spec.retune, "duration": spec.duration, "status": "ok"}
-    for r in rows:
-        tag = f"j{r['joint']}_{DIRECTION_LABELS[r['direction']]}"
-        out |= {f"ss_deg_{tag}": r["steady_state_error_deg"],
-                f"dynamic_deg_s_{tag}": r["dynamic_error"], f"max_deg_{tag}": r["max_error_deg"],
-                f"hunting_{tag}": r["hunting"], f"ripple_{tag}": r["torque_ripple"]}
-    for j in (1, 2, 3):
-        out[f"ss_deg_j{j}"] = float(np.mean([out[f"ss_deg_j{j}_{d}"]
-                                             for d in DIRECTION_LABELS.values()]))
-    out["hunting"] = any(r["hunting"] for r in rows)
-    out["torque_ripple_max"] = max(r["torque_ripple"] for r in rows)
+    for duration in (spec.duration, *spec.extra_durations):
+        suffix = "" if duration == spec.duration else f"_{duration:g}s"
+        rows = run_experiment(plant, configs, duration)
+        rows = [r for j, c in enumerate(configs)
+                for r in with_stiffness([r for r in rows if r["joint"] == j + 1], c, plant, j)]
+        for r in rows:
+            tag = f"j{r['joint']}_{DIRECTION_LABELS[r['direction']]}{suffix}"
+            out |= {f"ss_deg_{tag}": r["steady_state_error_deg"],
+                    f"dynamic_deg_s_{tag}": r["dynamic_error"],
+                    f"max_deg_{tag}": r["max_error_deg"],
+                    f"hunting_{tag}": r["hunting"], f"ripple_{tag}": r["torque_ripple"]}
+        for j in (1, 2, 3):
+            mine = [r for r in rows if r["joint"] == j]
+            out[f"ss_deg_j{j}{suffix}"] = float(np.mean([r["steady_state_error_deg"]
+                                                         for r in mine]))
+            out[f"feasible_j{j}{suffix}"] = feasible(mine, float(plant.peak_torque[j - 1]))
+            if not suffix:
+                out[f"stiffness_ratio_j{j}"] = mine[0]["stiffness_ratio"]
+        out[f"hunting{suffix}"] = any(r["hunting"] for r in rows)
+        out[f"torque_ripple_max{suffix}"] = max(r["torque_ripple"] for r in rows)
+        out[f"feasible{suffix}"] = all(out[f"feasible_j{j}{suffix}"] for j in (1, 2, 3))
+    out["gains"] = json.dumps([dict(c.gains) for c in configs], sort_keys=True)
     return out

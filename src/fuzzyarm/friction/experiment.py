@@ -219,25 +219,28 @@ def joint_metrics(t: np.ndarray, e: np.ndarray, tau: np.ndarray, duration: float
                   threshold: float = 2e-4) -> dict:
     """Metrics of one joint's run: e [rad], tau [N·m] sampled at t [s]. Output in degrees.
 
-    The steady-state error is |e| at ``T_END`` = 15 s (the report's protocol, also when the
-    log holds longer); hunting (:func:`hunting`, ``threshold`` = the presliding range [rad])
-    is judged over the whole hold after the motion; the steady rms over the last 2 s."""
+    The report's protocol ends at ``T_END`` = 15 s, also when the log holds longer: the
+    steady-state error is |e| there, the steady rms over the 2 s before it, the dynamic
+    error, max error, effort and chattering up to it. The feasibility checks see the whole
+    hold: hunting (:func:`hunting`, ``threshold`` = the presliding range [rad]) after the
+    motion, and the torque ripple."""
     dt = float(t[1] - t[0])
     ae = np.abs(e)
     hunt = hunting(t, e, duration, threshold)
-    tail = t >= t[-1] - 2.0
-    at_15 = min(round(T_END / dt), len(e) - 1)
+    end = min(round(T_END / dt), len(e) - 1)
+    protocol = slice(0, end + 1)
+    tail = (t >= t[end] - 2.0) & (t <= t[end])
     return {
-        "steady_state_error_deg": float(np.degrees(ae[at_15])),
+        "steady_state_error_deg": float(np.degrees(ae[end])),
         "steady_rms_deg": float(np.degrees(np.sqrt(np.mean(e[tail] ** 2)))),
-        "dynamic_error": float(np.degrees(np.trapezoid(ae, t))),
-        "max_error_deg": float(np.degrees(ae.max())),
+        "dynamic_error": float(np.degrees(np.trapezoid(ae[protocol], t[protocol]))),
+        "max_error_deg": float(np.degrees(ae[protocol].max())),
         "hunting": bool(hunt["hunting"]),
         "hunting_amplitude_deg": float(np.degrees(hunt["amplitude"])),
         "hunting_period_s": hunt["period"],
         "slips": hunt["slips"],
-        "effort": float(np.sum(np.abs(tau)) * dt),
-        "chattering": float(np.mean(np.abs(np.diff(tau)))),
+        "effort": float(np.sum(np.abs(tau[protocol])) * dt),
+        "chattering": float(np.mean(np.abs(np.diff(tau[protocol])))),
         "torque_ripple": torque_ripple(t, tau),
     }
 

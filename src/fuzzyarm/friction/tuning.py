@@ -67,13 +67,15 @@ BANDWIDTH_HZ = 1.5
 
 @dataclass(frozen=True)
 class TuningSetup:
-    """Tuning procedure: evaluations per (controller, joint), Sobol share, seed, bandwidth [Hz]."""
+    """Tuning procedure: evaluations per (controller, joint), Sobol share, seed, bandwidth [Hz],
+    motion duration and run end (``hold``, for the hunting check) [s]."""
 
     budget: int = 48
     sobol: int = 32
     seed: int = 1995
     bandwidth_hz: float = BANDWIDTH_HZ
     duration: float = 5.0
+    hold: float = 15.0
 
 
 def search_space(name: str, joint: int, plant: JointPlant,
@@ -195,7 +197,8 @@ def tune_joint(name: str, joint: int, plant: JointPlant | None = None,
         if len(evaluations) >= setup.budget:
             return 1e9  # budget spent: refuse further evaluations
         config = replace(make_config(name, joint, plant, gains_of(u), v_max), **config_changes)
-        rows = with_stiffness([run_joint(plant, joint, config, d, setup.duration)
+        rows = with_stiffness([run_joint(plant, joint, config, d, setup.duration,
+                                         hold=setup.hold)
                                for d in DIRECTIONS], config, plant, joint, setup.bandwidth_hz)
         value = cost(rows, float(plant.peak_torque[joint]))
         evaluations.append(value)

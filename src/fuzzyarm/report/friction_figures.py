@@ -103,3 +103,58 @@ def plot_run(rows: list[dict], path: str | os.PathLike, title: str = "") -> Path
     axes[-1, 0].set_xlabel("time [s]")
     fig.tight_layout()
     return _save(fig, path, plt)
+
+
+def plot_map(verdicts: list[dict], grid, path: str | os.PathLike, best: dict | None = None,
+             default: dict | None = None) -> Path:
+    """Heat map of the friction map: one panel per (sensor, friction model), encoder
+    resolution against servo rate, colour = consistency score (decades off the report's
+    Tables 3–6; darker = closer), ✓ where joint 1's ordering fuzzy < PID < PD holds at 5 s,
+    ✗ where it does not, a hatch where a controller is infeasible; the most consistent set
+    framed in red, the default in white.
+
+    verdicts: :func:`fuzzyarm.experiments.friction_map.judge` rows; grid: (name, values)."""
+    plt = _pyplot()
+    values = dict(grid)
+    bits, rates = values["encoder_bits"], values["control_rate"]
+    sensors, models = values["sensor"], values["friction_model"]
+    scores = [v["score"] for v in verdicts]
+    lo, hi = (min(scores), max(scores)) if scores else (0.0, 1.0)
+    fig, axes = plt.subplots(len(sensors), len(models), squeeze=False,
+                             figsize=(3.6 * len(models) + 1.2, 2.9 * len(sensors)),
+                             constrained_layout=True)
+    image = None
+    for r, sensor in enumerate(sensors):
+        for c, model in enumerate(models):
+            ax = axes[r][c]
+            grid_scores = np.full((len(bits), len(rates)), np.nan)
+            for v in verdicts:
+                s = v["set"]
+                if s["sensor"] == sensor and s["friction_model"] == model:
+                    i, k = bits.index(s["encoder_bits"]), rates.index(s["control_rate"])
+                    grid_scores[i, k] = v["score"]
+                    ax.text(k, i, "✓" if v["order_5s"] else "✗", ha="center", va="center",
+                            color="white" if v["score"] < (lo + hi) / 2 else "black",
+                            fontsize=11)
+                    if not v["feasible"]:
+                        ax.add_patch(plt.Rectangle((k - 0.5, i - 0.5), 1, 1, fill=False,
+                                                   hatch="//", lw=0))
+                    for mark, colour in ((best, "red"), (default, "white")):
+                        if mark and all(s[key] == mark[key] for key in mark):
+                            ax.add_patch(plt.Rectangle((k - 0.46, i - 0.46), 0.92, 0.92,
+                                                       fill=False, ec=colour, lw=2.2))
+            image = ax.imshow(grid_scores, origin="lower", cmap="viridis", vmin=lo, vmax=hi,
+                              aspect="auto")
+            ax.set_xticks(range(len(rates)), [f"{x:g}" for x in rates])
+            ax.set_yticks(range(len(bits)), [f"2^{b:g}" for b in bits])
+            ax.set_title(f"{sensor}-side encoder, {model}", fontsize=9)
+            if r == len(sensors) - 1:
+                ax.set_xlabel("servo rate [Hz]")
+            if c == 0:
+                ax.set_ylabel("encoder counts/rev")
+    if image is not None:
+        fig.colorbar(image, ax=axes, label="decades off Tables 3–6 (lower = closer)",
+                     shrink=0.85)
+    fig.suptitle("Where the report's friction results hold (✓: fuzzy < PID < PD, joint 1, "
+                 "5 s; red: most consistent, white: default)", fontsize=9)
+    return _save(fig, path, plt)
