@@ -9,8 +9,10 @@ from fuzzyarm.teleop import KinematicArm, SessionConfig, run_session
 
 mujoco = pytest.importorskip("mujoco")
 
+from fuzzyarm.experiments.friction_study import stick_band  # noqa: E402
 from fuzzyarm.friction.controllers import JointController  # noqa: E402
 from fuzzyarm.friction.mujoco_arm import ArmConfig, ArmServo, MujocoArm  # noqa: E402
+from fuzzyarm.friction.plant import JointPlant  # noqa: E402
 from fuzzyarm.friction.tuning import tuned_configs  # noqa: E402
 from fuzzyarm.teleop.arms import MujocoTeleopArm  # noqa: E402
 
@@ -61,15 +63,24 @@ def test_mujoco_arm_holds_then_follows_a_setpoint(robot):
         arm.command(goal)
     for _ in range(200):  # 5 s to settle on the new setpoint
         q = arm.advance(0.025)
-    assert np.max(np.abs(q - goal)) < 5e-3
+    # joints 1-3 stop inside their tuned servo's stick band (where it commands breakaway),
+    # the friction-free wrist PD servos within 5 mrad
+    bands = [stick_band(c, JointPlant(), j) for j, c in enumerate(tuned_configs("fuzzy-e"))]
+    bound = np.array([bands[k] if k < 3 else 5e-3 for k in _sm2_joints(r)])
+    assert np.all(np.abs(q - goal) <= bound)
     assert arm.time == pytest.approx(5.5)
+
+
+def _sm2_joints(robot) -> np.ndarray:
+    """SM² joint index (0-based) of each of the robot's joints (sm2-planar3: joints 2-4)."""
+    return np.arange(7) if robot.n == 7 else np.array([1, 2, 3])
 
 
 def _point(robot, q):
     """TCP [in] of the full SM² for robot angles q (sm2-planar3: joints 2-4)."""
     full = preset("sm2")
     q7 = np.zeros(7)
-    q7[np.arange(7) if robot.n == 7 else [1, 2, 3]] = q
+    q7[_sm2_joints(robot)] = q
     return full.fk(q7)[:3]
 
 
@@ -86,7 +97,11 @@ def test_teleoperation_on_the_mujoco_arm_tracks_the_bird():
     config = SessionConfig(robot="sm2-planar3", rate=30.0, arm="mujoco", servo="fuzzy-e")
     log = run_session(config, 6.0)
     summary = log.summary()
-    assert summary["status"] == "ok" and summary["rms_error"] < 2.0
+    target = np.column_stack([log.column("target_X"), log.column("target_Y")])
+    target = target[np.all(np.isfinite(target), axis=1)]  # (no target before the first input)
+    largest_move = np.max(np.linalg.norm(target - target[0], axis=1))
+    # the study's "works": the error stays within a quarter of the operator's largest move
+    assert summary["status"] == "ok" and summary["max_error"] <= 0.25 * largest_move
     # the tip is MuJoCo's (flexible booms), not the kinematics of the measured angles
     tip = np.column_stack([log.column("tip_X"), log.column("tip_Y")])
     assert np.all(np.isfinite(tip)) and np.ptp(tip[:, 0]) > 0.1

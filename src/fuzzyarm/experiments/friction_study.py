@@ -859,10 +859,16 @@ def discussion(rows: list[dict], tuned: dict, ablated: list[dict] | None = None,
             for m in dict.fromkeys(r["friction_model"] for r in held):
                 mine = [r for r in held if r["controller"] == c and r["friction_model"] == m]
                 hunting = sorted({r["joint"] for r in mine if r["hunting"]})
-                periods = [r["hunting_period_s"] for r in mine if r["hunting"]]
-                parts.append(f"{label(c)} with {m} friction: " + (
-                    f"hunts on joint(s) {', '.join(map(str, hunting))} (periods "
-                    f"{min(periods):.0f}–{max(periods):.0f} s)" if hunting else "no hunting"))
+                periods = [r["hunting_period_s"] for r in mine
+                           if r["hunting"] and np.isfinite(r["hunting_period_s"])]
+                if not hunting:
+                    parts.append(f"{label(c)} with {m} friction: no hunting")
+                    continue
+                span = ("" if not periods else f" (period {min(periods):.0f} s)"
+                        if round(min(periods)) == round(max(periods))
+                        else f" (periods {min(periods):.0f}–{max(periods):.0f} s)")
+                parts.append(f"{label(c)} with {m} friction: hunts on joint(s) "
+                             f"{', '.join(map(str, hunting))}{span}")
         lines.append(f"Over a {LONG_HOLD:g}-s hold (slip events after the motion; the "
                      "controllers as tuned): " + "; ".join(parts) + ".")
     # 6. resolution caveat, only when it applies
