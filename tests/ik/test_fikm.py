@@ -47,6 +47,25 @@ def test_table_8_keeps_the_legible_ns_row_and_the_sign_rule():
     assert values["PVB"] == pytest.approx(0.133333, abs=1e-6)
 
 
+def test_partition_ratio_and_table_9_reading_are_parameters(planar2):
+    """The reconstructed factor-2 dx spacing and Table 9's ON row can change; the defaults
+    are the reconstruction."""
+    wide = output_singletons(ratio=3.0)
+    assert wide["PVS"] == pytest.approx(0.005 / 0.8)  # d1 does not depend on the ratio
+    assert wide["PVB"] == pytest.approx(0.005 * 27 / 0.3)
+    q, dx = np.array([-2.0, 2.2]), np.array([0.3, 0.2])
+    default = FIKM(planar2).step(q, dx)
+    assert np.array_equal(FIKM(planar2, dx_ratio=2.0, table9_on=("VS", "S", "VVS")).step(q, dx),
+                          default)
+    assert not np.allclose(FIKM(planar2, dx_ratio=3.0).step(q, dx), default)
+    alternative = amplification_controller(on_row=("VS", "VS", "VVS"))
+    assert alternative.evaluate({"error": 0.0125, "oscillation": 5})["rho"] == pytest.approx(0.1)
+    with pytest.raises(InputError, match="table9_on"):
+        FIKM(planar2, table9_on=("VS", "XL", "VVS"))
+    with pytest.raises(InputError, match="ratio"):
+        FIKM(planar2, dx_ratio=1.0)
+
+
 @pytest.mark.parametrize(("c", "dx", "expected"), FM_VECTORS)
 def test_fm_vectors_through_the_compiled_table(planar2, c, dx, expected):
     solver = FIKM(planar2)

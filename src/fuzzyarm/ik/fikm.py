@@ -32,6 +32,7 @@ from fuzzyarm.errors import InputError
 from fuzzyarm.fuzzy.kernels import interp2
 from fuzzyarm.ik.fikm_flc import (
     RHO_SINGLETONS,
+    TABLE_9,
     amplification_tables,
     default_tables,
     element_tables,
@@ -52,8 +53,10 @@ class FIKMConfig:
     Steps: ``amplification``, ``rho_filter`` (EQ 3-32), ``oscillation_detection``,
     ``dx_filter`` (EQ 3-33), ``filter_first`` (swap steps 4 and 5 of §4.6.5).
     ``c_dx``/``c_rho``: filter coefficients; ``rho_initial``: ρ̄_0 at the start of a motion.
-    ``s``: dx partition scale (normalised); ``c_small``/``c_medium``: c centroids.
-    ``error_breakpoints``: ρ error partition (normalised); ``rho_singletons``: Table 9 values.
+    ``s``: dx partition scale (normalised); ``dx_ratio``: geometric spacing of the dx centres
+    (reconstructed: 2); ``c_small``/``c_medium``: c centroids (legible: 0.3, 0.8).
+    ``error_breakpoints``: ρ error partition (normalised); ``rho_singletons``: Table 9 values;
+    ``table9_on``: Table 9's ON row (singleton names for error S, M, B).
     ``osc_length``/``osc_threshold``/``osc_ramp``: ring size, detection count, ramp ON/OFF;
     ``osc_deadband``: joints with |dθ_j| ≤ osc_deadband·max_k |dθ_k| count as zero for the
     sign comparison (relative; ignores round-off-sized steps of a should-be-zero column).
@@ -77,10 +80,12 @@ class FIKMConfig:
     c_rho: float = 0.4
     rho_initial: float = 1.0
     s: float = 0.005
+    dx_ratio: float = 2.0
     c_small: float = 0.3
     c_medium: float = 0.8
     error_breakpoints: tuple = (0.0025, 0.0125, 0.05)
     rho_singletons: tuple = tuple(RHO_SINGLETONS.items())
+    table9_on: tuple = TABLE_9["ON"]
     osc_length: int = 10
     osc_threshold: int = 4
     osc_ramp: bool = False
@@ -143,8 +148,8 @@ def make_config(scheme: int = 3, **params) -> FIKMConfig:
 
 _SWITCHES = ("amplification", "rho_filter", "oscillation_detection", "dx_filter",
              "filter_first", "osc_ramp", "compensate_links", "dither")
-_NUMBERS = ("c_dx", "c_rho", "rho_initial", "s", "c_small", "c_medium", "osc_deadband",
-            "dither_amplitude", "dither_tol")
+_NUMBERS = ("c_dx", "c_rho", "rho_initial", "s", "dx_ratio", "c_small", "c_medium",
+            "osc_deadband", "dither_amplitude", "dither_tol")
 _OPTIONAL_NUMBERS = ("l_max", "orientation_scale")
 
 
@@ -184,6 +189,12 @@ def _typed(cfg: FIKMConfig) -> FIKMConfig:
         raise InputError(f"FIKM: rho_singletons must map singleton names "
                          f"({', '.join(RHO_SINGLETONS)}) to numbers, got {rho!r}") from None
     out["rho_singletons"] = tuple((k, _number(v, f"rho_singletons[{k}]")) for k, v in pairs)
+    row = cfg.table9_on
+    if (isinstance(row, (str, bytes)) or not hasattr(row, "__len__") or len(row) != 3
+            or not all(str(v) in RHO_SINGLETONS for v in row)):
+        raise InputError(f"FIKM: table9_on must be 3 singleton names "
+                         f"({', '.join(RHO_SINGLETONS)}), got {row!r}")
+    out["table9_on"] = tuple(str(v) for v in row)
     for name in ("link_lengths", "orientation_coefficients"):
         value = getattr(cfg, name)
         try:
@@ -505,6 +516,7 @@ class FIKM:
                 tuple(float(v) for v in cfg.error_breakpoints),
                 tuple((str(k), float(v)) for k, v in dict(cfg.rho_singletons).items()),
                 int(cfg.osc_threshold), int(cfg.osc_length), bool(cfg.osc_ramp),
+                float(cfg.dx_ratio), tuple(cfg.table9_on),
             )
         el = default_el if element is None else element_tables(element)
         amp = default_amp if amplifier is None else amplification_tables(amplifier,

@@ -48,14 +48,16 @@ TABLE_9 = {"OFF": ("ONE", "B", "M"), "ON": ("VS", "S", "VVS")}
 RHO_SINGLETONS = {"ONE": 1.0, "B": 2.6, "M": 0.8, "S": 0.4, "VS": 0.1, "VVS": 0.03}
 
 
-def output_singletons(s: float = 0.005, c_small: float = 0.3, c_medium: float = 0.8) -> dict:
+def output_singletons(s: float = 0.005, c_small: float = 0.3, c_medium: float = 0.8,
+                      ratio: float = 2.0) -> dict:
     """dθ singleton values [rad] from the centroid-ratio design rule (SPEC §4.3.3).
 
-    With dx centroids d_k = s·2^(k−1) and c centroids ``c_small``, ``c_medium``:
+    With dx centroids d_k = s·ratio^(k−1) (the reconstruction: ratio 2) and c centroids
+    ``c_small``, ``c_medium``:
     VS = d1/c_m, S = mean(d2/c_m, d1/c_s), M = mean(d3/c_m, d2/c_s), B = mean(d4/c_m, d3/c_s),
     VB = d4/c_s; negative values mirror them.
     """
-    d = [s * 2.0**k for k in range(4)]
+    d = [s * ratio**k for k in range(4)]
     mags = {
         "VS": d[0] / c_medium,
         "S": 0.5 * (d[1] / c_medium + d[0] / c_small),
@@ -70,13 +72,17 @@ def output_singletons(s: float = 0.005, c_small: float = 0.3, c_medium: float = 
     return out
 
 
-def element_controller(s: float = 0.005, c_small: float = 0.3, c_medium: float = 0.8) -> Controller:
-    """The FIKM element mapping FM (SPEC §4.3) for dx scale ``s`` and c centroids (normalised)."""
+def element_controller(s: float = 0.005, c_small: float = 0.3, c_medium: float = 0.8,
+                       ratio: float = 2.0) -> Controller:
+    """The FIKM element mapping FM (SPEC §4.3) for dx scale ``s``, partition ``ratio`` (the
+    geometric spacing of the dx centres, reconstructed as 2) and c centroids (normalised)."""
     if not (np.isfinite(s) and s > 0 and 0 < c_small < c_medium and np.isfinite(c_medium)):
         raise InputError(
             f"FIKM element mapping: need s > 0 and 0 < c_small < c_medium, got s={s}, "
             f"c_small={c_small}, c_medium={c_medium}"
         )
+    if not (np.isfinite(ratio) and ratio > 1.0):
+        raise InputError(f"FIKM element mapping: need a dx partition ratio > 1, got {ratio}")
     cm, cs = c_medium, c_small
     c_var = InputVariable(
         "c",
@@ -89,7 +95,7 @@ def element_controller(s: float = 0.005, c_small: float = 0.3, c_medium: float =
             Term("PM", RightShoulder(cs, cm)),
         ),
     )
-    d1, d2, d3, d4 = (s * 2.0**k for k in range(4))
+    d1, d2, d3, d4 = (s * ratio**k for k in range(4))
     dx_var = InputVariable(
         "dx",
         (-4.0 * d4, 4.0 * d4),
@@ -105,7 +111,7 @@ def element_controller(s: float = 0.005, c_small: float = 0.3, c_medium: float =
             Term("PB", RightShoulder(d3, d4)),
         ),
     )
-    values = output_singletons(s, cs, cm)
+    values = output_singletons(s, cs, cm, ratio)
     vb = values["PVB"]
     out = OutputVariable(
         "dtheta",
@@ -128,12 +134,15 @@ def amplification_controller(
     threshold: int = 4,
     length: int = 10,
     ramp: bool = False,
+    on_row: tuple[str, str, str] = TABLE_9["ON"],
 ) -> Controller:
     """ρ(error / l_max, n_flags) of SPEC §4.6.3 (Table 9).
 
     ``error_breakpoints`` (e1, e2, e3): S = 1 below e1 → 0 at e2; M triangle (e1, e2, e3);
     B 0 at e2 → 1 above e3. Oscillation: crisp OFF for n < ``threshold``, ON for n ≥ threshold,
-    or with ``ramp`` a linear change over threshold−1 … threshold+1.
+    or with ``ramp`` a linear change over threshold−1 … threshold+1. ``on_row``: Table 9's
+    ON row (singleton names for error S, M, B; reconstructed as VS, S, VVS, the alternative
+    reading VS, VS, VVS); the OFF row ONE, B, M is legible.
     """
     e1, e2, e3 = (float(v) for v in error_breakpoints)
     if not (0 <= e1 < e2 < e3 and np.isfinite(e3)):
@@ -144,6 +153,11 @@ def amplification_controller(
     missing = sorted(set(RHO_SINGLETONS) - set(values))
     if missing:
         raise InputError(f"FIKM amplification: missing ρ singletons {missing}")
+    on_row = tuple(str(v) for v in on_row)
+    if len(on_row) != 3 or not set(on_row) <= set(RHO_SINGLETONS):
+        raise InputError(f"FIKM amplification: Table 9's ON row needs 3 singleton names "
+                         f"({', '.join(RHO_SINGLETONS)}), got {on_row!r}")
+    table = {"OFF": TABLE_9["OFF"], "ON": on_row}
     err = InputVariable(
         "error",
         (0.0, 2.0 * e3),
@@ -173,7 +187,7 @@ def amplification_controller(
         default=1.0,
     )
     rules = tuple(
-        Rule(And(Is("oscillation", o), Is("error", e)), (("rho", TABLE_9[o][k]),))
+        Rule(And(Is("oscillation", o), Is("error", e)), (("rho", table[o][k]),))
         for o in ("OFF", "ON")
         for k, e in enumerate(("S", "M", "B"))
     )
@@ -219,11 +233,13 @@ def amplification_tables(ctl: Controller, length: int) -> tuple[np.ndarray, ...]
 
 @lru_cache(maxsize=32)
 def default_tables(s: float, c_small: float, c_medium: float, error_breakpoints: tuple,
-                   singletons: tuple, threshold: int, length: int, ramp: bool):
+                   singletons: tuple, threshold: int, length: int, ramp: bool,
+                   ratio: float = 2.0, on_row: tuple = TABLE_9["ON"]):
     """Cached compiled tables of the programmatic controllers for one parameter set."""
-    element = element_tables(element_controller(s, c_small, c_medium))
+    element = element_tables(element_controller(s, c_small, c_medium, ratio))
     amp = amplification_tables(
-        amplification_controller(error_breakpoints, dict(singletons), threshold, length, ramp),
+        amplification_controller(error_breakpoints, dict(singletons), threshold, length, ramp,
+                                 on_row),
         length,
     )
     return element, amp
