@@ -143,7 +143,8 @@ def test_run_all_quick_writes_tables_figures_and_verdicts(tmp_path):
         assert (tmp_path / name).stat().st_size > 0, name
     claims = json.loads((tmp_path / "claims.json").read_text())
     assert claims == summary["claims"] and len(claims) >= 12
-    assert all(set(c) == {"claim", "reproduced", "detail"} for c in claims)
+    assert all(set(c) == {"claim", "reproduced", "detail", "margin"} for c in claims)
+    assert all((c["margin"] > 0) == c["reproduced"] for c in claims)
     assert _claim(claims, "Zero steady-state")["reproduced"]
     header = (tmp_path / "tables_10_11.csv").read_text().splitlines()[0]
     assert "max_error" in header and "oscillation" in header

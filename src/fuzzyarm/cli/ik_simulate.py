@@ -48,6 +48,9 @@ def register(parser: argparse.ArgumentParser) -> None:
                              "3 + dx filter); --method fikm only")
     parser.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
                         help="solver option, repeatable (e.g. --option damping=0.5)")
+    parser.add_argument("--params", metavar="NAME|FILE",
+                        help="FIKM parameter set under the options: spec (default), "
+                             "report-fit, or a parameter-set file")
     parser.add_argument("--rate", type=float,
                         default=40.0, help="controller rate f_c [Hz] (default 40)")
     parser.add_argument("--t-set", type=float,
@@ -201,7 +204,10 @@ def _simulate(args: argparse.Namespace):
 
     robot = _robot(args.robot, args.tip)
     trajectory, q0, kind = build_trajectory(robot, args, DEMOS.get(args.robot, {}))
-    options = dict(parse_option(text) for text in args.option)
+    from fuzzyarm.ik.params import with_params
+
+    options = with_params(dict(parse_option(text) for text in args.option), args.params,
+                          args.method)
     if args.scheme is not None:
         if args.method != "fikm":
             raise InputError("--scheme applies to --method fikm only")

@@ -1,42 +1,96 @@
-"""``fuzzyarm ik study NAME``: re-run one of the report's FIKM studies (SPEC §5.6, §4.7)."""
+"""``fuzzyarm ik study NAME``: re-run one of the report's FIKM studies (SPEC §5.6, §4.7), or
+recover the FIKM's lost parameters from the report's legible results (``recovery``)."""
 
 from __future__ import annotations
 
 import argparse
 
+from fuzzyarm.cli._util import add_executor_options
+
 COMMAND = ("ik", "study")
-HELP = "run a FIKM study (Tables 10-13, steady state, JDN, baselines, 7-DOF) and judge claims"
+HELP = ("run a FIKM study (Tables 10-13, steady state, JDN, baselines, 7-DOF) and judge "
+        "claims, or recover the lost FIKM parameters")
 
 NAMES = ("tables-10-11", "tables-12-13", "steady-state", "parity", "jdn", "baselines",
-         "link-compensation", "spatial", "all")
-"""Mirror of ``fuzzyarm.experiments.fikm_study.STUDY_NAMES`` (kept here for a fast --help)."""
+         "link-compensation", "spatial", "all", "recovery")
+"""Mirror of ``fuzzyarm.experiments.fikm_study.STUDY_NAMES`` + "recovery" (kept here for a
+fast --help)."""
 
 
 def register(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("name", choices=NAMES, metavar="NAME",
                         help=f"study to run: {', '.join(NAMES)}")
-    parser.add_argument("--out", default="results/fikm", metavar="DIR",
-                        help="output folder for CSV/JSON/PNG (default: results/fikm)")
+    parser.add_argument("--out", default=None, metavar="DIR",
+                        help="output folder for CSV/JSON/PNG (default: results/fikm, "
+                             "results/fikm-recovery for recovery)")
     parser.add_argument("--quick", action="store_true",
-                        help="smaller benchmark subset (#1, #3, #7, #8) and fewer random paths")
+                        help="smaller benchmark subset (#1, #3, #7, #8) and fewer random "
+                             "paths; recovery: also a 31-evaluation search")
+    parser.add_argument("--params", default=None, metavar="NAME|FILE",
+                        help="FIKM parameter set for every FIKM run (spec, report-fit, or a "
+                             "file; default: the SPEC reconstruction)")
+    parser.add_argument("--budget", type=int, default=None, metavar="N",
+                        help="recovery: evaluations (default 176; --quick 31)")
+    parser.add_argument("--sobol", type=int, default=None, metavar="N",
+                        help="recovery: quasi-random evaluations first (default 128; --quick 16)")
+    parser.add_argument("--seed", type=int, default=1995, help="recovery: Sobol seed")
+    parser.add_argument("--cached", action="store_true",
+                        help="recovery: report the committed search instead of running one")
+    parser.add_argument("--resume", action="store_true",
+                        help="recovery: continue from the evaluations saved in --out")
+    add_executor_options(parser)
     parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")
 
 
 def run(args: argparse.Namespace) -> int:
+    from fuzzyarm.errors import InputError
+
+    if args.name == "recovery":
+        return _recovery(args)
+    for option in ("budget", "sobol", "cached", "resume"):
+        if getattr(args, option) not in (None, False):
+            raise InputError(f"--{option} applies to the recovery study only")
     from pathlib import Path
 
-    from fuzzyarm.errors import InputError
     from fuzzyarm.experiments import fikm_study
+    from fuzzyarm.ik.params import load_params
 
+    out = args.out or "results/fikm"
+    params = None if args.params is None else load_params(args.params)
     try:  # fail before the runs, not after them
-        Path(args.out).mkdir(parents=True, exist_ok=True)
-        result = fikm_study.run(args.name, args.out, quick=args.quick,
-                                progress=not args.no_progress)
+        Path(out).mkdir(parents=True, exist_ok=True)
+        result = fikm_study.run(args.name, out, quick=args.quick,
+                                progress=not args.no_progress, params=params)
     except OSError as exc:
-        raise InputError(f"--out {args.out}: cannot write {exc.filename or ''} "
+        raise InputError(f"--out {out}: cannot write {exc.filename or ''} "
                          f"({exc.strerror})") from None
     for verdict in result["claims"]:
         mark = "yes" if verdict["reproduced"] else "NO "
         print(f"[{mark}] {verdict['claim']}\n       {verdict['detail']}")
-    print(f"{len(result['files'])} files written to {args.out}")
+    print(f"{len(result['files'])} files written to {out}")
+    return 0
+
+
+def _recovery(args: argparse.Namespace) -> int:
+    from fuzzyarm.cli._util import executor_from, out_folder
+    from fuzzyarm.errors import InputError
+    from fuzzyarm.experiments import fikm_recovery as rec
+
+    if args.params is not None:
+        raise InputError("--params: the recovery searches the parameters itself")
+    out = out_folder(args.out or "results/fikm-recovery")
+    if args.cached:
+        if args.quick or args.budget or args.sobol or args.resume:
+            raise InputError("--cached reports the committed search: no --quick, --budget, "
+                             "--sobol or --resume")
+        result = rec.write_report(rec.load_rows(), out)
+    else:
+        quick = args.quick
+        spec = rec.RecoverySpec(budget=args.budget or (31 if quick else 176),
+                                sobol=args.sobol or (16 if quick else 128), seed=args.seed,
+                                quick=quick)
+        result = rec.run_recovery(out, executor_from(args), spec, resume=args.resume,
+                                  progress=not args.no_progress)
+    print(result["markdown"])
+    print(f"files: {', '.join(result['files'])}")
     return 0

@@ -25,6 +25,9 @@ def register(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--t-set", type=float, default=5.0, help="time to the target [s]")
     parser.add_argument("--t-end", type=float, default=7.0, help="end of each run [s]")
     parser.add_argument("--seed", type=int, default=0, help="trajectory seed (default 0)")
+    parser.add_argument("--params", metavar="NAME|FILE",
+                        help="FIKM parameter set of the fikm methods: spec (default), "
+                             "report-fit, or a parameter-set file")
     add_executor_options(parser)
     parser.add_argument("--out", default="results/sweep-fikm", metavar="DIR",
                         help="output folder (default results/sweep-fikm)")
@@ -51,10 +54,13 @@ def run(args: argparse.Namespace) -> int:
 
     from fuzzyarm.cli._util import executor_from, out_folder
     from fuzzyarm.experiments.sweeps import FikmSweep, fikm_task, run_sweep, warm_up_fikm
+    from fuzzyarm.ik.params import load_params
     from fuzzyarm.report.sweep_figures import fikm_distributions
 
+    fikm_params = {} if args.params is None else load_params(args.params)
     spec = FikmSweep(robot=args.robot, trajectories=args.trajectories, methods=methods(args),
-                     rate=args.rate, t_set=args.t_set, t_end=args.t_end, seed=args.seed)
+                     rate=args.rate, t_set=args.t_set, t_end=args.t_end, seed=args.seed,
+                     fikm_params=tuple(sorted(fikm_params.items())))
     out = out_folder(args.out)
     executor = executor_from(args)
     if executor.kind != "serial":

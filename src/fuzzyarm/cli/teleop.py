@@ -23,6 +23,9 @@ def register(parser: argparse.ArgumentParser) -> None:
                              "dx filter); --method fikm only")
     parser.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
                         help="solver option, repeatable (e.g. --option c_dx=0.4)")
+    parser.add_argument("--params", metavar="NAME|FILE",
+                        help="FIKM parameter set under the options: spec (default), "
+                             "report-fit, or a parameter-set file")
     parser.add_argument("--rate", type=float, default=40.0, help="loop rate [Hz] (default 40)")
     parser.add_argument("--input", nargs="+", metavar="SOURCE", default=None,
                         help="bird (the emulated 5-DOF bird), replay FILE (a CSV t,x,y,z,alpha,"
@@ -106,6 +109,7 @@ def session_config(args):
     from fuzzyarm.cli._util import parse_vector
     from fuzzyarm.cli.ik_simulate import parse_option
     from fuzzyarm.errors import InputError
+    from fuzzyarm.ik.params import with_params
     from fuzzyarm.teleop import InputMap, SafetyConfig, SessionConfig
     from fuzzyarm.teleop.inputs import bird_config
 
@@ -137,7 +141,8 @@ def session_config(args):
     q0 = tuple(parse_vector(args.q0, "q0")) if args.q0 else None
     return SessionConfig(
         robot=args.robot, method=args.method, scheme=args.scheme,
-        solver_options=dict(parse_option(text) for text in args.option), rate=args.rate,
+        solver_options=with_params(dict(parse_option(text) for text in args.option),
+                                   args.params, args.method), rate=args.rate,
         input=kind, replay=replay, bird=bird_config(args.bird_noise), seed=args.seed,
         input_map=input_map, arm=args.arm, servo=args.servo, servo_rate=args.servo_rate,
         flexible=not args.rigid, feedback=args.feedback, realtime=not args.no_realtime,

@@ -12,6 +12,9 @@ def register(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", default="results/teleop", metavar="DIR",
                         help="output folder (default: results/teleop)")
     parser.add_argument("--quick", action="store_true", help="fewer runs (a smoke run)")
+    parser.add_argument("--params", default=None, metavar="NAME|FILE",
+                        help="FIKM parameter set for every FIKM session (spec, report-fit, or "
+                             "a file; default: the SPEC reconstruction)")
     parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")
 
 
@@ -20,10 +23,13 @@ def run(args: argparse.Namespace) -> int:
 
     from fuzzyarm.errors import InputError
     from fuzzyarm.experiments.teleop_study import run_all
+    from fuzzyarm.ik.params import load_params
 
+    params = None if args.params is None else load_params(args.params)
     try:  # fail before the runs, not after them
         Path(args.out).mkdir(parents=True, exist_ok=True)
-        result = run_all(args.out, quick=args.quick, progress=not args.no_progress)
+        result = run_all(args.out, quick=args.quick, progress=not args.no_progress,
+                         params=params)
     except OSError as exc:
         raise InputError(f"--out {args.out}: cannot write {exc.filename or ''} "
                          f"({exc.strerror})") from None

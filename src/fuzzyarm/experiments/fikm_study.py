@@ -137,23 +137,26 @@ def _tick(bar) -> None:
 
 
 # ---- studies ---------------------------------------------------------------------------------
-def tables_10_11(quick: bool = False, bar=None) -> list[dict]:
-    """Schemes 1/2/3 on every benchmark at 40 Hz (Tables 10 and 11)."""
+def tables_10_11(quick: bool = False, bar=None, params: dict | None = None) -> list[dict]:
+    """Schemes 1/2/3 on every benchmark at 40 Hz (Tables 10 and 11); ``params``: FIKM
+    parameters (``FIKMConfig`` names) for every run (default: the SPEC reconstruction)."""
     rows = []
     for bench in benchmarks(quick=quick):
         for scheme in (1, 2, 3):
-            rows.append(_row(bench, simulate_benchmark(bench, scheme=scheme), scheme=scheme))
+            result = simulate_benchmark(bench, scheme=scheme, **(params or {}))
+            rows.append(_row(bench, result, scheme=scheme))
             _tick(bar)
     return rows
 
 
-def tables_12_13(quick: bool = False, bar=None, rates=(40.0, 60.0, 80.0)) -> list[dict]:
+def tables_12_13(quick: bool = False, bar=None, rates=(40.0, 60.0, 80.0),
+                 params: dict | None = None) -> list[dict]:
     """Schemes 2 (dx filter off) and 3 (on) at 40/60/80 Hz (Tables 12 and 13)."""
     rows = []
     for bench in benchmarks(quick=quick):
         for scheme in (2, 3):
             for rate in rates:
-                result = simulate_benchmark(bench, rate=rate, scheme=scheme)
+                result = simulate_benchmark(bench, rate=rate, scheme=scheme, **(params or {}))
                 rows.append(_row(bench, result, scheme=scheme, rate=rate))
                 _tick(bar)
     return rows
@@ -221,7 +224,7 @@ def random_trajectories(count: int = 3, seed: int = 44) -> list[Benchmark]:
     return out
 
 
-def jdn_study(count: int = 3, seed: int = 44, bar=None) -> dict:
+def jdn_study(count: int = 3, seed: int = 44, bar=None, params: dict | None = None) -> dict:
     """Error / JDN over time on random trajectories (Figures 44–46), scheme 3 at 40 Hz.
 
     Returns {"series": [per trajectory: t, error, jdn, ratio, q], "summary": {...}} with the
@@ -236,7 +239,7 @@ def jdn_study(count: int = 3, seed: int = 44, bar=None) -> dict:
     robot = preset("planar2")
     series, all_e, all_j = [], [], []
     for bench in random_trajectories(count, seed):
-        rec = _Recorder(FIKM(robot, scheme=3))
+        rec = _Recorder(FIKM(robot, scheme=3, **(params or {})))
         res = simulate(robot, rec, bench.trajectory(robot), np.asarray(bench.q0), rate=RATE,
                        t_set=T_SET, t_end=T_END)
         q = res.q[:-1]
@@ -279,7 +282,7 @@ BASELINE_METHODS: dict[str, dict] = {
 }
 
 
-def baselines(quick: bool = False, bar=None) -> list[dict]:
+def baselines(quick: bool = False, bar=None, params: dict | None = None) -> list[dict]:
     """FIKM (scheme 3) against the baseline solvers on the benchmarks and unreachable targets."""
     cases = list(benchmarks(quick=quick))
     for robot, target in UNREACHABLE.items():
@@ -288,18 +291,20 @@ def baselines(quick: bool = False, bar=None) -> list[dict]:
     rows = []
     for bench in cases:
         for method, options in BASELINE_METHODS.items():
+            options = {**options, **(params or {})} if method == "fikm" else options
             rows.append(_row(bench, simulate_benchmark(bench, method, **options), method=method))
             _tick(bar)
     return rows
 
 
-def link_compensation(quick: bool = False, bar=None) -> list[dict]:
+def link_compensation(quick: bool = False, bar=None, params: dict | None = None) -> list[dict]:
     """3-link benchmarks with the per-link normalisation (§4.3.1) against the default."""
     rows = []
     for bench in benchmarks("planar3", quick=quick):
         for on in (False, True):
-            rows.append(_row(bench, simulate_benchmark(bench, scheme=3, compensate_links=on),
-                             compensate_links=on))
+            result = simulate_benchmark(bench, scheme=3, **{**(params or {}),
+                                                            "compensate_links": on})
+            rows.append(_row(bench, result, compensate_links=on))
             _tick(bar)
     return rows
 
@@ -393,7 +398,7 @@ def spatial(quick: bool = False, bar=None, rates=(15.0, 40.0),
                     "reached_after": None,
                 }
                 if method == "fikm":
-                    eig = np.linalg.eigvals(cycle_gain(robot, res.q[-1])).real
+                    eig = np.linalg.eigvals(cycle_gain(robot, res.q[-1], **extra)).real
                     after = res.t[:-1] >= T_SET - 1e-9  # cycles commanded from t_set on
                     diag = res.diagnostics
                     row |= {"gain_min": float(eig.min()), "gain_max": float(eig.max()),
@@ -423,14 +428,26 @@ def _share(flags: Iterable[bool]) -> tuple[int, int]:
     return sum(flags), len(flags)
 
 
-def _verdict(claim: str, ok: bool, detail: str) -> dict:
-    return {"claim": claim, "reproduced": bool(ok), "detail": detail}
+def _verdict(claim: str, ok: bool, detail: str, margin: float) -> dict:
+    """A claim's verdict; ``margin``: how far it is from flipping, > 0 when it holds and
+    < 0 when not (a share above its threshold, a log ratio to its bound, …; see
+    :func:`verdicts`), for the parameter recovery's objective."""
+    margin = float(margin) if math.isfinite(margin) else (1.0 if ok else -1.0)
+    return {"claim": claim, "reproduced": bool(ok), "detail": detail, "margin": margin}
+
+
+def _log_margin(value: float, bound: float, below: bool = True) -> float:
+    """log10(bound / value) when ``value`` must stay below ``bound`` (else the reverse);
+    non-positive or non-finite values count as a decade on the wrong side."""
+    if not (math.isfinite(value) and value > 0):
+        return -1.0 if below else 1.0
+    return math.log10(bound / value) if below else math.log10(value / bound)
 
 
 def verdicts(data: dict) -> list[dict]:
     """One verdict per report claim that the studies in ``data`` can judge."""
     out = []
-    t10 = data.get("tables_10_11")
+    t10 = data.get("tables_10_11") or []
     if t10:
         s31 = _pairs(t10, 3, 1)
         big = sorted(s31, key=lambda p: -p[0]["integral_error"])[: max(1, len(s31) // 2)]
@@ -441,7 +458,8 @@ def verdicts(data: dict) -> list[dict]:
             "Scheme 3 improves results considerably for most trajectories, especially those "
             "with large error (§5.6.3)", k > n / 2 and kb > nb / 2,
             f"scheme 3 lowers max and integral error vs scheme 1 on {k}/{n} runs; halves the "
-            f"integral error on {kb}/{nb} of the larger-error half"))
+            f"integral error on {kb}/{nb} of the larger-error half",
+            min(k / n - 0.5, kb / nb - 0.5)))
         s21 = _pairs(t10, 1, 2)
         for key, word, claim in (
             ("max_error", "increases", "Oscillation detection without the dx filter increases "
@@ -455,20 +473,21 @@ def verdicts(data: dict) -> list[dict]:
             out.append(_verdict(claim, n > 0 and k > n / 2,
                                 f"scheme 2 {word} the {key.replace('_', ' ')} vs scheme 1 on "
                                 f"{k}/{n} runs where detection changed the result "
-                                f"({len(s21) - n} unchanged)"))
+                                f"({len(s21) - n} unchanged)", k / n - 0.5 if n else -0.5))
         s32 = _pairs(t10, 2, 3)
         k, n = _share(b["max_error"] < a["max_error"] and b["integral_error"]
                       < a["integral_error"] for a, b in s32)
         out.append(_verdict(
             "dx low-pass filtering decreases both maximum and integral error for most "
             "trajectories (§5.6.3)", k > n / 2,
-            f"scheme 3 < scheme 2 in both errors on {k}/{n} runs"))
+            f"scheme 3 < scheme 2 in both errors on {k}/{n} runs", k / n - 0.5))
         k, n = _share(a["integral_error"] > b["integral_error"] > c["integral_error"]
                       for (a, b), (_, c) in zip(_pairs(t10, 1, 2), _pairs(t10, 2, 3),
                                                 strict=True))
         out.append(_verdict(
             "Integral error ordering scheme 1 > 2 > 3 as in the legible Table 11 column "
-            "(26.88, 14.03, 5.26 in·s)", k > n / 2, f"ordering holds on {k}/{n} runs"))
+            "(26.88, 14.03, 5.26 in·s)", k > n / 2, f"ordering holds on {k}/{n} runs",
+            k / n - 0.5))
     ss = data.get("steady_state")
     if ss:
         bad = [f"{r['robot']} #{r['trajectory']}" for r in ss if not r["zero_steady_state"]]
@@ -476,13 +495,15 @@ def verdicts(data: dict) -> list[dict]:
             "Zero steady-state error (final error < 1e-3 in at t_end = 7 s, §4.7.4)", not bad,
             f"{len(ss) - len(bad)}/{len(ss)} scheme-3 runs below 1e-3 in"
             + (f"; not: {', '.join(bad)}" if bad else "")
-            + f"; largest {max(r['final_error'] for r in ss):.2e} in"))
+            + f"; largest {max(r['final_error'] for r in ss):.2e} in",
+            _log_margin(max(r["final_error"] for r in ss), STEADY_TOL)))
         settle = [r["settling_time"] for r in ss if r["settling_time"] is not None]
         med = float(np.median(settle)) if settle else math.inf
         out.append(_verdict(
             "Convergence takes about 0.5 s after t_set at 40 Hz (§4.7.4)", 0.25 <= med <= 1.0,
             f"median settling time into {SETTLE_TOL} in: {med:.3f} s "
-            f"(range {min(settle):.3f}–{max(settle):.3f} s)" if settle else "never settled"))
+            f"(range {min(settle):.3f}–{max(settle):.3f} s)" if settle else "never settled",
+            min(_log_margin(med, 0.25, below=False), _log_margin(med, 1.0))))
     t12 = data.get("tables_12_13")
     if t12:
         def rate_steps(scheme):
@@ -500,19 +521,22 @@ def verdicts(data: dict) -> list[dict]:
         k3, n3 = _share(both[3])
         out.append(_verdict(
             "Full scheme: errors decrease with higher f_c (40 → 60 → 80 Hz) (§5.6.3)",
-            k3 >= 0.75 * n3, f"both errors fall on {k3}/{n3} frequency increases (scheme 3)"))
+            k3 >= 0.75 * n3, f"both errors fall on {k3}/{n3} frequency increases (scheme 3)",
+            k3 / n3 - 0.75 + 1e-9))
         rise = [not (b["max_error"] <= a["max_error"] and b["integral_error"]
                      <= a["integral_error"]) for a, b in rate_steps(2)]
         kr, nr = _share(rise)
         out.append(_verdict(
             "Oscillation detection alone: at higher frequencies errors rise for some "
             "trajectories (§5.6.3)", kr > 0,
-            f"max or integral error rises on {kr}/{nr} frequency increases (scheme 2)"))
+            f"max or integral error rises on {kr}/{nr} frequency increases (scheme 2)",
+            kr / nr if kr else -0.5 / nr))
         k2, n2 = _share(both[2])
         out.append(_verdict(
             "Only the dx-filtered scheme improves both errors for almost every frequency "
             "increase (§5.6.3)", k3 >= 0.75 * n3 and k3 / max(n3, 1) > k2 / max(n2, 1),
-            f"both errors fall on {k3}/{n3} increases with the filter, {k2}/{n2} without"))
+            f"both errors fall on {k3}/{n3} increases with the filter, {k2}/{n2} without",
+            min(k3 / n3 - 0.75 + 1e-9, k3 / max(n3, 1) - k2 / max(n2, 1))))
     par = data.get("parity")
     if par:
         ratios = np.array([[p["max_ratio"], p["integral_ratio"]] for p in par])
@@ -521,10 +545,11 @@ def verdicts(data: dict) -> list[dict]:
             "2-link and 3-link errors are of the same magnitude (§5.6.3)",
             bool(np.all((med > 0.5) & (med < 2.0))),
             f"median 3-link/2-link ratio: max error {med[0]:.2f}, integral {med[1]:.2f} "
-            f"(range {ratios.min():.2f}–{ratios.max():.2f})"))
-    if t10:
-        s3 = [r for r in t10 if r["scheme"] == 3]
-        sing = [r for r in s3 if r["name"] == "through stretched-out"]
+            f"(range {ratios.min():.2f}–{ratios.max():.2f})",
+            min(min(_log_margin(m, 0.5, below=False), _log_margin(m, 2.0)) for m in med)))
+    s3 = [r for r in t10 if r["scheme"] == 3]
+    sing = [r for r in s3 if r["name"] == "through stretched-out"]
+    if sing:
         rest = float(np.median([r["max_error"] for r in s3 if r not in sing]))
         ok = all(r["status"] != "nan" and r["final_error"] < STEADY_TOL
                  and r["max_error"] > 3 * rest for r in sing)
@@ -533,14 +558,18 @@ def verdicts(data: dict) -> list[dict]:
             "no total failure (§4.7.1)", ok,
             "singular pass max error " + ", ".join(f"{r['max_error']:.2f}" for r in sing)
             + f" in vs median {rest:.2f} in elsewhere; final errors "
-            + ", ".join(f"{r['final_error']:.1e}" for r in sing)))
+            + ", ".join(f"{r['final_error']:.1e}" for r in sing),
+            min((-1.0 if r["status"] == "nan" else
+                 min(_log_margin(r["final_error"], STEADY_TOL),
+                     _log_margin(r["max_error"], 3 * rest, below=False))) for r in sing)))
     aligned = data.get("aligned")
     if aligned:
         out.append(_verdict(
             "All links aligned and dx along the links: no motion (§4.7.2)",
             aligned["dq_norm"] == 0.0 and aligned["dq_norm_dither"] > 0.0,
             f"|dq| = {aligned['dq_norm']:.1e} rad; with the dithering option "
-            f"{aligned['dq_norm_dither']:.1e} rad"))
+            f"{aligned['dq_norm_dither']:.1e} rad",
+            1.0 if aligned["dq_norm"] == 0.0 and aligned["dq_norm_dither"] > 0.0 else -1.0))
     base = data.get("baselines")
     if base:
         near = [r for r in base if r["name"] in ("through stretched-out", "unreachable target")]
@@ -552,7 +581,9 @@ def verdicts(data: dict) -> list[dict]:
             f"FIKM peak joint speed below the pseudo-inverse's on {k}/{n} singular-pass and "
             "unreachable-target runs (rad/s: "
             + ", ".join(f"{a['peak_joint_speed']:.3g} vs {b['peak_joint_speed']:.3g}"
-                        for a, b in pairs) + ")"))
+                        for a, b in pairs) + ")",
+            min((_log_margin(a["peak_joint_speed"], b["peak_joint_speed"]) for a, b in pairs),
+                default=-1.0)))
     comp = data.get("link_compensation")
     if comp:
         pairs = _pairs(comp, False, True, field="compensate_links")
@@ -562,7 +593,9 @@ def verdicts(data: dict) -> list[dict]:
             "Per-link compensation: no significant difference, sometimes worse (§4.3.1)",
             bool(np.median(np.abs(change)) < 0.25 and worse > 0),
             f"median |Δ integral error| {np.median(np.abs(change)):.0%}; worse on "
-            f"{worse}/{len(pairs)} 3-link runs"))
+            f"{worse}/{len(pairs)} 3-link runs",
+            min(_log_margin(float(np.median(np.abs(change))), 0.25),
+                worse / len(pairs) if worse else -0.5 / len(pairs))))
     sp = data.get("spatial")
     if sp:
         out.append(_spatial_verdict(sp))
@@ -573,7 +606,7 @@ def verdicts(data: dict) -> list[dict]:
             "No significant relation between error and JDN that would predict the error "
             "(§4.7.5)", s["r2"] < 0.25,
             f"R² = {s['r2']:.3f} (Pearson {s['pearson']:.2f}, Spearman {s['spearman']:.2f}) "
-            f"over {s['cycles']} cycles"))
+            f"over {s['cycles']} cycles", 0.25 - s["r2"]))
     return out
 
 
@@ -612,20 +645,24 @@ def _spatial_verdict(rows: list[dict]) -> dict:
     if fast:
         detail += (f" (40 Hz: final ≤ {max(r['final_error'] for r in fast):.0e} in, reached "
                    f"{span([r['reached_after'] for r in fast], '.2f')} s after t_set)")
+    margin = min((min(_log_margin(r["final_error"], SETTLE_TOL),
+                      _log_margin(r["final_orientation_error"], ORIENTATION_TOL))
+                  for r in runs), default=-1.0)
     return _verdict(
         "The 7-DOF robot in 6-D space works at 15 Hz (§6.4): scheme 3 reaches 6-D targets "
-        "(final error < 0.01 in, < 1e-3 rad at t_end)", len(good) == len(runs) > 0, detail)
+        "(final error < 0.01 in, < 1e-3 rad at t_end)", len(good) == len(runs) > 0, detail,
+        margin)
 
 
-def aligned_links() -> dict:
+def aligned_links(params: dict | None = None) -> dict:
     """The aligned-links case (§4.7.2): stretched 2-link arm, dx along the links."""
     from fuzzyarm.ik.fikm import FIKM
     from fuzzyarm.kinematics import preset
 
     robot = preset("planar2")
     q, dx = np.zeros(2), np.array([-0.5, 0.0])
-    plain = FIKM(robot).step(q, dx)
-    dithered = FIKM(robot, dither=True).step(q, dx)
+    plain = FIKM(robot, **(params or {})).step(q, dx)
+    dithered = FIKM(robot, **{**(params or {}), "dither": True}).step(q, dx)
     return {"dq_norm": float(np.linalg.norm(plain)),
             "dq_norm_dither": float(np.linalg.norm(dithered))}
 
@@ -672,12 +709,12 @@ def _write(out: Path, name: str, data) -> Path:
     return atomic_write(out / name, dumps_json(data, indent=2) + "\n")
 
 
-def _example_results(out: Path) -> list[Path]:
+def _example_results(out: Path, params: dict | None = None) -> list[Path]:
     """Save the path/error runs drawn in the figures (2-link and 3-link Example 3, #8)."""
     paths = []
     for bench in (b for b in BENCHMARKS if b.number in (3, 7, 8)):
         for scheme in (1, 3):
-            result = simulate_benchmark(bench, scheme=scheme)
+            result = simulate_benchmark(bench, scheme=scheme, **(params or {}))
             paths.append(result.save(out / "runs" / f"{bench.robot}_{bench.number}_s{scheme}.npz"))
     return paths
 
@@ -703,19 +740,21 @@ def plan_size(name: str, quick: bool = False) -> int:
     return sum(sizes[p] for p in parts)
 
 
-def run(name: str, out_dir, quick: bool = False, progress: bool = False) -> dict:
+def run(name: str, out_dir, quick: bool = False, progress: bool = False,
+        params: dict | None = None) -> dict:
     """Run one study (or "all") into ``out_dir``, with a tqdm bar counting simulation runs
-    when ``progress``; returns {"files": [...], "claims": [...]}."""
+    when ``progress``; ``params``: FIKM parameters (``FIKMConfig`` names, e.g. a parameter
+    set of :mod:`fuzzyarm.ik.params`) for every FIKM run. Returns {"files", "claims"}."""
     from tqdm import tqdm
 
     if name not in STUDY_NAMES:
         raise InputError(f"unknown FIKM study {name!r}; valid: {', '.join(STUDY_NAMES)}")
     with tqdm(total=plan_size(name, quick), desc=f"fikm {name}", unit="run",
               disable=not progress) as bar:
-        return _run(name, Path(out_dir), quick, bar)
+        return _run(name, Path(out_dir), quick, bar, params or {})
 
 
-def _run(name: str, out: Path, quick: bool, bar) -> dict:
+def _run(name: str, out: Path, quick: bool, bar, params: dict) -> dict:
     from fuzzyarm.report import fikm_figures as figs
 
     parts = set(_NEEDS) if name == "all" else {name}
@@ -723,7 +762,7 @@ def _run(name: str, out: Path, quick: bool, bar) -> dict:
     data: dict = {}
     files: list[Path] = []
     if "tables_10_11" in needs:
-        data["tables_10_11"] = tables_10_11(quick, bar)
+        data["tables_10_11"] = tables_10_11(quick, bar, params)
         data["steady_state"] = steady_state(data["tables_10_11"])
         data["parity"] = parity(data["tables_10_11"])
         if name in ("all", "tables-10-11"):
@@ -733,7 +772,7 @@ def _run(name: str, out: Path, quick: bool, bar) -> dict:
                 "Table 10 (max error, in)\n\n" + report_table(t10, "max_error")
                 + "\nTable 11 (integral error, in·s)\n\n" + report_table(t10, "integral_error"))]
             files += figs.scheme_tables(data["tables_10_11"], out / "fikm_tables_10_11.png")
-            runs = _example_results(out)
+            runs = _example_results(out, params)
             files += runs + figs.example_figures(runs, out)
         if name in ("all", "steady-state"):
             files += [_write(out, "steady_state.csv", data["steady_state"])]
@@ -744,9 +783,9 @@ def _run(name: str, out: Path, quick: bool, bar) -> dict:
             files += figs.paired_figure(
                 _parity_pairs(data["tables_10_11"]), ("2-link", "3-link"),
                 "2-link vs 3-link, schemes 1-3, 40 Hz (§5.6.3 parity)", out / "fikm_parity.png")
-        data["aligned"] = aligned_links()
+        data["aligned"] = aligned_links(params)
     if "tables_12_13" in needs:
-        data["tables_12_13"] = tables_12_13(quick, bar)
+        data["tables_12_13"] = tables_12_13(quick, bar, params=params)
         t12 = data["tables_12_13"]
         files += [_write(out, "tables_12_13.csv", t12), _write(
             out, "tables_12_13.md",
@@ -755,7 +794,7 @@ def _run(name: str, out: Path, quick: bool, bar) -> dict:
             + report_table(t12, "integral_error", "rate"))]
         files += figs.frequency_figure(data["tables_12_13"], out / "fikm_tables_12_13.png")
     if "jdn" in needs:
-        data["jdn"] = jdn_study(count=2 if quick else 3, bar=bar)
+        data["jdn"] = jdn_study(count=2 if quick else 3, bar=bar, params=params)
         rows = [{"trajectory": s["trajectory"], "t": t, "error": e, "jdn": j, "ratio": r}
                 for s in data["jdn"]["series"]
                 for t, e, j, r in zip(s["t"], s["error"], s["jdn"], s["ratio"], strict=True)]
@@ -763,11 +802,11 @@ def _run(name: str, out: Path, quick: bool, bar) -> dict:
                                                        data["jdn"]["summary"])]
         files += figs.jdn_figure(data["jdn"]["series"], out / "fikm_jdn_ratio.png")
     if "baselines" in needs:
-        data["baselines"] = baselines(quick, bar)
+        data["baselines"] = baselines(quick, bar, params)
         files += [_write(out, "baselines.csv", data["baselines"])]
         files += figs.baseline_figure(data["baselines"], out / "fikm_baselines.png")
     if "link_compensation" in needs:
-        data["link_compensation"] = link_compensation(quick, bar)
+        data["link_compensation"] = link_compensation(quick, bar, params)
         files += [_write(out, "link_compensation.csv", data["link_compensation"])]
         files += figs.paired_figure(
             _pairs(data["link_compensation"], False, True, field="compensate_links"),
@@ -775,7 +814,7 @@ def _run(name: str, out: Path, quick: bool, bar) -> dict:
             "3-link, scheme 3: per-link compensation (§4.3.1)",
             out / "fikm_link_compensation.png")
     if "spatial" in needs:
-        data["spatial"] = spatial(quick, bar)
+        data["spatial"] = spatial(quick, bar, fikm_options=params)
         files += [_write(out, "spatial.csv", data["spatial"])]
         files += figs.spatial_figure(data["spatial"], out / "fikm_spatial.png")
     claims = verdicts(data)
@@ -784,7 +823,23 @@ def _run(name: str, out: Path, quick: bool, bar) -> dict:
 
 
 def run_all(out_dir, quick: bool = False, progress: bool = True) -> dict:
-    """Every FIKM study into ``out_dir`` (CSV, JSON, PNG); returns files and claim verdicts."""
-    result = run("all", out_dir, quick=quick, progress=progress)
-    _write(Path(out_dir), "summary.json", result)
+    """Every FIKM study into ``out_dir`` (CSV, JSON, PNG) with the SPEC reconstruction, then
+    the parameter recovery's outcome (:mod:`fuzzyarm.experiments.fikm_recovery`, from the
+    committed search, into ``out_dir/recovery``) and every claim judged again with the
+    recovered parameter set ``report-fit`` (claims tagged with the set and their half).
+    Returns files, claim verdicts and the recovery's Markdown section."""
+    from fuzzyarm.experiments import fikm_recovery as rec
+    from fuzzyarm.ik.params import load_params
+
+    out = Path(out_dir)
+    result = run("all", out, quick=quick, progress=progress)
+    recovered = rec.write_report(rec.load_rows(), out / "recovery")
+    fitted, _ = rec.claims_at(load_params("report-fit"), quick)
+    result["claims"] = [*result["claims"],
+                        *({**c, "claim": f"{c['claim']} [report-fit parameters, "
+                                         f"{rec.half(c['claim'])} half]"} for c in fitted)]
+    result["files"] += recovered["files"]
+    result["sections"] = [recovered["markdown"]]
+    _write(out, "claims.json", result["claims"])
+    _write(out, "summary.json", result)
     return result

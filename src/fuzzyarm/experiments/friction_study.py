@@ -651,6 +651,7 @@ def run_all(out_dir: str | os.PathLike, quick: bool = False, progress: bool = Tr
                           for name, r in runs.items()},
                "files": [*runs["default"]["files"], *mapped["files"],
                          *(runs["most consistent"]["files"] if consistent else [])],
+               "sections": [mapped["markdown"], _side_by_side(runs)],
                "seconds": round(time.perf_counter() - start, 2)}
     atomic_write(out / "summary.json", dumps_json(summary, indent=1))
     text = _markdown(runs["default"]) + "\n" + mapped["markdown"] + "\n" + _side_by_side(runs)

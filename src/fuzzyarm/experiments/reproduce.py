@@ -1,12 +1,14 @@
 """One-command reproduction: run each study's ``run_all`` and collect the verdicts.
 
 Every study module exposes ``run_all(out_dir, quick=False, progress=True) -> dict`` returning
-at least ``{"claims": [{"claim": str, "reproduced": bool, "detail": str}, ...]}``.
+at least ``{"claims": [{"claim": str, "reproduced": bool, "detail": str}, ...]}`` and
+optionally ``"sections"``: Markdown sections (``## `` headings) added to the summary.
 """
 
 from __future__ import annotations
 
 import importlib
+import re
 import time
 from collections.abc import Sequence
 from pathlib import Path
@@ -49,6 +51,7 @@ def reproduce(
             "out_dir": str(out / name),
             "seconds": round(time.perf_counter() - start, 2),
             "claims": list(result["claims"]),
+            "sections": list(result.get("sections", [])),
         }
     summary["report"] = str(out / "SUMMARY.md")
     atomic_write(out / "summary.json", dumps_json(summary, indent=2))
@@ -67,4 +70,6 @@ def _markdown(summary: dict) -> str:
             mark = "yes" if verdict["reproduced"] else "**no**"
             lines.append(f"| {verdict['claim']} | {mark} | {verdict['detail']} |")
         lines.append("")
+        for section in study.get("sections", []):  # one heading level below the study's
+            lines += [re.sub(r"^(#+) ", r"#\1 ", section, flags=re.MULTILINE), ""]
     return "\n".join(lines)

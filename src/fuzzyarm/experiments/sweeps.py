@@ -88,7 +88,9 @@ def run_sweep(tasks: Sequence[tuple], fn: Callable, shared, executor: Executor, 
 class FikmSweep:
     """A FIKM sweep: ``robot`` preset, ``trajectories`` seeded random trajectories (``seed``;
     a ``three_point`` share of them 3-point ellipses), ``methods`` ("fikm:3", "dls", …),
-    controller ``rate`` [Hz], ``t_set``/``t_end`` [s]."""
+    controller ``rate`` [Hz], ``t_set``/``t_end`` [s]; ``fikm_params``: FIKM parameters
+    (``FIKMConfig`` names, e.g. a parameter set of :mod:`fuzzyarm.ik.params`) of the FIKM
+    methods, as sorted (name, value) pairs."""
 
     robot: str = "planar3"
     trajectories: int = 100
@@ -98,6 +100,7 @@ class FikmSweep:
     t_end: float = 7.0
     seed: int = 0
     three_point: float = 1.0 / 3.0
+    fikm_params: tuple = ()
 
     def __post_init__(self) -> None:
         from fuzzyarm.ik import SOLVERS
@@ -173,7 +176,8 @@ def fikm_task(spec: FikmSweep, key: str, k: int, method: str) -> dict:
     three_point = bool(rng.random() < spec.three_point)
     traj = random_trajectory(robot, rng, three_point, spec.t_set)
     name, _, scheme = method.partition(":")
-    solver = make_solver(name, robot, **({"scheme": int(scheme)} if scheme else {}))
+    options = dict(spec.fikm_params) if name == "fikm" else {}
+    solver = make_solver(name, robot, **options, **({"scheme": int(scheme)} if scheme else {}))
     result = simulate(robot, solver, traj["reference"], traj["q0"], rate=spec.rate,
                       t_set=spec.t_set, t_end=spec.t_end)
     m = result.metrics()

@@ -25,6 +25,7 @@ hold on the kinematic arm (the loop and the IK); on the dynamic arm the FIKM mus
 
 from __future__ import annotations
 
+import contextvars
 import csv
 import io
 import math
@@ -81,8 +82,14 @@ def script(robot_name: str, moves, start_rest: float = 1.0):
     return tuple(points), windows, t
 
 
+#: FIKM parameters of the running task's sessions (set by :func:`study_task`)
+FIKM_PARAMS: contextvars.ContextVar[dict | None] = contextvars.ContextVar("fikm_params",
+                                                                          default=None)
+
+
 def session(robot: str, moves=None, waypoints=None, duration=None, **config):
-    """Run one simulated session on a scripted bird; returns (log, windows)."""
+    """Run one simulated session on a scripted bird; returns (log, windows). FIKM sessions
+    take the task's FIKM parameters (:data:`FIKM_PARAMS`) under their own options."""
     from dataclasses import replace
 
     from fuzzyarm.teleop import BirdConfig, SessionConfig, run_session
@@ -94,6 +101,8 @@ def session(robot: str, moves=None, waypoints=None, duration=None, **config):
     cfg = SessionConfig(robot=robot, bird=bird, **config)
     if cfg.method != "fikm":
         cfg = cfg.with_(scheme=None)
+    elif FIKM_PARAMS.get():
+        cfg = cfg.with_(solver_options={**FIKM_PARAMS.get(), **cfg.solver_options})
     return run_session(cfg, duration), windows
 
 
@@ -292,9 +301,14 @@ PARTS = {"planar": planar, "spatial": spatial, "stretched": stretched,
          "full_stretch": full_stretch, "rates": rates}
 
 
-def study_task(part: str, params: dict) -> dict:
-    """One session of the study (a task for the executor)."""
-    return PARTS[part](**params)
+def study_task(part: str, params: dict, fikm_params: dict | None = None) -> dict:
+    """One session of the study (a task for the executor); ``fikm_params``: FIKM parameters
+    for its FIKM sessions."""
+    token = FIKM_PARAMS.set(dict(fikm_params or {}))
+    try:
+        return PARTS[part](**params)
+    finally:
+        FIKM_PARAMS.reset(token)
 
 
 def plan(quick: bool = False) -> list[tuple[str, dict]]:
@@ -327,7 +341,8 @@ def warm_up() -> None:
                         0.2)
 
 
-def realtime(quick: bool = False, seconds: float | None = None) -> list[dict]:
+def realtime(quick: bool = False, seconds: float | None = None,
+             fikm_params: dict | None = None) -> list[dict]:
     """Real-time sessions (wall clock) of the 7-DOF FIKM loop on the kinematic arm at rising
     rates; missed deadlines, compute and jitter per rate."""
     from fuzzyarm.teleop import SessionConfig, run_session
@@ -335,7 +350,8 @@ def realtime(quick: bool = False, seconds: float | None = None) -> list[dict]:
     seconds = (1.0 if quick else 2.0) if seconds is None else seconds
     rows = []
     for rate in (40.0, 1000.0) if quick else REALTIME_RATES:
-        log = run_session(SessionConfig(robot="sm2", rate=rate, realtime=True), seconds)
+        log = run_session(SessionConfig(robot="sm2", rate=rate, realtime=True,
+                                        solver_options=dict(fikm_params or {})), seconds)
         s = log.summary()
         rows.append({"rate": rate, "seconds": seconds, "cycles": s["cycles"],
                      "missed_deadlines": s["missed_deadlines"],
@@ -520,12 +536,14 @@ def _markdown(claims: list[dict], data: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def run_all(out_dir, quick: bool = False, progress: bool = True, jobs=None) -> dict:
+def run_all(out_dir, quick: bool = False, progress: bool = True, jobs=None,
+            params: dict | None = None) -> dict:
     """Every part into ``out_dir`` (CSV, NPZ logs, PNG, Markdown); returns files and claims.
 
     The real-time runs go first, alone in this process; the simulated sessions then run on
     ``jobs`` (worker processes, None: one per CPU, 1: here; or an open executor) with the
-    same results whatever it is."""
+    same results whatever it is. ``params``: FIKM parameters (a parameter set of
+    :mod:`fuzzyarm.ik.params`) for every FIKM session (default: the SPEC reconstruction)."""
     import time
 
     from tqdm import tqdm
@@ -538,12 +556,13 @@ def run_all(out_dir, quick: bool = False, progress: bool = True, jobs=None) -> d
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     tasks = plan(quick)
-    data: dict = {"realtime": realtime(quick)}  # first, while nothing else runs
+    data: dict = {"realtime": realtime(quick, fikm_params=params)}  # first, alone
     with tqdm(total=len(tasks), desc="teleop study", unit="run",
               disable=not progress) as bar, executor_of(jobs) as ex:
         if ex.kind != "serial":
             warm_up()
-        results = ex.map(study_task, tasks, done=lambda i, r: bar.update(1))
+        results = ex.map(study_task, [(part, kw, params) for part, kw in tasks],
+                         done=lambda i, r: bar.update(1))
     logs, traces = {}, {}
     for name in PARTS:
         data[name] = [r["row"] for (part, _), r in zip(tasks, results, strict=True)

@@ -209,3 +209,47 @@ def spatial_figure(rows: list[dict], path: PathLike) -> list[Path]:
     fig.axes[0].legend(fontsize=6, ncol=2)
     fig.suptitle("SM² 7-DOF, 6-D targets (SPEC §6.4)", fontsize=10)
     return [save_figure(fig, path)]
+
+
+def _short(value) -> str:
+    return f"{value:.4g}" if isinstance(value, float) else str(value)
+
+
+def recovery_figure(result: dict, path: PathLike) -> list[Path]:
+    """The parameter recovery: each claim's margin under the SPEC and the fitted set (bars;
+    > 0 = the claim holds; fitting and checking halves shaded), and the sensitivity of each
+    margin to each one-value move from the fitted set (heat map)."""
+    claims = result["claims"]
+    sens = result["sensitivity"]
+    fig = new_figure(11.0, 4.2 + 0.25 * len(sens))
+    top, bottom = fig.subplots(2, 1, height_ratios=(1.0, 0.25 * max(len(sens), 1) + 0.6))
+    x = np.arange(len(claims))
+    clip = 1.0
+    for offset, key, label, colour in ((-0.2, "spec_margin", "SPEC", "#888888"),
+                                       (0.2, "fitted_margin", "fitted (report-fit)", "#1f77b4")):
+        top.bar(x + offset, [max(-clip, min(clip, c[key])) for c in claims], 0.4,
+                color=colour, label=label)
+    for k, c in enumerate(claims):
+        if c["half"] == "check":
+            top.axvspan(k - 0.5, k + 0.5, color="#f2e6c9", zorder=-1)
+    top.axhline(0.0, color="black", lw=0.8)
+    top.set_xticks(x, [f"C{k + 1}" for k in x])
+    top.set_ylabel("margin (clipped to ±1)")
+    top.set_title("Claim margins (> 0: holds); shaded: checking half, not fitted", fontsize=10)
+    top.legend(fontsize=8)
+    if sens:
+        delta = np.array([s["delta"] for s in sens])
+        limit = max(float(np.nanmax(np.abs(delta))), 1e-9)
+        image = bottom.imshow(delta, cmap="RdBu", vmin=-limit, vmax=limit, aspect="auto")
+        for i, s in enumerate(sens):
+            for k in s["flips"]:
+                bottom.text(k - 1, i, "✱", ha="center", va="center", fontsize=9)
+        bottom.set_xticks(x, [f"C{k + 1}" for k in x])
+        bottom.set_yticks(range(len(sens)), [f"{s['parameter']} = {_short(s['value'])}"
+                                              for s in sens], fontsize=7)
+        bottom.set_title("Sensitivity: margin change when one value moves from the fitted set "
+                         "(✱: the verdict flips)", fontsize=10)
+        fig.colorbar(image, ax=bottom, label="Δ margin")
+    else:
+        bottom.set_axis_off()
+    return [save_figure(fig, path)]
