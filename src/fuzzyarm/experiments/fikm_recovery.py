@@ -20,8 +20,11 @@ schemes 1, 2, 3; the column's trajectory is uncertain, so the typical trajectory
 show its ratios). Search: ``sobol`` scrambled-Sobol points of the unit cube, then compass
 search on the continuous dimensions around the best point (each round 2 evaluations per
 dimension, in parallel; the step halves when no candidate improves), plus one flip of each
-choice dimension, until ``budget`` evaluations are spent. Every evaluation is a task on the
-sweep executor (any executor gives the same table), saved in a resumable table.
+choice dimension. When the step is spent, the sensitivity moves (one value to each bound, or
+the other choice) are evaluated; if one of them is better, the compass search restarts from
+it. All of it until ``budget`` evaluations are spent (the last sensitivity sweep may exceed
+it by one sweep). Every evaluation is a task on the sweep executor (any executor gives the
+same table), saved in a resumable table.
 
 Outcome (:func:`write_report`): the fitted set beside the SPEC set, each claim's verdict
 under both (halves marked), the sensitivity of each claim's margin to each parameter (the
@@ -225,9 +228,9 @@ def objective(claims: list[dict], table11: float) -> float:
 class RecoverySpec:
     """The search: ``budget`` evaluations, ``sobol`` of them quasi-random, ``seed``,
     ``quick`` (the study's smaller benchmark set), ``sensitivity`` (the one-value moves from
-    the fitted set, after the budget)."""
+    the fitted set; an improving move restarts the local search)."""
 
-    budget: int = 176
+    budget: int = 256
     sobol: int = 128
     seed: int = 1995
     quick: bool = False
@@ -300,41 +303,54 @@ def search(spec: RecoverySpec, executor: Executor, out_dir, resume: bool = False
     u = qmc.Sobol(d=len(SPACE), scramble=True, seed=spec.seed).random(spec.sobol)
     run([_task("a-spec", 0, spec_values())]
         + [_task("b-sobol", k, values_at(x)) for k, x in enumerate(u)], first=True)
-    best = min(rows, key=lambda r: (r["objective"], r["task"]))
-    spent, step, round_ = len(rows), 0.125, 0
-    while spent < spec.budget and step > 1e-3:
-        centre = unit_of(_decode(best))
-        candidates = []
-        for i, d in enumerate(SPACE):
-            if d.kind == "choice":
-                if round_ == 0:
-                    other = next(c for c in d.choices if c != _decode(best)[d.name])
-                    x = centre.copy()
-                    x[i] = d.unit(other)
-                    candidates.append(x)
-                continue
-            for sign in (-1.0, 1.0):
+    best = _best(rows)
+    spent, round_, sweep = len(rows), 0, 0
+    while True:
+        step = 0.125
+        while spent < spec.budget and step > 1e-3:
+            candidates = _compass(unit_of(_decode(best)), _decode(best), step,
+                                  choices=round_ == 0)[: spec.budget - spent]
+            run([_task(f"c-refine{round_:02d}", k, values_at(x))
+                 for k, x in enumerate(candidates)])
+            spent += len(candidates)
+            new = _best(rows)
+            if new["objective"] < best["objective"]:
+                best = new
+            else:
+                step /= 2
+            round_ += 1
+        if not spec.sensitivity:
+            return rows
+        fitted = _decode(best)
+        moves = [{**fitted, d.name: value} for d in SPACE for _, value in _moves(d, fitted[d.name])]
+        run([_task(f"d-sens{sweep:02d}", k, v) for k, v in enumerate(moves)])
+        spent += len(moves)
+        new = _best(rows)
+        if new["objective"] >= best["objective"] or spent >= spec.budget:
+            return rows
+        best, sweep = new, sweep + 1  # a move to a bound escaped: refine around it
+
+
+def _best(rows: list[dict]) -> dict:
+    return min(rows, key=lambda r: (r["objective"], r["task"]))
+
+
+def _compass(centre: np.ndarray, values: dict, step: float, choices: bool) -> list[np.ndarray]:
+    """Compass-search candidates around ``centre`` (unit cube): ±``step`` along every
+    continuous dimension, and (when ``choices``) the other value of every choice."""
+    out = []
+    for i, d in enumerate(SPACE):
+        if d.kind == "choice":
+            if choices:
                 x = centre.copy()
-                x[i] = min(max(x[i] + sign * step, 0.0), 1.0)
-                candidates.append(x)
-        candidates = candidates[: spec.budget - spent]
-        run([_task(f"c-refine{round_:02d}", k, values_at(x))
-             for k, x in enumerate(candidates)])
-        spent += len(candidates)
-        new = min(rows, key=lambda r: (r["objective"], r["task"]))
-        if new["objective"] < best["objective"]:
-            best = new
-        else:
-            step /= 2
-        round_ += 1
-    if not spec.sensitivity:
-        return rows
-    fitted = _decode(best)
-    sens: list[dict] = []
-    for d in SPACE:
-        sens += [{**fitted, d.name: value} for _, value in _moves(d, fitted[d.name])]
-    run([_task("d-sens", k, v) for k, v in enumerate(sens)])
-    return rows
+                x[i] = d.unit(next(c for c in d.choices if c != values[d.name]))
+                out.append(x)
+            continue
+        for sign in (-1.0, 1.0):
+            x = centre.copy()
+            x[i] = min(max(x[i] + sign * step, 0.0), 1.0)
+            out.append(x)
+    return out
 
 
 def _moves(d: Dimension, value) -> list[tuple[str, object]]:
@@ -346,10 +362,17 @@ def _moves(d: Dimension, value) -> list[tuple[str, object]]:
 
 
 # ---- the outcome ---------------------------------------------------------------------------
+def last_sensitivity(rows: list[dict]) -> list[dict]:
+    """The rows of the last sensitivity sweep (moves from the fitted set), if any."""
+    phases = sorted({r["phase"] for r in rows if r["phase"].startswith("d-sens")})
+    return [r for r in rows if phases and r["phase"] == phases[-1]]
+
+
 def fitted_row(rows: list[dict]) -> dict:
-    """The best searched row (lowest objective; sensitivity moves excluded)."""
-    pool = [r for r in rows if r["phase"] != "d-sens"]
-    return min(pool, key=lambda r: (r["objective"], r["task"]))
+    """The fitted set: the best row before the last sensitivity sweep (that sweep is made
+    around it; if one of its moves is better still, the budget ran out — see ``converged``)."""
+    last = {r["task"] for r in last_sensitivity(rows)}
+    return _best([r for r in rows if r["task"] not in last])
 
 
 @lru_cache(maxsize=1)
@@ -363,7 +386,8 @@ def report(rows: list[dict], names: tuple[str, ...]) -> dict:
     margins under both, sensitivity, the best margin any evaluated set reached."""
     spec_row = next(r for r in rows if r["phase"] == "a-spec")
     fit_row = fitted_row(rows)
-    searched = [r for r in rows if r["phase"] != "d-sens"]
+    searched = rows
+    moved = last_sensitivity(rows)
     claims = []
     for k, name in enumerate(names, start=1):
         key = f"margin{k:02d}"
@@ -376,7 +400,6 @@ def report(rows: list[dict], names: tuple[str, ...]) -> dict:
         })
     fitted = _decode(fit_row)
     sens = []
-    moved = [r for r in rows if r["phase"] == "d-sens"]
     for r in moved:
         values = _decode(r)
         changed = [d for d in SPACE if values[d.name] != fitted[d.name]]
@@ -392,7 +415,8 @@ def report(rows: list[dict], names: tuple[str, ...]) -> dict:
     return {"spec": spec_values(), "fitted": fitted, "params": params_of(fitted),
             "spec_objective": spec_row["objective"], "fitted_objective": fit_row["objective"],
             "spec_table11": spec_row["table11"], "fitted_table11": fit_row["table11"],
-            "evaluations": len(searched), "claims": claims, "sensitivity": sens}
+            "evaluations": len(searched), "claims": claims, "sensitivity": sens,
+            "converged": all(s["objective"] >= fit_row["objective"] for s in sens)}
 
 
 def _count(claims: list[dict], which: str, h: str) -> str:
@@ -431,7 +455,7 @@ def markdown(result: dict) -> str:
     for c in claims:
         if c["spec"]:
             if not c["fitted"]:
-                lines.append(f"- lost by the fitted set: {c['claim']}")
+                lines.append(f"- lost by the fitted set ({c['half']} half): {c['claim']}")
             continue
         if c["fitted"]:
             lines.append(f"- removed by the fitted set ({c['half']} half): {c['claim']}")
@@ -441,6 +465,11 @@ def markdown(result: dict) -> str:
         else:
             lines.append(f"- no evaluated set in the bounds makes it hold (best margin "
                          f"{c['best_margin']:+.3f}; {c['half']} half): {c['claim']}")
+    if not result.get("converged", True):
+        better = min(result["sensitivity"], key=lambda m: m["objective"])
+        lines.append(f"- the budget ran out before the search converged: moving "
+                     f"{better['parameter']} to {_show(better['value'])} lowers the objective "
+                     f"to {better['objective']:.3f}")
     if result["sensitivity"]:
         head = ["move from the fitted set", "objective",
                 *(f"C{k}" for k in range(1, len(claims) + 1))]
