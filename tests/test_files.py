@@ -52,3 +52,95 @@ def test_save_figure_rejects_unknown_format(tmp_path):
     with pytest.raises(InputError, match=r"use a \.png, \.svg or \.pdf"):
         save_figure(Figure(), tmp_path / "fig.jpg")
     assert not list(tmp_path.iterdir())
+
+
+def test_whole_folder_replaces_a_previous_run_only_when_the_new_one_completes(tmp_path):
+    from fuzzyarm.files import MANIFEST, whole_folder
+
+    study = tmp_path / "study"
+    with whole_folder(study) as out:
+        (out / "claims.json").write_text("old")
+        (out / "old_only.csv").write_text("old")
+    assert json.loads((study / MANIFEST).read_text())["files"] == {
+        "claims.json": 3, "old_only.csv": 3}
+    with pytest.raises(KeyboardInterrupt), whole_folder(study) as out:
+        (out / "claims.json").write_text("new, half-written")
+        raise KeyboardInterrupt
+    assert sorted(p.name for p in study.iterdir()) == sorted([MANIFEST, "claims.json",
+                                                              "old_only.csv"])
+    assert (study / "claims.json").read_text() == "old"
+    with whole_folder(study) as out:
+        (out / "claims.json").write_text("new")
+    assert sorted(p.name for p in study.iterdir()) == [MANIFEST, "claims.json"]
+    assert [p.name for p in tmp_path.iterdir()] == ["study"]  # no sibling left behind
+
+
+def test_whole_folder_repairs_what_a_killed_run_left(tmp_path):
+    from fuzzyarm.files import MANIFEST, whole_folder
+
+    study, previous = tmp_path / "study", tmp_path / ".study.previous"
+    previous.mkdir()
+    (previous / MANIFEST).write_text("{}")
+    (previous / "claims.json").write_text("complete")
+    study.mkdir()
+    (study / "steady_state.csv").write_text("partial")  # killed mid-run: no manifest
+    with pytest.raises(RuntimeError), whole_folder(study):
+        raise RuntimeError("this run fails too")
+    assert (study / "claims.json").read_text() == "complete"
+    assert not (study / "steady_state.csv").exists() and not previous.exists()
+
+
+def test_whole_folder_refuses_folders_it_did_not_write(tmp_path, monkeypatch):
+    from fuzzyarm.files import whole_folder
+
+    mine = tmp_path / "documents"
+    mine.mkdir()
+    (mine / "thesis.tex").write_text("precious")
+    with pytest.raises(InputError, match="not a fuzzyarm result"), whole_folder(mine):
+        pass
+    assert (mine / "thesis.tex").read_text() == "precious"
+    monkeypatch.chdir(mine)
+    with pytest.raises(InputError, match="working folder"), whole_folder("."):
+        pass
+    (tmp_path / "file").write_text("")
+    with pytest.raises(InputError, match="is a file"), whole_folder(tmp_path / "file"):
+        pass
+
+
+def test_whole_folder_removes_a_killed_runs_partial_folder(tmp_path):
+    from fuzzyarm.files import MANIFEST, PARTIAL, whole_folder
+
+    study = tmp_path / "study"
+    study.mkdir()
+    (study / PARTIAL).write_text("")
+    (study / "steady_state.csv").write_text("partial")
+    with whole_folder(study) as out:
+        (out / "claims.json").write_text("new")
+    assert sorted(p.name for p in study.iterdir()) == [MANIFEST, "claims.json"]
+
+
+def test_a_killed_study_command_leaves_the_previous_results(tmp_path):
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    from fuzzyarm.files import MANIFEST
+
+    out = tmp_path / "teleop"
+    command = [sys.executable, "-m", "fuzzyarm", "teleop", "study", "--quick",
+               "--no-progress", "--out", str(out)]
+    out.mkdir()
+    (out / MANIFEST).write_text("{}")
+    (out / "claims.json").write_text("the previous run")
+    proc = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                            text=True)
+    deadline = time.monotonic() + 60
+    while not (tmp_path / ".teleop.previous").exists() and time.monotonic() < deadline:
+        time.sleep(0.05)  # the run has set the previous results aside and started
+    time.sleep(0.5)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130 and "interrupted" in err and "Traceback" not in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["teleop"]
+    assert (out / "claims.json").read_text() == "the previous run"

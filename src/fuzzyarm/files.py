@@ -1,8 +1,9 @@
-"""Writing results: atomic file writes, strict JSON and figures.
+"""Writing results: atomic file writes, whole result folders, strict JSON and figures.
 
 Every file the project writes goes through ``atomic_write``: the data lands in a temporary
 file in the same folder, which then replaces the target, so a crash never leaves a
-half-written result behind.
+half-written result behind. A study's folder is written inside ``whole_folder``, so it
+always holds one run's results (or the previous run's, if this one failed).
 """
 
 from __future__ import annotations
@@ -11,7 +12,10 @@ import io
 import json
 import math
 import os
+import shutil
 import tempfile
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -41,6 +45,63 @@ def atomic_write(path: str | os.PathLike, data: str | bytes) -> Path:
         Path(tmp).unlink(missing_ok=True)
         raise
     return path
+
+
+MANIFEST = "MANIFEST.json"
+"""The file that marks a result folder complete (written last by :func:`whole_folder`)."""
+PARTIAL = ".fuzzyarm-partial"
+"""The file that marks a result folder being written (removed when it completes)."""
+
+
+@contextmanager
+def whole_folder(path: str | os.PathLike) -> Iterator[Path]:
+    """Write one run's results into the folder ``path``, whole or not at all.
+
+    The previous contents move aside to a hidden sibling (``.NAME.previous``) and the body
+    writes into an empty ``path``. On success a manifest (:data:`MANIFEST`: every file and
+    its size) is written last and the previous contents are deleted; if the body raises
+    (Ctrl-C included) the partial folder is deleted and the previous one restored. What a
+    killed process leaves (a folder marked :data:`PARTIAL`, a previous folder set aside) is
+    repaired the next time. Refuses (InputError) a folder that holds other files and no
+    manifest, the working folder, or its parents.
+    """
+    folder = Path(path).absolute()
+    here = Path.cwd().absolute()
+    if folder == here or folder in here.parents:
+        raise InputError(f"{path}: results need a folder of their own, not the working folder "
+                         "or one of its parents")
+    previous = folder.with_name(f".{folder.name}.previous")
+    if previous.exists():  # a killed run: keep the complete one of the two
+        if (folder / MANIFEST).exists():
+            shutil.rmtree(previous)
+        else:
+            shutil.rmtree(folder, ignore_errors=True)
+            os.replace(previous, folder)
+    if folder.is_file():
+        raise InputError(f"{path}: is a file, not a folder")
+    if (folder / PARTIAL).exists():  # a killed run's partial results, nothing to keep
+        shutil.rmtree(folder)
+    if folder.exists():
+        if any(folder.iterdir()) and not (folder / MANIFEST).exists():
+            raise InputError(f"{path}: holds files that are not a fuzzyarm result (no "
+                             f"{MANIFEST}); remove them or choose another folder")
+        os.replace(folder, previous)
+    try:
+        folder.mkdir(parents=True)
+        (folder / PARTIAL).write_text("")
+        yield folder
+        (folder / PARTIAL).unlink()
+        files = sorted(p for p in folder.rglob("*") if p.is_file())
+        atomic_write(folder / MANIFEST, dumps_json(
+            {"complete": True, "files": {p.relative_to(folder).as_posix(): p.stat().st_size
+                                         for p in files}}, indent=1) + "\n")
+    except BaseException:
+        shutil.rmtree(folder, ignore_errors=True)
+        if previous.exists():
+            os.replace(previous, folder)
+        raise
+    if previous.exists():
+        shutil.rmtree(previous, ignore_errors=True)
 
 
 def _umask() -> int:

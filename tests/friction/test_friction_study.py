@@ -108,7 +108,7 @@ def test_sensitivity_reports_the_worst_small_change():
 
 @pytest.mark.slow
 def test_quick_study_end_to_end(tmp_path):
-    summary = fs.run_all(tmp_path, quick=True, progress=False)
+    summary = fs.run_all(tmp_path, quick=True, progress=False, consistent=True)
     for name in ("friction_study.md", "runs.csv", "tuned.json", "summary.json",
                  "friction_steady_state.png", "friction_errors.png", "tunability.json"):
         assert (tmp_path / name).stat().st_size > 0
@@ -127,3 +127,19 @@ def test_quick_study_end_to_end(tmp_path):
     assert "## The map of unmeasured parameters" in text
     assert "## Claims at each parameter set" in text
     assert (tmp_path / "map" / "friction_map.png").stat().st_size > 0
+    from fuzzyarm.friction.tuning import load_tuned
+
+    stored, used = load_tuned(), json.loads((tmp_path / "tuned.json").read_text())
+    assert {k: used["controllers"][k] for k in stored["controllers"]} == stored["controllers"]
+
+
+@pytest.mark.slow
+def test_quick_study_uses_the_stored_tuning_and_the_default_set_only(tmp_path, monkeypatch):
+    import fuzzyarm.friction.tuning as tuning
+
+    def no_tuning(*args, **kwargs):
+        raise AssertionError("the quick study re-tuned")
+
+    monkeypatch.setattr(tuning, "tune_all", no_tuning)
+    summary = fs.run_all(tmp_path, quick=True, progress=False)
+    assert list(summary["by_set"]) == ["default"] and not (tmp_path / "consistent").exists()

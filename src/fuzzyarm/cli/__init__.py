@@ -19,7 +19,9 @@ import importlib
 import os
 import pkgutil
 import re
+import signal
 import sys
+import threading
 from collections.abc import Sequence
 
 from fuzzyarm import __version__
@@ -89,6 +91,10 @@ def _join_negative_values(argv: Sequence[str]) -> list[str]:
     return out
 
 
+def _terminated(signum, frame) -> None:
+    raise KeyboardInterrupt
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``fuzzyarm`` console script."""
     parser = build_parser()
@@ -97,7 +103,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     if run is None:
         parser.print_help()
         return 0 if args.command is None else 2
-    try:
+    main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _terminated) if main_thread else None
+    try:  # a kill unwinds like Ctrl-C, so whole result folders are restored
         return int(run(args) or 0)
     except FuzzyarmError as exc:
         print(f"fuzzyarm: error: {exc}", file=sys.stderr)
@@ -108,6 +116,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except BrokenPipeError:  # e.g. `fuzzyarm ... | head`: the reader left; not an error
         sys.stdout = open(os.devnull, "w")  # keep the final flush at exit quiet
         return 0
+    finally:
+        if main_thread:
+            signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":

@@ -32,12 +32,11 @@ def register(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from pathlib import Path
-
     from fuzzyarm.cli._util import executor_from
     from fuzzyarm.errors import InputError
     from fuzzyarm.executor import executor_of
     from fuzzyarm.experiments.friction_study import run_all
+    from fuzzyarm.files import whole_folder
 
     if args.jobs is not None:
         if args.jobs < 1:
@@ -48,9 +47,8 @@ def run(args: argparse.Namespace) -> int:
     else:
         executor = executor_from(args)
     try:  # fail before the runs, not after them
-        Path(args.out).mkdir(parents=True, exist_ok=True)
-        with executor:
-            summary = run_all(args.out, quick=args.quick, progress=not args.no_progress,
+        with executor, whole_folder(args.out) as target:  # this run's results only
+            summary = run_all(target, quick=args.quick, progress=not args.no_progress,
                               jobs=executor, hold=args.hold, map_path=args.map,
                               consistent=not args.default_only)
     except OSError as exc:

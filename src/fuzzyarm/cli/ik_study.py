@@ -30,7 +30,7 @@ def register(parser: argparse.ArgumentParser) -> None:
                         help="FIKM parameter set for every FIKM run (spec, report-fit, or a "
                              "file; default: the SPEC reconstruction)")
     parser.add_argument("--budget", type=int, default=None, metavar="N",
-                        help="recovery: evaluations (default 176; --quick 31)")
+                        help="recovery: evaluations (default 256; --quick 31)")
     parser.add_argument("--sobol", type=int, default=None, metavar="N",
                         help="recovery: quasi-random evaluations first (default 128; --quick 16)")
     parser.add_argument("--seed", type=int, default=1995, help="recovery: Sobol seed")
@@ -44,23 +44,22 @@ def register(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from fuzzyarm.errors import InputError
+    from fuzzyarm.files import whole_folder
 
     if args.name == "recovery":
         return _recovery(args)
     for option in ("budget", "sobol", "cached", "resume"):
         if getattr(args, option) not in (None, False):
             raise InputError(f"--{option} applies to the recovery study only")
-    from pathlib import Path
-
     from fuzzyarm.experiments import fikm_study
     from fuzzyarm.ik.params import load_params
 
     out = args.out or "results/fikm"
     params = None if args.params is None else load_params(args.params)
     try:  # fail before the runs, not after them
-        Path(out).mkdir(parents=True, exist_ok=True)
-        result = fikm_study.run(args.name, out, quick=args.quick,
-                                progress=not args.no_progress, params=params)
+        with whole_folder(out) as target:  # the folder holds this run's results only
+            result = fikm_study.run(args.name, target, quick=args.quick,
+                                    progress=not args.no_progress, params=params)
     except OSError as exc:
         raise InputError(f"--out {out}: cannot write {exc.filename or ''} "
                          f"({exc.strerror})") from None
@@ -86,9 +85,10 @@ def _recovery(args: argparse.Namespace) -> int:
         result = rec.write_report(rec.load_rows(), out)
     else:
         quick = args.quick
-        spec = rec.RecoverySpec(budget=args.budget or (31 if quick else 176),
-                                sobol=args.sobol or (16 if quick else 128), seed=args.seed,
-                                quick=quick)
+        full = rec.RecoverySpec()
+        spec = rec.RecoverySpec(budget=args.budget or (31 if quick else full.budget),
+                                sobol=args.sobol or (16 if quick else full.sobol),
+                                seed=args.seed, quick=quick)
         result = rec.run_recovery(out, executor_from(args), spec, resume=args.resume,
                                   progress=not args.no_progress)
     print(result["markdown"])

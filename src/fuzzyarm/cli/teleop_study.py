@@ -19,17 +19,16 @@ def register(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from pathlib import Path
-
     from fuzzyarm.errors import InputError
     from fuzzyarm.experiments.teleop_study import run_all
+    from fuzzyarm.files import whole_folder
     from fuzzyarm.ik.params import load_params
 
     params = None if args.params is None else load_params(args.params)
     try:  # fail before the runs, not after them
-        Path(args.out).mkdir(parents=True, exist_ok=True)
-        result = run_all(args.out, quick=args.quick, progress=not args.no_progress,
-                         params=params)
+        with whole_folder(args.out) as target:  # the folder holds this run's results only
+            result = run_all(target, quick=args.quick, progress=not args.no_progress,
+                             params=params)
     except OSError as exc:
         raise InputError(f"--out {args.out}: cannot write {exc.filename or ''} "
                          f"({exc.strerror})") from None

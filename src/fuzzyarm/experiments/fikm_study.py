@@ -40,6 +40,24 @@ SETTLE_TOL = 0.01
 """Error band [in] for the settling time after t_set."""
 
 
+#: why a claim may not reproduce: (regex on the claim, what it depends on); read by the
+#: reproduction report (:mod:`fuzzyarm.experiments.reproduce`)
+CLAIM_REASONS = (
+    (r"^Scheme 3 improves", "Reconstructed FIKM parameters (SPEC §8 items 1–6); no set within "
+     "the recovery's bounds makes it hold (see the recovery section)."),
+    (r"^Integral error ordering", "Reconstructed FIKM parameters (SPEC §8 items 1–6); the "
+     "recovered report-fit set changes it (see the recovery section)."),
+    (r"^Convergence takes about", "The speed of convergence is set by the reconstructed ρ "
+     "partition and filter (SPEC §8 items 3, 5); the report judged it from lost plots."),
+    (r"^No significant relation", "Depends on the reconstructed error partition and ρ cells "
+     "(SPEC §8 items 3–4)."),
+    (r"^The 7-DOF robot", "The EQ 3-22 weighting on 6 rows has a small per-cycle gain "
+     "(λ_min 0.04–0.13 under the reconstruction): 30 cycles at 15 Hz are too few "
+     "(docs/fikm.md, 'Why 6-D convergence is slow')."),
+    (r".", "Depends on the reconstructed FIKM parameters (SPEC §8 items 1–6)."),
+)
+
+
 @dataclass(frozen=True)
 class Benchmark:
     """One benchmark run: robot preset, start joint angles q0 [rad], Cartesian target [in].
@@ -699,6 +717,38 @@ def report_table(rows: list[dict], key: str, columns: str = "scheme") -> str:
     return "\n".join(lines) + "\n"
 
 
+TABLE_11_COLUMN = (26.8828, 14.0296, 5.2561)
+"""The one legible column of Table 11: integral error [in·s] of schemes 1, 2, 3 (SPEC §5.6.3;
+very probably trajectory #6)."""
+
+
+def table_11_beside_ours(rows: list[dict]) -> str:
+    """Markdown: the legible Table 11 column beside ours for trajectory #6 of each arm and
+    the median over the benchmark set, as values and as ratios to scheme 3."""
+    heads = ["report (#6?)"]
+    cols = [list(TABLE_11_COLUMN)]
+    for robot in dict.fromkeys(r["robot"] for r in rows):
+        six = {r["scheme"]: r["integral_error"] for r in rows
+               if r["robot"] == robot and r["trajectory"] == 6}
+        if len(six) == 3:
+            heads.append(f"{'2L' if robot == 'planar2' else '3L'} #6")
+            cols.append([six[k] for k in (1, 2, 3)])
+    ratios = []
+    for k in (1, 2, 3):
+        per = [a["integral_error"] / b["integral_error"] for a in rows if a["scheme"] == k
+               for b in rows if b["scheme"] == 3 and (b["robot"], b["trajectory"])
+               == (a["robot"], a["trajectory"]) and b["integral_error"] > 0]
+        ratios.append(float(np.median(per)) if per else float("nan"))
+    lines = ["Table 11's legible column beside ours (integral error, in·s; ratio to scheme 3 "
+             "in brackets)", "",
+             "| scheme | " + " | ".join([*heads, "median ratio, all runs"]) + " |",
+             "|" + "---|" * (len(heads) + 2)]
+    for k in range(3):
+        cells = [f"{c[k]:.3g} ({c[k] / c[2]:.2f})" for c in cols]
+        lines.append(f"| {k + 1} | " + " | ".join([*cells, f"{ratios[k]:.2f}"]) + " |")
+    return "\n".join(lines) + "\n"
+
+
 def _write(out: Path, name: str, data) -> Path:
     from fuzzyarm.files import atomic_write, dumps_json
 
@@ -770,7 +820,8 @@ def _run(name: str, out: Path, quick: bool, bar, params: dict) -> dict:
             files += [_write(out, "tables_10_11.csv", t10), _write(
                 out, "tables_10_11.md",
                 "Table 10 (max error, in)\n\n" + report_table(t10, "max_error")
-                + "\nTable 11 (integral error, in·s)\n\n" + report_table(t10, "integral_error"))]
+                + "\nTable 11 (integral error, in·s)\n\n" + report_table(t10, "integral_error")
+                + "\n" + table_11_beside_ours(t10))]
             files += figs.scheme_tables(data["tables_10_11"], out / "fikm_tables_10_11.png")
             runs = _example_results(out, params)
             files += runs + figs.example_figures(runs, out)
@@ -825,8 +876,9 @@ def _run(name: str, out: Path, quick: bool, bar, params: dict) -> dict:
 def run_all(out_dir, quick: bool = False, progress: bool = True) -> dict:
     """Every FIKM study into ``out_dir`` (CSV, JSON, PNG) with the SPEC reconstruction, then
     the parameter recovery's outcome (:mod:`fuzzyarm.experiments.fikm_recovery`, from the
-    committed search, into ``out_dir/recovery``) and every claim judged again with the
-    recovered parameter set ``report-fit`` (claims tagged with the set and their half).
+    committed search, into ``out_dir/recovery``) and — unless ``quick`` — every claim judged
+    again with the recovered parameter set ``report-fit`` (claims tagged with the set and
+    their half).
     Returns files, claim verdicts and the recovery's Markdown section."""
     from fuzzyarm.experiments import fikm_recovery as rec
     from fuzzyarm.ik.params import load_params
@@ -834,10 +886,11 @@ def run_all(out_dir, quick: bool = False, progress: bool = True) -> dict:
     out = Path(out_dir)
     result = run("all", out, quick=quick, progress=progress)
     recovered = rec.write_report(rec.load_rows(), out / "recovery")
-    fitted, _ = rec.claims_at(load_params("report-fit"), quick)
-    result["claims"] = [*result["claims"],
-                        *({**c, "claim": f"{c['claim']} [report-fit parameters, "
-                                         f"{rec.half(c['claim'])} half]"} for c in fitted)]
+    if not quick:
+        fitted, _ = rec.claims_at(load_params("report-fit"), quick)
+        result["claims"] = [*result["claims"],
+                            *({**c, "claim": f"{c['claim']} [report-fit parameters, "
+                                             f"{rec.half(c['claim'])} half]"} for c in fitted)]
     result["files"] += recovered["files"]
     result["sections"] = [recovered["markdown"]]
     _write(out, "claims.json", result["claims"])

@@ -53,6 +53,10 @@ VECTORS: dict[str, tuple[str, list[tuple[str, dict[str, float], float, float]]]]
 }  # fmt: skip
 
 
+#: why a claim may not reproduce: (regex on the claim, what it depends on)
+CLAIM_REASONS = ((r".", "A legible test vector: a miss is an engine error."),)
+
+
 def check_vectors(examples_dir: str | Path = EXAMPLES) -> list[dict]:
     """Evaluate every vector; one row per vector with interpreted and compiled values."""
     from fuzzyarm.fuzzy import load
@@ -92,8 +96,23 @@ def _check(ctl, compiled, file, source, kind, inputs, expected, tol) -> dict:
     }
 
 
+def markdown(rows: list[dict]) -> str:
+    """Every vector: the report's (or SPEC's) value beside the interpreter's and the compiled
+    evaluator's."""
+    lines = ["# The report's FLC test vectors", "",
+             "| controller | quantity | inputs | report | interpreted | compiled | tolerance "
+             "| within | source |", "|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        inputs = ", ".join(f"{k} = {v:g}" for k, v in json.loads(r["inputs"]).items())
+        lines.append(f"| {r['file']} | {r['quantity']} | {inputs} | {r['expected']:.6g} | "
+                     f"{r['interpreted']:.6g} | {r['compiled']:.6g} | {r['tolerance']:.0e} | "
+                     f"{'yes' if r['ok'] else '**no**'} | {r['source']} |")
+    return "\n".join(lines) + "\n"
+
+
 def run_all(out_dir: str | Path, quick: bool = False, progress: bool = True) -> dict:
-    """Check all vectors, write ``vectors.csv`` and return the claim verdicts."""
+    """Check all vectors, write ``vectors.csv`` and ``vectors.md`` and return the claim
+    verdicts."""
     from fuzzyarm.files import atomic_write
 
     rows = check_vectors()
@@ -102,6 +121,7 @@ def run_all(out_dir: str | Path, quick: bool = False, progress: bool = True) -> 
     writer.writeheader()
     writer.writerows(rows)
     atomic_write(Path(out_dir) / "vectors.csv", buffer.getvalue())
+    atomic_write(Path(out_dir) / "vectors.md", markdown(rows))
     claims = []
     for file in dict.fromkeys(row["file"] for row in rows):
         mine = [row for row in rows if row["file"] == file]

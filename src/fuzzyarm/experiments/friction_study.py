@@ -71,6 +71,27 @@ LABELS = {"pd": "PD", "pid": "PID", "fuzzy-e": "Fuzzy error-only (FFC)",
           "pid-vref": "PID, τ0·sgn(v_ref)", "fuzzy-e-fit": "Fuzzy e, fitted consequents"}
 
 
+#: why a claim may not reproduce: (regex on the claim, what it depends on); read by the
+#: reproduction report (:mod:`fuzzyarm.experiments.reproduce`)
+CLAIM_REASONS = (
+    (r"< PID < PD|FFC/PD|FFC/PID", "The report's PD error implies a rest stiffness ~8× below "
+     "the tuned PD's, and the simulated PID's integral walks out of the stick band; the "
+     "ratios depend on the unmeasured encoder, servo rate, sensor and friction model (see the "
+     "map: the ordering holds at few of its sets)."),
+    (r"under 0\.5°", "The error of a stopped joint is bounded by its stick band, which depends "
+     "on the unmeasured encoder resolution and servo rate (see the map)."),
+    (r"vs fuzzy-e|vs pid|better than e \+ v_ref|more consistent|less robust|not promising",
+     "A second-order difference between controllers, smaller than its change across the "
+     "map's unmeasured plant parameters (see the map)."),
+    (r"harder to tune|changes strongly", "Depends on the feasibility rule and the plant set "
+     "(docs/friction.md, the feasibility rule)."),
+    (r"hunts", "Beyond the report: hunting over the hold depends on the friction model "
+     "(stick-slip hunts more than LuGre)."),
+    (r".", "Depends on the unmeasured plant parameters (encoder, servo rate, sensor, friction "
+     "model; see the map)."),
+)
+
+
 def label(name: str) -> str:
     """Short display name of a controller (without the "(FFC)" tag)."""
     return LABELS.get(name, name).split(" (")[0]
@@ -524,7 +545,8 @@ STUDY_NAMES = (*CONTROLLERS, "pd-vref", "pid-vref", "fuzzy-e-fit")
 
 def run_set(out_dir: str | os.PathLike, quick: bool = False, progress: bool = True,
             jobs: int | Executor | None = None, hold: float = 15.0,
-            plant: JointPlant | None = None, label: str = "the default set") -> dict:
+            plant: JointPlant | None = None, label: str = "the default set",
+            tuned: dict | None = None) -> dict:
     """Tune, evaluate, sweep, compare on one parameter set; write CSV/JSON/Markdown/PNG into
     ``out_dir``.
 
@@ -534,7 +556,8 @@ def run_set(out_dir: str | os.PathLike, quick: bool = False, progress: bool = Tr
     hold [s]: end of every run, the tuner's too (15 s, the report's protocol; longer holds let
     slow hunting show and rule it out; the errors are still read up to 15 s). plant: the
     set's nominal plant (default: the default :class:`~fuzzyarm.friction.plant.JointPlant`),
-    named ``label`` in the outputs.
+    named ``label`` in the outputs. tuned: gains to use instead of tuning (the stored
+    ``tuned.json`` format; its setup is kept in the outputs).
     Returns {"claims": [...], "tables": {...}, "files": [...], "seconds": ...}.
     """
     import time
@@ -557,8 +580,13 @@ def run_set(out_dir: str | os.PathLike, quick: bool = False, progress: bool = Tr
     bar = tqdm(total=len(names) * 3 + 3, desc=f"friction study ({label})", unit="step",
                disable=not progress)
     with executor(jobs) as workers:
-        tuned = tune_all(names, plant=plant, setup=setup,
-                         progress=lambda name, j: bar.update(1), jobs=workers)
+        if tuned is None:
+            tuned = tune_all(names, plant=plant, setup=setup,
+                             progress=lambda name, j: bar.update(1), jobs=workers)
+        else:
+            tuned = {**tuned, "controllers": dict(tuned["controllers"])}
+            setup = TuningSetup(**tuned["setup"])
+            bar.update(len(names) * 3)
         fitted, _ = fit_from_log(tuned, out, plant)
         tuned["controllers"].update(fitted["controllers"])
         atomic_write(out / "tuned.json", dumps_json(tuned, indent=1))
@@ -611,12 +639,15 @@ SETS = ("default", "most consistent")
 
 def run_all(out_dir: str | os.PathLike, quick: bool = False, progress: bool = True,
             jobs: int | Executor | None = None, hold: float = 15.0,
-            map_path: str | os.PathLike | None = None, consistent: bool = True) -> dict:
+            map_path: str | os.PathLike | None = None,
+            consistent: bool | None = None) -> dict:
     """The whole friction study: :func:`run_set` at the default parameter set into
     ``out_dir``, the map of unmeasured parameters (:mod:`fuzzyarm.experiments.friction_map`,
     read from ``map_path`` or the committed map, not recomputed) into ``out_dir/map``, and —
-    unless ``consistent`` is False — :func:`run_set` again at the map's most consistent set
-    into ``out_dir/consistent``. Every claim names the set it was judged on.
+    if ``consistent`` (default: unless ``quick``) — :func:`run_set` again at the map's most
+    consistent set into ``out_dir/consistent``. Every claim names the set it was judged on.
+    ``quick`` (with the report's 15-s hold) uses the stored tuning of the default set
+    (``tuned.json``, made by the full tuner) instead of re-tuning.
 
     Writes ``out_dir/friction_study.md`` and ``summary.json`` covering all three; returns
     {"claims", "tables", "discussion", "sets", "map", "files", "seconds", ...}.
@@ -625,9 +656,10 @@ def run_all(out_dir: str | os.PathLike, quick: bool = False, progress: bool = Tr
 
     from fuzzyarm.experiments import friction_map as fmap
     from fuzzyarm.files import atomic_write, dumps_json
-    from fuzzyarm.friction.tuning import executor
+    from fuzzyarm.friction.tuning import executor, load_tuned
 
     start = time.perf_counter()
+    consistent = not quick if consistent is None else consistent
     out = Path(out_dir)
     mapped = fmap.write_report(fmap.load_map(map_path), out / "map")
     best = mapped["best"]["set"]
@@ -635,7 +667,8 @@ def run_all(out_dir: str | os.PathLike, quick: bool = False, progress: bool = Tr
     with executor(jobs) as workers:
         runs["default"] = run_set(out, quick, progress, workers, hold,
                                   fmap.plant_of(fmap.DEFAULT_SET),
-                                  f"the default set ({fmap.describe(fmap.DEFAULT_SET)})")
+                                  f"the default set ({fmap.describe(fmap.DEFAULT_SET)})",
+                                  tuned=load_tuned() if quick and hold == 15.0 else None)
         if consistent:
             runs["most consistent"] = run_set(
                 out / "consistent", quick, progress, workers, hold, fmap.plant_of(best),

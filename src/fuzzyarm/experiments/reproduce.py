@@ -1,27 +1,195 @@
-"""One-command reproduction: run each study's ``run_all`` and collect the verdicts.
+"""One-command reproduction: run every study into its own folder, whole or not at all, and
+keep going when one fails.
 
 Every study module exposes ``run_all(out_dir, quick=False, progress=True) -> dict`` returning
 at least ``{"claims": [{"claim": str, "reproduced": bool, "detail": str}, ...]}`` and
-optionally ``"sections"``: Markdown sections (``## `` headings) added to the summary.
+optionally ``"sections"``: Markdown sections (``## `` headings) added to ``SUMMARY.md``.
+
+Each study runs inside :func:`fuzzyarm.files.whole_folder` (``DIR/<study>/``) and leaves a
+``result.json`` there: its verdicts, documents, figures, time and the configuration key (the
+study, ``quick`` and a fingerprint of the installed package's code and data). A later run
+with the same key reuses it (``force`` recomputes). A study that raises is recorded with its
+error and the others still run. ``DIR/summary.json`` and ``SUMMARY.md`` collect the verdicts;
+:mod:`fuzzyarm.report.reproduction` renders ``report.html`` and ``report.md`` from the saved
+results alone (``render_only``).
 """
 
 from __future__ import annotations
 
+import hashlib
 import importlib
+import json
+import platform
 import re
 import time
+import traceback
 from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
 
-from fuzzyarm.errors import InputError
+from fuzzyarm.errors import FuzzyarmError, InputError
 
-#: study name -> module implementing ``run_all``
-STUDIES: dict[str, str] = {
-    "flc": "fuzzyarm.experiments.flc_vectors",
-    "fikm": "fuzzyarm.experiments.fikm_study",
-    "friction": "fuzzyarm.experiments.friction_study",
-    "teleop": "fuzzyarm.experiments.teleop_study",
+
+@dataclass(frozen=True)
+class Study:
+    """A study of the reproduction: its module, title, the Markdown documents it writes
+    (relative to its folder, in reading order) and the commands that regenerate its figures
+    and tables alone (``(glob of the file's path, command)``, first match wins, else the
+    study's own command; ``{out}`` = the study's folder)."""
+
+    module: str
+    title: str
+    documents: tuple[str, ...] = ()
+    commands: tuple[tuple[str, str], ...] = ()
+
+
+STUDIES: dict[str, Study] = {
+    "flc": Study("fuzzyarm.experiments.flc_vectors",
+                 "FLC engine: the report's test vectors (SPEC §2.3, §4.3.3)", ("vectors.md",)),
+    "fikm": Study(
+        "fuzzyarm.experiments.fikm_study",
+        "Fuzzy inverse kinematic mapping: Tables 10–13 and the §4.7 / §5.6 / §6 claims",
+        ("tables_10_11.md", "tables_12_13.md", "recovery/recovery.md"),
+        (("fikm_tables_10_11.png", "fuzzyarm ik study tables-10-11 --out {out}"),
+         ("tables_10_11.md", "fuzzyarm ik study tables-10-11 --out {out}"),
+         ("tables_12_13.md", "fuzzyarm ik study tables-12-13 --out {out}"),
+         ("fikm_planar*", "fuzzyarm ik study tables-10-11 --out {out}"),
+         ("fikm_example*", "fuzzyarm ik study tables-10-11 --out {out}"),
+         ("fikm_tables_12_13.png", "fuzzyarm ik study tables-12-13 --out {out}"),
+         ("fikm_steady_state.png", "fuzzyarm ik study steady-state --out {out}"),
+         ("fikm_parity.png", "fuzzyarm ik study parity --out {out}"),
+         ("fikm_jdn_ratio.png", "fuzzyarm ik study jdn --out {out}"),
+         ("fikm_baselines.png", "fuzzyarm ik study baselines --out {out}"),
+         ("fikm_link_compensation.png", "fuzzyarm ik study link-compensation --out {out}"),
+         ("fikm_spatial.png", "fuzzyarm ik study spatial --out {out}"),
+         ("recovery/*", "fuzzyarm ik study recovery --cached --out {out}/recovery"))),
+    "friction": Study(
+        "fuzzyarm.experiments.friction_study",
+        "Fuzzy friction compensation: Tables 2–6 and the §3 claims", ("friction_study.md",),
+        (("map/*", "fuzzyarm friction study map --cached --out {out}/map"),
+         ("*", "fuzzyarm friction study --out {out}"))),
+    "teleop": Study("fuzzyarm.experiments.teleop_study",
+                    "Real-time teleoperation: the §6.3–6.5 observations", ("teleop_study.md",),
+                    (("*", "fuzzyarm teleop study --out {out}"),)),
+    "performance": Study("fuzzyarm.experiments.performance",
+                         "Performance against the tools one already uses", ("performance.md",)),
 }
+
+
+def fingerprint() -> str:
+    """A hash of the installed package's code and data: results from other code are stale."""
+    import fuzzyarm
+
+    root = Path(fuzzyarm.__file__).parent
+    digest = hashlib.sha256(fuzzyarm.__version__.encode())
+    for path in sorted(root.rglob("*")):
+        if path.is_file() and "__pycache__" not in path.parts:
+            digest.update(path.relative_to(root).as_posix().encode())
+            digest.update(path.read_bytes())
+    return digest.hexdigest()[:16]
+
+
+def config_key(name: str, quick: bool, code: str) -> str:
+    """The cache key of one study's results."""
+    return hashlib.sha256(json.dumps([name, quick, code]).encode()).hexdigest()[:16]
+
+
+def machine() -> dict:
+    """The machine and the versions the results were computed with."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    import fuzzyarm
+
+    info = {"fuzzyarm": fuzzyarm.__version__, "python": platform.python_version(),
+            "platform": platform.platform(), "processor": platform.processor()
+            or platform.machine(), "cpus": __import__("os").cpu_count()}
+    for package in ("numpy", "scipy", "numba", "matplotlib", "mujoco", "simpful",
+                    "scikit-fuzzy", "pyfuzzylite"):
+        try:
+            info[package] = version(package)
+        except PackageNotFoundError:
+            pass
+    return info
+
+
+def command(name: str, file: str | None, out: Path, quick: bool) -> str:
+    """The command that regenerates one figure or table of a study (or the whole study,
+    ``file`` None) alone."""
+    cmd = f"fuzzyarm reproduce --only {name} --out {out.parent}"
+    if file is not None:
+        for pattern, template in STUDIES[name].commands:
+            if Path(file).match(pattern) or file == pattern:
+                cmd = template.format(out=out)
+                break
+    if quick and "--cached" not in cmd:
+        cmd += " --quick"
+    return cmd
+
+
+def reason(name: str, claim: str) -> str:
+    """What a claim depends on (why it may not reproduce), from the study module's
+    ``CLAIM_REASONS`` (first matching pattern); empty if it has none."""
+    module = importlib.import_module(STUDIES[name].module)
+    for pattern, text in getattr(module, "CLAIM_REASONS", ()):
+        if re.search(pattern, claim):
+            return text
+    return ""
+
+
+def _result(name: str, result: dict, folder: Path, key: str, seconds: float,
+            quick: bool, shown: Path) -> dict:
+    """A study's saved record; ``shown``: its folder as the user named it (for commands)."""
+    figures = sorted(p.relative_to(folder).as_posix() for p in folder.rglob("*.png"))
+    return {
+        "status": "ok", "key": key, "seconds": round(seconds, 2),
+        "claims": [{**{k: v for k, v in c.items() if k in ("claim", "reproduced", "detail",
+                                                          "margin")},
+                    "reason": reason(name, c["claim"])} for c in result["claims"]],
+        "sections": list(result.get("sections", [])),
+        "documents": [{"file": d, "command": command(name, d, shown, quick)}
+                      for d in STUDIES[name].documents if (folder / d).exists()],
+        "figures": [{"file": f, "command": command(name, f, shown, quick)} for f in figures],
+        "command": command(name, None, shown, quick),
+    }
+
+
+def _cached(folder: Path, key: str) -> dict | None:
+    from fuzzyarm.files import MANIFEST
+
+    path = folder / "result.json"
+    if not (folder / MANIFEST).exists() or not path.exists():
+        return None
+    try:
+        saved = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    return saved if saved.get("key") == key and saved.get("status") == "ok" else None
+
+
+def run_study(name: str, out: Path, quick: bool, progress: bool, code: str,
+              force: bool = False) -> dict:
+    """One study into ``out/<name>`` (reused when cached); its record, never an exception
+    (a failed study's record has ``status: failed`` and its error)."""
+    from fuzzyarm.files import atomic_write, dumps_json, whole_folder
+
+    folder, key = out / name, config_key(name, quick, code)
+    if not force and (saved := _cached(folder, key)) is not None:
+        return {**saved, "cached": True}
+    start = time.perf_counter()
+    try:
+        module = importlib.import_module(STUDIES[name].module)
+        with whole_folder(folder) as target:
+            result = module.run_all(target, quick=quick, progress=progress)
+            record = _result(name, result, target, key, time.perf_counter() - start, quick,
+                             folder)
+            atomic_write(target / "result.json", dumps_json(record, indent=1) + "\n")
+    except Exception as exc:  # reported in the document; the other studies still run
+        kind = "" if isinstance(exc, FuzzyarmError) else f"{type(exc).__name__}: "
+        return {"status": "failed", "key": key, "error": f"{kind}{exc}",
+                "traceback": traceback.format_exc(limit=-8),
+                "seconds": round(time.perf_counter() - start, 2), "claims": [],
+                "command": command(name, None, folder, quick)}
+    return {**record, "cached": False}
 
 
 def reproduce(
@@ -29,33 +197,46 @@ def reproduce(
     studies: Sequence[str] | None = None,
     quick: bool = False,
     progress: bool = True,
+    force: bool = False,
+    render_only: bool = False,
 ) -> dict:
-    """Run the named studies (all by default) into ``out_dir/<study>/``.
+    """Run the named studies (all by default) into ``out_dir/<study>/`` and write
+    ``summary.json``, ``SUMMARY.md``, ``report.html`` and ``report.md`` (atomically).
 
-    Writes ``out_dir/summary.json`` and ``out_dir/SUMMARY.md`` (atomically) and returns the
-    summary: per study its output folder, wall time in seconds and claim verdicts.
+    Returns the summary: per study its status, folder, wall time in seconds, whether it
+    was reused, and claim verdicts. ``render_only`` rebuilds the documents from the saved
+    summary without running anything.
     """
     from fuzzyarm.files import atomic_write, dumps_json
+    from fuzzyarm.report.reproduction import write_documents
 
-    names = list(STUDIES) if studies is None else list(studies)
+    out = Path(out_dir)
+    if render_only:
+        path = out / "summary.json"
+        if not path.exists():
+            raise InputError(f"--render-only: no saved results in {out} (no summary.json); "
+                             "run `fuzzyarm reproduce` first")
+        summary = json.loads(path.read_text(encoding="utf-8"))
+        write_documents(out, summary)
+        return summary
+    names = list(STUDIES) if studies is None else list(dict.fromkeys(studies))
+    names.sort(key=lambda n: list(STUDIES).index(n) if n in STUDIES else -1)
     unknown = [name for name in names if name not in STUDIES]
     if unknown:
         raise InputError(f"unknown study {unknown[0]!r}; valid: {', '.join(STUDIES)}")
-    out = Path(out_dir)
-    summary: dict = {"quick": quick, "studies": {}}
+    code, start = fingerprint(), time.perf_counter()
+    summary: dict = {"quick": quick, "date": time.strftime("%Y-%m-%d %H:%M %Z"),
+                     "machine": machine(), "code": code, "studies": {}}
     for name in names:
-        module = importlib.import_module(STUDIES[name])
-        start = time.perf_counter()
-        result = module.run_all(out / name, quick=quick, progress=progress)
-        summary["studies"][name] = {
-            "out_dir": str(out / name),
-            "seconds": round(time.perf_counter() - start, 2),
-            "claims": list(result["claims"]),
-            "sections": list(result.get("sections", [])),
-        }
-    summary["report"] = str(out / "SUMMARY.md")
+        record = run_study(name, out, quick, progress, code, force)
+        summary["studies"][name] = {"title": STUDIES[name].title,
+                                    "out_dir": str(out / name), **record}
+    summary["seconds"] = round(time.perf_counter() - start, 2)
+    summary["failed"] = [n for n, s in summary["studies"].items() if s["status"] != "ok"]
+    summary["report"] = str(out / "report.html")
     atomic_write(out / "summary.json", dumps_json(summary, indent=2))
     atomic_write(out / "SUMMARY.md", _markdown(summary))
+    write_documents(out, summary)
     return summary
 
 
@@ -65,11 +246,15 @@ def _markdown(summary: dict) -> str:
         lines += ["(quick configuration)", ""]
     for name, study in summary["studies"].items():
         lines += [f"## {name} ({study['seconds']} s, files in `{study['out_dir']}`)", ""]
-        lines += ["| claim | reproduced | detail |", "|---|---|---|"]
-        for verdict in study["claims"]:
-            mark = "yes" if verdict["reproduced"] else "**no**"
-            lines.append(f"| {verdict['claim']} | {mark} | {verdict['detail']} |")
-        lines.append("")
+        if study["status"] != "ok":
+            lines += [f"**failed**: {study['error']}", ""]
+            continue
+        if study["claims"]:
+            lines += ["| claim | reproduced | detail |", "|---|---|---|"]
+            for verdict in study["claims"]:
+                mark = "yes" if verdict["reproduced"] else "**no**"
+                lines.append(f"| {verdict['claim']} | {mark} | {verdict['detail']} |")
+            lines.append("")
         for section in study.get("sections", []):  # one heading level below the study's
             lines += [re.sub(r"^(#+) ", r"#\1 ", section, flags=re.MULTILINE), ""]
     return "\n".join(lines)

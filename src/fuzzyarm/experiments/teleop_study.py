@@ -61,6 +61,20 @@ RESAMPLE = 100.0
 """Hz: the tip is resampled at this rate before differentiating (rate-independent roughness)."""
 
 
+#: why a claim may not reproduce: (regex on the claim, what it depends on); read by the
+#: reproduction report (:mod:`fuzzyarm.experiments.reproduce`)
+CLAIM_REASONS = (
+    (r"^7-DOF teleoperation", "The FIKM's 6-row EQ 3-22 weighting has a small per-cycle gain "
+     "under the reconstruction (λ_min 0.04–0.13): at 15 Hz it lags a moving operator "
+     "(docs/teleop.md)."),
+    (r"^x-direction", "x is the FIKM's slow direction on the SM²; the simulated arm's own "
+     "share of the error is nearly equal in x, y and z (docs/teleop.md)."),
+    (r"^Stretching", "Depends on the servo gains (the friction study's tuning under the "
+     "rest-stiffness cap) and the boom stiffness, which the report does not give."),
+    (r".", "Depends on the simulated arm and the reconstructed FIKM parameters."),
+)
+
+
 def script(robot_name: str, moves, start_rest: float = 1.0):
     """Bird waypoints for ``moves`` from the robot's home tip pose, the move windows
     [(t_start, t_stop, position length [in])] and the session duration [s]."""

@@ -1,0 +1,180 @@
+"""How fast it all runs, against the tools one already uses: ratios measured in one process.
+
+The reproduction's performance section. Three measurements, each as ratios against a
+baseline timed in the same run (absolute times drift on shared machines):
+
+- the FLC engine: one call of two of the report's controllers (the joint-1 error-only FLC,
+  1 input / 7 rules; the FIKM element mapping, 2 inputs / 45 rules), fuzzyarm compiled
+  against its own interpreter and every installed peer (pyfuzzylite, simpful,
+  scikit-fuzzy; :mod:`fuzzyarm.experiments.flc_peers`; ``quick``: the interpreter only —
+  importing and building the peers alone takes seconds);
+- one FIKM cycle on the 7-DOF SM² (scheme 3) against a damped-least-squares cycle, and the
+  cycle rate against the report's 15 Hz;
+- the friction plant (5 kHz physics, 500 Hz servo, LuGre friction): simulated seconds per
+  wall-clock second.
+
+``run_all`` writes ``performance.csv`` and ``performance.md``; it judges no report claim.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import os
+import platform
+import time
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+CONTROLLERS = (("joint-1 error-only FLC (SPEC §3.3.1)", "joint1_error_only.fcl"),
+               ("FIKM element mapping (SPEC §4.3)", "fikm_element.fcl"))
+REPORT_RATE = 15.0
+"""The report's FIKM rate on the 7-DOF arm [Hz] (§6.4)."""
+
+
+def flc_rows(quick: bool) -> list[dict]:
+    """Per controller and evaluator: µs per single call, and fuzzyarm's speed-up over it."""
+    from fuzzyarm import shipped
+    from fuzzyarm.experiments.flc_peers import PEERS, spec_of
+    from fuzzyarm.fuzzy import load
+
+    rows = []
+    budget = 0.05 if quick else 0.3
+    for label, file in CONTROLLERS:
+        ctl = load(shipped.DATA / "controllers" / file)
+        spec = spec_of(ctl)
+        names = list(spec["inputs"])
+        rng = np.random.default_rng(0)
+        singles = [tuple(float(rng.uniform(spec["inputs"][n][1][0], spec["inputs"][n][1][-1]))
+                         for n in names) for _ in range(200)]
+        compiled = ctl.compile()
+        ours = per_call(compiled, singles, budget)
+        timed = {"fuzzyarm interpreter": per_call(
+            lambda *x, c=ctl, n=names: c.evaluate(dict(zip(n, x, strict=True))), singles,
+            budget)}
+        for peer, build in ({} if quick else PEERS).items():
+            # peers print banners and notes: keep them out of fuzzyarm's output
+            with warnings.catch_warnings(), contextlib.redirect_stdout(io.StringIO()):
+                warnings.simplefilter("ignore")
+                try:
+                    single, _ = build(spec)
+                except ImportError:
+                    continue
+                timed[peer] = per_call(single, singles, budget)
+        rows += [{"measure": f"FLC call, {label}", "ours": "fuzzyarm compiled",
+                  "ours_us": ours * 1e6, "baseline": name, "baseline_us": t * 1e6,
+                  "ratio": t / ours} for name, t in timed.items()]
+    return rows
+
+
+def per_call(fn, args: list[tuple], budget: float) -> float:
+    """Median of 3 rounds of the mean time of one call [s], each round about ``budget`` / 3
+    seconds long (at least one call), cycling through ``args``."""
+    start = time.perf_counter()
+    fn(*args[0])  # warm: caches, lazy compilation
+    fn(*args[1 % len(args)])
+    calls = max(1, int(budget / 3 / max((time.perf_counter() - start) / 2, 1e-9)))
+    rounds = []
+    for _ in range(3):
+        start = time.perf_counter()
+        for k in range(calls):
+            fn(*args[k % len(args)])
+        rounds.append((time.perf_counter() - start) / calls)
+    return float(np.median(rounds))
+
+
+def fikm_rows(quick: bool) -> list[dict]:
+    """One SM² FIKM cycle (scheme 3) against one DLS cycle, interleaved best-of rounds."""
+    from fuzzyarm.ik import make_solver
+    from fuzzyarm.ik.fikm import FIKM
+    from fuzzyarm.kinematics import preset
+
+    robot = preset("sm2")
+    q, dx = robot.q_home.copy(), np.zeros(robot.m)
+    dx[list(robot.position_rows)] = 0.3
+    solvers = {"fikm": FIKM(robot), "dls": make_solver("dls", robot)}
+    best = dict.fromkeys(solvers, np.inf)
+    calls = 300 if quick else 2000
+    for solver in solvers.values():  # warm: lazy compilation, caches
+        for _ in range(calls):
+            solver.step(q, dx)
+    for _ in range(3 if quick else 7):
+        for name, solver in solvers.items():
+            start = time.perf_counter()
+            for _ in range(calls):
+                solver.step(q, dx)
+            best[name] = min(best[name], (time.perf_counter() - start) / calls)
+    fikm_us, dls_us = best["fikm"] * 1e6, best["dls"] * 1e6
+    return [{"measure": "7-DOF IK cycle (SM², 6-D task)", "ours": "FIKM scheme 3",
+             "ours_us": fikm_us, "baseline": "damped least squares (NumPy)",
+             "baseline_us": dls_us, "ratio": dls_us / fikm_us},
+            {"measure": "7-DOF FIKM cycle rate", "ours": "FIKM scheme 3", "ours_us": fikm_us,
+             "baseline": f"the report's {REPORT_RATE:g} Hz", "baseline_us": 1e6 / REPORT_RATE,
+             "ratio": 1e6 / REPORT_RATE / fikm_us}]
+
+
+def friction_rows(quick: bool) -> list[dict]:
+    """The compiled single-joint plant with the fuzzy error-only FLC: real-time factor."""
+    from fuzzyarm.friction.controllers import JointController
+    from fuzzyarm.friction.experiment import reference
+    from fuzzyarm.friction.plant import JointPlant, simulate_joint
+    from fuzzyarm.friction.tuning import tuned_configs
+
+    plant = JointPlant()
+    duration = 2.0 if quick else 5.0
+    ref = reference("N1->N2", duration, plant.control_rate)
+    controller = JointController(tuned_configs("fuzzy-e")[0])
+    q, v, a = ref.q[:, 0], ref.v[:, 0], ref.a[:, 0]
+    simulate_joint(plant, 0, controller, q, v, a)  # compile
+    wall = np.inf
+    for _ in range(2 if quick else 3):
+        start = time.perf_counter()
+        simulate_joint(plant, 0, controller, q, v, a)
+        wall = min(wall, time.perf_counter() - start)
+    simulated = float(ref.t[-1])
+    return [{"measure": f"friction joint plant ({plant.physics_rate:g} Hz physics, "
+                        f"{plant.control_rate:g} Hz servo)", "ours": "fuzzyarm compiled",
+             "ours_us": wall * 1e6, "baseline": f"real time ({simulated:g} s simulated)",
+             "baseline_us": simulated * 1e6, "ratio": simulated / wall}]
+
+
+def machine() -> dict:
+    """Where the ratios were measured."""
+    import numba
+
+    return {"python": platform.python_version(), "platform": platform.platform(),
+            "processor": platform.processor() or platform.machine(),
+            "cpus": os.cpu_count(), "numpy": np.__version__, "numba": numba.__version__}
+
+
+def markdown(rows: list[dict], info: dict) -> str:
+    """The measurements as a Markdown table (ratio > 1: fuzzyarm is faster)."""
+    lines = ["# Performance", "",
+             f"Measured in one process on {info['cpus']} CPUs ({info['processor']}, Python "
+             f"{info['python']}, NumPy {info['numpy']}, numba {info['numba']}). Ratio = "
+             "baseline time / ours (above 1: fuzzyarm is faster). Peers that are not "
+             "installed are left out" + (" (quick run: no peers)." if info.get("quick") else "."),
+             "",
+             "| measure | ours | time [µs] | baseline | baseline [µs] | ratio |",
+             "|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['measure']} | {r['ours']} | {r['ours_us']:.3g} | {r['baseline']} | "
+                     f"{r['baseline_us']:.3g} | {r['ratio']:.3g}× |")
+    return "\n".join(lines) + "\n"
+
+
+def run_all(out_dir: str | os.PathLike, quick: bool = False, progress: bool = True) -> dict:
+    """Every measurement into ``out_dir`` (``performance.csv``, ``performance.md``)."""
+    from fuzzyarm.files import atomic_write
+    from fuzzyarm.tables import write_rows
+
+    out = Path(out_dir)
+    rows = [*flc_rows(quick), *fikm_rows(quick), *friction_rows(quick)]
+    info = {**machine(), "quick": quick}
+    text = markdown(rows, info)
+    files = [write_rows(rows, out / "performance.csv"),
+             atomic_write(out / "performance.md", text)]
+    return {"claims": [], "rows": rows, "machine": info, "documents": ["performance.md"],
+            "files": [str(f) for f in files]}
