@@ -11,22 +11,37 @@ from fuzzyarm.fuzzy.compile import CompiledController, exactness
 from fuzzyarm.fuzzy.fcl import dumps_fcl, loads_fcl
 from fuzzyarm.fuzzy.fis import dumps_fis, loads_fis
 from fuzzyarm.fuzzy.fit import design_matrix, fit_consequents
+from fuzzyarm.fuzzy.formula import Function
+from fuzzyarm.fuzzy.general import GeneralPlan
 from fuzzyarm.fuzzy.inference import term_centroid
 from fuzzyarm.fuzzy.io import load, save
 from fuzzyarm.fuzzy.membership import (
+    Arc,
     Bell,
+    Binary,
+    Concave,
     Constant,
+    Cosine,
     Gaussian,
+    GaussianProduct,
     LeftShoulder,
     Linear,
     MembershipFunction,
     PiecewiseLinear,
+    PiShape,
+    Ramp,
     Rectangle,
     RightShoulder,
+    SemiEllipse,
     Sigmoid,
+    SigmoidDifference,
+    SigmoidProduct,
     Singleton,
+    Spike,
+    SShape,
     Trapezoid,
     Triangle,
+    ZShape,
 )
 from fuzzyarm.fuzzy.model import (
     ACCUMULATIONS,
@@ -46,6 +61,7 @@ from fuzzyarm.fuzzy.model import (
     Term,
     named,
 )
+from fuzzyarm.fuzzy.norms import HEDGES, SNORMS, TNORMS, hedge, snorm, tnorm
 from fuzzyarm.fuzzy.plot import plot_memberships, plot_surface
 from fuzzyarm.fuzzy.rules import parse_rule, rule_table
 
@@ -56,13 +72,23 @@ __all__ = [
     "ACTIVATIONS",
     "AND_OPS",
     "DEFUZZIFIERS",
+    "HEDGES",
     "OR_OPS",
+    "SNORMS",
+    "TNORMS",
     "And",
+    "Arc",
     "Bell",
+    "Binary",
     "CompiledController",
+    "Concave",
     "Constant",
     "Controller",
+    "Cosine",
+    "Function",
     "Gaussian",
+    "GaussianProduct",
+    "GeneralPlan",
     "InputVariable",
     "Is",
     "LeftShoulder",
@@ -71,21 +97,30 @@ __all__ = [
     "Not",
     "Or",
     "OutputVariable",
+    "PiShape",
     "PiecewiseLinear",
+    "Ramp",
     "Rectangle",
     "RightShoulder",
     "Rule",
     "RuleBlock",
+    "SShape",
+    "SemiEllipse",
     "Sigmoid",
+    "SigmoidDifference",
+    "SigmoidProduct",
     "Singleton",
+    "Spike",
     "Term",
     "Trapezoid",
     "Triangle",
+    "ZShape",
     "design_matrix",
     "dumps_fcl",
     "dumps_fis",
     "exactness",
     "fit_consequents",
+    "hedge",
     "interp1",
     "interp1_batch",
     "interp2",
@@ -100,7 +135,9 @@ __all__ = [
     "plot_surface",
     "rule_table",
     "save",
+    "snorm",
     "term_centroid",
+    "tnorm",
 ]
 
 

@@ -257,6 +257,8 @@ def _breakpoints(var) -> np.ndarray:
 
 def _structural_reason(ctl) -> str:
     """Why the controller cannot be exactly multilinear by its form ("" if it can)."""
+    if ctl.plan().general_reason:
+        return ctl.plan().general_reason
     for var in ctl.inputs:
         for t in var.terms:
             if not (t.mf.piecewise_linear and t.mf.is_continuous()):

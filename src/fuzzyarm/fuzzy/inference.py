@@ -473,10 +473,19 @@ class Plan:
     """Precomputed evaluation of a controller (built by ``Controller.plan()``)."""
 
     def __init__(self, ctl):
+        from fuzzyarm.fuzzy import general
+
         self.ctl = ctl
         self.names = ctl.input_names
         self.ranges = [v.range for v in ctl.inputs]
         self.clamp = ctl.out_of_range == "clamp"
+        self.outside_ok = ctl.out_of_range != "raise"
+        #: why the fast path does not apply ("" if it does; then ``general`` is None)
+        self.general_reason = general.reason(ctl)
+        self.general = general.GeneralPlan(ctl) if self.general_reason else None
+        self.scalar_path = None
+        if self.general is not None:
+            return
         self.fuzzifiers = [_Fuzzifier(v) for v in ctl.inputs]
         self.term_names = [v.term_names for v in ctl.inputs]
         row_of, r = {}, 0
@@ -515,7 +524,7 @@ class Plan:
             return [np.array([x]) for x in self._scalars(inputs)], (), True
         cols, shape, scalar = input_columns(inputs, self.names)
         for k, (name, (lo, hi)) in enumerate(zip(self.names, self.ranges, strict=True)):
-            check_column(name, cols[k], lo, hi, outside_ok=self.clamp)
+            check_column(name, cols[k], lo, hi, outside_ok=self.outside_ok)
             if self.clamp:
                 cols[k] = np.minimum(np.maximum(cols[k], lo), hi)
         return cols, shape, scalar
@@ -528,11 +537,12 @@ class Plan:
             if not math.isfinite(x):
                 raise InputError(f"input {name!r} is not finite ({x})")
             if x < lo or x > hi:
-                if not self.clamp:
+                if not self.outside_ok:
                     raise InputError(
                         f"input {name!r} = {x:g} is outside its range [{lo:g}, {hi:g}]"
                     )
-                x = min(max(x, lo), hi)
+                if self.clamp:
+                    x = min(max(x, lo), hi)
             xs.append(x)
         return xs
 
@@ -544,8 +554,16 @@ class Plan:
         )
 
     # -- inference --------------------------------------------------------------------------
+    def _fast_only(self, what: str) -> None:
+        if self.general is not None:
+            raise DefinitionError(
+                f"controller {self.ctl.name!r}: {what} needs the fast path, but "
+                f"{self.general_reason}"
+            )
+
     def strengths(self, cols: list[np.ndarray]) -> np.ndarray:
         """Firing strength of every rule (all blocks, in order): (R, N)."""
+        self._fast_only("rule strengths")
         deg = [f(x) for f, x in zip(self.fuzzifiers, cols, strict=True)]
         n = len(cols[0])
         parts = deg + [1.0 - d for d in deg] if self.with_not else deg
@@ -571,6 +589,8 @@ class Plan:
             values = self.scalar_path(self._scalars(inputs))
             return dict(zip(self.ctl.output_names, values, strict=True))
         cols, shape, scalar = self.prepare(inputs)
+        if self.general is not None:
+            return self.general.evaluate(cols, shape, scalar)
         w = self.strengths(cols)
         result = {}
         for o in self.outputs:

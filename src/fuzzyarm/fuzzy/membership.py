@@ -22,19 +22,32 @@ import numpy as np
 from fuzzyarm.errors import DefinitionError
 
 __all__ = [
+    "Arc",
     "Bell",
+    "Binary",
+    "Concave",
     "Constant",
+    "Cosine",
     "Gaussian",
+    "GaussianProduct",
     "LeftShoulder",
     "Linear",
     "MembershipFunction",
+    "PiShape",
     "PiecewiseLinear",
+    "Ramp",
     "Rectangle",
     "RightShoulder",
+    "SShape",
+    "SemiEllipse",
     "Sigmoid",
+    "SigmoidDifference",
+    "SigmoidProduct",
     "Singleton",
+    "Spike",
     "Trapezoid",
     "Triangle",
+    "ZShape",
 ]
 
 
@@ -66,9 +79,14 @@ def _result(x, y: np.ndarray):
 
 
 class MembershipFunction:
-    """Base class: ``mf(x)`` gives degrees in [0, 1] (x in the variable's unit)."""
+    """Base class: ``mf(x)`` gives degrees in [0, 1] (x in the variable's unit).
+
+    Monotonic functions (``monotonic = True``) also give ``inverse(y)``: the x where the
+    degree is y (Tsukamoto consequents).
+    """
 
     piecewise_linear: ClassVar[bool] = False
+    monotonic: ClassVar[bool] = False
 
     def __call__(self, x):
         xa = np.asarray(x, dtype=float)
@@ -81,6 +99,10 @@ class MembershipFunction:
     def points(self) -> tuple[tuple[float, float], ...]:
         """Corner points ``((x, y), ...)`` of a piecewise-linear function."""
         raise DefinitionError(f"{type(self).__name__} is not piecewise linear")
+
+    def inverse(self, y: np.ndarray) -> np.ndarray:
+        """The x of degree ``y`` (monotonic functions only)."""
+        raise DefinitionError(f"{type(self).__name__} is not monotonic")
 
 
 class _PiecewiseLinearBase(MembershipFunction):
@@ -293,6 +315,304 @@ class Sigmoid(MembershipFunction):
     def degrees(self, x: np.ndarray) -> np.ndarray:
         z = np.clip(-self.slope * (x - self.center), -700.0, 700.0)
         return 1.0 / (1.0 + np.exp(z))
+
+    monotonic: ClassVar[bool] = True
+
+    def inverse(self, y: np.ndarray) -> np.ndarray:
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return self.center + np.log(1.0 / y - 1.0) / -self.slope
+
+
+def _store(mf, kind: str) -> tuple[float, ...]:
+    """Check ``mf``'s fields are finite numbers, store them as floats and return them."""
+    names = [f.name for f in fields(mf)]
+    values = _finite(kind, tuple(getattr(mf, n) for n in names))
+    for name, value in zip(names, values, strict=True):
+        object.__setattr__(mf, name, value)
+    return values
+
+
+def _s_curve(x: np.ndarray, s: float, e: float) -> np.ndarray:
+    """The smooth S from 0 at ``s`` to 1 at ``e`` (two parabolas meeting at the midpoint)."""
+    u = (x - s) / (e - s)
+    return np.where(
+        x <= s,
+        0.0,
+        np.where(x <= 0.5 * (s + e), 2.0 * u * u, np.where(x < e, 1.0 - 2.0 * (1.0 - u) ** 2, 1.0)),
+    )
+
+
+def _distinct(kind: str, a: float, b: float) -> None:
+    if a == b:
+        raise DefinitionError(f"{kind} needs start ≠ end, got {a}")
+
+
+@dataclass(frozen=True)
+class Ramp(_PiecewiseLinearBase):
+    """Linear from 0 at ``start`` to 1 at ``end`` (rising if start < end, falling otherwise)."""
+
+    start: float
+    end: float
+    monotonic: ClassVar[bool] = True
+
+    def __post_init__(self):
+        _distinct("ramp", *_store(self, "ramp"))
+
+    def points(self) -> tuple[tuple[float, float], ...]:
+        if self.start < self.end:
+            return ((self.start, 0.0), (self.end, 1.0))
+        return ((self.end, 1.0), (self.start, 0.0))
+
+    def inverse(self, y: np.ndarray) -> np.ndarray:
+        return self.start + (self.end - self.start) * y
+
+
+@dataclass(frozen=True)
+class SShape(MembershipFunction):
+    """Smooth rise from 0 at ``start`` to 1 at ``end`` (MATLAB ``smf``; start < end)."""
+
+    start: float
+    end: float
+    monotonic: ClassVar[bool] = True
+
+    def __post_init__(self):
+        v = _store(self, "s-shape")
+        if not v[0] < v[1]:
+            raise DefinitionError(f"s-shape needs start < end, got {v}")
+
+    def degrees(self, x: np.ndarray) -> np.ndarray:
+        return _s_curve(x, self.start, self.end)
+
+    def inverse(self, y: np.ndarray) -> np.ndarray:
+        s, e = self.start, self.end
+        return np.where(
+            y <= 0.5,
+            s + (e - s) * np.sqrt(np.maximum(y, 0) / 2),
+            e - (e - s) * np.sqrt(np.maximum(1 - y, 0) / 2),
+        )
+
+
+@dataclass(frozen=True)
+class ZShape(MembershipFunction):
+    """Smooth fall from 1 at ``start`` to 0 at ``end`` (MATLAB ``zmf``; start < end)."""
+
+    start: float
+    end: float
+    monotonic: ClassVar[bool] = True
+
+    def __post_init__(self):
+        v = _store(self, "z-shape")
+        if not v[0] < v[1]:
+            raise DefinitionError(f"z-shape needs start < end, got {v}")
+
+    def degrees(self, x: np.ndarray) -> np.ndarray:
+        return 1.0 - _s_curve(x, self.start, self.end)
+
+    def inverse(self, y: np.ndarray) -> np.ndarray:
+        s, e = self.start, self.end
+        return np.where(
+            y <= 0.5,
+            e - (e - s) * np.sqrt(np.maximum(y, 0) / 2),
+            s + (e - s) * np.sqrt(np.maximum(1 - y, 0) / 2),
+        )
+
+
+@dataclass(frozen=True)
+class PiShape(MembershipFunction):
+    """S-shape rising over [a, b] times Z-shape falling over [c, d] (MATLAB ``pimf``)."""
+
+    a: float
+    b: float
+    c: float
+    d: float
+
+    def __post_init__(self):
+        v = _store(self, "pi-shape")
+        if not (v[0] < v[1] and v[2] < v[3]):
+            raise DefinitionError(f"pi-shape needs a < b and c < d, got {v}")
+
+    def degrees(self, x: np.ndarray) -> np.ndarray:
+        return _s_curve(x, self.a, self.b) * (1.0 - _s_curve(x, self.c, self.d))
+
+
+@dataclass(frozen=True)
+class Cosine(MembershipFunction):
+    """½(1 + cos(2π (x − center)/width)) on [center − width/2, center + width/2], 0 outside."""
+
+    center: float
+    width: float
+
+    def __post_init__(self):
+        _, w = _store(self, "cosine")
+        if w <= 0:
+            raise DefinitionError(f"cosine width must be > 0, got {w}")
+
+    def degrees(self, x: np.ndarray) -> np.ndarray:
+        c, w = self.center, self.width
+        inside = (x >= c - 0.5 * w) & (x <= c + 0.5 * w)
+        return np.where(inside, 0.5 * (1.0 + np.cos(2.0 * np.pi * (x - c) / w)), 0.0)
+
+
+@dataclass(frozen=True)
+class Spike(MembershipFunction):
+    """exp(−|10 (x − center) / width|), width > 0."""
+
+    center: float
+    width: float
+
+    def __post_init__(self):
+        _, w = _store(self, "spike")
+        if w <= 0:
+            raise DefinitionError(f"spike width must be > 0, got {w}")
+
+    def degrees(self, x: np.ndarray) -> np.ndarray:
+        return np.exp(-np.abs(10.0 / self.width * (x - self.center)))
+
+
+@dataclass(frozen=True)
+class Concave(MembershipFunction):
+    """(e − i)/(2e − i − x) below ``end`` when ``inflection`` ≤ ``end`` (rising to 1 at end; ½ at
+    the inflection), mirrored when inflection > end; 1 beyond end. inflection ≠ end."""
+
+    inflection: float
+    end: float
+    monotonic: ClassVar[bool] = True
+
+    def __post_init__(self):
+        i, e = _store(self, "concave")
+        if i == e:
+            raise DefinitionError(f"concave needs inflection ≠ end, got {i}")
+
+    def degrees(self, x: np.ndarray) -> np.ndarray:
+        i, e = self.inflection, self.end
+        with np.errstate(divide="ignore", invalid="ignore"):
+            if i < e:
+                return np.where(x < e, (e - i) / (2.0 * e - i - x), 1.0)
+            return np.where(x > e, (i - e) / (i - 2.0 * e + x), 1.0)
+
+    def inverse(self, y: np.ndarray) -> np.ndarray:
+        with np.errstate(divide="ignore"):
+            return (self.inflection - self.end) / y + 2.0 * self.end - self.inflection
+
+
+@dataclass(frozen=True)
+class Arc(MembershipFunction):
+    """Quarter circle from 0 at ``start`` up to 1 at ``end`` (1 beyond end, 0 before start;
+    mirrored when start > end). start ≠ end."""
+
+    start: float
+    end: float
+    monotonic: ClassVar[bool] = True
+
+    def __post_init__(self):
+        _distinct("arc", *_store(self, "arc"))
+
+    def degrees(self, x: np.ndarray) -> np.ndarray:
+        s, e = self.start, self.end
+        r = e - s
+        lo, hi = min(s, e), max(s, e)
+        on = (x >= lo) & (x <= hi)
+        circle = np.sqrt(np.maximum(r * r - (x - e) ** 2, 0.0)) / abs(r)
+        beyond = (x > e) if s < e else (x < e)
+        return np.where(on, circle, np.where(beyond, 1.0, 0.0))
+
+    def inverse(self, y: np.ndarray) -> np.ndarray:
+        r = self.end - self.start
+        sign = -1.0 if r > 0 else 1.0
+        return self.end + sign * np.sqrt(np.maximum(r * r - (y * r) ** 2, 0.0))
+
+
+@dataclass(frozen=True)
+class SemiEllipse(MembershipFunction):
+    """Upper half of the circle over [start, end] scaled to height 1 (0 outside); start < end."""
+
+    start: float
+    end: float
+
+    def __post_init__(self):
+        v = _store(self, "semi-ellipse")
+        if not v[0] < v[1]:
+            raise DefinitionError(f"semi-ellipse needs start < end, got {v}")
+
+    def degrees(self, x: np.ndarray) -> np.ndarray:
+        r = 0.5 * (self.end - self.start)
+        c = self.start + r
+        inside = (x >= self.start) & (x <= self.end)
+        return np.where(inside, np.sqrt(np.maximum(r * r - (x - c) ** 2, 0.0)) / r, 0.0)
+
+
+@dataclass(frozen=True)
+class Binary(MembershipFunction):
+    """1 from ``start`` towards ``direction`` (x ≥ start if direction > start, x ≤ start if
+    direction < start), 0 elsewhere."""
+
+    start: float
+    direction: float
+
+    def __post_init__(self):
+        _distinct("binary", *_store(self, "binary"))
+
+    def degrees(self, x: np.ndarray) -> np.ndarray:
+        on = (x >= self.start) if self.direction > self.start else (x <= self.start)
+        return on.astype(float)
+
+
+@dataclass(frozen=True)
+class GaussianProduct(MembershipFunction):
+    """Left half of a Gaussian (mean_a, sigma_a), 1 between the means, right half of a Gaussian
+    (mean_b, sigma_b) (MATLAB ``gauss2mf``); sigmas > 0."""
+
+    mean_a: float
+    sigma_a: float
+    mean_b: float
+    sigma_b: float
+
+    def __post_init__(self):
+        v = _store(self, "gaussian product")
+        if v[1] <= 0 or v[3] <= 0:
+            raise DefinitionError(f"gaussian product sigmas must be > 0, got {v}")
+
+    def degrees(self, x: np.ndarray) -> np.ndarray:
+        a = np.where(x < self.mean_a, np.exp(-0.5 * ((x - self.mean_a) / self.sigma_a) ** 2), 1.0)
+        b = np.where(x > self.mean_b, np.exp(-0.5 * ((x - self.mean_b) / self.sigma_b) ** 2), 1.0)
+        return a * b
+
+
+def _sigmoid(x: np.ndarray, center: float, slope: float) -> np.ndarray:
+    return 1.0 / (1.0 + np.exp(np.clip(-slope * (x - center), -700.0, 700.0)))
+
+
+@dataclass(frozen=True)
+class SigmoidDifference(MembershipFunction):
+    """|σ(x; left, rising) − σ(x; right, falling)| (MATLAB ``dsigmf``), σ the logistic
+    1 / (1 + exp(−slope (x − center)))."""
+
+    left: float
+    rising: float
+    falling: float
+    right: float
+
+    def __post_init__(self):
+        _store(self, "sigmoid difference")
+
+    def degrees(self, x: np.ndarray) -> np.ndarray:
+        return np.abs(_sigmoid(x, self.left, self.rising) - _sigmoid(x, self.right, self.falling))
+
+
+@dataclass(frozen=True)
+class SigmoidProduct(MembershipFunction):
+    """σ(x; left, rising) · σ(x; right, falling) (MATLAB ``psigmf``)."""
+
+    left: float
+    rising: float
+    falling: float
+    right: float
+
+    def __post_init__(self):
+        _store(self, "sigmoid product")
+
+    def degrees(self, x: np.ndarray) -> np.ndarray:
+        return _sigmoid(x, self.left, self.rising) * _sigmoid(x, self.right, self.falling)
 
 
 @dataclass(frozen=True)

@@ -7,12 +7,20 @@ and compiles itself to a fast interpolating evaluator through :mod:`fuzzyarm.fuz
 Operator names (and their IEC 61131-7 FCL spelling):
 
 ==============  =====================================================================
-``and_op``      ``"prod"`` (PROD), ``"min"`` (MIN)
-``or_op``       ``"max"`` (MAX), ``"probor"`` (ASUM: a + b − ab), ``"bsum"`` (BSUM)
-``activation``  ``"prod"`` (PROD, scale), ``"min"`` (MIN, clip)
+``and_op``      ``"prod"`` (PROD), ``"min"`` (MIN), or any other t-norm
+``or_op``       ``"max"`` (MAX), ``"probor"`` (ASUM: a + b − ab), ``"bsum"`` (BSUM), or any
+                other s-norm
+``activation``  ``"prod"`` (PROD, scale), ``"min"`` (MIN, clip), or any other t-norm (the
+                implication)
 ``accumulation`` ``"sum"`` (plain sum, the report's Σ over rules), ``"max"`` (MAX),
-                ``"bsum"`` (BSUM: min(1, sum)), ``"nsum"`` (NSUM: sum / max(1, max sum))
+                ``"bsum"`` (BSUM: min(1, sum)), ``"nsum"`` (NSUM: sum / max(1, max sum)),
+                or any other s-norm
 ==============  =====================================================================
+
+The t-norms and s-norms are listed in :mod:`fuzzyarm.fuzzy.norms`. Controllers using only the
+first-named operators, no hedges and no chaining run on the vectorised fast path of
+:mod:`fuzzyarm.fuzzy.inference`; the others on :mod:`fuzzyarm.fuzzy.general` (fuzzylite's
+semantics, rule by rule).
 """
 
 from __future__ import annotations
@@ -24,6 +32,7 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Union
 
 from fuzzyarm.errors import DefinitionError
+from fuzzyarm.fuzzy.formula import Function
 from fuzzyarm.fuzzy.membership import (
     Constant,
     LeftShoulder,
@@ -33,6 +42,7 @@ from fuzzyarm.fuzzy.membership import (
     Singleton,
     Triangle,
 )
+from fuzzyarm.fuzzy.norms import HEDGES, SNORMS, TNORMS
 
 if TYPE_CHECKING:
     from fuzzyarm.fuzzy.compile import CompiledController
@@ -57,12 +67,20 @@ __all__ = [
     "named",
 ]
 
-AND_OPS = ("prod", "min")
-OR_OPS = ("max", "probor", "bsum")
-ACTIVATIONS = ("prod", "min")
-ACCUMULATIONS = ("sum", "max", "bsum", "nsum")
-DEFUZZIFIERS = ("wa", "cog", "bisector", "mom", "som", "lom", "tsk")
-OUT_OF_RANGE = ("clamp", "raise")
+AND_OPS = ("prod", "min", *(n for n in TNORMS if n not in ("prod", "min")))
+OR_OPS = ("max", "probor", "bsum", *(n for n in SNORMS if n not in ("max", "probor", "bsum")))
+ACTIVATIONS = AND_OPS
+ACCUMULATIONS = (
+    "sum",
+    "max",
+    "bsum",
+    "nsum",
+    *(n for n in SNORMS if n not in ("sum", "max", "bsum")),
+)
+DEFUZZIFIERS = ("wa", "cog", "bisector", "mom", "som", "lom", "tsk", "tsukamoto", "ws")
+WEIGHTED = ("wa", "tsk", "tsukamoto", "ws")
+INTEGRATIONS = ("trapezoid", "midpoint")
+OUT_OF_RANGE = ("clamp", "raise", "extend")
 
 
 @contextmanager
@@ -92,7 +110,7 @@ class Term:
     """A linguistic value: ``name`` and its membership (or TSK consequent) function ``mf``."""
 
     name: str
-    mf: MembershipFunction | Constant | Linear
+    mf: MembershipFunction | Constant | Linear | Function
 
     def __post_init__(self):
         _check_name("term", self.name)
@@ -102,14 +120,14 @@ class Term:
             )
 
 
-def _check_variable(var, kind: str) -> None:
+def _check_variable(var, kind: str, point_ok: bool = False) -> None:
     _check_name(f"{kind} variable", var.name)
     with named(var.name):
         try:
             lo, hi = (float(v) for v in var.range)
         except (TypeError, ValueError):
             raise DefinitionError(f"range must be (lo, hi), got {var.range!r}") from None
-        if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+        if not (math.isfinite(lo) and math.isfinite(hi) and (lo < hi or (point_ok and lo == hi))):
             raise DefinitionError(f"range must be finite with lo < hi, got ({lo}, {hi})")
         object.__setattr__(var, "range", (lo, hi))
         terms = tuple(var.terms)
@@ -184,8 +202,15 @@ class OutputVariable:
 
     ``defuzzifier``: ``"wa"`` weighted average of singleton values / term centroids (FCL COGS),
     ``"cog"`` centroid (COG), ``"bisector"`` (COA), ``"mom"``/``"som"``/``"lom"`` mean/smallest/
-    largest of maximum (MM/LM/RM), ``"tsk"`` Takagi–Sugeno (``Constant``/``Linear`` terms).
-    ``resolution``: number of points on ``range`` used by the integrating defuzzifiers.
+    largest of maximum (MM/LM/RM), ``"tsk"`` Takagi–Sugeno (``Constant``/``Linear``/
+    ``Function`` terms; the range may then be a point), ``"tsukamoto"`` weighted average of
+    each monotonic term's inverse at its degree, ``"ws"`` weighted sum (TSK, no division).
+    ``resolution``: number of points on ``range`` used by the integrating defuzzifiers;
+    ``integration``: ``"trapezoid"`` (the trapezoidal rule on ``resolution`` points including
+    the ends, the default) or ``"midpoint"`` (``resolution`` cell midpoints, fuzzylite's rule).
+    ``lock_previous``: along an array of points, a point where no rule fires takes the
+    previous point's value (fuzzylite's ``lock-previous``; before ``default`` applies).
+    ``lock_range``: the crisp output is clipped to ``range``.
     """
 
     name: str
@@ -194,14 +219,24 @@ class OutputVariable:
     defuzzifier: str = "wa"
     default: float = 0.0
     resolution: int = 1001
+    integration: str = "trapezoid"
+    lock_previous: bool = False
+    lock_range: bool = False
 
     def __post_init__(self):
-        _check_variable(self, "output")
+        _check_variable(self, "output", point_ok=self.defuzzifier in ("tsk", "ws"))
         with named(self.name):
             if self.defuzzifier not in DEFUZZIFIERS:
                 raise DefinitionError(
                     f"unknown defuzzifier {self.defuzzifier!r} (valid: {', '.join(DEFUZZIFIERS)})"
                 )
+            if self.integration not in INTEGRATIONS:
+                raise DefinitionError(
+                    f"unknown integration {self.integration!r} (valid: {', '.join(INTEGRATIONS)})"
+                )
+            for flag in ("lock_previous", "lock_range"):
+                if not isinstance(getattr(self, flag), bool):
+                    raise DefinitionError(f"{flag} must be True or False")
             try:
                 default = float(self.default)
             except (TypeError, ValueError):
@@ -216,13 +251,24 @@ class OutputVariable:
     def _check_terms(self) -> None:
         crisp = (Singleton, Constant)
         for t in self.terms:
-            if isinstance(t.mf, Linear) and self.defuzzifier not in ("wa", "tsk"):
+            if isinstance(t.mf, Linear | Function) and self.defuzzifier not in ("wa", "tsk", "ws"):
                 raise DefinitionError(
-                    f"term {t.name!r}: linear consequents need defuzzifier 'tsk' or 'wa'"
+                    f"term {t.name!r}: {type(t.mf).__name__.lower()} consequents need "
+                    "defuzzifier 'tsk', 'ws' or 'wa'"
                 )
-            if self.defuzzifier == "tsk" and not isinstance(t.mf, (*crisp, Linear)):
+            if self.defuzzifier in ("tsk", "ws") and not isinstance(
+                t.mf, (*crisp, Linear, Function)
+            ):
                 raise DefinitionError(
-                    f"term {t.name!r}: defuzzifier 'tsk' needs Constant/Linear/Singleton terms"
+                    f"term {t.name!r}: defuzzifier {self.defuzzifier!r} needs "
+                    "Constant/Linear/Function/Singleton terms"
+                )
+            if self.defuzzifier == "tsukamoto" and not (
+                isinstance(t.mf, MembershipFunction) and t.mf.monotonic
+            ):
+                raise DefinitionError(
+                    f"term {t.name!r}: defuzzifier 'tsukamoto' needs monotonic terms (Ramp, "
+                    f"Sigmoid, SShape, ZShape, Concave, Arc), got {type(t.mf).__name__}"
                 )
         if self.defuzzifier in ("cog", "bisector", "mom", "som", "lom"):
             point = [isinstance(t.mf, crisp) for t in self.terms]
@@ -257,13 +303,31 @@ def _term(var, name: str) -> Term:
 
 @dataclass(frozen=True)
 class Is:
-    """Atom ``variable IS term``."""
+    """Atom ``variable IS [hedge …] term``.
+
+    ``hedges`` (names from :data:`fuzzyarm.fuzzy.norms.HEDGES`) apply right to left: ``very
+    somewhat A`` is very(somewhat(μ_A)). ``x IS any`` (degree 1) has ``term=None`` and ``any``
+    as its last hedge.
+    """
 
     variable: str
-    term: str
+    term: str | None
+    hedges: tuple[str, ...] = ()
+
+    def __post_init__(self):
+        hedges = tuple(self.hedges)
+        for h in hedges:
+            if h not in HEDGES:
+                raise DefinitionError(f"unknown hedge {h!r} (valid: {', '.join(HEDGES)})")
+        if (self.term is None) != (bool(hedges) and hedges[-1] == "any"):
+            raise DefinitionError(
+                f"atom on {self.variable!r}: a term is needed unless the last hedge is 'any'"
+            )
+        object.__setattr__(self, "hedges", hedges)
 
     def __str__(self) -> str:
-        return f"{self.variable} IS {self.term}"
+        words = [*self.hedges, *([self.term] if self.term is not None else [])]
+        return f"{self.variable} IS {' '.join(words)}"
 
 
 @dataclass(frozen=True)
@@ -437,13 +501,13 @@ class Controller:
             for i, rule in enumerate(block.rules, start=1):
                 where = f"rule {i} of block {block.name!r} ({rule})"
                 for atom in atoms(rule.antecedent):
-                    var = ins.get(atom.variable)
+                    var = ins.get(atom.variable) or outs.get(atom.variable)
                     if var is None:
                         raise DefinitionError(
                             f"{where}: unknown input variable {atom.variable!r} "
-                            f"(inputs: {', '.join(ins)})"
+                            f"(inputs: {', '.join(ins)}; outputs: {', '.join(outs)})"
                         )
-                    if atom.term not in var.term_names:
+                    if atom.term is not None and atom.term not in var.term_names:
                         raise DefinitionError(f"{where}: {_unknown_term(var, atom.term)}")
                 for vname, tname in rule.consequents:
                     var = outs.get(vname)
@@ -464,12 +528,18 @@ class Controller:
                                 f"output {vname!r} is {kind} with both {previous!r} and "
                                 f"{value!r} (block {block.name!r})"
                             )
+        names = set(ins) | set(outs)
         for var in self.outputs:
             for t in var.terms:
                 if isinstance(t.mf, Linear) and len(t.mf.coefficients) != len(self.inputs):
                     raise DefinitionError(
                         f"variable {var.name!r}, term {t.name!r}: linear consequent has "
                         f"{len(t.mf.coefficients)} coefficients for {len(self.inputs)} inputs"
+                    )
+                if isinstance(t.mf, Function) and not t.mf.names <= names:
+                    raise DefinitionError(
+                        f"variable {var.name!r}, term {t.name!r}: function reads unknown "
+                        f"variable {sorted(t.mf.names - names)[0]!r}"
                     )
 
     @property
