@@ -11,6 +11,7 @@ from fuzzyarm.fuzzy.compile import CompiledController, exactness
 from fuzzyarm.fuzzy.fcl import dumps_fcl, loads_fcl
 from fuzzyarm.fuzzy.fis import dumps_fis, loads_fis
 from fuzzyarm.fuzzy.fit import design_matrix, fit_consequents
+from fuzzyarm.fuzzy.fll import dumps_fll, loads_fll
 from fuzzyarm.fuzzy.formula import Function
 from fuzzyarm.fuzzy.general import GeneralPlan
 from fuzzyarm.fuzzy.inference import term_centroid
@@ -118,6 +119,7 @@ __all__ = [
     "design_matrix",
     "dumps_fcl",
     "dumps_fis",
+    "dumps_fll",
     "exactness",
     "fit_consequents",
     "hedge",
@@ -129,6 +131,7 @@ __all__ = [
     "load",
     "loads_fcl",
     "loads_fis",
+    "loads_fll",
     "named",
     "parse_rule",
     "plot_memberships",

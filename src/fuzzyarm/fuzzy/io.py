@@ -1,4 +1,4 @@
-"""Load and save controllers as files, choosing the format by extension (.fcl or .fis)."""
+"""Load and save controllers as files, choosing the format by extension (.fcl, .fis or .fll)."""
 
 from __future__ import annotations
 
@@ -8,11 +8,16 @@ from pathlib import Path
 from fuzzyarm.errors import FuzzyarmError, InputError
 from fuzzyarm.fuzzy.fcl import dumps_fcl, loads_fcl
 from fuzzyarm.fuzzy.fis import dumps_fis, loads_fis
+from fuzzyarm.fuzzy.fll import dumps_fll, loads_fll
 from fuzzyarm.fuzzy.model import Controller
 
 __all__ = ["load", "save"]
 
-FORMATS = {".fcl": (loads_fcl, dumps_fcl), ".fis": (loads_fis, dumps_fis)}
+FORMATS = {
+    ".fcl": (loads_fcl, dumps_fcl),
+    ".fis": (loads_fis, dumps_fis),
+    ".fll": (loads_fll, dumps_fll),
+}
 
 
 def _format(path: Path):
@@ -26,7 +31,7 @@ def _format(path: Path):
 
 
 def load(path: str | os.PathLike) -> Controller:
-    """Read a controller from an FCL (``.fcl``) or MATLAB (``.fis``) file."""
+    """Read a controller from an FCL (``.fcl``), MATLAB (``.fis``) or fuzzylite (``.fll``) file."""
     path = Path(path)
     loads, _ = _format(path)
     try:

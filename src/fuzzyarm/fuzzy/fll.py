@@ -1,0 +1,762 @@
+"""Read and write fuzzylite's FuzzyLite Language (FLL).
+
+``loads_fll(text, file=...)`` parses one ``Engine:`` into a :class:`Controller`; ``dumps_fll``
+writes FLL that reads back into an equal controller. An FLL file is a list of ``key: value``
+lines; ``Engine:``, ``InputVariable:``, ``OutputVariable:`` and ``RuleBlock:`` start sections,
+indented lines set their properties, ``#`` starts a comment.
+
+Mapping (FLL → fuzzyarm):
+
+* terms: ``Triangle Trapezoid Rectangle Gaussian Bell Sigmoid Ramp Discrete Constant Linear``
+  and the rest of fuzzylite's catalogue by the same names (``Bell center width slope`` is
+  ``Bell(a=width, b=slope, c=center)``, ``Sigmoid inflection slope`` is ``Sigmoid(slope,
+  center)``, ``Discrete x y …`` a ``PiecewiseLinear``, ``Linear c… k`` one coefficient per input
+  then the constant); a trailing term height must be 1;
+* ``conjunction``/``disjunction``/``implication``/``aggregation``: fuzzylite's norm names
+  (``Minimum``, ``AlgebraicProduct``, ``Maximum``, ``AlgebraicSum``, ``EinsteinSum`` …, see
+  :mod:`fuzzyarm.fuzzy.norms`); ``none`` gives min / max / min / sum (unused where fuzzylite
+  would use none); an output's ``aggregation`` becomes the accumulation of the blocks concluding
+  it, so one block cannot conclude outputs with different aggregations;
+* ``defuzzifier``: ``Centroid [resolution]`` (``cog``, midpoint integration, fuzzylite's
+  default resolution 1000), ``Bisector``, ``MeanOfMaximum``, ``SmallestOfMaximum``,
+  ``LargestOfMaximum``, ``WeightedAverage [TakagiSugeno|Tsukamoto|Automatic]`` (``tsk`` or
+  ``tsukamoto``, inferred from the terms when automatic), ``WeightedSum`` (``ws``);
+* ``lock-range`` of the inputs: all true = ``out_of_range="clamp"``, all false = ``"extend"``;
+  of an output: ``lock_range``; ``lock-previous``, ``default`` (``nan`` allowed);
+* rules: ``if … then … [with w]``, ``and``/``or`` (``and`` binds tighter), parentheses,
+  hedges ``not very somewhat seldom extremely any``; rule activation ``General`` only.
+
+``enabled: false``, ``description`` text and rule-block names are not kept (descriptions are
+dropped, disabled parts refused). Writing a ``wa`` output with fuzzy terms is refused (FLL's
+weighted average uses no centroids); singleton outputs are written as ``Constant`` terms, and
+trapezoid-integrated centroids as ``Centroid`` (which fuzzylite integrates by midpoints).
+"""
+
+from __future__ import annotations
+
+import math
+import re
+
+from fuzzyarm.errors import DefinitionError, ParseError
+from fuzzyarm.fuzzy.formula import Function
+from fuzzyarm.fuzzy.membership import (
+    Arc,
+    Bell,
+    Binary,
+    Concave,
+    Constant,
+    Cosine,
+    Gaussian,
+    GaussianProduct,
+    LeftShoulder,
+    Linear,
+    PiecewiseLinear,
+    PiShape,
+    Ramp,
+    Rectangle,
+    RightShoulder,
+    SemiEllipse,
+    Sigmoid,
+    SigmoidDifference,
+    SigmoidProduct,
+    Singleton,
+    Spike,
+    SShape,
+    Trapezoid,
+    Triangle,
+    ZShape,
+)
+from fuzzyarm.fuzzy.model import (
+    And,
+    Controller,
+    InputVariable,
+    Is,
+    Not,
+    Or,
+    OutputVariable,
+    Rule,
+    RuleBlock,
+    Term,
+    named,
+)
+from fuzzyarm.fuzzy.norms import HEDGES
+
+__all__ = ["dumps_fll", "loads_fll"]
+
+TNORM_NAMES = {
+    "Minimum": "min",
+    "AlgebraicProduct": "prod",
+    "BoundedDifference": "bdif",
+    "DrasticProduct": "drastic_prod",
+    "EinsteinProduct": "einstein_prod",
+    "HamacherProduct": "hamacher_prod",
+    "NilpotentMinimum": "nilpotent_min",
+}
+SNORM_NAMES = {
+    "Maximum": "max",
+    "AlgebraicSum": "probor",
+    "BoundedSum": "bsum",
+    "DrasticSum": "drastic_sum",
+    "EinsteinSum": "einstein_sum",
+    "HamacherSum": "hamacher_sum",
+    "NilpotentMaximum": "nilpotent_max",
+    "NormalizedSum": "normalized_sum",
+    "UnboundedSum": "sum",
+}
+_INTEGRAL = {
+    "Centroid": "cog",
+    "Bisector": "bisector",
+    "MeanOfMaximum": "mom",
+    "SmallestOfMaximum": "som",
+    "LargestOfMaximum": "lom",
+}
+DEFAULT_RESOLUTION = 1000  # fuzzylite's integral defuzzifiers
+
+# FLL term name -> (constructor from the parameters, number of parameters (None: any))
+_TERMS = {
+    "Triangle": (lambda v: Triangle(*v), 3),
+    "Trapezoid": (lambda v: Trapezoid(*v), 4),
+    "Rectangle": (lambda v: Rectangle(min(v), max(v)), 2),
+    "Gaussian": (lambda v: Gaussian(*v), 2),
+    "GaussianProduct": (lambda v: GaussianProduct(*v), 4),
+    "Bell": (lambda v: Bell(v[1], v[2], v[0]), 3),
+    "Sigmoid": (lambda v: Sigmoid(v[1], v[0]), 2),
+    "SigmoidDifference": (lambda v: SigmoidDifference(*v), 4),
+    "SigmoidProduct": (lambda v: SigmoidProduct(*v), 4),
+    "Ramp": (lambda v: Ramp(*v), 2),
+    "SShape": (lambda v: SShape(*v), 2),
+    "ZShape": (lambda v: ZShape(*v), 2),
+    "PiShape": (lambda v: PiShape(*v), 4),
+    "Cosine": (lambda v: Cosine(*v), 2),
+    "Spike": (lambda v: Spike(*v), 2),
+    "Concave": (lambda v: Concave(*v), 2),
+    "Arc": (lambda v: Arc(*v), 2),
+    "SemiEllipse": (lambda v: SemiEllipse(*v), 2),
+    "Binary": (lambda v: Binary(*v), 2),
+    "Constant": (lambda v: Constant(*v), 1),
+}
+_WORD = re.compile(r"\S+")
+
+
+class _Line:
+    """One non-empty line: 1-based number, indentation, key, value and the value's column."""
+
+    def __init__(self, number: int, key: str, value: str, key_col: int, value_col: int):
+        self.number, self.key, self.value = number, key, value
+        self.key_col, self.value_col = key_col, value_col
+
+
+class _Reader:
+    def __init__(self, text: str, file: str):
+        self.file = file
+        self.lines: list[_Line] = []
+        for number, raw in enumerate(text.splitlines(), start=1):
+            body = raw.split("#", 1)[0].rstrip()
+            if not body.strip():
+                continue
+            key_col = len(body) - len(body.lstrip()) + 1
+            key, sep, value = body.strip().partition(":")
+            if not sep:
+                raise self.error(f"expected 'key: value', got {body.strip()!r}", number, key_col)
+            value_col = key_col + len(key) + 1 + (len(value) - len(value.lstrip()))
+            self.lines.append(_Line(number, key.strip(), value.strip(), key_col, value_col))
+
+    def error(self, message: str, line: int, column: int = 1) -> ParseError:
+        return ParseError(message, self.file, line, column)
+
+    def at(self, line: _Line, message: str, column: int | None = None) -> ParseError:
+        return self.error(message, line.number, line.value_col if column is None else column)
+
+    def numbers(self, line: _Line, text: str, offset: int, what: str) -> list[float]:
+        out = []
+        for m in _WORD.finditer(text):
+            try:
+                out.append(float(m.group()))
+            except ValueError:
+                raise self.at(
+                    line, f"{what}: expected a number, got {m.group()!r}", offset + m.start()
+                ) from None
+        return out
+
+    # -- sections -------------------------------------------------------------------------
+    def read(self) -> Controller:
+        if not self.lines or self.lines[0].key != "Engine":
+            where = self.lines[0] if self.lines else None
+            raise self.error("expected 'Engine: name' first", where.number if where else 1, 1)
+        name = self.lines[0].value or "fll"
+        if re.search(r"\s", name):
+            raise self.at(self.lines[0], f"engine name must be one word, got {name!r}")
+        sections: list[tuple[_Line, list[_Line]]] = []
+        for line in self.lines[1:]:
+            if line.key in ("InputVariable", "OutputVariable", "RuleBlock"):
+                sections.append((line, []))
+            elif line.key == "description" and not sections:
+                continue
+            elif not sections:
+                raise self.error(f"unexpected {line.key!r} in the engine", line.number, 1)
+            else:
+                sections[-1][1].append(line)
+        self.vars: dict[str, dict] = {}
+        inputs, outputs, blocks = [], [], []
+        for head, body in sections:
+            if head.key == "RuleBlock":
+                blocks.append((head, body))
+            else:
+                (inputs if head.key == "InputVariable" else outputs).append(
+                    self.variable(head, body)
+                )
+        lock = {v["lock_range"] for v in inputs}
+        if len(lock) > 1:
+            head = inputs[[v["lock_range"] for v in inputs].index(True)]["head"]
+            raise self.at(head, "inputs must all lock their range or none (fuzzyarm clamps all)")
+        out_of_range = "clamp" if lock == {True} else "extend"
+        rule_blocks = [self.block(i, head, body) for i, (head, body) in enumerate(blocks, 1)]
+        built_outputs = [self.output(v, rule_blocks) for v in outputs]
+        built_inputs = [self.input(v) for v in inputs]
+        blocks_final = []
+        for spec in rule_blocks:
+            accumulation = self.block_accumulation(spec)
+            try:
+                blocks_final.append(
+                    RuleBlock(
+                        spec["name"],
+                        tuple(r for r, _ in spec["rules"]),
+                        and_op=spec["and_op"],
+                        or_op=spec["or_op"],
+                        activation=spec["activation"],
+                        accumulation=accumulation,
+                    )
+                )
+            except DefinitionError as exc:
+                raise self.at(spec["head"], str(exc), 1) from None
+        try:
+            return Controller(
+                name, tuple(built_inputs), tuple(built_outputs), tuple(blocks_final), out_of_range
+            )
+        except DefinitionError as exc:
+            raise self.error(str(exc), self.lines[0].number, 1) from None
+
+    def variable(self, head: _Line, body: list[_Line]) -> dict:
+        name = head.value
+        if not name or re.search(r"\s", name):
+            raise self.at(head, f"variable name must be one word, got {name!r}")
+        if name in self.vars:
+            raise self.at(head, f"duplicate variable {name!r}")
+        spec = {
+            "head": head,
+            "name": name,
+            "output": head.key == "OutputVariable",
+            "range": None,
+            "terms": [],
+            "lock_range": False,
+            "lock_previous": False,
+            "default": math.nan,
+            "aggregation": None,
+            "defuzzifier": None,
+        }
+        self.vars[name] = spec
+        for line in body:
+            key = line.key
+            if key == "description":
+                continue
+            if key == "enabled":
+                if self.boolean(line) is not True:
+                    raise self.at(line, "disabled variables are not supported")
+            elif key == "range":
+                v = self.numbers(line, line.value, line.value_col, "range")
+                if len(v) != 2:
+                    raise self.at(line, f"range needs two numbers, got {len(v)}")
+                spec["range"] = (line, tuple(v))
+            elif key == "lock-range":
+                spec["lock_range"] = self.boolean(line)
+            elif key == "term":
+                spec["terms"].append(line)
+            elif spec["output"] and key == "lock-previous":
+                spec["lock_previous"] = self.boolean(line)
+            elif spec["output"] and key == "default":
+                try:
+                    spec["default"] = float(line.value)
+                except ValueError:
+                    raise self.at(line, f"default must be a number, got {line.value!r}") from None
+            elif spec["output"] and key == "aggregation":
+                spec["aggregation"] = (line, self.norm(line, SNORM_NAMES, "aggregation"))
+            elif spec["output"] and key == "defuzzifier":
+                spec["defuzzifier"] = line
+            else:
+                raise self.error(f"unknown variable property {key!r}", line.number, line.key_col)
+        if spec["range"] is None:
+            raise self.at(head, f"variable {name!r} has no range")
+        return spec
+
+    def boolean(self, line: _Line) -> bool:
+        if line.value not in ("true", "false"):
+            raise self.at(line, f"expected true or false, got {line.value!r}")
+        return line.value == "true"
+
+    def norm(self, line: _Line, table: dict[str, str], what: str) -> str | None:
+        if line.value in ("none", ""):
+            return None
+        if line.value not in table:
+            raise self.at(line, f"unknown {what} {line.value!r} (valid: {', '.join(table)})")
+        return table[line.value]
+
+    def terms(self, spec: dict, n_inputs: int) -> list[Term]:
+        terms = []
+        for line in spec["terms"]:
+            words = list(_WORD.finditer(line.value))
+            if len(words) < 2:
+                raise self.at(line, "a term needs a name and a type")
+            tname, kind = words[0].group(), words[1].group()
+            rest = line.value[words[1].end() :]
+            offset = line.value_col + words[1].end()
+            with named(spec["name"], tname):
+                try:
+                    mf = self.term(line, kind, rest, offset, n_inputs)
+                    terms.append(Term(tname, mf))
+                except DefinitionError as exc:
+                    raise self.at(line, str(exc), line.value_col + words[1].start()) from None
+        return terms
+
+    def term(self, line: _Line, kind: str, rest: str, offset: int, n_inputs: int):
+        if kind == "Function":
+            return Function(rest.strip())
+        values = self.numbers(line, rest, offset, f"term type {kind}")
+        if kind == "Discrete":
+            if len(values) % 2:
+                values, height = values[:-1], values[-1]
+                self.height(line, height)
+            return PiecewiseLinear(list(zip(values[::2], values[1::2], strict=True)))
+        if kind == "Linear":
+            if len(values) != n_inputs + 1:
+                raise DefinitionError(
+                    f"Linear needs {n_inputs + 1} numbers (one per input and a constant), "
+                    f"got {len(values)}"
+                )
+            return Linear(tuple(values[:-1]), values[-1])
+        if kind not in _TERMS:
+            raise DefinitionError(
+                f"unknown term type {kind!r} (valid: Discrete, Function, Linear, "
+                f"{', '.join(_TERMS)})"
+            )
+        make, count = _TERMS[kind]
+        if len(values) == count + 1 and kind != "Constant":
+            self.height(line, values.pop())
+        if len(values) != count:
+            raise DefinitionError(f"{kind} needs {count} numbers, got {len(values)}")
+        return make(values)
+
+    def height(self, line: _Line, height: float) -> None:
+        if height != 1.0:
+            raise self.at(line, f"term heights other than 1 are not supported, got {height:g}")
+
+    def input(self, spec: dict) -> InputVariable:
+        line, rng = spec["range"]
+        terms = self.terms(spec, 0)
+        try:
+            return InputVariable(spec["name"], rng, tuple(terms))
+        except DefinitionError as exc:
+            raise self.at(line if "range" in str(exc) else spec["head"], str(exc)) from None
+
+    def output(self, spec: dict, blocks: list[dict]) -> OutputVariable:
+        n_inputs = sum(1 for v in self.vars.values() if not v["output"])
+        terms = self.terms(spec, n_inputs)
+        line = spec["defuzzifier"]
+        if line is None:
+            raise self.at(spec["head"], f"output {spec['name']!r} has no defuzzifier")
+        words = line.value.split()
+        kind, params = (words[0], words[1:]) if words else ("", [])
+        extra = {}
+        if kind in _INTEGRAL:
+            defuzzifier = _INTEGRAL[kind]
+            extra["integration"] = "midpoint"
+            extra["resolution"] = DEFAULT_RESOLUTION
+            if params:
+                try:
+                    extra["resolution"] = int(params[0])
+                except ValueError:
+                    raise self.at(
+                        line, f"resolution must be an integer, got {params[0]!r}"
+                    ) from None
+        elif kind in ("WeightedAverage", "WeightedSum"):
+            mode = params[0] if params else "Automatic"
+            if mode not in ("Automatic", "TakagiSugeno", "Tsukamoto"):
+                raise self.at(line, f"unknown weighted defuzzifier type {mode!r}")
+            tsk = all(isinstance(t.mf, Constant | Linear | Function) for t in terms)
+            if mode == "Automatic":
+                mode = "TakagiSugeno" if tsk else "Tsukamoto"
+            if kind == "WeightedSum":
+                if mode != "TakagiSugeno":
+                    raise self.at(line, "WeightedSum is supported for Takagi-Sugeno terms only")
+                defuzzifier = "ws"
+            else:
+                defuzzifier = "tsk" if mode == "TakagiSugeno" else "tsukamoto"
+        else:
+            valid = ", ".join([*_INTEGRAL, "WeightedAverage", "WeightedSum"])
+            raise self.at(line, f"unknown defuzzifier {kind!r} (valid: {valid})")
+        rline, rng = spec["range"]
+        try:
+            return OutputVariable(
+                spec["name"],
+                rng,
+                tuple(terms),
+                defuzzifier=defuzzifier,
+                default=spec["default"],
+                lock_previous=spec["lock_previous"],
+                lock_range=spec["lock_range"],
+                **extra,
+            )
+        except DefinitionError as exc:
+            raise self.at(rline if "range" in str(exc) else spec["head"], str(exc)) from None
+
+    def block(self, index: int, head: _Line, body: list[_Line]) -> dict:
+        spec = {
+            "head": head,
+            "name": head.value if head.value and not re.search(r"\s", head.value) else f"rb{index}",
+            "and_op": "min",
+            "or_op": "max",
+            "activation": "min",
+            "rules": [],
+        }
+        for line in body:
+            key = line.key
+            if key == "description":
+                continue
+            if key == "enabled":
+                if self.boolean(line) is not True:
+                    raise self.at(line, "disabled rule blocks are not supported")
+            elif key == "conjunction":
+                spec["and_op"] = self.norm(line, TNORM_NAMES, "conjunction") or "min"
+            elif key == "disjunction":
+                spec["or_op"] = self.norm(line, SNORM_NAMES, "disjunction") or "max"
+            elif key == "implication":
+                spec["activation"] = self.norm(line, TNORM_NAMES, "implication") or "min"
+            elif key == "activation":
+                if line.value.split()[:1] not in (["General"], []):
+                    raise self.at(
+                        line, f"rule activation {line.value!r} is not supported (only General)"
+                    )
+            elif key == "rule":
+                spec["rules"].append((self.rule(line), line))
+            else:
+                raise self.error(f"unknown rule block property {key!r}", line.number, line.key_col)
+        return spec
+
+    def block_accumulation(self, spec: dict) -> str:
+        found: dict[str, str] = {}
+        for rule, line in spec["rules"]:
+            for vname, _ in rule.consequents:
+                var = self.vars.get(vname)
+                if var is None or not var["output"]:
+                    raise self.at(line, f"unknown output variable {vname!r}")
+                agg = var["aggregation"][1] if var["aggregation"] else None
+                found.setdefault(agg or "sum", vname)
+        if len(found) > 1:
+            names = ", ".join(found.values())
+            raise self.at(
+                spec["head"],
+                f"outputs {names} aggregate differently but share this rule block "
+                "(fuzzyarm keeps one accumulation per block)",
+                1,
+            )
+        return next(iter(found), "max")
+
+    # -- rules ----------------------------------------------------------------------------
+    def rule(self, line: _Line) -> Rule:
+        return _RuleParser(self, line).rule()
+
+
+class _RuleParser:
+    """``if A is [hedge…] t (and|or …) then B is t [and …] [with w]``."""
+
+    def __init__(self, reader: _Reader, line: _Line):
+        self.reader, self.line = reader, line
+        self.toks = [
+            (m.group(), line.value_col + m.start())
+            for m in re.finditer(r"\(|\)|[^\s()]+", line.value)
+        ]
+        self.i = 0
+
+    def fail(self, message: str) -> ParseError:
+        col = (
+            self.toks[self.i][1]
+            if self.i < len(self.toks)
+            else self.line.value_col + len(self.line.value)
+        )
+        return self.reader.at(self.line, message, col)
+
+    def peek(self) -> str | None:
+        return self.toks[self.i][0] if self.i < len(self.toks) else None
+
+    def take(self, word: str) -> bool:
+        if self.peek() == word:
+            self.i += 1
+            return True
+        return False
+
+    def expect(self, word: str) -> None:
+        if not self.take(word):
+            got = self.peek()
+            raise self.fail(f"expected {word!r}, got {got!r}" if got else f"expected {word!r}")
+
+    def word(self, what: str) -> str:
+        w = self.peek()
+        if w is None or w in ("(", ")", "and", "or", "then", "with", "is", "if"):
+            raise self.fail(f"expected {what}, got {w!r}" if w else f"expected {what}")
+        self.i += 1
+        return w
+
+    def rule(self) -> Rule:
+        self.expect("if")
+        antecedent = self.disjunction()
+        self.expect("then")
+        consequents = [self.consequent()]
+        while self.take("and"):
+            consequents.append(self.consequent())
+        weight = 1.0
+        if self.take("with"):
+            text = self.word("a weight")
+            try:
+                weight = float(text)
+            except ValueError:
+                self.i -= 1
+                raise self.fail(f"weight must be a number, got {text!r}") from None
+        if self.peek() is not None:
+            raise self.fail(f"unexpected {self.peek()!r}")
+        try:
+            return Rule(antecedent, tuple(consequents), weight)
+        except DefinitionError as exc:
+            raise self.reader.at(self.line, str(exc)) from None
+
+    def disjunction(self):
+        args = [self.conjunction()]
+        while self.take("or"):
+            args.append(self.conjunction())
+        return args[0] if len(args) == 1 else Or(*args)
+
+    def conjunction(self):
+        args = [self.primary()]
+        while self.take("and"):
+            args.append(self.primary())
+        return args[0] if len(args) == 1 else And(*args)
+
+    def primary(self):
+        if self.take("("):
+            node = self.disjunction()
+            self.expect(")")
+            return node
+        start = self.i
+        variable = self.word("a variable")
+        spec = self.reader.vars.get(variable)
+        if spec is None:
+            self.i = start
+            raise self.fail(f"unknown variable {variable!r}")
+        self.expect("is")
+        hedges = []
+        while self.peek() in HEDGES:
+            hedges.append(self.toks[self.i][0])
+            self.i += 1
+            if hedges[-1] == "any":
+                break
+        negated = 0
+        while hedges[:1] == ["not"]:
+            hedges.pop(0)
+            negated += 1
+        if hedges and hedges[-1] == "any":
+            node = Is(variable, None, tuple(hedges))
+        else:
+            term = self.word("a term")
+            if term not in [ln.value.split()[0] for ln in spec["terms"]]:
+                self.i -= 1
+                raise self.fail(f"variable {variable!r} has no term {term!r}")
+            node = Is(variable, term, tuple(hedges))
+        for _ in range(negated):
+            node = Not(node)
+        return node
+
+    def consequent(self) -> tuple[str, str]:
+        variable = self.word("an output variable")
+        spec = self.reader.vars.get(variable)
+        if spec is None or not spec["output"]:
+            self.i -= 1
+            raise self.fail(f"unknown output variable {variable!r}")
+        self.expect("is")
+        if self.peek() in HEDGES:
+            raise self.fail("hedges in conclusions are not supported")
+        term = self.word("a term")
+        if term not in [ln.value.split()[0] for ln in spec["terms"]]:
+            self.i -= 1
+            raise self.fail(f"variable {variable!r} has no term {term!r}")
+        return variable, term
+
+
+def loads_fll(text: str, file: str = "<string>") -> Controller:
+    """Parse FLL ``text`` (one engine) into a :class:`Controller`.
+
+    Raises ``ParseError`` (with ``file``, line and column) for malformed text and for
+    definitions the engine rejects.
+    """
+    return _Reader(text, file).read()
+
+
+# ----------------------------------------------------------------------------- writer
+
+
+def _num(x: float) -> str:
+    """Shortest text that reads back as exactly ``x`` (``nan``/``inf`` as fuzzylite)."""
+    if math.isnan(x):
+        return "nan"
+    if math.isinf(x):
+        return "inf" if x > 0 else "-inf"
+    text = repr(float(x))
+    return text[:-2] if text.endswith(".0") else text
+
+
+def _nums(*values: float) -> str:
+    return " ".join(_num(v) for v in values)
+
+
+def _term_text(mf, where: str) -> str:
+    simple = {
+        Triangle: ("a", "b", "c"),
+        Trapezoid: ("a", "b", "c", "d"),
+        Rectangle: ("a", "b"),
+        Gaussian: ("mean", "sigma"),
+        GaussianProduct: ("mean_a", "sigma_a", "mean_b", "sigma_b"),
+        Bell: ("c", "a", "b"),
+        Sigmoid: ("center", "slope"),
+        SigmoidDifference: ("left", "rising", "falling", "right"),
+        SigmoidProduct: ("left", "rising", "falling", "right"),
+        Ramp: ("start", "end"),
+        SShape: ("start", "end"),
+        ZShape: ("start", "end"),
+        PiShape: ("a", "b", "c", "d"),
+        Cosine: ("center", "width"),
+        Spike: ("center", "width"),
+        Concave: ("inflection", "end"),
+        Arc: ("start", "end"),
+        SemiEllipse: ("start", "end"),
+        Binary: ("start", "direction"),
+        Constant: ("value",),
+        Singleton: ("value",),
+    }
+    if type(mf) in simple:
+        kind = "Constant" if isinstance(mf, Singleton) else type(mf).__name__
+        return f"{kind} {_nums(*(getattr(mf, f) for f in simple[type(mf)]))}"
+    if isinstance(mf, LeftShoulder):
+        return f"Ramp {_nums(mf.b, mf.a)}" if mf.a < mf.b else f"Binary {_nums(mf.a, mf.a - 1)}"
+    if isinstance(mf, RightShoulder):
+        return f"Ramp {_nums(mf.a, mf.b)}" if mf.a < mf.b else f"Binary {_nums(mf.a, mf.a + 1)}"
+    if isinstance(mf, Linear):
+        return f"Linear {_nums(*mf.coefficients, mf.constant)}"
+    if isinstance(mf, Function):
+        return f"Function {mf.formula}"
+    if isinstance(mf, PiecewiseLinear):
+        return "Discrete " + " ".join(_nums(x, y) for x, y in mf.points())
+    raise DefinitionError(f"{where}: FLL has no term type for {type(mf).__name__}")
+
+
+def _atom_text(atom: Is) -> str:
+    words = [*atom.hedges, *([atom.term] if atom.term is not None else [])]
+    return f"{atom.variable} is {' '.join(words)}"
+
+
+def _expr_text(expr, top: bool = True) -> str:
+    if isinstance(expr, Is):
+        return _atom_text(expr)
+    if isinstance(expr, Not):
+        inner = expr
+        nots = 0
+        while isinstance(inner, Not):
+            inner, nots = inner.arg, nots + 1
+        if isinstance(inner, Is):
+            return _atom_text(Is(inner.variable, inner.term, ("not",) * nots + inner.hedges))
+        raise DefinitionError(f"FLL cannot negate a compound condition: '{expr}'")
+    word = " and " if isinstance(expr, And) else " or "
+    text = word.join(_expr_text(a, top=False) for a in expr.args)
+    return text if top else f"({text})"
+
+
+def _defuzzifier_text(var: OutputVariable) -> str:
+    kind = var.defuzzifier
+    names = {v: k for k, v in _INTEGRAL.items()}
+    crisp = all(isinstance(t.mf, Singleton | Constant) for t in var.terms)
+    if kind in names and not crisp:
+        return f"{names[kind]} {var.resolution}"
+    if kind == "tsukamoto":
+        return "WeightedAverage Tsukamoto"
+    if kind == "ws":
+        return "WeightedSum TakagiSugeno"
+    if kind == "tsk" or crisp:
+        if kind in ("som", "lom", "mom"):
+            raise DefinitionError(
+                f"output {var.name!r}: FLL has no maximum-based defuzzifier over singletons"
+            )
+        return "WeightedAverage TakagiSugeno"
+    raise DefinitionError(
+        f"output {var.name!r}: FLL's weighted average cannot use term centroids "
+        "(use 'tsk' with Constant terms or a Centroid)"
+    )
+
+
+def dumps_fll(ctl: Controller) -> str:
+    """FLL text for ``ctl`` (``DefinitionError`` if FLL cannot express it; see the module)."""
+    snorm = {v: k for k, v in SNORM_NAMES.items()}
+    tnorm = {v: k for k, v in TNORM_NAMES.items()}
+    aggregation: dict[str, str] = {}
+    implication: dict[str, str] = {}
+    for block in ctl.blocks:
+        for rule in block.rules:
+            for vname, _ in rule.consequents:
+                aggregation[vname] = block.accumulation
+                implication[vname] = block.activation
+    if ctl.out_of_range == "raise":
+        raise DefinitionError(
+            f"controller {ctl.name!r}: FLL cannot refuse out-of-range inputs (out_of_range "
+            "'raise'); use 'clamp' or 'extend'"
+        )
+    lines = [f"Engine: {ctl.name}"]
+    for var in ctl.inputs:
+        lines += [
+            f"InputVariable: {var.name}",
+            "  enabled: true",
+            f"  range: {_nums(*var.range)}",
+            f"  lock-range: {'true' if ctl.out_of_range == 'clamp' else 'false'}",
+        ]
+        lines += [f"  term: {t.name} {_term_text(t.mf, f'{var.name}.{t.name}')}" for t in var.terms]
+    for var in ctl.outputs:
+        acc = aggregation.get(var.name)
+        if acc == "nsum":
+            raise DefinitionError(
+                f"output {var.name!r}: FLL has no FCL NSUM accumulation (use normalized_sum)"
+            )
+        weighted = var.defuzzifier in ("tsk", "ws", "tsukamoto", "wa")
+        agg_text = snorm[acc] if acc else ("none" if weighted else "Maximum")
+        if weighted and acc == "sum":
+            agg_text = "none"
+        lines += [
+            f"OutputVariable: {var.name}",
+            "  enabled: true",
+            f"  range: {_nums(*var.range)}",
+            f"  lock-range: {'true' if var.lock_range else 'false'}",
+            f"  aggregation: {agg_text}",
+            f"  defuzzifier: {_defuzzifier_text(var)}",
+            f"  default: {_num(var.default)}",
+            f"  lock-previous: {'true' if var.lock_previous else 'false'}",
+        ]
+        lines += [f"  term: {t.name} {_term_text(t.mf, f'{var.name}.{t.name}')}" for t in var.terms]
+    for block in ctl.blocks:
+        lines += [
+            f"RuleBlock: {block.name}",
+            "  enabled: true",
+            f"  conjunction: {tnorm[block.and_op]}",
+            f"  disjunction: {snorm[block.or_op]}",
+            f"  implication: {tnorm[block.activation]}",
+            "  activation: General",
+        ]
+        for rule in block.rules:
+            then = " and ".join(f"{v} is {t}" for v, t in rule.consequents)
+            text = f"if {_expr_text(rule.antecedent)} then {then}"
+            if rule.weight != 1.0:
+                text += f" with {_num(rule.weight)}"
+            lines.append(f"  rule: {text}")
+    return "\n".join(lines) + "\n"
