@@ -26,6 +26,7 @@ Mapping (FLL → fuzzyarm):
 * rules: ``if … then … [with w]``, ``and``/``or`` (``and`` binds tighter), parentheses,
   hedges ``not very somewhat seldom extremely any``; rule activation ``General`` only.
 
+A repeated term name keeps its last definition (the one fuzzylite's rules use).
 ``enabled: false``, ``description`` text and rule-block names are not kept (descriptions are
 dropped, disabled parts refused). Writing a ``wa`` output with fuzzy terms is refused (FLL's
 weighted average uses no centroids); singleton outputs are written as ``Constant`` terms, and
@@ -309,6 +310,8 @@ class _Reader:
             tname, kind = words[0].group(), words[1].group()
             rest = line.value[words[1].end() :]
             offset = line.value_col + words[1].end()
+            # fuzzylite resolves a repeated name to its last term: earlier ones are unused
+            terms = [t for t in terms if t.name != tname]
             with named(spec["name"], tname):
                 try:
                     mf = self.term(line, kind, rest, offset, n_inputs)

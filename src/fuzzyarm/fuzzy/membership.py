@@ -544,13 +544,23 @@ class SemiEllipse(MembershipFunction):
 @dataclass(frozen=True)
 class Binary(MembershipFunction):
     """1 from ``start`` towards ``direction`` (x ≥ start if direction > start, x ≤ start if
-    direction < start), 0 elsewhere."""
+    direction < start), 0 elsewhere; ``direction`` may be ±inf."""
 
     start: float
     direction: float
 
     def __post_init__(self):
-        _distinct("binary", *_store(self, "binary"))
+        start = _finite("binary", (self.start,))[0]
+        try:
+            direction = float(self.direction)
+        except (TypeError, ValueError):
+            raise DefinitionError(
+                f"binary direction must be a number, got {self.direction!r}"
+            ) from None
+        if math.isnan(direction) or direction == start:
+            raise DefinitionError(f"binary needs a direction ≠ start, got {direction}")
+        object.__setattr__(self, "start", start)
+        object.__setattr__(self, "direction", direction)
 
     def degrees(self, x: np.ndarray) -> np.ndarray:
         on = (x >= self.start) if self.direction > self.start else (x <= self.start)

@@ -131,8 +131,6 @@ def _check_variable(var, kind: str, point_ok: bool = False) -> None:
             raise DefinitionError(f"range must be finite with lo < hi, got ({lo}, {hi})")
         object.__setattr__(var, "range", (lo, hi))
         terms = tuple(var.terms)
-        if not terms:
-            raise DefinitionError("needs at least one term")
         seen = set()
         for t in terms:
             if not isinstance(t, Term):
@@ -251,10 +249,9 @@ class OutputVariable:
     def _check_terms(self) -> None:
         crisp = (Singleton, Constant)
         for t in self.terms:
-            if isinstance(t.mf, Linear | Function) and self.defuzzifier not in ("wa", "tsk", "ws"):
+            if isinstance(t.mf, Linear) and self.defuzzifier not in ("wa", "tsk", "ws"):
                 raise DefinitionError(
-                    f"term {t.name!r}: {type(t.mf).__name__.lower()} consequents need "
-                    "defuzzifier 'tsk', 'ws' or 'wa'"
+                    f"term {t.name!r}: linear consequents need defuzzifier 'tsk', 'ws' or 'wa'"
                 )
             if self.defuzzifier in ("tsk", "ws") and not isinstance(
                 t.mf, (*crisp, Linear, Function)
@@ -536,7 +533,8 @@ class Controller:
                         f"variable {var.name!r}, term {t.name!r}: linear consequent has "
                         f"{len(t.mf.coefficients)} coefficients for {len(self.inputs)} inputs"
                     )
-                if isinstance(t.mf, Function) and not t.mf.names <= names:
+                weighted = var.defuzzifier in WEIGHTED
+                if isinstance(t.mf, Function) and weighted and not t.mf.names <= names:
                     raise DefinitionError(
                         f"variable {var.name!r}, term {t.name!r}: function reads unknown "
                         f"variable {sorted(t.mf.names - names)[0]!r}"
