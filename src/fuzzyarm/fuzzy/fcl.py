@@ -692,6 +692,10 @@ def _mf_text(mf) -> str:
 
 def _expr_text(expr, parent: str = "") -> str:
     """Rule condition text; keywords in lower case, which fuzzylite requires and FCL allows."""
+    if isinstance(expr, Is) and expr.hedges:
+        raise DefinitionError(f"FCL has no hedges: '{expr}' (write it to FLL)")
+    if isinstance(expr, Not) and isinstance(expr.arg, Is) and expr.arg.hedges:
+        raise DefinitionError(f"FCL has no hedges: '{expr.arg}' (write it to FLL)")
     if isinstance(expr, Is):
         return f"{expr.variable} is {expr.term}"
     if isinstance(expr, Not):

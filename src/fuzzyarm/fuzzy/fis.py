@@ -502,8 +502,10 @@ def _check_sugeno_accumulation(block: RuleBlock) -> None:
 def _literal(expr, index: dict) -> tuple[str, int]:
     negated = isinstance(expr, Not)
     atom = expr.arg if negated else expr
-    if not isinstance(atom, Is):
+    if not isinstance(atom, Is) or atom.hedges:
         raise DefinitionError("only 'v IS t' and 'v IS NOT t' conditions fit a .fis rule")
+    if atom.variable not in index:
+        raise DefinitionError(f"a .fis rule cannot read output {atom.variable!r} (chained)")
     terms = index[atom.variable]
     k = terms.index(atom.term) + 1
     return atom.variable, -k if negated else k

@@ -1,0 +1,157 @@
+"""Conformance with fuzzylite's example suite: pyfuzzylite 8.0.6's 61 FLL controllers and the
+``.fld`` tables of inputs and outputs fuzzylite computes for them.
+
+The wheel is downloaded with ``pip download --no-deps pyfuzzylite==8.0.6`` (not installed, and
+its files are not copied anywhere: they are read from the wheel) into ``--cache`` (default
+``~/.cache/fuzzyarm/fuzzylite``). For every controller it checks that the FLL loads, that every
+``.fld`` row is reproduced (|got − ref| ≤ 1e-6 · max(1, |ref|), NaN and ±inf matching
+themselves; the file's own
+resolution and fuzzylite's midpoint integration, as the FLL reader sets them), and that its FCL
+and FIS exports (``dumps_fcl``/``dumps_fis``) read back::
+
+    python benchmarks/fuzzylite_conformance.py [--cache DIR] [--wheel FILE]
+
+Prints one line per controller and the totals; exit status 1 if a controller fails to load or
+reproduce its table, except those listed in ``KNOWN`` (with the reason).
+"""
+
+from __future__ import annotations
+
+import argparse
+import subprocess
+import sys
+import zipfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from fuzzyarm.fuzzy import dumps_fcl, dumps_fis, loads_fcl, loads_fis, loads_fll
+
+VERSION = "8.0.6"
+RTOL = 1e-6
+#: controllers expected to fail, and why
+KNOWN = {
+    "terms/discrete": "fuzzylite itself does not reproduce this table (pyfuzzylite 8.0.6)",
+    "takagi_sugeno/octave/sugeno_tip_calculator": "hedges in conclusions are not supported",
+}
+
+
+@dataclass(frozen=True)
+class Result:
+    """One controller's outcome (``error``: why it did not load or evaluate, else "")."""
+
+    name: str
+    loaded: bool
+    rows: int = 0
+    bad_rows: int = 0
+    max_error: float = 0.0
+    fcl: str = ""  # "" when the FCL export reads back, else the reason
+    fis: str = ""
+    error: str = ""
+
+    @property
+    def reproduced(self) -> bool:
+        return self.loaded and not self.error and self.rows > 0 and self.bad_rows == 0
+
+
+def fetch_wheel(cache: Path) -> Path:
+    """The pyfuzzylite wheel in ``cache`` (downloaded by pip if absent)."""
+    cache.mkdir(parents=True, exist_ok=True)
+    found = sorted(cache.glob(f"pyfuzzylite-{VERSION}-*.whl"))
+    if not found:
+        subprocess.run(
+            [sys.executable, "-m", "pip", "download", "--quiet", "--no-deps",
+             f"pyfuzzylite=={VERSION}", "-d", str(cache)],
+            check=True,
+        )  # fmt: skip
+        found = sorted(cache.glob(f"pyfuzzylite-{VERSION}-*.whl"))
+    if not found:
+        raise FileNotFoundError(f"no pyfuzzylite {VERSION} wheel in {cache}")
+    return found[0]
+
+
+def examples(wheel: Path) -> list[tuple[str, str, str]]:
+    """(name, FLL text, FLD text) of every example in the wheel, sorted by name."""
+    out = []
+    with zipfile.ZipFile(wheel) as z:
+        names = set(z.namelist())
+        for path in sorted(n for n in names if n.endswith(".fll") and "/examples/" in n):
+            fld = path[:-4] + ".fld"
+            if fld in names:
+                name = path.split("/examples/", 1)[1][:-4]
+                out.append((name, z.read(path).decode(), z.read(fld).decode()))
+    return out
+
+
+def _table(fld: str) -> tuple[list[str], np.ndarray]:
+    lines = [ln for ln in fld.splitlines() if ln.strip()]
+    return lines[0].split(), np.array([[float(v) for v in ln.split()] for ln in lines[1:]])
+
+
+def _reads_back(dump, load, ctl) -> str:
+    try:
+        load(dump(ctl))
+    except Exception as exc:  # report any failure as the reason
+        return f"{type(exc).__name__}: {exc}"
+    return ""
+
+
+def check(name: str, fll: str, fld: str) -> Result:
+    """Load ``fll``, evaluate the ``fld`` inputs and compare the outputs."""
+    try:
+        ctl = loads_fll(fll, file=f"{name}.fll")
+    except Exception as exc:
+        return Result(name, False, error=str(exc))
+    fcl = _reads_back(dumps_fcl, loads_fcl, ctl)
+    fis = _reads_back(dumps_fis, loads_fis, ctl)
+    head, rows = _table(fld)
+    n_in = len(ctl.inputs)
+    try:
+        got = ctl.evaluate({v: rows[:, i] for i, v in enumerate(head[:n_in])})
+    except Exception as exc:
+        return Result(name, True, len(rows), fcl=fcl, fis=fis, error=str(exc))
+    bad = np.zeros(len(rows), dtype=bool)
+    worst = 0.0
+    for j, out in enumerate(head[n_in:]):
+        ref, y = rows[:, n_in + j], np.asarray(got[out], dtype=float)
+        same = (np.isnan(ref) & np.isnan(y)) | (y == ref)  # NaN for NaN, ±inf for ±inf
+        with np.errstate(invalid="ignore"):
+            err = np.where(same, 0.0, np.abs(y - ref) / np.maximum(1.0, np.abs(ref)))
+        err = np.where(np.isnan(err), np.inf, err)
+        bad |= err > RTOL
+        worst = max(worst, float(err.max(initial=0.0)))
+    return Result(name, True, len(rows), int(bad.sum()), worst, fcl, fis)
+
+
+def run(wheel: Path) -> list[Result]:
+    """Check every example of ``wheel``."""
+    return [check(*ex) for ex in examples(wheel)]
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--cache", type=Path, default=Path.home() / ".cache/fuzzyarm/fuzzylite")
+    parser.add_argument("--wheel", type=Path, help="a pyfuzzylite wheel already downloaded")
+    args = parser.parse_args(argv)
+    results = run(args.wheel or fetch_wheel(args.cache))
+    failed = []
+    for r in results:
+        status = "ok" if r.reproduced else ("LOAD" if not r.loaded else "ROWS")
+        extra = r.error or (f"{r.bad_rows}/{r.rows} rows off" if r.bad_rows else "")
+        exports = f"fcl {'ok' if not r.fcl else 'no'} fis {'ok' if not r.fis else 'no'}"
+        known = f" (known: {KNOWN[r.name]})" if r.name in KNOWN and not r.reproduced else ""
+        print(f"{status:4} {r.name:48} max err {r.max_error:.1e}  {exports}  {extra}{known}")
+        if not r.reproduced and r.name not in KNOWN:
+            failed.append(r.name)
+    n = len(results)
+    print(
+        f"{sum(r.loaded for r in results)}/{n} load, {sum(r.reproduced for r in results)}/{n} "
+        f"reproduce their .fld, {sum(r.loaded and not r.fcl for r in results)}/{n} FCL and "
+        f"{sum(r.loaded and not r.fis for r in results)}/{n} FIS exports read back"
+    )
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
