@@ -1,17 +1,17 @@
-"""``fuzzyarm flc convert``: translate a controller between FCL and MATLAB .fis."""
+"""``fuzzyarm flc convert``: translate a controller among FCL, MATLAB .fis and fuzzylite FLL."""
 
 from __future__ import annotations
 
 import argparse
 
 COMMAND = ("flc", "convert")
-HELP = "convert a controller file between FCL (.fcl) and MATLAB (.fis), either direction"
+HELP = "convert a controller file among FCL (.fcl), MATLAB (.fis) and fuzzylite (.fll)"
 
 
 def register(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("source", metavar="A",
-                        help="input controller file (.fcl or .fis) or a shipped name")
-    parser.add_argument("target", metavar="B", help="output controller file (.fcl or .fis)")
+                        help="input controller file (.fcl, .fis or .fll) or a shipped name")
+    parser.add_argument("target", metavar="B", help="output controller file (.fcl, .fis or .fll)")
 
 
 def run(args: argparse.Namespace) -> int:
