@@ -33,7 +33,6 @@ RTOL = 1e-6
 #: controllers expected to fail, and why
 KNOWN = {
     "terms/discrete": "fuzzylite itself does not reproduce this table (pyfuzzylite 8.0.6)",
-    "takagi_sugeno/octave/sugeno_tip_calculator": "hedges in conclusions are not supported",
 }
 
 

@@ -132,8 +132,8 @@ def test_catalogue_terms_round_trip():
          "unknown variable property"),
         (CHAINED.replace("light is dark then", "light is dim then"), ":42:21:", "no term 'dim'"),
         (CHAINED.replace("then lamp is on", "then lamp on"), ":42:36:", "expected 'is'"),
-        (CHAINED.replace("activation: General", "activation: First"), ":33:15:",
-         "rule activation 'First' is not supported"),
+        (CHAINED.replace("activation: General", "activation: Often"), ":33:15:",
+         "unknown rule activation 'Often'"),
         ("InputVariable: x\n", ":1:1:", "expected 'Engine: name' first"),
     ],
 )  # fmt: skip
@@ -173,6 +173,6 @@ def test_flc_convert_handles_fll(tmp_path, capsys):
     np.testing.assert_allclose(a.evaluate(x)["fan"], b.evaluate(x)["fan"], rtol=1e-12)
     assert main(["flc", "convert", str(src), str(tmp_path / "x.yaml")]) == 2
     assert "unknown controller file type" in capsys.readouterr().err
-    src.write_text(CHAINED)  # hedges: FCL cannot hold them, and says so
+    src.write_text(CHAINED)  # chained rules and hedges: FCL cannot hold them, and says so
     assert main(["flc", "convert", str(src), str(fcl)]) == 2
-    assert "FCL has no hedges" in capsys.readouterr().err
+    assert "FCL rules read inputs only (write it to FLL)" in capsys.readouterr().err

@@ -38,4 +38,4 @@ def test_fuzzylite_examples_load_and_reproduce_their_tables():
     assert len(results) == 61
     failed = [r for r in results if not r.reproduced and r.name not in conf.KNOWN]
     assert not failed, [(r.name, r.error or f"{r.bad_rows}/{r.rows} rows") for r in failed]
-    assert sum(r.reproduced for r in results) >= 59
+    assert sum(r.reproduced for r in results) >= 60

@@ -54,6 +54,7 @@ from fuzzyarm.fuzzy.model import (
     Rule,
     RuleBlock,
     Term,
+    atoms,
     named,
 )
 
@@ -754,6 +755,43 @@ def _key(table: dict[str, str], value: str) -> str:
     return next(k for k, v in table.items() if v == value)
 
 
+def _check_fcl(ctl: Controller) -> None:
+    """``DefinitionError`` naming the first feature of ``ctl`` that FCL cannot hold."""
+    outputs = set(ctl.output_names)
+    for block in ctl.blocks:
+        if block.rule_activation.method != "general":
+            raise DefinitionError(
+                f"rule block {block.name!r}: FCL has no rule activation "
+                f"{block.rule_activation.method!r} (write it to FLL)"
+            )
+        for attr, table in (("and_op", _AND), ("or_op", _OR), ("activation", _ACT),
+                            ("accumulation", _ACCU)):  # fmt: skip
+            if getattr(block, attr) not in table.values():
+                raise DefinitionError(
+                    f"rule block {block.name!r}: FCL has no {attr} {getattr(block, attr)!r} "
+                    f"(valid: {', '.join(table.values())}; write it to FLL)"
+                )
+        for rule in block.rules:
+            if any(rule.conclusion_hedges):
+                raise DefinitionError(
+                    f"FCL has no hedges: conclusion of '{rule}' (write it to FLL)"
+                )
+            read = [a.variable for a in atoms(rule.antecedent) if a.variable in outputs]
+            if read:
+                raise DefinitionError(
+                    f"rule '{rule}' reads output {read[0]!r}: FCL rules read inputs only "
+                    "(write it to FLL)"
+                )
+    for var in ctl.outputs:
+        if var.defuzzifier not in (*_METHODS.values(), "tsk"):
+            raise DefinitionError(
+                f"output {var.name!r}: FCL has no defuzzifier {var.defuzzifier!r} (write it to FLL)"
+            )
+        if var.lock_previous or var.lock_range:
+            what = "lock_previous" if var.lock_previous else "lock_range"
+            raise DefinitionError(f"output {var.name!r}: FCL cannot hold {what} (write it to FLL)")
+
+
 def dumps_fcl(ctl: Controller) -> str:
     """Write ``ctl`` as FCL text (one FUNCTION_BLOCK) that ``loads_fcl`` reads back equal.
 
@@ -761,6 +799,7 @@ def dumps_fcl(ctl: Controller) -> str:
     rule block as the standard has it. ``DefinitionError`` if a name is not an FCL identifier.
     """
     _check_identifiers(ctl)
+    _check_fcl(ctl)
     out = [f"FUNCTION_BLOCK {ctl.name}", ""]
     for section, variables in (("VAR_INPUT", ctl.inputs), ("VAR_OUTPUT", ctl.outputs)):
         out.append(section)

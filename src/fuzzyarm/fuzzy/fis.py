@@ -535,8 +535,33 @@ def _rule_line(rule: Rule, ctl: Controller) -> str:
     return f"{left}, {right} ({_num(rule.weight)}) : {connective}"
 
 
+def _check_fis(ctl: Controller) -> None:
+    """``DefinitionError`` naming the first feature of ``ctl`` that a .fis file cannot hold
+    (besides those the writer checks as it goes)."""
+    for block in ctl.blocks:
+        if block.rule_activation.method != "general":
+            raise DefinitionError(
+                f"rule block {block.name!r}: a .fis file has no rule activation "
+                f"{block.rule_activation.method!r} (write it to FLL)"
+            )
+        if block.and_op not in _AND.values():
+            raise DefinitionError(f"AND operator {block.and_op!r} has no .fis equivalent")
+        for rule in block.rules:
+            if any(rule.conclusion_hedges):
+                raise DefinitionError(f"rule '{rule}': a .fis rule has no hedges in conclusions")
+    for var in ctl.outputs:
+        if var.defuzzifier not in (*_MAMDANI_DEFUZZ.values(), "wa", "tsk"):
+            raise DefinitionError(
+                f"output {var.name!r}: defuzzifier {var.defuzzifier!r} has no .fis equivalent"
+            )
+        if var.lock_previous or var.lock_range:
+            what = "lock_previous" if var.lock_previous else "lock_range"
+            raise DefinitionError(f"output {var.name!r}: a .fis file cannot hold {what}")
+
+
 def dumps_fis(ctl: Controller) -> str:
     """Write ``ctl`` as MATLAB ``.fis`` text; ``DefinitionError`` if the format cannot hold it."""
+    _check_fis(ctl)
     kind = _system_kind(ctl)
     if len({(b.and_op, b.or_op, b.activation, b.accumulation) for b in ctl.blocks}) > 1:
         raise DefinitionError("rule blocks with different operators do not fit one .fis file")

@@ -24,7 +24,10 @@ Mapping (FLL → fuzzyarm):
 * ``lock-range`` of the inputs: all true = ``out_of_range="clamp"``, all false = ``"extend"``;
   of an output: ``lock_range``; ``lock-previous``, ``default`` (``nan`` allowed);
 * rules: ``if … then … [with w]``, ``and``/``or`` (``and`` binds tighter), parentheses,
-  hedges ``not very somewhat seldom extremely any``; rule activation ``General`` only.
+  hedges ``not very somewhat seldom extremely any`` (in conclusions too, except ``any``);
+  ``activation``: ``General``, ``First``/``Last`` [rules threshold], ``Highest``/``Lowest``
+  [rules], ``Proportional``, ``Threshold`` [comparison threshold] (a
+  :class:`~fuzzyarm.fuzzy.model.RuleActivation`).
 
 A repeated term name keeps its last definition (the one fuzzylite's rules use).
 ``enabled: false``, ``description`` text and rule-block names are not kept (descriptions are
@@ -76,6 +79,7 @@ from fuzzyarm.fuzzy.model import (
     Or,
     OutputVariable,
     Rule,
+    RuleActivation,
     RuleBlock,
     Term,
     named,
@@ -226,6 +230,7 @@ class _Reader:
                         or_op=spec["or_op"],
                         activation=spec["activation"],
                         accumulation=accumulation,
+                        rule_activation=spec["rule_activation"],
                     )
                 )
             except DefinitionError as exc:
@@ -418,6 +423,7 @@ class _Reader:
             "and_op": "min",
             "or_op": "max",
             "activation": "min",
+            "rule_activation": RuleActivation(),
             "rules": [],
         }
         for line in body:
@@ -434,15 +440,44 @@ class _Reader:
             elif key == "implication":
                 spec["activation"] = self.norm(line, TNORM_NAMES, "implication") or "min"
             elif key == "activation":
-                if line.value.split()[:1] not in (["General"], []):
-                    raise self.at(
-                        line, f"rule activation {line.value!r} is not supported (only General)"
-                    )
+                spec["rule_activation"] = self.rule_activation(line)
             elif key == "rule":
                 spec["rules"].append((self.rule(line), line))
             else:
                 raise self.error(f"unknown rule block property {key!r}", line.number, line.key_col)
         return spec
+
+    def rule_activation(self, line: _Line) -> RuleActivation:
+        """``General``, ``First|Last [rules threshold]``, ``Highest|Lowest [rules]``,
+        ``Proportional`` or ``Threshold [comparison threshold]`` (fuzzylite's defaults when
+        the parameters are left out)."""
+        words = line.value.split()
+        if not words or words == ["none"]:
+            return RuleActivation()
+        kind, params = words[0], words[1:]
+        arity = {"General": 0, "Proportional": 0, "First": 2, "Last": 2, "Highest": 1}
+        arity |= {"Lowest": 1, "Threshold": 2}
+        if kind not in arity:
+            raise self.at(line, f"unknown rule activation {kind!r} (valid: {', '.join(arity)})")
+        if params and len(params) != arity[kind]:
+            raise self.at(
+                line,
+                f"activation {kind} takes {arity[kind] or 'no'} parameters, got {len(params)}",
+            )
+        fields: dict = {}
+        try:
+            if kind in ("First", "Last", "Highest", "Lowest") and params:
+                fields["rules"] = int(params[0])
+            if kind in ("First", "Last") and params:
+                fields["threshold"] = float(params[1])
+            if kind == "Threshold" and params:
+                fields["comparison"], fields["threshold"] = params[0], float(params[1])
+        except ValueError:
+            raise self.at(line, f"activation {kind}: bad parameters {' '.join(params)!r}") from None
+        try:
+            return RuleActivation(kind.lower(), **fields)
+        except DefinitionError as exc:
+            raise self.at(line, str(exc)) from None
 
     def block_accumulation(self, spec: dict) -> str:
         found: dict[str, str] = {}
@@ -515,6 +550,8 @@ class _RuleParser:
         consequents = [self.consequent()]
         while self.take("and"):
             consequents.append(self.consequent())
+        hedges = tuple(h for _, _, h in consequents)
+        consequents = [(v, t) for v, t, _ in consequents]
         weight = 1.0
         if self.take("with"):
             text = self.word("a weight")
@@ -526,7 +563,7 @@ class _RuleParser:
         if self.peek() is not None:
             raise self.fail(f"unexpected {self.peek()!r}")
         try:
-            return Rule(antecedent, tuple(consequents), weight)
+            return Rule(antecedent, tuple(consequents), weight, conclusion_hedges=hedges)
         except DefinitionError as exc:
             raise self.reader.at(self.line, str(exc)) from None
 
@@ -576,20 +613,24 @@ class _RuleParser:
             node = Not(node)
         return node
 
-    def consequent(self) -> tuple[str, str]:
+    def consequent(self) -> tuple[str, str, tuple[str, ...]]:
         variable = self.word("an output variable")
         spec = self.reader.vars.get(variable)
         if spec is None or not spec["output"]:
             self.i -= 1
             raise self.fail(f"unknown output variable {variable!r}")
         self.expect("is")
-        if self.peek() in HEDGES:
-            raise self.fail("hedges in conclusions are not supported")
+        hedges = []
+        while self.peek() in HEDGES:
+            if self.peek() == "any":
+                raise self.fail("a conclusion needs a term ('any' is for conditions)")
+            hedges.append(self.toks[self.i][0])
+            self.i += 1
         term = self.word("a term")
         if term not in [ln.value.split()[0] for ln in spec["terms"]]:
             self.i -= 1
             raise self.fail(f"variable {variable!r} has no term {term!r}")
-        return variable, term
+        return variable, term, tuple(hedges)
 
 
 def loads_fll(text: str, file: str = "<string>") -> Controller:
@@ -701,6 +742,17 @@ def _defuzzifier_text(var: OutputVariable) -> str:
     )
 
 
+def _activation_text(act: RuleActivation) -> str:
+    name = act.method.capitalize()
+    if act.method in ("first", "last"):
+        return f"{name} {act.rules} {_num(act.threshold)}"
+    if act.method in ("highest", "lowest"):
+        return f"{name} {act.rules}"
+    if act.method == "threshold":
+        return f"{name} {act.comparison} {_num(act.threshold)}"
+    return name
+
+
 def dumps_fll(ctl: Controller) -> str:
     """FLL text for ``ctl`` (``DefinitionError`` if FLL cannot express it; see the module)."""
     snorm = {v: k for k, v in SNORM_NAMES.items()}
@@ -754,10 +806,13 @@ def dumps_fll(ctl: Controller) -> str:
             f"  conjunction: {tnorm[block.and_op]}",
             f"  disjunction: {snorm[block.or_op]}",
             f"  implication: {tnorm[block.activation]}",
-            "  activation: General",
+            f"  activation: {_activation_text(block.rule_activation)}",
         ]
         for rule in block.rules:
-            then = " and ".join(f"{v} is {t}" for v, t in rule.consequents)
+            then = " and ".join(
+                f"{v} is {' '.join((*h, t))}"
+                for (v, t), h in zip(rule.consequents, rule.conclusion_hedges, strict=True)
+            )
             text = f"if {_expr_text(rule.antecedent)} then {then}"
             if rule.weight != 1.0:
                 text += f" with {_num(rule.weight)}"

@@ -12,10 +12,15 @@ Semantics, for N points at once:
   ``y`` (otherwise in block and file order); a cycle is a ``DefinitionError``;
 * an atom on an input is its hedged membership degree; on an output, the hedged degree of that
   output term accumulated so far (0 before any rule concluded it);
-* firing strength = weight × antecedent (the block's t-norm / s-norm, left to right); every
-  consequent records (term, strength) in its output, in order;
+* firing strength = weight × antecedent (the block's t-norm / s-norm, left to right); the
+  block's :class:`~fuzzyarm.fuzzy.model.RuleActivation` chooses, point by point, which rules
+  fire (and, ``proportional``, rescales their strengths); a block with a method other than
+  ``general`` computes all its strengths before any of its rules concludes; every consequent
+  of a rule that fires records (term, strength) in its output, in order, after its conclusion
+  hedges (which, as in fuzzylite, carry on to the following consequents);
 * weighted defuzzifiers group the records by term with the accumulation s-norm (``sum`` for
-  ``nsum``) and return Σ A_t z_t / Σ A_t (``ws``: Σ A_t z_t), with z_t the constant, linear or
+  ``nsum``) and return Σ A_t z_t / Σ A_t (``ws``: Σ A_t z_t, NaN when Σ A_t = 0, as
+  fuzzylite), the sums over the terms recorded at that point, with z_t the constant, linear or
   formula value, the term's inverse at A_t (``tsukamoto``) or its centroid (``wa``);
 * integrating defuzzifiers build the output set ⊕_records (A ⊗ μ_t(z)) — ⊗ the block's
   activation t-norm, ⊕ the accumulation s-norm — on ``resolution`` points (``midpoint``: cell
@@ -27,6 +32,7 @@ Semantics, for N points at once:
 
 from __future__ import annotations
 
+import operator
 import warnings
 from collections.abc import Mapping
 from typing import Any
@@ -64,6 +70,10 @@ def reason(ctl) -> str:
                     return f"rule '{rule}' uses hedges"
                 if atom.variable in outputs:
                     return f"rule '{rule}' reads output {atom.variable!r} (chained)"
+            if any(rule.conclusion_hedges):
+                return f"rule '{rule}' uses hedges in its conclusion"
+        if block.rule_activation.method != "general":
+            return f"block {block.name!r} uses rule activation {block.rule_activation.method!r}"
     for var in ctl.outputs:
         if var.defuzzifier in ("tsukamoto", "ws"):
             return f"output {var.name!r} uses defuzzifier {var.defuzzifier!r}"
@@ -79,35 +89,84 @@ def reason(ctl) -> str:
     return ""
 
 
-def _order(ctl) -> list[tuple[Any, Any]]:
-    """(block, rule) pairs in dependency order (stable: block and file order otherwise)."""
-    items = [(b, r) for b in ctl.blocks for r in b.rules]
+def _units(ctl) -> list[tuple[Any, tuple]]:
+    """(block, rules) units in dependency order: one rule each for ``general`` blocks, a
+    whole block otherwise (stable: block and file order where dependencies allow)."""
+    units = []
+    for b in ctl.blocks:
+        if b.rule_activation.method == "general":
+            units += [(b, (r,)) for r in b.rules]
+        elif b.rules:
+            units.append((b, b.rules))
     outputs = set(ctl.output_names)
     concludes: dict[str, list[int]] = {}
-    for i, (_, r) in enumerate(items):
-        for v, _t in r.consequents:
-            concludes.setdefault(v, []).append(i)
+    for i, (_, rules) in enumerate(units):
+        for r in rules:
+            for v, _t in r.consequents:
+                concludes.setdefault(v, []).append(i)
     needs = [
         {
             j
+            for r in rules
             for a in atoms(r.antecedent)
             if a.variable in outputs
             for j in concludes.get(a.variable, [])
         }
-        for _, r in items
+        for _, rules in units
     ]
     done: list[int] = []
     placed: set[int] = set()
-    while len(done) < len(items):
-        ready = [i for i in range(len(items)) if i not in placed and needs[i] <= placed]
+    while len(done) < len(units):
+        ready = [i for i in range(len(units)) if i not in placed and needs[i] <= placed]
         if not ready:
-            stuck = next(i for i in range(len(items)) if i not in placed)
+            stuck = next(i for i in range(len(units)) if i not in placed)
+            block, rules = units[stuck]
+            what = (
+                f"rule '{rules[0]}'"
+                if block.rule_activation.method == "general"
+                else f"block {block.name!r} (rule activation {block.rule_activation.method!r} "
+                "takes its rules together)"
+            )
             raise DefinitionError(
-                f"controller {ctl.name!r}: rules read outputs in a cycle (rule '{items[stuck][1]}')"
+                f"controller {ctl.name!r}: rules read outputs in a cycle ({what})"
             )
         done.append(ready[0])
         placed.add(ready[0])
-    return [items[i] for i in done]
+    return [units[i] for i in done]
+
+
+_COMPARE = {
+    "<": operator.lt,
+    "<=": operator.le,
+    "==": operator.eq,
+    "!=": operator.ne,
+    ">=": operator.ge,
+    ">": operator.gt,
+}
+
+
+def select(act, w: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
+    """Strengths and firing mask (R, N) of a block's rules under rule activation ``act``
+    (strengths ``w`` (R, N); mask ``None``: all fire)."""
+    method = act.method
+    if method == "general":
+        return w, None
+    positive = w > 0.0
+    if method in ("first", "last"):
+        ok = positive & (w >= act.threshold)
+        seen = ok if method == "first" else ok[::-1]
+        chosen = seen & (np.cumsum(seen, axis=0) <= act.rules)
+        return w, chosen if method == "first" else chosen[::-1]
+    if method in ("highest", "lowest"):
+        key = np.where(positive, -w if method == "highest" else w, np.inf)
+        order = np.argsort(key, axis=0, kind="stable")
+        rank = np.empty_like(order)
+        np.put_along_axis(rank, order, np.arange(len(w))[:, None] + 0 * order, axis=0)
+        return w, positive & (rank < act.rules)
+    if method == "proportional":
+        total = np.where(positive, w, 0.0).sum(axis=0)
+        return np.where(positive, w / np.where(total > 0.0, total, 1.0), 0.0), positive
+    return w, _COMPARE[act.comparison](w, act.threshold)
 
 
 def _grid(var) -> np.ndarray:
@@ -123,13 +182,14 @@ class GeneralPlan:
 
     def __init__(self, ctl):
         self.ctl = ctl
-        self.order = _order(ctl)
+        self.units = _units(ctl)
         self.implication = {}
         self.accumulation = {}
-        for block, rule in self.order:
-            for v, _t in rule.consequents:
-                self.implication[v] = block.activation
-                self.accumulation[v] = block.accumulation
+        for block, rules in self.units:
+            for rule in rules:
+                for v, _t in rule.consequents:
+                    self.implication[v] = block.activation
+                    self.accumulation[v] = block.accumulation
         self.grids = {v.name: _grid(v) for v in ctl.outputs}
 
     def evaluate_columns(self, cols: list[np.ndarray]) -> dict[str, np.ndarray]:
@@ -138,7 +198,8 @@ class GeneralPlan:
         n = len(cols[0]) if cols else 1
         values = dict(zip(ctl.input_names, cols, strict=True))
         records: dict[str, list[tuple[int, np.ndarray]]] = {v: [] for v in ctl.output_names}
-        grouped: dict[str, dict[int, np.ndarray]] = {v: {} for v in ctl.output_names}
+        # term index -> (accumulated degree, recorded-at mask or None for everywhere)
+        grouped: dict[str, dict[int, tuple[np.ndarray, Any]]] = {v: {} for v in ctl.output_names}
         inputs = {v.name: v for v in ctl.inputs}
         outputs = {v.name: v for v in ctl.outputs}
 
@@ -149,7 +210,7 @@ class GeneralPlan:
                 y = inputs[a.variable].term(a.term).mf.degrees(values[a.variable])
             else:
                 index = outputs[a.variable].term_names.index(a.term)
-                y = grouped[a.variable].get(index, np.zeros(n))
+                y = grouped[a.variable].get(index, (np.zeros(n), None))[0]
             for h in reversed(a.hedges):
                 y = HEDGES[h](y)
             return np.broadcast_to(y, (n,))
@@ -165,15 +226,27 @@ class GeneralPlan:
                 out = op(out, expr(arg, block))
             return out
 
-        for block, rule in self.order:
-            w = rule.weight * expr(rule.antecedent, block)
-            for v, t in rule.consequents:
-                index = outputs[v].term_names.index(t)
-                records[v].append((index, w))
-                group = grouped[v]
-                acc = self.accumulation[v]
-                s = SNORMS["sum" if acc == "nsum" else acc]
-                group[index] = s(group[index], w) if index in group else w
+        for block, rules in self.units:
+            strengths = np.array([r.weight * expr(r.antecedent, block) for r in rules])
+            strengths, fires = select(block.rule_activation, strengths)
+            for k, rule in enumerate(rules):
+                w, mask = strengths[k], None if fires is None else fires[k]
+                if mask is not None and not mask.any():
+                    continue
+                for (v, t), hedges in zip(rule.consequents, rule.conclusion_hedges, strict=True):
+                    for h in reversed(hedges):
+                        w = HEDGES[h](w)
+                    index = outputs[v].term_names.index(t)
+                    records[v].append((index, w if mask is None else np.where(mask, w, 0.0)))
+                    acc = self.accumulation[v]
+                    s = SNORMS["sum" if acc == "nsum" else acc]
+                    a = records[v][-1][1]
+                    if index in grouped[v]:
+                        old, seen = grouped[v][index]
+                        both = None if seen is None or mask is None else seen | mask
+                        grouped[v][index] = (s(old, a), both)
+                    else:
+                        grouped[v][index] = (a, mask)
         result = {}
         for var in ctl.outputs:
             env = {**values, **result}
@@ -189,7 +262,7 @@ class GeneralPlan:
         if var.defuzzifier in ("wa", "tsk", "tsukamoto", "ws") or crisp:
             num = np.zeros(n)
             den = np.zeros(n)
-            for index, a in grouped.items():
+            for index, (a, seen) in grouped.items():
                 mf = var.terms[index].mf
                 if isinstance(mf, Singleton | Constant):
                     z = mf.value
@@ -203,10 +276,12 @@ class GeneralPlan:
                     from fuzzyarm.fuzzy.inference import term_centroid
 
                     z = term_centroid(mf, *var.range, var.resolution)
-                num = num + a * z
-                den = den + a
+                if seen is None:
+                    num, den = num + a * z, den + a
+                else:
+                    num, den = np.where(seen, num + a * z, num), np.where(seen, den + a, den)
             if var.defuzzifier == "ws":
-                return num
+                return np.where(den != 0.0, num, np.nan)
             if var.defuzzifier in ("mom", "som", "lom") and crisp:
                 return _crisp_maximum(var, grouped, n)
             return num / den
@@ -278,10 +353,10 @@ class GeneralPlan:
         return {k: v.reshape(shape) for k, v in out.items()}
 
 
-def _crisp_maximum(var, grouped: Mapping[int, np.ndarray], n: int) -> np.ndarray:
+def _crisp_maximum(var, grouped: Mapping[int, tuple], n: int) -> np.ndarray:
     """Mean/smallest/largest of maximum over point-mass terms."""
     idx = sorted(grouped)
-    a = np.array([grouped[i] for i in idx])
+    a = np.array([np.broadcast_to(grouped[i][0], (n,)) for i in idx])
     vals = np.array([var.terms[i].mf.value for i in idx])[:, None]
     top = a.max(axis=0)
     hit = (a >= top) & (top > 0)

@@ -62,6 +62,7 @@ __all__ = [
     "Or",
     "OutputVariable",
     "Rule",
+    "RuleActivation",
     "RuleBlock",
     "Term",
     "named",
@@ -80,6 +81,8 @@ ACCUMULATIONS = (
 DEFUZZIFIERS = ("wa", "cog", "bisector", "mom", "som", "lom", "tsk", "tsukamoto", "ws")
 WEIGHTED = ("wa", "tsk", "tsukamoto", "ws")
 INTEGRATIONS = ("trapezoid", "midpoint")
+RULE_ACTIVATIONS = ("general", "first", "last", "highest", "lowest", "proportional", "threshold")
+COMPARISONS = ("<", "<=", "==", "!=", ">=", ">")
 OUT_OF_RANGE = ("clamp", "raise", "extend")
 
 
@@ -390,11 +393,18 @@ def atoms(expr: Expr) -> Iterator[Is]:
 
 @dataclass(frozen=True)
 class Rule:
-    """``IF antecedent THEN var IS term [AND …] WITH weight`` (weight in [0, 1])."""
+    """``IF antecedent THEN var IS [hedge …] term [AND …] WITH weight`` (weight in [0, 1]).
+
+    ``conclusion_hedges``: one tuple of hedge names per consequent (empty: none; ``any`` is not
+    allowed). As in fuzzylite, a conclusion's hedges modify the rule's firing strength, right
+    to left, and the modified strength carries on to the conclusions after it: ``then a is very
+    x and b is y`` gives both ``a`` and ``b`` the strength very(w).
+    """
 
     antecedent: Expr
     consequents: tuple[tuple[str, str], ...]
     weight: float = 1.0
+    conclusion_hedges: tuple[tuple[str, ...], ...] = ()
 
     def __post_init__(self):
         if not isinstance(self.antecedent, Is | Not | And | Or):
@@ -408,20 +418,78 @@ class Rule:
         if not cons:
             raise DefinitionError(f"rule 'IF {self.antecedent}' has no consequent")
         object.__setattr__(self, "consequents", cons)
+        hedges = tuple(tuple(h) for h in self.conclusion_hedges) or ((),) * len(cons)
+        if len(hedges) != len(cons):
+            raise DefinitionError(
+                f"rule 'IF {self.antecedent}': {len(hedges)} conclusion hedge lists for "
+                f"{len(cons)} consequents"
+            )
+        for h in (h for group in hedges for h in group):
+            if h not in HEDGES or h == "any":
+                valid = ", ".join(n for n in HEDGES if n != "any")
+                raise DefinitionError(f"unknown conclusion hedge {h!r} (valid: {valid})")
+        object.__setattr__(self, "conclusion_hedges", hedges)
         w = float(self.weight)
         if not (0.0 <= w <= 1.0):
             raise DefinitionError(f"rule '{self}': weight must be in [0, 1], got {w}")
         object.__setattr__(self, "weight", w)
 
     def __str__(self) -> str:
-        then = " AND ".join(f"{v} IS {t}" for v, t in self.consequents)
+        then = " AND ".join(
+            f"{v} IS {' '.join((*h, t))}"
+            for (v, t), h in zip(self.consequents, self.conclusion_hedges, strict=True)
+        )
         text = f"IF {self.antecedent} THEN {then}"
         return text if self.weight == 1.0 else f"{text} WITH {self.weight:g}"
 
 
 @dataclass(frozen=True)
+class RuleActivation:
+    """Which rules of a block fire, and with what strength (fuzzylite's activation methods).
+
+    ``method``: ``"general"`` every rule; ``"first"``/``"last"`` the first/last ``rules`` rules
+    in block order whose strength w > 0 and w ≥ ``threshold``; ``"highest"``/``"lowest"`` the
+    ``rules`` rules of largest/smallest w > 0 (ties: earlier rule first); ``"proportional"``
+    every rule with w > 0, its strength divided by the block's Σ w; ``"threshold"`` the rules
+    whose w ``comparison`` ``threshold`` holds (``comparison`` one of < <= == != >= >).
+    Chosen per input point; a rule not chosen concludes nothing there.
+    """
+
+    method: str = "general"
+    rules: int = 1
+    threshold: float = 0.0
+    comparison: str = ">"
+
+    def __post_init__(self):
+        if self.method not in RULE_ACTIVATIONS:
+            raise DefinitionError(
+                f"unknown rule activation {self.method!r} (valid: {', '.join(RULE_ACTIVATIONS)})"
+            )
+        if isinstance(self.rules, bool) or not isinstance(self.rules, int) or self.rules < 0:
+            raise DefinitionError(
+                f"rule activation {self.method!r}: rules must be an integer ≥ 0, got {self.rules!r}"
+            )
+        try:
+            threshold = float(self.threshold)
+        except (TypeError, ValueError):
+            threshold = math.nan
+        if not math.isfinite(threshold):
+            raise DefinitionError(
+                f"rule activation {self.method!r}: threshold must be a finite number, "
+                f"got {self.threshold!r}"
+            )
+        object.__setattr__(self, "threshold", threshold)
+        if self.comparison not in COMPARISONS:
+            raise DefinitionError(
+                f"rule activation {self.method!r}: unknown comparison {self.comparison!r} "
+                f"(valid: {' '.join(COMPARISONS)})"
+            )
+
+
+@dataclass(frozen=True)
 class RuleBlock:
-    """A set of rules sharing their operators (see the module docstring for the names)."""
+    """A set of rules sharing their operators (see the module docstring for the names) and
+    their ``rule_activation`` (:class:`RuleActivation`, default: every rule fires)."""
 
     name: str
     rules: tuple[Rule, ...]
@@ -429,6 +497,7 @@ class RuleBlock:
     or_op: str = "max"
     activation: str = "prod"
     accumulation: str = "sum"
+    rule_activation: RuleActivation = RuleActivation()
 
     def __post_init__(self):
         _check_name("rule block", self.name)
@@ -437,6 +506,11 @@ class RuleBlock:
             if not isinstance(r, Rule):
                 raise DefinitionError(f"rule block {self.name!r}: expected Rule, got {r!r}")
         object.__setattr__(self, "rules", rules)
+        if not isinstance(self.rule_activation, RuleActivation):
+            raise DefinitionError(
+                f"rule block {self.name!r}: rule_activation must be a RuleActivation, "
+                f"got {self.rule_activation!r}"
+            )
         for attr, valid in (
             ("and_op", AND_OPS),
             ("or_op", OR_OPS),
