@@ -7,7 +7,10 @@ its files are not copied anywhere: they are read from the wheel) into ``--cache`
 ``.fld`` row is reproduced (|got − ref| ≤ 1e-6 · max(1, |ref|), NaN and ±inf matching
 themselves; the file's own
 resolution and fuzzylite's midpoint integration, as the FLL reader sets them), and that its FCL
-and FIS exports (``dumps_fcl``/``dumps_fis``) read back::
+and FIS exports (``dumps_fcl``/``dumps_fis``) read back and, with what neither format stores
+(each output's resolution and integration rule, the out-of-range policy) restored, reproduce
+the ``.fld`` too (``fcl ok``; ``read``: reads back but does not reproduce; ``no``: refused or
+unreadable)::
 
     python benchmarks/fuzzylite_conformance.py [--cache DIR] [--wheel FILE]
 
@@ -21,7 +24,7 @@ import argparse
 import subprocess
 import sys
 import zipfile
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -48,6 +51,8 @@ class Result:
     fcl: str = ""  # "" when the FCL export reads back, else the reason
     fis: str = ""
     error: str = ""
+    fcl_rows: bool = False  # the FCL export read back reproduces every .fld row
+    fis_rows: bool = False
 
     @property
     def reproduced(self) -> bool:
@@ -88,28 +93,30 @@ def _table(fld: str) -> tuple[list[str], np.ndarray]:
     return lines[0].split(), np.array([[float(v) for v in ln.split()] for ln in lines[1:]])
 
 
-def _reads_back(dump, load, ctl) -> str:
+def _reads_back(dump, load, ctl):
+    """(controller read back from ``dump(ctl)``, or None; the failure's reason, or "")."""
     try:
-        load(dump(ctl))
+        return load(dump(ctl)), ""
     except Exception as exc:  # report any failure as the reason
-        return f"{type(exc).__name__}: {exc}"
-    return ""
+        return None, f"{type(exc).__name__}: {exc}"
 
 
-def check(name: str, fll: str, fld: str) -> Result:
-    """Load ``fll``, evaluate the ``fld`` inputs and compare the outputs."""
-    try:
-        ctl = loads_fll(fll, file=f"{name}.fll")
-    except Exception as exc:
-        return Result(name, False, error=str(exc))
-    fcl = _reads_back(dumps_fcl, loads_fcl, ctl)
-    fis = _reads_back(dumps_fis, loads_fis, ctl)
-    head, rows = _table(fld)
+def _restore(back, ctl):
+    """``back`` with what neither FCL nor FIS stores taken from ``ctl``: each output's
+    resolution and integration rule, and the out-of-range policy."""
+    original = {v.name: v for v in ctl.outputs}
+    outputs = tuple(
+        replace(v, resolution=original[v.name].resolution,
+                integration=original[v.name].integration)
+        for v in back.outputs
+    )  # fmt: skip
+    return replace(back, outputs=outputs, out_of_range=ctl.out_of_range)
+
+
+def _bad_rows(ctl, head: list[str], rows: np.ndarray) -> tuple[int, float]:
+    """(rows off, largest relative error) of ``ctl`` against an ``.fld`` table."""
     n_in = len(ctl.inputs)
-    try:
-        got = ctl.evaluate({v: rows[:, i] for i, v in enumerate(head[:n_in])})
-    except Exception as exc:
-        return Result(name, True, len(rows), fcl=fcl, fis=fis, error=str(exc))
+    got = ctl.evaluate({v: rows[:, i] for i, v in enumerate(head[:n_in])})
     bad = np.zeros(len(rows), dtype=bool)
     worst = 0.0
     for j, out in enumerate(head[n_in:]):
@@ -120,7 +127,36 @@ def check(name: str, fll: str, fld: str) -> Result:
         err = np.where(np.isnan(err), np.inf, err)
         bad |= err > RTOL
         worst = max(worst, float(err.max(initial=0.0)))
-    return Result(name, True, len(rows), int(bad.sum()), worst, fcl, fis)
+    return int(bad.sum()), worst
+
+
+def _export_reproduces(back, ctl, head, rows) -> bool:
+    if back is None:
+        return False
+    try:
+        return _bad_rows(_restore(back, ctl), head, rows)[0] == 0
+    except Exception:  # an export that cannot evaluate does not reproduce
+        return False
+
+
+def check(name: str, fll: str, fld: str) -> Result:
+    """Load ``fll``, evaluate the ``fld`` inputs and compare the outputs."""
+    try:
+        ctl = loads_fll(fll, file=f"{name}.fll")
+    except Exception as exc:
+        return Result(name, False, error=str(exc))
+    fcl_ctl, fcl = _reads_back(dumps_fcl, loads_fcl, ctl)
+    fis_ctl, fis = _reads_back(dumps_fis, loads_fis, ctl)
+    head, rows = _table(fld)
+    try:
+        bad, worst = _bad_rows(ctl, head, rows)
+    except Exception as exc:
+        return Result(name, True, len(rows), fcl=fcl, fis=fis, error=str(exc))
+    return Result(
+        name, True, len(rows), bad, worst, fcl, fis,
+        fcl_rows=_export_reproduces(fcl_ctl, ctl, head, rows),
+        fis_rows=_export_reproduces(fis_ctl, ctl, head, rows),
+    )  # fmt: skip
 
 
 def run(wheel: Path) -> list[Result]:
@@ -138,7 +174,10 @@ def main(argv: list[str] | None = None) -> int:
     for r in results:
         status = "ok" if r.reproduced else ("LOAD" if not r.loaded else "ROWS")
         extra = r.error or (f"{r.bad_rows}/{r.rows} rows off" if r.bad_rows else "")
-        exports = f"fcl {'ok' if not r.fcl else 'no'} fis {'ok' if not r.fis else 'no'}"
+        exports = "  ".join(
+            f"{kind} {'no' if why else ('ok' if same else 'read')}"
+            for kind, why, same in (("fcl", r.fcl, r.fcl_rows), ("fis", r.fis, r.fis_rows))
+        )
         known = f" (known: {KNOWN[r.name]})" if r.name in KNOWN and not r.reproduced else ""
         print(f"{status:4} {r.name:48} max err {r.max_error:.1e}  {exports}  {extra}{known}")
         if not r.reproduced and r.name not in KNOWN:
@@ -146,8 +185,10 @@ def main(argv: list[str] | None = None) -> int:
     n = len(results)
     print(
         f"{sum(r.loaded for r in results)}/{n} load, {sum(r.reproduced for r in results)}/{n} "
-        f"reproduce their .fld, {sum(r.loaded and not r.fcl for r in results)}/{n} FCL and "
-        f"{sum(r.loaded and not r.fis for r in results)}/{n} FIS exports read back"
+        f"reproduce their .fld; exports that read back (and reproduce the .fld): FCL "
+        f"{sum(r.loaded and not r.fcl for r in results)}/{n} "
+        f"({sum(r.fcl_rows for r in results)}), FIS "
+        f"{sum(r.loaded and not r.fis for r in results)}/{n} ({sum(r.fis_rows for r in results)})"
     )
     return 1 if failed else 0
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from fuzzyarm.fuzzy import (
@@ -65,6 +65,7 @@ def test_monotonic_inverse(mf):
 unit = st.floats(0, 1)
 
 
+@settings(deadline=None)  # numpy's first calls can be slow on a loaded machine
 @given(unit, unit, unit)
 def test_tnorm_laws(a, b, c):
     for name, t in TNORMS.items():
@@ -75,6 +76,7 @@ def test_tnorm_laws(a, b, c):
             assert t(a, b) <= t(c, b) + 1e-12, name
 
 
+@settings(deadline=None)
 @given(unit, unit, unit)
 def test_snorm_laws(a, b, c):
     for name, s in SNORMS.items():

@@ -281,10 +281,10 @@ def test_the_unmodified_fis_text_is_valid():
         ),
         (
             "MF1='a':'trimf',[0 0 1]",
-            "MF1='a':'zmf',[0 1]",
+            "MF1='a':'blobmf',[0 1]",
             13,
             5,
-            "variable 'x', term 'a' (zmf): unsupported membership function type",
+            "variable 'x', term 'a' (blobmf): unsupported membership function type",
         ),
         (
             "MF1='a':'trimf',[0 0 1]",

@@ -9,7 +9,10 @@ in ``VAR_INPUT``/``VAR_OUTPUT`` (after the declaration), ``FUZZIFY`` or ``DEFUZZ
 point lists ``(x, y) (x, y) …`` (end values held beyond the first/last point), singletons
 ``TERM a := 0.5;`` and named shapes (``TRIAN``/``Triangle``, ``TRAPE``/``Trapezoid``,
 ``Ramp``, ``Rectangle``, ``GAUSS``/``Gaussian``, ``GBELL``/``Bell``, ``SIGM``/``Sigmoid``,
-``Discrete``, ``Constant``, ``Linear``); ``ACCU`` in the rule block or in ``DEFUZZIFY``.
+``Discrete``, ``Constant``, ``Linear``, and fuzzylite's ``SShape``, ``ZShape``, ``PiShape``,
+``GaussianProduct``, ``SigmoidDifference``, ``SigmoidProduct``, ``Cosine``, ``Spike``,
+``Concave``, ``Arc``, ``SemiEllipse``, ``Binary`` with fuzzylite's parameter orders);
+``ACCU`` in the rule block or in ``DEFUZZIFY``.
 In rule conditions ``NOT`` binds tightest, then ``AND``, then ``OR``.
 
 Writing uses the standard constructs, one statement per line: point lists for piecewise-linear
@@ -17,8 +20,11 @@ terms, numbers for singletons, ``ACCU`` in the rule block, rule keywords in lowe
 keywords are case-insensitive; fuzzylite needs lower case) and parentheses around every nested
 AND/OR (jFuzzyLogic gives AND and OR equal precedence). Gaussian, bell and sigmoid terms are
 written as jFuzzyLogic's ``GAUSS``/``GBELL``/``SIGM``, TSK consequents as fuzzylite's
-``Constant``/``Linear``. FCL has no place for an output's integration ``resolution`` or the
-controller's ``out_of_range`` policy: the reader uses the defaults.
+``Constant``/``Linear``, the other smooth terms by fuzzylite's names (``Binary`` with a finite
+direction point); formula terms, hedges, chained rules, rule activation methods, operators
+and defuzzifiers FCL has no keyword for, and locked outputs are refused (FLL holds them). FCL
+has no place for an output's integration ``resolution`` or the controller's ``out_of_range``
+policy: the reader uses the defaults.
 """
 
 from __future__ import annotations
@@ -29,19 +35,31 @@ from dataclasses import dataclass
 
 from fuzzyarm.errors import DefinitionError, ParseError
 from fuzzyarm.fuzzy.membership import (
+    Arc,
     Bell,
+    Binary,
+    Concave,
     Constant,
+    Cosine,
     Gaussian,
+    GaussianProduct,
     LeftShoulder,
     Linear,
     MembershipFunction,
     PiecewiseLinear,
+    PiShape,
     Rectangle,
     RightShoulder,
+    SemiEllipse,
     Sigmoid,
+    SigmoidDifference,
+    SigmoidProduct,
     Singleton,
+    Spike,
+    SShape,
     Trapezoid,
     Triangle,
+    ZShape,
 )
 from fuzzyarm.fuzzy.model import (
     And,
@@ -187,6 +205,18 @@ _SHAPES = {
     "BELL": (lambda c, a, b: Bell(a, b, c), 3),  # fuzzylite: centre, width, slope
     "SIGM": (Sigmoid, 2),  # jFuzzyLogic: slope, centre
     "SIGMOID": (lambda c, s: Sigmoid(s, c), 2),  # fuzzylite: inflection, slope
+    "SSHAPE": (SShape, 2),  # fuzzylite's names and parameter orders from here on
+    "ZSHAPE": (ZShape, 2),
+    "PISHAPE": (PiShape, 4),
+    "GAUSSIANPRODUCT": (GaussianProduct, 4),
+    "SIGMOIDDIFFERENCE": (SigmoidDifference, 4),
+    "SIGMOIDPRODUCT": (SigmoidProduct, 4),
+    "COSINE": (Cosine, 2),
+    "SPIKE": (Spike, 2),
+    "CONCAVE": (Concave, 2),
+    "ARC": (Arc, 2),
+    "SEMIELLIPSE": (SemiEllipse, 2),
+    "BINARY": (Binary, 2),
     "DISCRETE": (_discrete, None),
     "SINGLETON": (Singleton, 1),
     "CONSTANT": (Constant, 1),
@@ -688,7 +718,34 @@ def _mf_text(mf) -> str:
         return f"GBELL {_num(mf.a)} {_num(mf.b)} {_num(mf.c)}"
     if isinstance(mf, Sigmoid):
         return f"SIGM {_num(mf.slope)} {_num(mf.center)}"
-    return " ".join(f"({_num(x)}, {_num(y)})" for x, y in mf.points())
+    if isinstance(mf, Binary):  # a finite direction point: FCL numbers have no infinity
+        side = 1.0 if mf.direction > mf.start else -1.0
+        return f"Binary {_num(mf.start)} {_num(mf.start + side)}"
+    if type(mf) in _NAMED:
+        return f"{type(mf).__name__} " + " ".join(_num(getattr(mf, f)) for f in _NAMED[type(mf)])
+    try:
+        points = mf.points()
+    except DefinitionError:
+        raise DefinitionError(
+            f"FCL has no term type for {type(mf).__name__} (write it to FLL)"
+        ) from None
+    return " ".join(f"({_num(x)}, {_num(y)})" for x, y in points)
+
+
+# fuzzylite's FCL names for the smooth terms, with their parameters in fuzzylite's order
+_NAMED = {
+    SShape: ("start", "end"),
+    ZShape: ("start", "end"),
+    PiShape: ("a", "b", "c", "d"),
+    GaussianProduct: ("mean_a", "sigma_a", "mean_b", "sigma_b"),
+    SigmoidDifference: ("left", "rising", "falling", "right"),
+    SigmoidProduct: ("left", "rising", "falling", "right"),
+    Cosine: ("center", "width"),
+    Spike: ("center", "width"),
+    Concave: ("inflection", "end"),
+    Arc: ("start", "end"),
+    SemiEllipse: ("start", "end"),
+}
 
 
 def _expr_text(expr, parent: str = "") -> str:

@@ -10,10 +10,16 @@ Mapping (MATLAB → engine):
 * Sugeno systems (``DefuzzMethod='wtaver'``): outputs with only ``constant`` terms become
   singleton outputs with the weighted average (``"wa"``, FCL COGS, summed over rules — exactly
   MATLAB's per-rule weighted average); outputs with ``linear`` terms become ``"tsk"``.
-* Membership functions: ``trimf``, ``trapmf``, ``gaussmf [sigma c]``, ``gbellmf [a b c]``,
-  ``sigmf [a c]``. A ``trapmf`` whose flat top starts at (or before) the range's lower end is
-  read as a left shoulder (and symmetrically a right shoulder): identical on the range, which
-  is all the controller ever sees (inputs are clamped to, or rejected outside, their range).
+* Membership functions, with MATLAB's parameter orders: ``trimf [a b c]``, ``trapmf [a b c
+  d]``, ``gaussmf [sigma c]``, ``gauss2mf [sigma1 c1 sigma2 c2]`` (``GaussianProduct``),
+  ``gbellmf [a b c]``, ``sigmf [a c]``, ``dsigmf``/``psigmf [a1 c1 a2 c2]``
+  (``SigmoidDifference``/``SigmoidProduct``), ``pimf [a b c d]``, ``smf``/``zmf [a b]``
+  (``SShape``/``ZShape``), ``linsmf [a b]`` (``Ramp(a, b)``), ``linzmf [a b]`` (``Ramp(b,
+  a)``), and ``constant``/``linear`` for Sugeno outputs; fuzzylite terms MATLAB has no name for
+  (Cosine, Spike, Concave, Arc, SemiEllipse, Binary, formulas) are refused. A ``trapmf``
+  whose flat top starts at (or before) the range's lower end is read as a left shoulder (and
+  symmetrically a right shoulder): identical on the range, which is all the controller ever
+  sees (inputs are clamped to, or rejected outside, their range).
 * Rules ``1 -2 0, 3 (0.5) : 1``: one term index per input (negative = NOT, 0 = not used),
   then one per output, the weight, and the connective (1 = AND, 2 = OR).
 
@@ -35,15 +41,22 @@ from fuzzyarm.fuzzy.membership import (
     Bell,
     Constant,
     Gaussian,
+    GaussianProduct,
     LeftShoulder,
     Linear,
     PiecewiseLinear,
+    PiShape,
+    Ramp,
     Rectangle,
     RightShoulder,
     Sigmoid,
+    SigmoidDifference,
+    SigmoidProduct,
     Singleton,
+    SShape,
     Trapezoid,
     Triangle,
+    ZShape,
 )
 from fuzzyarm.fuzzy.model import (
     And,
@@ -369,9 +382,26 @@ class _Reader:
         return var.terms[k - 1].name
 
 
+# MATLAB name -> (number of parameters, term from MATLAB's parameter order)
+_MATLAB = {
+    "trimf": (3, lambda a, b, c: Triangle(a, b, c)),
+    "gaussmf": (2, lambda sigma, c: Gaussian(c, sigma)),
+    "gauss2mf": (4, lambda s1, c1, s2, c2: GaussianProduct(c1, s1, c2, s2)),
+    "gbellmf": (3, lambda a, b, c: Bell(a, b, c)),
+    "sigmf": (2, lambda a, c: Sigmoid(a, c)),
+    "dsigmf": (4, lambda a1, c1, a2, c2: SigmoidDifference(c1, a1, a2, c2)),
+    "psigmf": (4, lambda a1, c1, a2, c2: SigmoidProduct(c1, a1, a2, c2)),
+    "pimf": (4, lambda a, b, c, d: PiShape(a, b, c, d)),
+    "smf": (2, lambda a, b: SShape(a, b)),
+    "zmf": (2, lambda a, b: ZShape(a, b)),
+    "linsmf": (2, lambda a, b: Ramp(a, b)),  # 0 at a rising to 1 at b
+    "linzmf": (2, lambda a, b: Ramp(b, a)),  # 1 at a falling to 0 at b
+}
+
+
 def _mf(mf_type: str, p: list[float], rng: tuple[float, float], output: bool, kind: str):
     lo, hi = rng
-    arity = {"trimf": 3, "trapmf": 4, "gaussmf": 2, "gbellmf": 3, "sigmf": 2, "constant": 1}
+    arity = {"trapmf": 4, "constant": 1} | {k: n for k, (n, _) in _MATLAB.items()}
     if mf_type in arity and len(p) != arity[mf_type]:
         raise DefinitionError(f"{mf_type} takes {arity[mf_type]} parameters, got {len(p)}")
     if mf_type in ("constant", "linear"):
@@ -384,8 +414,8 @@ def _mf(mf_type: str, p: list[float], rng: tuple[float, float], output: bool, ki
         return Linear(tuple(p[:-1]), p[-1])
     if output and kind == "sugeno":
         raise DefinitionError("Sugeno outputs need constant or linear terms")
-    if mf_type == "trimf":
-        return Triangle(*p)
+    if mf_type in _MATLAB:
+        return _MATLAB[mf_type][1](*p)
     if mf_type == "trapmf":
         a, b, c, d = p
         if a == b and c == d and b < c:
@@ -395,15 +425,9 @@ def _mf(mf_type: str, p: list[float], rng: tuple[float, float], output: bool, ki
         if c == d >= hi and a < b:
             return RightShoulder(a, b)
         return Trapezoid(a, b, c, d)
-    if mf_type == "gaussmf":
-        return Gaussian(p[1], p[0])
-    if mf_type == "gbellmf":
-        return Bell(*p)
-    if mf_type == "sigmf":
-        return Sigmoid(*p)
     raise DefinitionError(
         "unsupported membership function type "
-        "(supported: trimf, trapmf, gaussmf, gbellmf, sigmf, constant, linear)"
+        f"(supported: trapmf, {', '.join(_MATLAB)}, constant, linear)"
     )
 
 
@@ -444,15 +468,28 @@ def _mf_fis(var, term) -> tuple[str, list[float]]:
     if isinstance(mf, RightShoulder):
         x1 = max(hi, mf.b)
         return "trapmf", [mf.a, mf.b, x1, x1]
-    if isinstance(mf, Gaussian):
-        return "gaussmf", [mf.sigma, mf.mean]
-    if isinstance(mf, Bell):
-        return "gbellmf", [mf.a, mf.b, mf.c]
-    if isinstance(mf, Sigmoid):
-        return "sigmf", [mf.slope, mf.center]
+    if isinstance(mf, Ramp):
+        if mf.start < mf.end:
+            return "linsmf", [mf.start, mf.end]
+        return "linzmf", [mf.end, mf.start]
+    matlab = {
+        Gaussian: ("gaussmf", ("sigma", "mean")),
+        GaussianProduct: ("gauss2mf", ("sigma_a", "mean_a", "sigma_b", "mean_b")),
+        Bell: ("gbellmf", ("a", "b", "c")),
+        Sigmoid: ("sigmf", ("slope", "center")),
+        SigmoidDifference: ("dsigmf", ("rising", "left", "falling", "right")),
+        SigmoidProduct: ("psigmf", ("rising", "left", "falling", "right")),
+        PiShape: ("pimf", ("a", "b", "c", "d")),
+        SShape: ("smf", ("start", "end")),
+        ZShape: ("zmf", ("start", "end")),
+    }
+    if type(mf) in matlab:
+        name, fields = matlab[type(mf)]
+        return name, [getattr(mf, f) for f in fields]
     raise DefinitionError(
         f"variable {var.name!r}, term {term.name!r}: {type(mf).__name__} has no .fis "
-        "equivalent (use triangles, trapezoids, shoulders, rectangles, gaussian, bell, sigmoid)"
+        "equivalent (MATLAB has trimf, trapmf, gaussmf, gauss2mf, gbellmf, sigmf, "
+        "dsigmf, psigmf, pimf, smf, zmf, linsmf, linzmf; write it to FLL)"
     )
 
 
