@@ -7,12 +7,20 @@ and compiles itself to a fast interpolating evaluator through :mod:`fuzzyarm.fuz
 Operator names (and their IEC 61131-7 FCL spelling):
 
 ==============  =====================================================================
-``and_op``      ``"prod"`` (PROD), ``"min"`` (MIN)
-``or_op``       ``"max"`` (MAX), ``"probor"`` (ASUM: a + b − ab), ``"bsum"`` (BSUM)
-``activation``  ``"prod"`` (PROD, scale), ``"min"`` (MIN, clip)
+``and_op``      ``"prod"`` (PROD), ``"min"`` (MIN), or any other t-norm
+``or_op``       ``"max"`` (MAX), ``"probor"`` (ASUM: a + b − ab), ``"bsum"`` (BSUM), or any
+                other s-norm
+``activation``  ``"prod"`` (PROD, scale), ``"min"`` (MIN, clip), or any other t-norm (the
+                implication)
 ``accumulation`` ``"sum"`` (plain sum, the report's Σ over rules), ``"max"`` (MAX),
-                ``"bsum"`` (BSUM: min(1, sum)), ``"nsum"`` (NSUM: sum / max(1, max sum))
+                ``"bsum"`` (BSUM: min(1, sum)), ``"nsum"`` (NSUM: sum / max(1, max sum)),
+                or any other s-norm
 ==============  =====================================================================
+
+The t-norms and s-norms are listed in :mod:`fuzzyarm.fuzzy.norms`. Controllers using only the
+first-named operators, no hedges and no chaining run on the vectorised fast path of
+:mod:`fuzzyarm.fuzzy.inference`; the others on :mod:`fuzzyarm.fuzzy.general` (fuzzylite's
+semantics, rule by rule).
 """
 
 from __future__ import annotations
@@ -24,6 +32,7 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Union
 
 from fuzzyarm.errors import DefinitionError
+from fuzzyarm.fuzzy.formula import Function
 from fuzzyarm.fuzzy.membership import (
     Constant,
     LeftShoulder,
@@ -33,6 +42,7 @@ from fuzzyarm.fuzzy.membership import (
     Singleton,
     Triangle,
 )
+from fuzzyarm.fuzzy.norms import HEDGES, SNORMS, TNORMS
 
 if TYPE_CHECKING:
     from fuzzyarm.fuzzy.compile import CompiledController
@@ -52,17 +62,28 @@ __all__ = [
     "Or",
     "OutputVariable",
     "Rule",
+    "RuleActivation",
     "RuleBlock",
     "Term",
     "named",
 ]
 
-AND_OPS = ("prod", "min")
-OR_OPS = ("max", "probor", "bsum")
-ACTIVATIONS = ("prod", "min")
-ACCUMULATIONS = ("sum", "max", "bsum", "nsum")
-DEFUZZIFIERS = ("wa", "cog", "bisector", "mom", "som", "lom", "tsk")
-OUT_OF_RANGE = ("clamp", "raise")
+AND_OPS = ("prod", "min", *(n for n in TNORMS if n not in ("prod", "min")))
+OR_OPS = ("max", "probor", "bsum", *(n for n in SNORMS if n not in ("max", "probor", "bsum")))
+ACTIVATIONS = AND_OPS
+ACCUMULATIONS = (
+    "sum",
+    "max",
+    "bsum",
+    "nsum",
+    *(n for n in SNORMS if n not in ("sum", "max", "bsum")),
+)
+DEFUZZIFIERS = ("wa", "cog", "bisector", "mom", "som", "lom", "tsk", "tsukamoto", "ws")
+WEIGHTED = ("wa", "tsk", "tsukamoto", "ws")
+INTEGRATIONS = ("trapezoid", "midpoint")
+RULE_ACTIVATIONS = ("general", "first", "last", "highest", "lowest", "proportional", "threshold")
+COMPARISONS = ("<", "<=", "==", "!=", ">=", ">")
+OUT_OF_RANGE = ("clamp", "raise", "extend")
 
 
 @contextmanager
@@ -92,7 +113,7 @@ class Term:
     """A linguistic value: ``name`` and its membership (or TSK consequent) function ``mf``."""
 
     name: str
-    mf: MembershipFunction | Constant | Linear
+    mf: MembershipFunction | Constant | Linear | Function
 
     def __post_init__(self):
         _check_name("term", self.name)
@@ -102,19 +123,17 @@ class Term:
             )
 
 
-def _check_variable(var, kind: str) -> None:
+def _check_variable(var, kind: str, point_ok: bool = False) -> None:
     _check_name(f"{kind} variable", var.name)
     with named(var.name):
         try:
             lo, hi = (float(v) for v in var.range)
         except (TypeError, ValueError):
             raise DefinitionError(f"range must be (lo, hi), got {var.range!r}") from None
-        if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+        if not (math.isfinite(lo) and math.isfinite(hi) and (lo < hi or (point_ok and lo == hi))):
             raise DefinitionError(f"range must be finite with lo < hi, got ({lo}, {hi})")
         object.__setattr__(var, "range", (lo, hi))
         terms = tuple(var.terms)
-        if not terms:
-            raise DefinitionError("needs at least one term")
         seen = set()
         for t in terms:
             if not isinstance(t, Term):
@@ -184,8 +203,15 @@ class OutputVariable:
 
     ``defuzzifier``: ``"wa"`` weighted average of singleton values / term centroids (FCL COGS),
     ``"cog"`` centroid (COG), ``"bisector"`` (COA), ``"mom"``/``"som"``/``"lom"`` mean/smallest/
-    largest of maximum (MM/LM/RM), ``"tsk"`` Takagi–Sugeno (``Constant``/``Linear`` terms).
-    ``resolution``: number of points on ``range`` used by the integrating defuzzifiers.
+    largest of maximum (MM/LM/RM), ``"tsk"`` Takagi–Sugeno (``Constant``/``Linear``/
+    ``Function`` terms; the range may then be a point), ``"tsukamoto"`` weighted average of
+    each monotonic term's inverse at its degree, ``"ws"`` weighted sum (TSK, no division).
+    ``resolution``: number of points on ``range`` used by the integrating defuzzifiers;
+    ``integration``: ``"trapezoid"`` (the trapezoidal rule on ``resolution`` points including
+    the ends, the default) or ``"midpoint"`` (``resolution`` cell midpoints, fuzzylite's rule).
+    ``lock_previous``: along an array of points, a point where no rule fires takes the
+    previous point's value (fuzzylite's ``lock-previous``; before ``default`` applies).
+    ``lock_range``: the crisp output is clipped to ``range``.
     """
 
     name: str
@@ -194,14 +220,24 @@ class OutputVariable:
     defuzzifier: str = "wa"
     default: float = 0.0
     resolution: int = 1001
+    integration: str = "trapezoid"
+    lock_previous: bool = False
+    lock_range: bool = False
 
     def __post_init__(self):
-        _check_variable(self, "output")
+        _check_variable(self, "output", point_ok=self.defuzzifier in ("tsk", "ws"))
         with named(self.name):
             if self.defuzzifier not in DEFUZZIFIERS:
                 raise DefinitionError(
                     f"unknown defuzzifier {self.defuzzifier!r} (valid: {', '.join(DEFUZZIFIERS)})"
                 )
+            if self.integration not in INTEGRATIONS:
+                raise DefinitionError(
+                    f"unknown integration {self.integration!r} (valid: {', '.join(INTEGRATIONS)})"
+                )
+            for flag in ("lock_previous", "lock_range"):
+                if not isinstance(getattr(self, flag), bool):
+                    raise DefinitionError(f"{flag} must be True or False")
             try:
                 default = float(self.default)
             except (TypeError, ValueError):
@@ -216,13 +252,23 @@ class OutputVariable:
     def _check_terms(self) -> None:
         crisp = (Singleton, Constant)
         for t in self.terms:
-            if isinstance(t.mf, Linear) and self.defuzzifier not in ("wa", "tsk"):
+            if isinstance(t.mf, Linear) and self.defuzzifier not in ("wa", "tsk", "ws"):
                 raise DefinitionError(
-                    f"term {t.name!r}: linear consequents need defuzzifier 'tsk' or 'wa'"
+                    f"term {t.name!r}: linear consequents need defuzzifier 'tsk', 'ws' or 'wa'"
                 )
-            if self.defuzzifier == "tsk" and not isinstance(t.mf, (*crisp, Linear)):
+            if self.defuzzifier in ("tsk", "ws") and not isinstance(
+                t.mf, (*crisp, Linear, Function)
+            ):
                 raise DefinitionError(
-                    f"term {t.name!r}: defuzzifier 'tsk' needs Constant/Linear/Singleton terms"
+                    f"term {t.name!r}: defuzzifier {self.defuzzifier!r} needs "
+                    "Constant/Linear/Function/Singleton terms"
+                )
+            if self.defuzzifier == "tsukamoto" and not (
+                isinstance(t.mf, MembershipFunction) and t.mf.monotonic
+            ):
+                raise DefinitionError(
+                    f"term {t.name!r}: defuzzifier 'tsukamoto' needs monotonic terms (Ramp, "
+                    f"Sigmoid, SShape, ZShape, Concave, Arc), got {type(t.mf).__name__}"
                 )
         if self.defuzzifier in ("cog", "bisector", "mom", "som", "lom"):
             point = [isinstance(t.mf, crisp) for t in self.terms]
@@ -257,13 +303,31 @@ def _term(var, name: str) -> Term:
 
 @dataclass(frozen=True)
 class Is:
-    """Atom ``variable IS term``."""
+    """Atom ``variable IS [hedge …] term``.
+
+    ``hedges`` (names from :data:`fuzzyarm.fuzzy.norms.HEDGES`) apply right to left: ``very
+    somewhat A`` is very(somewhat(μ_A)). ``x IS any`` (degree 1) has ``term=None`` and ``any``
+    as its last hedge.
+    """
 
     variable: str
-    term: str
+    term: str | None
+    hedges: tuple[str, ...] = ()
+
+    def __post_init__(self):
+        hedges = tuple(self.hedges)
+        for h in hedges:
+            if h not in HEDGES:
+                raise DefinitionError(f"unknown hedge {h!r} (valid: {', '.join(HEDGES)})")
+        if (self.term is None) != (bool(hedges) and hedges[-1] == "any"):
+            raise DefinitionError(
+                f"atom on {self.variable!r}: a term is needed unless the last hedge is 'any'"
+            )
+        object.__setattr__(self, "hedges", hedges)
 
     def __str__(self) -> str:
-        return f"{self.variable} IS {self.term}"
+        words = [*self.hedges, *([self.term] if self.term is not None else [])]
+        return f"{self.variable} IS {' '.join(words)}"
 
 
 @dataclass(frozen=True)
@@ -329,11 +393,18 @@ def atoms(expr: Expr) -> Iterator[Is]:
 
 @dataclass(frozen=True)
 class Rule:
-    """``IF antecedent THEN var IS term [AND …] WITH weight`` (weight in [0, 1])."""
+    """``IF antecedent THEN var IS [hedge …] term [AND …] WITH weight`` (weight in [0, 1]).
+
+    ``conclusion_hedges``: one tuple of hedge names per consequent (empty: none; ``any`` is not
+    allowed). As in fuzzylite, a conclusion's hedges modify the rule's firing strength, right
+    to left, and the modified strength carries on to the conclusions after it: ``then a is very
+    x and b is y`` gives both ``a`` and ``b`` the strength very(w).
+    """
 
     antecedent: Expr
     consequents: tuple[tuple[str, str], ...]
     weight: float = 1.0
+    conclusion_hedges: tuple[tuple[str, ...], ...] = ()
 
     def __post_init__(self):
         if not isinstance(self.antecedent, Is | Not | And | Or):
@@ -347,20 +418,78 @@ class Rule:
         if not cons:
             raise DefinitionError(f"rule 'IF {self.antecedent}' has no consequent")
         object.__setattr__(self, "consequents", cons)
+        hedges = tuple(tuple(h) for h in self.conclusion_hedges) or ((),) * len(cons)
+        if len(hedges) != len(cons):
+            raise DefinitionError(
+                f"rule 'IF {self.antecedent}': {len(hedges)} conclusion hedge lists for "
+                f"{len(cons)} consequents"
+            )
+        for h in (h for group in hedges for h in group):
+            if h not in HEDGES or h == "any":
+                valid = ", ".join(n for n in HEDGES if n != "any")
+                raise DefinitionError(f"unknown conclusion hedge {h!r} (valid: {valid})")
+        object.__setattr__(self, "conclusion_hedges", hedges)
         w = float(self.weight)
         if not (0.0 <= w <= 1.0):
             raise DefinitionError(f"rule '{self}': weight must be in [0, 1], got {w}")
         object.__setattr__(self, "weight", w)
 
     def __str__(self) -> str:
-        then = " AND ".join(f"{v} IS {t}" for v, t in self.consequents)
+        then = " AND ".join(
+            f"{v} IS {' '.join((*h, t))}"
+            for (v, t), h in zip(self.consequents, self.conclusion_hedges, strict=True)
+        )
         text = f"IF {self.antecedent} THEN {then}"
         return text if self.weight == 1.0 else f"{text} WITH {self.weight:g}"
 
 
 @dataclass(frozen=True)
+class RuleActivation:
+    """Which rules of a block fire, and with what strength (fuzzylite's activation methods).
+
+    ``method``: ``"general"`` every rule; ``"first"``/``"last"`` the first/last ``rules`` rules
+    in block order whose strength w > 0 and w ≥ ``threshold``; ``"highest"``/``"lowest"`` the
+    ``rules`` rules of largest/smallest w > 0 (ties: earlier rule first); ``"proportional"``
+    every rule with w > 0, its strength divided by the block's Σ w; ``"threshold"`` the rules
+    whose w ``comparison`` ``threshold`` holds (``comparison`` one of < <= == != >= >).
+    Chosen per input point; a rule not chosen concludes nothing there.
+    """
+
+    method: str = "general"
+    rules: int = 1
+    threshold: float = 0.0
+    comparison: str = ">"
+
+    def __post_init__(self):
+        if self.method not in RULE_ACTIVATIONS:
+            raise DefinitionError(
+                f"unknown rule activation {self.method!r} (valid: {', '.join(RULE_ACTIVATIONS)})"
+            )
+        if isinstance(self.rules, bool) or not isinstance(self.rules, int) or self.rules < 0:
+            raise DefinitionError(
+                f"rule activation {self.method!r}: rules must be an integer ≥ 0, got {self.rules!r}"
+            )
+        try:
+            threshold = float(self.threshold)
+        except (TypeError, ValueError):
+            threshold = math.nan
+        if not math.isfinite(threshold):
+            raise DefinitionError(
+                f"rule activation {self.method!r}: threshold must be a finite number, "
+                f"got {self.threshold!r}"
+            )
+        object.__setattr__(self, "threshold", threshold)
+        if self.comparison not in COMPARISONS:
+            raise DefinitionError(
+                f"rule activation {self.method!r}: unknown comparison {self.comparison!r} "
+                f"(valid: {' '.join(COMPARISONS)})"
+            )
+
+
+@dataclass(frozen=True)
 class RuleBlock:
-    """A set of rules sharing their operators (see the module docstring for the names)."""
+    """A set of rules sharing their operators (see the module docstring for the names) and
+    their ``rule_activation`` (:class:`RuleActivation`, default: every rule fires)."""
 
     name: str
     rules: tuple[Rule, ...]
@@ -368,6 +497,7 @@ class RuleBlock:
     or_op: str = "max"
     activation: str = "prod"
     accumulation: str = "sum"
+    rule_activation: RuleActivation = RuleActivation()
 
     def __post_init__(self):
         _check_name("rule block", self.name)
@@ -376,6 +506,11 @@ class RuleBlock:
             if not isinstance(r, Rule):
                 raise DefinitionError(f"rule block {self.name!r}: expected Rule, got {r!r}")
         object.__setattr__(self, "rules", rules)
+        if not isinstance(self.rule_activation, RuleActivation):
+            raise DefinitionError(
+                f"rule block {self.name!r}: rule_activation must be a RuleActivation, "
+                f"got {self.rule_activation!r}"
+            )
         for attr, valid in (
             ("and_op", AND_OPS),
             ("or_op", OR_OPS),
@@ -437,13 +572,13 @@ class Controller:
             for i, rule in enumerate(block.rules, start=1):
                 where = f"rule {i} of block {block.name!r} ({rule})"
                 for atom in atoms(rule.antecedent):
-                    var = ins.get(atom.variable)
+                    var = ins.get(atom.variable) or outs.get(atom.variable)
                     if var is None:
                         raise DefinitionError(
                             f"{where}: unknown input variable {atom.variable!r} "
-                            f"(inputs: {', '.join(ins)})"
+                            f"(inputs: {', '.join(ins)}; outputs: {', '.join(outs)})"
                         )
-                    if atom.term not in var.term_names:
+                    if atom.term is not None and atom.term not in var.term_names:
                         raise DefinitionError(f"{where}: {_unknown_term(var, atom.term)}")
                 for vname, tname in rule.consequents:
                     var = outs.get(vname)
@@ -464,12 +599,19 @@ class Controller:
                                 f"output {vname!r} is {kind} with both {previous!r} and "
                                 f"{value!r} (block {block.name!r})"
                             )
+        names = set(ins) | set(outs)
         for var in self.outputs:
             for t in var.terms:
                 if isinstance(t.mf, Linear) and len(t.mf.coefficients) != len(self.inputs):
                     raise DefinitionError(
                         f"variable {var.name!r}, term {t.name!r}: linear consequent has "
                         f"{len(t.mf.coefficients)} coefficients for {len(self.inputs)} inputs"
+                    )
+                weighted = var.defuzzifier in WEIGHTED
+                if isinstance(t.mf, Function) and weighted and not t.mf.names <= names:
+                    raise DefinitionError(
+                        f"variable {var.name!r}, term {t.name!r}: function reads unknown "
+                        f"variable {sorted(t.mf.names - names)[0]!r}"
                     )
 
     @property
