@@ -133,7 +133,10 @@ class CompiledController:
         if types == self._floats:
             return xs
         if len(types) == len(self._floats) and all(t in NUMBER_TYPES for t in types):
-            return [float(x) for x in xs]
+            try:
+                return [float(x) for x in xs]
+            except OverflowError:  # an integer beyond float range: evaluate() says which
+                return None
         return None
 
     def __call__(self, *xs):
@@ -175,7 +178,12 @@ class CompiledController:
         if not isinstance(inputs, Mapping):
             raise InputError(f"inputs must be a mapping of name to value, got {inputs!r}")
         if len(inputs) == len(names) and all(type(inputs.get(n)) in NUMBER_TYPES for n in names):
-            values = [float(inputs[n]) for n in names]
+            values = []
+            for n in names:
+                try:
+                    values.append(float(inputs[n]))
+                except OverflowError:
+                    raise InputError(f"input {n!r} is too large for a float") from None
             return dict(zip(self._outs, self._scalar(values), strict=True))
         cols, shape, scalar = input_columns(inputs, names)
         cols = [np.ascontiguousarray(x) for x in cols]
@@ -377,19 +385,27 @@ def _check_points(ctl, grids, n: int, seed: int = 0) -> dict[str, np.ndarray]:
     cols = []
     for v, g in zip(ctl.inputs, grids, strict=True):
         lo, hi = v.range
-        centres = 0.5 * (g[:-1] + g[1:]) if len(g) > 1 else g
+        centres = g[:-1] + 0.5 * np.diff(g) if len(g) > 1 else g
         rand = rng.uniform(lo, hi, n)
         cols.append(np.concatenate([rand, rng.choice(centres, size=n)]))
     if len(grids) == 1:
         g = grids[0]
-        cols[0] = np.concatenate([cols[0], 0.5 * (g[:-1] + g[1:]), g])
+        cols[0] = np.concatenate([cols[0], g[:-1] + 0.5 * np.diff(g), g])
     return dict(zip(ctl.input_names, cols, strict=True))
 
 
 def _measure(compiled: CompiledController, ctl, check: dict[str, np.ndarray]) -> float:
+    """Largest |interpreter − compiled|; NaN on both sides (a NaN default) agrees, NaN on one
+    side only counts as an infinite error."""
     ref = ctl.evaluate(check)
     got = compiled.evaluate(check)
-    return max(float(np.max(np.abs(ref[o] - got[o]), initial=0.0)) for o in ctl.output_names)
+    worst = 0.0
+    for o in ctl.output_names:
+        a, b = np.asarray(ref[o], dtype=float), np.asarray(got[o], dtype=float)
+        both = np.isnan(a) & np.isnan(b)
+        diff = np.where(both, 0.0, np.abs(a - b))
+        worst = max(worst, float(np.max(np.where(np.isnan(diff), np.inf, diff), initial=0.0)))
+    return worst
 
 
 def compile_controller(
@@ -400,8 +416,22 @@ def compile_controller(
     ``resolution``: points per input of the lookup grid (breakpoints are added to it);
     ``check_points``: random (and as many cell-centre) points used to measure ``max_error``.
     """
-    if not isinstance(resolution, int) or resolution < 2:
-        raise DefinitionError(f"resolution must be an integer ≥ 2, got {resolution!r}")
+    if not isinstance(resolution, int) or not 2 <= resolution <= MAX_NODES:
+        raise DefinitionError(
+            f"resolution must be an integer from 2 to {MAX_NODES}, got {_short(resolution)}"
+        )
+    if not isinstance(check_points, int) or not 0 <= check_points <= MAX_NODES:
+        raise DefinitionError(
+            f"check_points must be an integer from 0 to {MAX_NODES}, got {_short(check_points)}"
+        )
+    for var in ctl.inputs:
+        lo, hi = var.range
+        if not math.isfinite(hi - lo):
+            raise DefinitionError(
+                f"controller {ctl.name!r}: input {var.name!r} has a range [{lo:g}, {hi:g}] too "
+                "wide to compile (its width overflows a float); evaluate it with the interpreter "
+                "or give a narrower range"
+            )
     grids = tuple(_breakpoints(v) for v in ctl.inputs)
     reason = exactness(ctl, grids) or _node_reason(ctl, grids)
     if reason:
@@ -414,7 +444,20 @@ def compile_controller(
     return compiled
 
 
+def _short(value: Any) -> str:
+    """``repr(value)``, shortened to 40 characters for messages (huge integers)."""
+    text = repr(value) if not isinstance(value, int) or abs(value) < 10**30 else "a huge integer"
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
 def _lookup(ctl, resolution: int, check_points: int, reason: str) -> CompiledController:
+    size = resolution ** len(ctl.inputs)
+    if size > MAX_NODES:
+        raise DefinitionError(
+            f"controller {ctl.name!r}: a lookup table of {resolution} points per input for "
+            f"{len(ctl.inputs)} inputs is too large (limit {MAX_NODES} nodes); lower the "
+            f"resolution ({reason})"
+        )
     grids = tuple(
         np.unique(np.concatenate([np.linspace(*v.range, resolution), _breakpoints(v)]))
         for v in ctl.inputs

@@ -44,6 +44,7 @@ from fuzzyarm.fuzzy.membership import (
     Triangle,
 )
 from fuzzyarm.fuzzy.model import (
+    MAX_DEPTH,
     And,
     Controller,
     InputVariable,
@@ -66,6 +67,7 @@ _AND = {"PROD": "prod", "MIN": "min"}
 _OR = {"MAX": "max", "ASUM": "probor", "BSUM": "bsum"}
 _ACT = {"PROD": "prod", "MIN": "min"}
 _ACCU = {"MAX": "max", "SUM": "sum", "BSUM": "bsum", "NSUM": "nsum"}
+_NESTING = MAX_DEPTH - 1  # NOTs and "(" in a condition; the innermost AND/OR takes the last level
 _DE_MORGAN = {"min": "max", "prod": "probor", "max": "min", "probor": "prod", "bsum": None}
 
 
@@ -87,11 +89,11 @@ class Token:
 
 _TOKEN = re.compile(
     r"""
-    (?P<space>[ \t\r\f\v\n]+)
+    (?P<space>\s+)
   | (?P<comment>\(\*.*?\*\)|/\*.*?\*/|//[^\n]*)
   | (?P<open_comment>\(\*|/\*)
   | (?P<sym>:=|\.\.|[:;,()|])
-  | (?P<number>[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?)
+  | (?P<number>[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?)
   | (?P<name>[A-Za-z_][A-Za-z0-9_]*)
   | (?P<other>\S)
     """,
@@ -100,7 +102,12 @@ _TOKEN = re.compile(
 
 
 def tokenize(text: str, file: str = "<string>") -> list[Token]:
-    """Split FCL ``text`` into tokens (comments and white space dropped)."""
+    """Split FCL ``text`` into tokens (comments and white space dropped).
+
+    Every character is white space (any Unicode space, U+2028 and U+3000 included), part of a
+    token, or a one-character "sym" token the parser reports with its position. Lines are
+    counted by ``\\n``.
+    """
     tokens: list[Token] = []
     pos, line, line_start = 0, 1, 0
     while pos < len(text):
@@ -110,7 +117,7 @@ def tokenize(text: str, file: str = "<string>") -> list[Token]:
         if kind == "open_comment":
             raise ParseError("unterminated comment", file, line, column)
         if kind == "number" and text[m.end() - 1] == "." and text.startswith("..", m.end() - 1):
-            m = re.compile(r"[+-]?\d+").match(text, pos)  # "0..1": the dots are a range
+            m = re.compile(r"[+-]?[0-9]+").match(text, pos)  # "0..1": the dots are a range
         if kind != "space" and kind != "comment":  # "other": reported by the parser in context
             tokens.append(Token("sym" if kind == "other" else kind, m.group(), line, column))
         chunk = m.group()
@@ -480,27 +487,27 @@ class _Parser:
             self.sym(";", f"at the end of rule {label.text}")
         return label, antecedent, consequents, weight, wtok
 
-    def condition(self):
-        args = [self.conjunction()]
+    def condition(self, depth: int = 0):
+        args = [self.conjunction(depth)]
         while self.at("OR"):
             self.next()
-            args.append(self.conjunction())
+            args.append(self.conjunction(depth))
         return args[0] if len(args) == 1 else ("or", args)
 
-    def conjunction(self):
-        args = [self.unary()]
+    def conjunction(self, depth: int):
+        args = [self.unary(depth)]
         while self.at("AND"):
             self.next()
-            args.append(self.unary())
+            args.append(self.unary(depth))
         return args[0] if len(args) == 1 else ("and", args)
 
-    def unary(self):
-        if self.at("NOT"):
-            self.next()
-            return ("not", self.unary())
-        if self.peek().text == "(":
-            self.next()
-            inner = self.condition()
+    def unary(self, depth: int = 0):
+        if self.at("NOT") or self.peek().text == "(":
+            if depth >= _NESTING:
+                raise self.error(f"condition nested deeper than {_NESTING} NOTs and parentheses")
+            if self.next().text != "(":
+                return ("not", self.unary(depth + 1))
+            inner = self.condition(depth + 1)
             self.sym(")", "to close '('")
             return inner
         var = self.name("an input variable name, NOT or '('")
@@ -576,9 +583,11 @@ class _Parser:
                 )
             )
         try:
-            return Controller(name, tuple(inputs), tuple(outputs), tuple(blocks))
+            ctl = Controller(name, tuple(inputs), tuple(outputs), tuple(blocks))
+            ctl.plan()  # what only evaluation would find (overflowing sums, centroids) is found now
         except DefinitionError as exc:
             raise self.error(str(exc), self.tokens[0]) from None
+        return ctl
 
     def _output_accu(self, raw_rules, name_tok) -> str:
         concluded = {v.text for _, _, consequents, _, _ in raw_rules for v, _ in consequents}

@@ -29,6 +29,8 @@ import math
 import re
 from dataclasses import dataclass
 
+import numpy as np
+
 from fuzzyarm.errors import DefinitionError, ParseError
 from fuzzyarm.fuzzy.fcl import mf_from_points
 from fuzzyarm.fuzzy.membership import (
@@ -37,6 +39,7 @@ from fuzzyarm.fuzzy.membership import (
     Gaussian,
     LeftShoulder,
     Linear,
+    MembershipFunction,
     PiecewiseLinear,
     Rectangle,
     RightShoulder,
@@ -219,9 +222,11 @@ class _Reader:
             )
         block = RuleBlock("rules", tuple(rules), and_op, or_op, activation, accumulation)
         try:
-            return Controller(name, tuple(inputs), tuple(outputs), (block,))
+            ctl = Controller(name, tuple(inputs), tuple(outputs), (block,))
+            ctl.plan()  # what only evaluation would find (overflowing sums, centroids) is found now
         except DefinitionError as exc:
             raise self.error(str(exc), sline) from None
+        return ctl
 
     def _numbered(self, kind: str):
         found = sorted((s for s in self.sections if s[0] == kind), key=lambda s: s[1])
@@ -424,7 +429,38 @@ def _vec(values) -> str:
     return "[" + " ".join(_num(v) for v in values) + "]"
 
 
-def _mf_fis(var, term) -> tuple[str, list[float]]:
+def _mf_fis(var, term, kind: str) -> tuple[str, list[float]]:
+    """The .fis type and parameters of ``term``, checked to read back to the same degrees on
+    the variable's range (``DefinitionError`` if the format cannot hold the term)."""
+    output = isinstance(var, OutputVariable)
+    if not output and isinstance(term.mf, Singleton):
+        raise DefinitionError(
+            f"variable {var.name!r}, term {term.name!r}: a singleton input term has no .fis "
+            "equivalent"
+        )
+    mf_type, params = _mf_params(var, term)
+    where = f"variable {var.name!r}, term {term.name!r}"
+    try:
+        back = _mf(mf_type, params, var.range, output, kind)
+    except DefinitionError as exc:
+        raise DefinitionError(
+            f"{where}: {type(term.mf).__name__} becomes {mf_type} {_vec(params)} in .fis, which "
+            f"is not valid there ({exc})"
+        ) from None
+    if isinstance(term.mf, MembershipFunction) and isinstance(back, MembershipFunction):
+        lo, hi = var.range
+        xs = np.linspace(lo, hi, 257)
+        if term.mf.piecewise_linear:
+            xs = np.concatenate([xs, [x for x, _ in term.mf.points() if lo <= x <= hi]])
+        if not np.allclose(term.mf.degrees(xs), back.degrees(xs), rtol=0.0, atol=1e-12):
+            raise DefinitionError(
+                f"{where}: {type(term.mf).__name__} has no .fis equivalent on the range "
+                f"[{_num(lo)}, {_num(hi)}] ({mf_type} {_vec(params)} differs)"
+            )
+    return mf_type, params
+
+
+def _mf_params(var, term) -> tuple[str, list[float]]:
     mf, (lo, hi) = term.mf, var.range
     if isinstance(mf, PiecewiseLinear):
         mf = mf_from_points(mf.points())
@@ -535,6 +571,10 @@ def _rule_line(rule: Rule, ctl: Controller) -> str:
 
 def dumps_fis(ctl: Controller) -> str:
     """Write ``ctl`` as MATLAB ``.fis`` text; ``DefinitionError`` if the format cannot hold it."""
+    variables = ctl.inputs + ctl.outputs
+    for item in (ctl, *variables, *(t for v in variables for t in v.terms)):
+        if "'" in item.name:
+            raise DefinitionError(f"name {item.name!r} cannot be written to .fis (quote in it)")
     kind = _system_kind(ctl)
     if len({(b.and_op, b.or_op, b.activation, b.accumulation) for b in ctl.blocks}) > 1:
         raise DefinitionError("rule blocks with different operators do not fit one .fis file")
@@ -569,7 +609,7 @@ def dumps_fis(ctl: Controller) -> str:
             out += ["", f"[{label}{i}]", f"Name='{var.name}'", f"Range={_vec(var.range)}"]
             out.append(f"NumMFs={len(var.terms)}")
             for k, term in enumerate(var.terms, start=1):
-                mf_type, params = _mf_fis(var, term)
+                mf_type, params = _mf_fis(var, term, kind)
                 out.append(f"MF{k}='{term.name}':'{mf_type}',{_vec(params)}")
             if label == "Output" and var.default != (var.range[0] + var.range[1]) / 2.0:
                 out.append(f"Default={_num(var.default)}")

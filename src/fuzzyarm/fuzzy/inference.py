@@ -21,6 +21,7 @@ When no rule fires (Σ A = 0, or an empty accumulated set) the output's ``defaul
 from __future__ import annotations
 
 import bisect
+import itertools
 import math
 from collections.abc import Mapping
 from typing import Any
@@ -59,8 +60,11 @@ def input_columns(
             raise InputError(f"missing input {name!r} (inputs: {', '.join(names)})")
         try:
             arrays.append(np.asarray(inputs[name], dtype=float))
+        except OverflowError:
+            raise InputError(f"input {name!r} is too large for a float") from None
         except (TypeError, ValueError):
-            raise InputError(f"input {name!r} must be numeric, got {inputs[name]!r}") from None
+            got = _brief(inputs[name])
+            raise InputError(f"input {name!r} must be numeric, got {got}") from None
     scalar = all(a.ndim == 0 for a in arrays)
     try:
         arrays = np.broadcast_arrays(*arrays)
@@ -68,6 +72,15 @@ def input_columns(
         shapes = ", ".join(f"{n}: {a.shape}" for n, a in zip(names, arrays, strict=True))
         raise InputError(f"input shapes do not broadcast ({shapes})") from None
     return [a.reshape(-1) for a in arrays], arrays[0].shape, scalar
+
+
+def _brief(value: Any) -> str:
+    """A short description of ``value`` for a message (at most 60 characters)."""
+    try:
+        text = repr(value)
+    except ValueError:  # an integer beyond Python's digit limit for str()
+        return "a huge integer"
+    return text if len(text) <= 60 else text[:57] + "..."
 
 
 def check_column(name: str, x: np.ndarray, lo: float, hi: float, outside_ok: bool) -> None:
@@ -115,10 +128,65 @@ def term_centroid(mf: MembershipFunction, lo: float, hi: float, resolution: int 
     return moment / area
 
 
+#: largest magnitude an output's weighted sums may reach (a margin below the float maximum)
+MAGNITUDE_LIMIT = 1e300
+
+
+def _check_spans(var) -> None:
+    """``DefinitionError`` if two neighbouring corner points of a term are further apart than
+    a float can hold (their difference overflows, and so would every degree between them)."""
+    for t in var.terms:
+        if isinstance(t.mf, MembershipFunction) and t.mf.piecewise_linear:
+            xs = [p[0] for p in t.mf.points()]
+            if any(not math.isfinite(b - a) for a, b in itertools.pairwise(xs)):
+                raise DefinitionError(
+                    f"variable {var.name!r}, term {t.name!r}: neighbouring points are further "
+                    "apart than a float can hold"
+                )
+
+
+def _value_bound(mf, input_ranges) -> float:
+    """Largest |value| an output term contributes (singleton, TSK value or centroid)."""
+    if isinstance(mf, Singleton | Constant):
+        return abs(mf.value)
+    if isinstance(mf, Linear):
+        reach = [max(abs(lo), abs(hi)) for lo, hi in input_ranges]
+        return sum(abs(c) * r for c, r in zip(mf.coefficients, reach, strict=True)) + abs(
+            mf.constant
+        )
+    return 0.0  # a fuzzy set: its centroid lies in the range, bounded by _check_output
+
+
+def _check_output(var, per_term: list[int], input_ranges) -> None:
+    """Reject up front an output whose sums can overflow a float (``DefinitionError``).
+
+    Bound: Σ_t (rules concluding t) × |value of t| for weighted averages; (rules) × width ×
+    (reach + width) for the integrating defuzzifiers and for term centroids.
+    """
+    lo, hi = var.range
+    width, reach = hi - lo, max(abs(lo), abs(hi))
+    rules = max(1, sum(per_term))
+    point_masses = all(isinstance(t.mf, Singleton | Constant | Linear) for t in var.terms)
+    bound = sum(
+        max(1, n) * _value_bound(t.mf, input_ranges)
+        for t, n in zip(var.terms, per_term, strict=True)
+    )
+    if not point_masses:
+        bound = max(bound, rules * width * (reach + width))
+    if not bound <= MAGNITUDE_LIMIT:  # NaN and inf included
+        raise DefinitionError(
+            f"output {var.name!r}: its range and term values are too large: sums over its "
+            f"{rules} rule(s) reach {bound:.3g}, beyond {MAGNITUDE_LIMIT:g} (floats overflow); "
+            "rescale the output"
+        )
+    _check_spans(var)
+
+
 class _Fuzzifier:
     """Degrees of all terms of one input variable: x (N,) → (T, N)."""
 
     def __init__(self, var):
+        _check_spans(var)
         mfs = [t.mf for t in var.terms]
         self.merged = all(mf.piecewise_linear and mf.is_continuous() for mf in mfs)
         if self.merged:
@@ -143,7 +211,8 @@ class _Fuzzifier:
             return self.scalar(float(x[0]))
         k = np.searchsorted(self.xs, x, side="right") - 1
         np.minimum(np.maximum(k, 0, out=k), len(self.xs) - 2, out=k)
-        t = (x - self.xs[k]) / self.dx[k]
+        with np.errstate(over="ignore"):  # far beyond the end points: inf, clipped to 1
+            t = (x - self.xs[k]) / self.dx[k]
         np.minimum(np.maximum(t, 0.0, out=t), 1.0, out=t)
         return self.Y[:, k] + self.dY[:, k] * t
 
@@ -502,6 +571,11 @@ class Plan:
                     activation[vname] = b.activation
                 k += 1
         self.n_rules = k
+        for v in ctl.outputs:
+            counts = [0] * len(v.terms)
+            for _, t in rules_terms[v.name]:
+                counts[t] += 1
+            _check_output(v, counts, self.ranges)
         self.outputs = [
             _Output(v, rules_terms[v.name], k, accumulation[v.name], activation[v.name])
             for v in ctl.outputs
@@ -524,7 +598,10 @@ class Plan:
         """Validated, clamped floats for a mapping of plain Python numbers."""
         xs = []
         for name, (lo, hi) in zip(self.names, self.ranges, strict=True):
-            x = float(inputs[name])
+            try:
+                x = float(inputs[name])
+            except OverflowError:
+                raise InputError(f"input {name!r} is too large for a float") from None
             if not math.isfinite(x):
                 raise InputError(f"input {name!r} is not finite ({x})")
             if x < lo or x > hi:

@@ -44,14 +44,17 @@ def _buckets(grid):
     gap = span
     for k in range(n - 1):
         gap = min(gap, grid[k + 1] - grid[k])
-    m = int(span / gap) + 2
-    single = m <= 8192
-    m = min(m, 8192)
+    ratio = span / gap  # inf or NaN for near-coincident nodes (gap ~ 1e-300)
+    single = ratio < 8190.0
+    m = int(ratio) + 2 if single else 8192
     inv = (m - 1) / span
+    if not inv < np.inf:  # a subnormal span: every lookup walks from the first cell
+        single, inv = False, 0.0
+    width = span / (m - 1)
     start = np.empty(m, dtype=np.int64)
     k = 0
     for i in range(m):
-        x = grid[0] + i / inv
+        x = grid[0] + i * width
         while k < n - 2 and grid[k + 1] <= x:
             k += 1
         start[i] = k
@@ -62,7 +65,9 @@ def _buckets(grid):
 def _cell(grid, start, inv, single, x):
     """Cell index k of x, which must already be clamped to [grid[0], grid[-1]]."""
     n = grid.shape[0]
-    k = start[min(int((x - grid[0]) * inv), start.shape[0] - 1)]
+    f = (x - grid[0]) * inv
+    last = start.shape[0] - 1
+    k = start[int(f) if f < last else last]
     if single:  # branch-free step: random inputs would defeat branch prediction
         return k + ((grid[k + 1] <= x) & (k < n - 2))
     while k > 0 and grid[k] > x:
@@ -112,7 +117,11 @@ def interp1_batch(grid, table, x, out):
     for p in range(x.shape[0]):
         v = min(max(x[p], lo), hi)
         k = _cell(grid, start, inv, single, v)
-        out[p] = table[k] + slope[k] * (v - grid[k])
+        if slope[k] - slope[k] == 0.0:
+            out[p] = table[k] + slope[k] * (v - grid[k])
+        else:  # a cell narrower than (step / max float): interpolate by the fraction
+            t = (v - grid[k]) / (grid[k + 1] - grid[k])
+            out[p] = table[k] + (table[k + 1] - table[k]) * t
 
 
 @njit(cache=True)

@@ -106,6 +106,11 @@ class _PiecewiseLinearBase(MembershipFunction):
     def degrees(self, x: np.ndarray) -> np.ndarray:
         xs, ys, jumps = self._arrays()
         y = np.interp(x, xs, ys)
+        if not ((y >= 0.0) & (y <= 1.0)).all():  # a gap so narrow (~1e-308) its slope overflows
+            k = np.clip(np.searchsorted(xs, x, side="right") - 1, 0, len(xs) - 2)
+            gap = xs[k + 1] - xs[k]
+            t = np.clip((x - xs[k]) / np.where(gap > 0, gap, 1.0), 0.0, 1.0)
+            y = ys[k] + (ys[k + 1] - ys[k]) * np.where(gap > 0, t, 1.0)
         for xj, yj in jumps:
             y = np.where(x == xj, yj, y)
         return y
@@ -255,7 +260,8 @@ class Gaussian(MembershipFunction):
         object.__setattr__(self, "sigma", s)
 
     def degrees(self, x: np.ndarray) -> np.ndarray:
-        return np.exp(-0.5 * ((x - self.mean) / self.sigma) ** 2)
+        with np.errstate(over="ignore"):  # far tails overflow to inf: degree 0
+            return np.exp(-0.5 * ((x - self.mean) / self.sigma) ** 2)
 
 
 @dataclass(frozen=True)
@@ -275,7 +281,8 @@ class Bell(MembershipFunction):
         object.__setattr__(self, "c", c)
 
     def degrees(self, x: np.ndarray) -> np.ndarray:
-        return 1.0 / (1.0 + np.abs((x - self.c) / self.a) ** (2.0 * self.b))
+        with np.errstate(over="ignore"):  # far tails overflow to inf: degree 0
+            return 1.0 / (1.0 + np.abs((x - self.c) / self.a) ** (2.0 * self.b))
 
 
 @dataclass(frozen=True)
@@ -291,7 +298,9 @@ class Sigmoid(MembershipFunction):
         object.__setattr__(self, "center", c)
 
     def degrees(self, x: np.ndarray) -> np.ndarray:
-        z = np.clip(-self.slope * (x - self.center), -700.0, 700.0)
+        with np.errstate(over="ignore", invalid="ignore"):  # NaN only for slope 0 × inf
+            z = np.nan_to_num(-self.slope * (x - self.center), nan=0.0)
+        z = np.clip(z, -700.0, 700.0)
         return 1.0 / (1.0 + np.exp(z))
 
 

@@ -63,6 +63,7 @@ ACTIVATIONS = ("prod", "min")
 ACCUMULATIONS = ("sum", "max", "bsum", "nsum")
 DEFUZZIFIERS = ("wa", "cog", "bisector", "mom", "som", "lom", "tsk")
 OUT_OF_RANGE = ("clamp", "raise")
+MAX_DEPTH = 100  # NOT/AND/OR levels of a rule condition (evaluation and printing recurse)
 
 
 @contextmanager
@@ -316,6 +317,19 @@ def _args(kind: str, args: tuple) -> tuple:
     return tuple(args)
 
 
+def depth(expr: Expr) -> int:
+    """Nesting depth of a condition (an atom is 0), without recursion."""
+    deepest, stack = 0, [(expr, 0)]
+    while stack:
+        node, level = stack.pop()
+        deepest = max(deepest, level)
+        if isinstance(node, Not):
+            stack.append((node.arg, level + 1))
+        elif isinstance(node, And | Or):
+            stack.extend((a, level + 1) for a in node.args)
+    return deepest
+
+
 def atoms(expr: Expr) -> Iterator[Is]:
     """All ``Is`` atoms of an expression, left to right."""
     if isinstance(expr, Is):
@@ -338,6 +352,8 @@ class Rule:
     def __post_init__(self):
         if not isinstance(self.antecedent, Is | Not | And | Or):
             raise DefinitionError(f"rule antecedent must be an expression, got {self.antecedent!r}")
+        if depth(self.antecedent) > MAX_DEPTH:
+            raise DefinitionError(f"rule condition is nested deeper than {MAX_DEPTH} levels")
         try:
             cons = tuple((str(v), str(t)) for v, t in self.consequents)
         except (TypeError, ValueError):

@@ -7,6 +7,8 @@ Grammar (keywords case-insensitive; NOT binds tighter than AND, AND tighter than
     conj       := factor (AND factor)*
     factor     := NOT factor | "(" expr ")" | name IS [NOT] name
     consequent := name IS name
+
+Conditions nest at most ``MAX_DEPTH - 1`` NOTs and parentheses deep (``ParseError`` beyond).
 """
 
 from __future__ import annotations
@@ -15,7 +17,7 @@ import re
 from collections.abc import Sequence
 
 from fuzzyarm.errors import DefinitionError, ParseError
-from fuzzyarm.fuzzy.model import And, Expr, Is, Not, Or, Rule
+from fuzzyarm.fuzzy.model import MAX_DEPTH, And, Expr, Is, Not, Or, Rule
 
 __all__ = ["parse_rule", "rule_table"]
 
@@ -23,6 +25,7 @@ _TOKEN = re.compile(
     r"\s*(?:(?P<num>[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)|(?P<name>[A-Za-z_][\w.]*)"
     r"|(?P<sym>[(),]))"
 )
+_NESTING = MAX_DEPTH - 1  # NOTs and "(" in a condition; the innermost AND/OR takes the last level
 _KEYWORDS = {"IF", "THEN", "IS", "NOT", "AND", "OR", "WITH"}
 
 
@@ -89,23 +92,26 @@ class _Parser:
             self.fail(f"expected end of rule, got {self.describe()}")
         return Rule(antecedent, tuple(consequents), weight)
 
-    def expr(self) -> Expr:
-        args = [self.conj()]
+    def expr(self, depth: int = 0) -> Expr:
+        args = [self.conj(depth)]
         while self.accept("kw", "OR"):
-            args.append(self.conj())
+            args.append(self.conj(depth))
         return args[0] if len(args) == 1 else Or(*args)
 
-    def conj(self) -> Expr:
-        args = [self.factor()]
+    def conj(self, depth: int) -> Expr:
+        args = [self.factor(depth)]
         while self.accept("kw", "AND"):
-            args.append(self.factor())
+            args.append(self.factor(depth))
         return args[0] if len(args) == 1 else And(*args)
 
-    def factor(self) -> Expr:
+    def factor(self, depth: int) -> Expr:
+        tok = self.peek()
+        if tok is not None and tok[1] in ("NOT", "(") and depth >= _NESTING:
+            self.fail(f"condition nested deeper than {_NESTING} NOTs and parentheses")
         if self.accept("kw", "NOT"):
-            return Not(self.factor())
+            return Not(self.factor(depth + 1))
         if self.accept("sym", "("):
-            inner = self.expr()
+            inner = self.expr(depth + 1)
             self.expect("sym", ")", "')'")
             return inner
         variable = self.expect("name", what="a variable name, 'NOT' or '('")
