@@ -34,9 +34,16 @@ def _command_modules():
                 yield module
 
 
+class _Parser(argparse.ArgumentParser):
+    """An argument parser whose usage errors are one line on stderr (exit status 2)."""
+
+    def error(self, message: str):
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """Build the full argument parser from the discovered command modules."""
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="fuzzyarm",
         description="Fuzzy-logic control of robot manipulators (SM² report, made software).",
     )
@@ -100,7 +107,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return int(run(args) or 0)
     except FuzzyarmError as exc:
-        print(f"fuzzyarm: error: {exc}", file=sys.stderr)
+        print(f"fuzzyarm: error: {_one_line(str(exc))}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("fuzzyarm: interrupted", file=sys.stderr)
@@ -108,6 +115,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     except BrokenPipeError:  # e.g. `fuzzyarm ... | head`: the reader left; not an error
         sys.stdout = open(os.devnull, "w")  # keep the final flush at exit quiet
         return 0
+    except OSError as exc:  # a file or folder the command was pointed at: name it, no traceback
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(f"fuzzyarm: error: {where}{exc.strerror or exc}", file=sys.stderr)
+        return 2
+
+
+def _one_line(message: str) -> str:
+    """``message`` on one line (a file's text quoted in it may hold line breaks)."""
+    return " ".join(message.splitlines())
 
 
 if __name__ == "__main__":

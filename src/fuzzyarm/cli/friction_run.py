@@ -39,6 +39,10 @@ def register(parser: argparse.ArgumentParser) -> None:
                         help="save the joint errors against time")
 
 
+MAX_PAYLOAD = 1e4  # kg: the plant's numbers stay finite well beyond any real payload
+MAX_FRICTION_SCALE = 1e3
+
+
 def _check_plot_path(path: str) -> None:
     """Fail before the simulation on a --plot path that cannot take a figure."""
     from pathlib import Path
@@ -61,11 +65,14 @@ def run(args: argparse.Namespace) -> int:
 
     from fuzzyarm.errors import InputError
 
-    if not (math.isfinite(args.friction_scale) and args.friction_scale >= 0):
-        raise InputError(f"--friction-scale must be a finite number >= 0, got "
+    if not 0 <= args.friction_scale <= MAX_FRICTION_SCALE:  # NaN fails too
+        raise InputError(f"--friction-scale must be in 0 … {MAX_FRICTION_SCALE:g}, got "
                          f"{args.friction_scale}")
-    if args.payload is not None and not (math.isfinite(args.payload) and args.payload >= 0):
-        raise InputError(f"--payload must be a finite mass >= 0 kg, got {args.payload}")
+    if args.payload is not None and not 0 <= args.payload <= MAX_PAYLOAD:
+        raise InputError(f"--payload must be a mass in 0 … {MAX_PAYLOAD:g} kg, got "
+                         f"{args.payload}")
+    if not (math.isfinite(args.hold) and args.hold > 0):
+        raise InputError(f"--hold must be a positive time [s], got {args.hold}")
     if args.plot:
         _check_plot_path(args.plot)
     if args.plant == "mujoco" and (args.friction_model not in (None, "lugre")
@@ -82,6 +89,10 @@ def run(args: argparse.Namespace) -> int:
                           flexible=args.flexible, driven=args.driven, hold=args.hold,
                           friction_model=args.friction_model, sensor=args.sensor)
     averaged = average_directions(rows)
+    metrics = ("steady_state_error_deg", "dynamic_error", "max_error_deg")
+    if not all(math.isfinite(r[k]) for r in rows for k in metrics):
+        raise InputError("the simulation diverged (non-finite errors) for these settings; "
+                         "try a smaller --payload or --friction-scale")
     if args.plot:
         from fuzzyarm.report.friction_figures import plot_run
 

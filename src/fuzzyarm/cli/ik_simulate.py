@@ -125,6 +125,10 @@ def _task_target(robot, values, start, name):
     from fuzzyarm.errors import InputError
 
     values = np.asarray(values, dtype=float)
+    limit = 1e3 * max(robot.reach, 1.0)
+    if not np.all(np.abs(values) <= limit):
+        raise InputError(f"--{name}: values must lie within ±{limit:g} (1000 × the reach of "
+                         f"robot {robot.name!r}), got {values.tolist()}")
     rows = list(robot.position_rows)
     if values.size == robot.m:
         return values

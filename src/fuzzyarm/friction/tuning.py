@@ -293,9 +293,16 @@ def load_tuned(path: str | Path = TUNED_PATH) -> dict:
     if not path.exists():
         raise InputError(f"{path}: no tuned gains; run `python -m fuzzyarm.friction.tuning`")
     try:
-        data = json.loads(path.read_text())
+        data = json.loads(path.read_text(encoding="utf-8"))
     except json.JSONDecodeError as exc:
         raise ParseError(exc.msg, str(path), exc.lineno, exc.colno) from None
+    except UnicodeDecodeError as exc:
+        raise ParseError(f"not UTF-8 text (byte {exc.start})", str(path), 1, 1) from None
+    except (RecursionError, ValueError):  # nested too deeply, an integer of 5000 digits
+        raise ParseError("not a tuning file (nested too deeply or a huge number)", str(path),
+                         1, 1) from None
+    except OSError as exc:
+        raise InputError(f"{path}: cannot read ({exc.strerror})") from None
     if not isinstance(data, dict) or not isinstance(data.get("controllers"), dict):
         raise InputError(f"{path}: not a tuning file (no 'controllers')")
     return data

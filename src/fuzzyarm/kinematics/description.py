@@ -101,25 +101,48 @@ def load_robot(path: str | Path, tip: str | None = None) -> Robot:
     suffix = path.suffix.lower()
     if suffix == ".urdf":
         return _load_urdf(path, tip)
-    text = path.read_text(encoding="utf-8")
-    if suffix in (".yaml", ".yml"):
-        import yaml
-
-        try:
-            data = yaml.safe_load(text)
-        except yaml.MarkedYAMLError as exc:
-            mark = exc.problem_mark
-            raise ParseError(str(exc.problem), str(path), mark.line + 1 if mark else 0,
-                             mark.column + 1 if mark else 0) from None
-    elif suffix == ".json":
-        try:
-            data = json.loads(text)
-        except json.JSONDecodeError as exc:
-            raise ParseError(exc.msg, str(path), exc.lineno, exc.colno) from None
-    else:
+    if suffix not in (".yaml", ".yml", ".json"):
         raise InputError(f"robot file {path}: unknown extension {suffix!r}; "
                          "use .yaml, .yml, .json or .urdf")
+    try:
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:
+        raise ParseError(f"not UTF-8 text ({exc.reason} at byte {exc.start})", str(path),
+                         1, 1) from None
+    except OSError as exc:
+        raise InputError(f"robot file {path}: cannot read ({exc.strerror})") from None
+    try:
+        data = _parse(text, suffix, path)
+    except RecursionError:
+        raise ParseError("lists or mappings nested too deeply", str(path), 1, 1) from None
+    except ParseError:
+        raise
+    except ValueError as exc:  # e.g. an integer beyond Python's 4300-digit limit
+        reason = "an integer with too many digits" if "digits" in str(exc) else str(exc)
+        raise ParseError(f"cannot read a value: {reason}", str(path), 1, 1) from None
     return robot_from_mapping(data, str(path))
+
+
+def _parse(text: str, suffix: str, path: Path) -> Any:
+    """The YAML or JSON data of ``text``; ``ParseError`` with the position for bad syntax."""
+    if suffix == ".json":
+        try:
+            return json.loads(text)
+        except json.JSONDecodeError as exc:
+            raise ParseError(exc.msg, str(path), exc.lineno, exc.colno) from None
+    import yaml
+
+    try:
+        return yaml.safe_load(text)
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark
+        raise ParseError(str(exc.problem), str(path), mark.line + 1 if mark else 0,
+                         mark.column + 1 if mark else 0) from None
+    except yaml.reader.ReaderError as exc:  # a control character, or not UTF-8
+        line = text.count("\n", 0, exc.position) + 1
+        column = exc.position - (text.rfind("\n", 0, exc.position) + 1) + 1
+        raise ParseError(f"character {exc.character!r} is not allowed", str(path), line,
+                         column) from None
 
 
 def _load_urdf(path: Path, tip: str | None) -> Robot:

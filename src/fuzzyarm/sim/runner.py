@@ -44,9 +44,10 @@ def _times(rate: float, t_set: float, t_end: float, mode: int, steps) -> np.ndar
         raise InputError(f"controller rate must be a positive frequency [Hz], got {rate!r}")
     if not (np.isfinite(t_end) and t_end > 0):
         raise InputError(f"t_end must be a positive time [s], got {t_end!r}")
-    cycles = round(float(t_end) * float(rate))
+    product = float(t_end) * float(rate)  # inf for 1e308 Hz: no cycle count
+    cycles = round(product) if np.isfinite(product) else 0
     if not 1 <= cycles <= MAX_CYCLES:
-        raise InputError(f"t_end·rate = {t_end * rate:g} cycles; a run needs 1 … {MAX_CYCLES}")
+        raise InputError(f"t_end·rate = {product:g} cycles; a run needs 1 … {MAX_CYCLES}")
     return np.arange(cycles + 1) / rate
 
 
