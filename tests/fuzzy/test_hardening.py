@@ -65,20 +65,23 @@ def with_condition(condition: str) -> str:
 
 @pytest.mark.parametrize(
     "condition, column",
-    [("(" * 330 + "x IS a" + ")" * 330, 116), ("NOT " * 1000 + "x IS a", 413)],
+    [("(" * 330 + "x IS a" + ")" * 330, 117), ("NOT " * 1000 + "x IS a", 417)],
 )
 def test_deep_nesting_is_a_parse_error_with_its_position(condition, column):
-    with pytest.raises(ParseError, match="nested deeper than 99") as info:
+    with pytest.raises(ParseError, match="nested deeper than 100") as info:
         loads_fcl(with_condition(condition))
     assert (info.value.line, info.value.column) == (20, column)
-    with pytest.raises(ParseError, match="nested deeper than 99"):
+    with pytest.raises(ParseError, match="nested deeper than 100"):
         parse_rule(f"IF {condition} THEN y IS lo")
 
 
-def test_nesting_up_to_the_limit_reads_and_evaluates():
-    deep = "(" * (MAX_DEPTH - 1) + "x IS a" + ")" * (MAX_DEPTH - 1)
-    ctl = loads_fcl(with_condition("NOT NOT " + deep[2:-2]))
+def test_nesting_up_to_the_limit_reads_evaluates_and_writes_back():
+    deep = "(" * (MAX_DEPTH - 2) + "x IS a" + ")" * (MAX_DEPTH - 2)
+    ctl = loads_fcl(with_condition("NOT NOT " + deep))
     assert ctl.evaluate({"x": 0.25})["y"] == pytest.approx(0.25)
+    assert loads_fcl(dumps_fcl(ctl)) == ctl
+    nots = loads_fcl(with_condition("NOT " * MAX_DEPTH + "x IS a"))
+    assert loads_fcl(dumps_fcl(nots)) == nots
     assert parse_rule(f"IF {deep} THEN y IS lo").antecedent == Is("x", "a")
     expr = Is("x", "a")
     for _ in range(MAX_DEPTH + 1):

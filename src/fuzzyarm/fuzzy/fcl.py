@@ -67,7 +67,7 @@ _AND = {"PROD": "prod", "MIN": "min"}
 _OR = {"MAX": "max", "ASUM": "probor", "BSUM": "bsum"}
 _ACT = {"PROD": "prod", "MIN": "min"}
 _ACCU = {"MAX": "max", "SUM": "sum", "BSUM": "bsum", "NSUM": "nsum"}
-_NESTING = MAX_DEPTH - 1  # NOTs and "(" in a condition; the innermost AND/OR takes the last level
+_NESTING = MAX_DEPTH  # NOTs and "(" around any part of a condition
 _DE_MORGAN = {"min": "max", "prod": "probor", "max": "min", "probor": "prod", "bsum": None}
 
 
@@ -706,6 +706,8 @@ def _expr_text(expr, parent: str = "") -> str:
     if isinstance(expr, Not):
         if isinstance(expr.arg, Is):
             return f"{expr.arg.variable} is not {expr.arg.term}"
+        if isinstance(expr.arg, Not):  # NOT binds tightest: no parentheses, no extra nesting
+            return f"not {_expr_text(expr.arg)}"
         return f"not ({_expr_text(expr.arg)})"
     op = "and" if isinstance(expr, And) else "or"
     text = f" {op} ".join(_expr_text(a, op) for a in expr.args)

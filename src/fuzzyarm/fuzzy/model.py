@@ -63,7 +63,7 @@ ACTIVATIONS = ("prod", "min")
 ACCUMULATIONS = ("sum", "max", "bsum", "nsum")
 DEFUZZIFIERS = ("wa", "cog", "bisector", "mom", "som", "lom", "tsk")
 OUT_OF_RANGE = ("clamp", "raise")
-MAX_DEPTH = 100  # NOT/AND/OR levels of a rule condition (evaluation and printing recurse)
+MAX_DEPTH = 100  # NOT/AND/OR levels above an atom (evaluation and printing recurse)
 
 
 @contextmanager

@@ -8,7 +8,7 @@ Grammar (keywords case-insensitive; NOT binds tighter than AND, AND tighter than
     factor     := NOT factor | "(" expr ")" | name IS [NOT] name
     consequent := name IS name
 
-Conditions nest at most ``MAX_DEPTH - 1`` NOTs and parentheses deep (``ParseError`` beyond).
+Conditions nest at most ``MAX_DEPTH`` NOTs and parentheses deep (``ParseError`` beyond).
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ _TOKEN = re.compile(
     r"\s*(?:(?P<num>[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)|(?P<name>[A-Za-z_][\w.]*)"
     r"|(?P<sym>[(),]))"
 )
-_NESTING = MAX_DEPTH - 1  # NOTs and "(" in a condition; the innermost AND/OR takes the last level
+_NESTING = MAX_DEPTH  # NOTs and "(" around any part of a condition
 _KEYWORDS = {"IF", "THEN", "IS", "NOT", "AND", "OR", "WITH"}
 
 

@@ -393,7 +393,7 @@ class LatestSlot:
             self._seq += 1
             try:
                 pose = np.array(pose, dtype=float)  # a copy: the caller may reuse its buffer
-            except (TypeError, ValueError):
+            except (TypeError, ValueError, OverflowError):
                 pass  # kept as given: the loop rejects and counts it
             self._sample = Sample(t, pose, self._seq)
             return True

@@ -359,7 +359,7 @@ class TeleopLoop:
         try:
             device = np.asarray(raw.pose, dtype=float).reshape(-1)
             t = float(raw.t)
-        except (TypeError, ValueError):
+        except (TypeError, ValueError, OverflowError):  # text, ragged lists, 10**400
             return None
         if device.shape != (5,) or not (np.isfinite(device).all() and math.isfinite(t)):
             return None
