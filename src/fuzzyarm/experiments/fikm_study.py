@@ -759,10 +759,13 @@ def _write(out: Path, name: str, data) -> Path:
     return atomic_write(out / name, dumps_json(data, indent=2) + "\n")
 
 
-def _example_results(out: Path, params: dict | None = None) -> list[Path]:
-    """Save the path/error runs drawn in the figures (2-link and 3-link Example 3, #8)."""
+def _example_results(out: Path, params: dict | None = None, quick: bool = False) -> list[Path]:
+    """Save the path/error runs drawn in the figures (2-link and 3-link #3, Example 3 (#7)
+    and #8; ``quick``: the 2-link Example 3 only)."""
     paths = []
-    for bench in (b for b in BENCHMARKS if b.number in (3, 7, 8)):
+    shown = [b for b in BENCHMARKS if b.number in ((7,) if quick else (3, 7, 8))
+             and (b.robot == "planar2" or not quick)]
+    for bench in shown:
         for scheme in (1, 3):
             result = simulate_benchmark(bench, scheme=scheme, **(params or {}))
             paths.append(result.save(out / "runs" / f"{bench.robot}_{bench.number}_s{scheme}.npz"))
@@ -823,7 +826,7 @@ def _run(name: str, out: Path, quick: bool, bar, params: dict) -> dict:
                 + "\nTable 11 (integral error, in·s)\n\n" + report_table(t10, "integral_error")
                 + "\n" + table_11_beside_ours(t10))]
             files += figs.scheme_tables(data["tables_10_11"], out / "fikm_tables_10_11.png")
-            runs = _example_results(out, params)
+            runs = _example_results(out, params, quick)
             files += runs + figs.example_figures(runs, out)
         if name in ("all", "steady-state"):
             files += [_write(out, "steady_state.csv", data["steady_state"])]

@@ -660,6 +660,8 @@ def run_all(out_dir: str | os.PathLike, quick: bool = False, progress: bool = Tr
 
     start = time.perf_counter()
     consistent = not quick if consistent is None else consistent
+    if quick and jobs is None and not consistent:
+        jobs = 1  # starting workers costs more than the quick study's few runs
     out = Path(out_dir)
     mapped = fmap.write_report(fmap.load_map(map_path), out / "map")
     best = mapped["best"]["set"]

@@ -550,13 +550,18 @@ def _markdown(claims: list[dict], data: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _jobs(jobs, quick: bool):
+    return 1 if jobs is None and quick else jobs
+
+
 def run_all(out_dir, quick: bool = False, progress: bool = True, jobs=None,
             params: dict | None = None) -> dict:
     """Every part into ``out_dir`` (CSV, NPZ logs, PNG, Markdown); returns files and claims.
 
     The real-time runs go first, alone in this process; the simulated sessions then run on
     ``jobs`` (worker processes, None: one per CPU, 1: here; or an open executor) with the
-    same results whatever it is. ``params``: FIKM parameters (a parameter set of
+    same results whatever it is (``quick``: here, unless ``jobs`` says otherwise — starting
+    workers costs more than its few runs). ``params``: FIKM parameters (a parameter set of
     :mod:`fuzzyarm.ik.params`) for every FIKM session (default: the SPEC reconstruction)."""
     import time
 
@@ -572,7 +577,7 @@ def run_all(out_dir, quick: bool = False, progress: bool = True, jobs=None,
     tasks = plan(quick)
     data: dict = {"realtime": realtime(quick, fikm_params=params)}  # first, alone
     with tqdm(total=len(tasks), desc="teleop study", unit="run",
-              disable=not progress) as bar, executor_of(jobs) as ex:
+              disable=not progress) as bar, executor_of(_jobs(jobs, quick)) as ex:
         if ex.kind != "serial":
             warm_up()
         results = ex.map(study_task, [(part, kw, params) for part, kw in tasks],
