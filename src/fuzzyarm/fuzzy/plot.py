@@ -13,8 +13,9 @@ import numpy as np
 
 from fuzzyarm.errors import InputError
 from fuzzyarm.files import save_figure
+from fuzzyarm.fuzzy.formula import Function
 from fuzzyarm.fuzzy.membership import Constant, Linear, Singleton
-from fuzzyarm.fuzzy.model import Controller
+from fuzzyarm.fuzzy.model import WEIGHTED, Controller
 
 __all__ = ["plot_memberships", "plot_surface"]
 
@@ -38,22 +39,30 @@ def _axis_points(var, n: int = 801) -> np.ndarray:
 
 
 def plot_memberships(ctl: Controller, path: str | os.PathLike) -> Path:
-    """One panel per variable (inputs, then outputs) with a curve or stem per term."""
+    """One panel per variable (inputs, then outputs) with a curve or stem per term (TSK
+    ``Linear``/``Function`` consequents, functions of the inputs, are named, not drawn)."""
     plt = _pyplot()
     variables = ctl.inputs + ctl.outputs
     fig, axes = plt.subplots(len(variables), 1, figsize=(7, 2.2 * len(variables)), squeeze=False)
     for ax, var in zip(axes[:, 0], variables, strict=True):
         x = _axis_points(var)
+        weighted = var in ctl.outputs and var.defuzzifier in WEIGHTED
+        functions = []  # TSK consequents: functions of the inputs, no curve over this axis
         for k, t in enumerate(var.terms):
             color = f"C{k % 10}"
             if isinstance(t.mf, Singleton | Constant):
                 ax.vlines(t.mf.value, 0, 1, color=color, lw=2)
                 ax.plot([t.mf.value], [1], "o", color=color)
                 ax.annotate(t.name, (t.mf.value, 1.02), ha="center", fontsize=8)
-            elif isinstance(t.mf, Linear):
-                continue  # a TSK function of the inputs has no curve over this variable
+            elif isinstance(t.mf, Linear) or (weighted and isinstance(t.mf, Function)):
+                functions.append(t.name)
             else:
                 ax.plot(x, t.mf(x), color=color, label=t.name)
+        if functions:
+            ax.text(
+                0.99, 0.9, "functions of the inputs (not drawn): " + ", ".join(functions),
+                transform=ax.transAxes, fontsize=7, ha="right", va="top",
+            )  # fmt: skip
         kind = "input" if var in ctl.inputs else f"output, {var.defuzzifier}"
         ax.set_title(f"{var.name} ({kind})", fontsize=10)
         ax.set_xlim(*var.range)
