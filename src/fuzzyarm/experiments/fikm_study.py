@@ -744,7 +744,7 @@ def table_11_beside_ours(rows: list[dict]) -> str:
              "| scheme | " + " | ".join([*heads, "median ratio, all runs"]) + " |",
              "|" + "---|" * (len(heads) + 2)]
     for k in range(3):
-        cells = [f"{c[k]:.3g} ({c[k] / c[2]:.2f})" for c in cols]
+        cells = [f"{c[k]:.4g} ({c[k] / c[2]:.2f})" for c in cols]
         lines.append(f"| {k + 1} | " + " | ".join([*cells, f"{ratios[k]:.2f}"]) + " |")
     return "\n".join(lines) + "\n"
 
