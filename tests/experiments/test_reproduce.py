@@ -171,3 +171,15 @@ def test_saved_results_are_reused_for_the_same_configuration(tmp_path):
     forced = reproduce(tmp_path, studies=["flc"], quick=True, force=True,
                        progress=False)["studies"]["flc"]
     assert not other["cached"] and not forced["cached"]
+
+
+@pytest.mark.slow
+def test_side_by_side_quick_run_gives_the_same_verdicts_as_one_by_one(tmp_path, monkeypatch):
+    import fuzzyarm.experiments.reproduce as rep
+
+    together = reproduce(tmp_path / "a", studies=["flc", "fikm"], quick=True, progress=False)
+    monkeypatch.setattr(rep, "_side_by_side", rep._one_by_one)
+    alone = reproduce(tmp_path / "b", studies=["flc", "fikm"], quick=True, progress=False)
+    for name in ("flc", "fikm"):
+        assert ([c["detail"] for c in together["studies"][name]["claims"]]
+                == [c["detail"] for c in alone["studies"][name]["claims"]])

@@ -19,6 +19,7 @@ from __future__ import annotations
 import hashlib
 import importlib
 import json
+import os
 import platform
 import re
 import time
@@ -41,6 +42,11 @@ class Study:
     title: str
     documents: tuple[str, ...] = ()
     commands: tuple[tuple[str, str], ...] = ()
+    #: its results are timings: it runs after the others, alone on the machine
+    alone: bool = False
+    #: (function, keyword): a timing part measured alone first, ``fn(quick=…)``, and handed
+    #: to ``run_all(…, keyword=result)`` when the rest of the study runs beside others
+    prelude: tuple[str, str] | None = None
 
 
 STUDIES: dict[str, Study] = {
@@ -70,9 +76,11 @@ STUDIES: dict[str, Study] = {
          ("*", "fuzzyarm friction study --out {out}"))),
     "teleop": Study("fuzzyarm.experiments.teleop_study",
                     "Real-time teleoperation: the §6.3–6.5 observations", ("teleop_study.md",),
-                    (("*", "fuzzyarm teleop study --out {out}"),)),
+                    (("*", "fuzzyarm teleop study --out {out}"),),
+                    prelude=("realtime", "realtime_rows")),
     "performance": Study("fuzzyarm.experiments.performance",
-                         "Performance against the tools one already uses", ("performance.md",)),
+                         "Performance against the tools one already uses", ("performance.md",),
+                         alone=True),
 }
 
 
@@ -102,7 +110,7 @@ def machine() -> dict:
 
     info = {"fuzzyarm": fuzzyarm.__version__, "python": platform.python_version(),
             "platform": platform.platform(), "processor": platform.processor()
-            or platform.machine(), "cpus": __import__("os").cpu_count()}
+            or platform.machine(), "cpus": os.cpu_count()}
     for package in ("numpy", "scipy", "numba", "matplotlib", "mujoco", "simpful",
                     "scikit-fuzzy", "pyfuzzylite"):
         try:
@@ -167,19 +175,20 @@ def _cached(folder: Path, key: str) -> dict | None:
 
 
 def run_study(name: str, out: Path, quick: bool, progress: bool, code: str,
-              force: bool = False) -> dict:
+              force: bool = False, extra: dict | None = None, seconds: float = 0.0) -> dict:
     """One study into ``out/<name>`` (reused when cached); its record, never an exception
-    (a failed study's record has ``status: failed`` and its error)."""
+    (a failed study's record has ``status: failed`` and its error). ``extra``: keywords
+    for its ``run_all`` (a prelude measured beforehand, taking ``seconds``)."""
     from fuzzyarm.files import atomic_write, dumps_json, whole_folder
 
     folder, key = out / name, config_key(name, quick, code)
     if not force and (saved := _cached(folder, key)) is not None:
         return {**saved, "cached": True}
-    start = time.perf_counter()
+    start = time.perf_counter() - seconds
     try:
         module = importlib.import_module(STUDIES[name].module)
         with whole_folder(folder) as target:
-            result = module.run_all(target, quick=quick, progress=progress)
+            result = module.run_all(target, quick=quick, progress=progress, **(extra or {}))
             record = _result(name, result, target, key, time.perf_counter() - start, quick,
                              folder)
             atomic_write(target / "result.json", dumps_json(record, indent=1) + "\n")
@@ -227,10 +236,12 @@ def reproduce(
     code, start = fingerprint(), time.perf_counter()
     summary: dict = {"quick": quick, "date": time.strftime("%Y-%m-%d %H:%M %Z"),
                      "machine": machine(), "code": code, "studies": {}}
+    side_by_side = quick and (os.cpu_count() or 1) > 1 and len(names) > 1
+    run = _side_by_side if side_by_side else _one_by_one
+    records = run(names, out, quick, progress, code, force)
     for name in names:
-        record = run_study(name, out, quick, progress, code, force)
         summary["studies"][name] = {"title": STUDIES[name].title,
-                                    "out_dir": str(out / name), **record}
+                                    "out_dir": str(out / name), **records[name]}
     summary["seconds"] = round(time.perf_counter() - start, 2)
     summary["failed"] = [n for n, s in summary["studies"].items() if s["status"] != "ok"]
     summary["report"] = str(out / "report.html")
@@ -238,6 +249,49 @@ def reproduce(
     atomic_write(out / "SUMMARY.md", _markdown(summary))
     write_documents(out, summary)
     return summary
+
+
+def _one_by_one(names, out, quick, progress, code, force) -> dict[str, dict]:
+    """Every study in turn, each free to use every CPU (the full configuration)."""
+    return {name: run_study(name, out, quick, progress, code, force) for name in names}
+
+
+def _side_by_side(names, out, quick, progress, code, force) -> dict[str, dict]:
+    """The quick configuration, whose studies run in one process each: their timing parts
+    alone first (preludes), then the rest side by side on one worker per CPU, then the
+    studies whose results are timings, alone."""
+    from fuzzyarm.executor import executor_of
+
+    records, tasks, last = {}, [], []
+    for name in names:
+        study = STUDIES[name]
+        if not force and (saved := _cached(out / name, config_key(name, quick, code))):
+            records[name] = {**saved, "cached": True}
+        elif study.alone:
+            last.append(name)
+        else:
+            extra, begin = None, time.perf_counter()
+            if study.prelude is not None:
+                function, keyword = study.prelude
+                try:
+                    module = importlib.import_module(study.module)
+                    extra = {keyword: getattr(module, function)(quick=quick)}
+                except Exception:  # the study runs it again, alone, and reports the error
+                    extra = None
+            tasks.append((name, str(out), quick, code, force, extra,
+                          time.perf_counter() - begin))
+    if tasks:
+        with executor_of(min(len(tasks), os.cpu_count() or 1)) as pool:
+            done = pool.map(_study_task, tasks)
+        records.update(zip([t[0] for t in tasks], done, strict=True))
+    for name in last:
+        records[name] = run_study(name, out, quick, progress, code, force)
+    return records
+
+
+def _study_task(name, out, quick, code, force, extra, seconds) -> dict:
+    """A study on a worker process (no progress bars side by side)."""
+    return run_study(name, Path(out), quick, False, code, force, extra, seconds)
 
 
 def _markdown(summary: dict) -> str:

@@ -555,7 +555,7 @@ def _jobs(jobs, quick: bool):
 
 
 def run_all(out_dir, quick: bool = False, progress: bool = True, jobs=None,
-            params: dict | None = None) -> dict:
+            params: dict | None = None, realtime_rows: list[dict] | None = None) -> dict:
     """Every part into ``out_dir`` (CSV, NPZ logs, PNG, Markdown); returns files and claims.
 
     The real-time runs go first, alone in this process; the simulated sessions then run on
@@ -575,7 +575,9 @@ def run_all(out_dir, quick: bool = False, progress: bool = True, jobs=None,
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     tasks = plan(quick)
-    data: dict = {"realtime": realtime(quick, fikm_params=params)}  # first, alone
+    if realtime_rows is None:  # first, alone in this process
+        realtime_rows = realtime(quick, fikm_params=params)
+    data: dict = {"realtime": realtime_rows}
     with tqdm(total=len(tasks), desc="teleop study", unit="run",
               disable=not progress) as bar, executor_of(_jobs(jobs, quick)) as ex:
         if ex.kind != "serial":
