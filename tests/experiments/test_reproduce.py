@@ -101,6 +101,7 @@ def test_quick_report_has_every_claim_every_figure_and_parses(quick_run):
     assert page.stack == []
     claims = [c for s in summary["studies"].values() for c in s["claims"]]
     assert page.rows == ["yes" if c["reproduced"] else "no" for c in claims]
+    assert all(c["reason"] for c in claims if not c["reproduced"])  # what it depends on
     figures = [f for s in summary["studies"].values() for f in s["figures"]]
     assert len(page.images) == len(figures) >= 10
     for src in page.images:

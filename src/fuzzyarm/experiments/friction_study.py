@@ -74,10 +74,9 @@ LABELS = {"pd": "PD", "pid": "PID", "fuzzy-e": "Fuzzy error-only (FFC)",
 #: why a claim may not reproduce: (regex on the claim, what it depends on); read by the
 #: reproduction report (:mod:`fuzzyarm.experiments.reproduce`)
 CLAIM_REASONS = (
-    (r"< PID < PD|FFC/PD|FFC/PID", "The report's PD error implies a rest stiffness ~8× below "
-     "the tuned PD's, and the simulated PID's integral walks out of the stick band; the "
-     "ratios depend on the unmeasured encoder, servo rate, sensor and friction model (see the "
-     "map: the ordering holds at few of its sets)."),
+    (r"< PID < PD|FFC/PD|FFC/PID", "Unmeasured plant parameters: the ordering holds at few "
+     "of the map's sets; the report's PD is ~8× softer at rest than the tuned one, and the "
+     "simulated PID's integral walks out of the stick band."),
     (r"under 0\.5°", "The error of a stopped joint is bounded by its stick band, which depends "
      "on the unmeasured encoder resolution and servo rate (see the map)."),
     (r"vs fuzzy-e|vs pid|better than e \+ v_ref|more consistent|less robust|not promising",
