@@ -1,12 +1,14 @@
 """The fuzzing oracle and the mutation engine shared by the fuzz tests and the long campaigns.
 
-``check(text, fmt)`` runs one controller text through load → evaluate → compile → convert →
-load and raises ``Crash`` for anything the project promises never to do: an exception that is
-not a ``FuzzyarmError``, a non-finite result (NaN only where an output's default is NaN), a NaN
-``max_error``, or a converted file that does not read back to the same controller.
+``check(text, fmt)`` runs one controller text (FCL, FIS or FLL) through load → evaluate →
+compile → convert to FCL, FIS and FLL → load and raises ``Crash`` for anything the project
+promises never to do: an exception that is not a ``FuzzyarmError``, a non-finite result (NaN
+only where an output's default is NaN), a NaN ``max_error``, or a converted file that does not
+read back to the same controller (up to what the target format documents it does not store).
 
 ``mutate(text, rng)`` applies one to three random edits (numbers swapped for extreme values,
-deep nesting, odd characters, deleted/duplicated lines and tokens, truncation).
+deep nesting, odd characters, deleted/duplicated lines and tokens, truncation; for FLL also
+hedge chains, deep formulas and swapped term kinds, norms and activation methods).
 """
 
 from __future__ import annotations
@@ -15,18 +17,20 @@ import math
 import random
 import re
 import traceback
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 
 from fuzzyarm.errors import FuzzyarmError
-from fuzzyarm.fuzzy import dumps_fcl, dumps_fis, loads_fcl, loads_fis
+from fuzzyarm.fuzzy import dumps_fcl, dumps_fis, dumps_fll, loads_fcl, loads_fis, loads_fll
 
 ROOT = Path(__file__).resolve().parents[2]
-SEED_DIRS = (ROOT / "src/fuzzyarm/data/controllers", ROOT / "tests/fuzzy/data")
-CORPUS = Path(__file__).resolve().parent / "corpus"
-READERS = {"fcl": loads_fcl, "fis": loads_fis}
-WRITERS = {"fcl": dumps_fcl, "fis": dumps_fis}
+HERE = Path(__file__).resolve().parent
+SEED_DIRS = (ROOT / "src/fuzzyarm/data/controllers", ROOT / "tests/fuzzy/data", HERE / "seeds")
+CORPUS = HERE / "corpus"
+READERS = {"fcl": loads_fcl, "fis": loads_fis, "fll": loads_fll}
+WRITERS = {"fcl": dumps_fcl, "fis": dumps_fis, "fll": dumps_fll}
 
 
 class Crash(Exception):
@@ -34,12 +38,16 @@ class Crash(Exception):
 
 
 def seeds() -> list[tuple[str, str, str]]:
-    """The shipped controllers and the test data as (name, format, text)."""
+    """(name, format, text) of the shipped controllers, the test data, the FLL seeds written
+    for the fuzzer (``seeds/``) and the FLL conversion of every FCL/FIS one."""
     out = []
     for folder in SEED_DIRS:
         for path in sorted(folder.rglob("*")):
-            if path.suffix in (".fcl", ".fis"):
+            if path.suffix[1:] in READERS:
                 out.append((path.name, path.suffix[1:], path.read_text(encoding="utf-8")))
+    for name, fmt, text in list(out):
+        if fmt != "fll":
+            out.append((f"{name}.fll", "fll", dumps_fll(READERS[fmt](text, file=name))))
     return out
 
 
@@ -78,7 +86,8 @@ def _stage(where: str, call):
 
 
 def check(text: str, fmt: str, seed: int = 0, compile_: bool = True) -> str:
-    """Run the pipeline on ``text`` (format "fcl" or "fis"); the stage reached, or ``Crash``."""
+    """Run the pipeline on ``text`` (format "fcl", "fis" or "fll"); the stage reached, or
+    ``Crash``."""
     rng = np.random.default_rng(seed)
     ctl = _stage("load", lambda: READERS[fmt](text, file="fuzz"))
     if ctl is None:
@@ -105,8 +114,21 @@ def check(text: str, fmt: str, seed: int = 0, compile_: bool = True) -> str:
         back = _stage(f"read back {target}", lambda t=target, w=written: READERS[t](w, "back"))
         if back is None:
             raise Crash(f"convert to {target}: the written file is rejected by its reader")
-        _same(target, ctl, back, points)
+        _same(target, ctl, _restore(target, back, ctl), points)
     return "passed"
+
+
+def _restore(target: str, back, ctl):
+    """``back`` with what ``target`` does not store taken from ``ctl``: the integration rule
+    (FLL's centroids always integrate by midpoints), and for FCL/FIS also each output's
+    resolution and the out-of-range policy."""
+    original = {v.name: v for v in ctl.outputs}
+    keep = ("integration",) if target == "fll" else ("integration", "resolution")
+    outputs = tuple(
+        replace(v, **{k: getattr(original[v.name], k) for k in keep}) for v in back.outputs
+    )
+    policy = back.out_of_range if target == "fll" else ctl.out_of_range
+    return replace(back, outputs=outputs, out_of_range=policy)
 
 
 def _at(points: dict[str, np.ndarray], i: int) -> dict[str, float]:
@@ -151,6 +173,30 @@ KEYWORDS = (
     "GBELL", "SIGM", "Linear", "Constant", "Discrete", "Rectangle", "NC", "REAL",
     "trimf", "trapmf", "gaussmf", "gbellmf", "sigmf", "constant", "linear", "sugeno",
     "mamdani", "centroid", "wtaver", "NumMFs", "Range", "MF1", "NumInputs", "NumRules",
+)
+FLL_WORDS = (  # term kinds, norms, defuzzifiers, activation methods, hedges, properties
+    "Triangle", "Trapezoid", "Rectangle", "Gaussian", "GaussianProduct", "Bell", "Sigmoid",
+    "SigmoidDifference", "SigmoidProduct", "Ramp", "SShape", "ZShape", "PiShape", "Cosine",
+    "Spike", "Concave", "Arc", "SemiEllipse", "Binary", "Constant", "Linear", "Discrete",
+    "Function", "Minimum", "AlgebraicProduct", "BoundedDifference", "DrasticProduct",
+    "EinsteinProduct", "HamacherProduct", "NilpotentMinimum", "Maximum", "AlgebraicSum",
+    "BoundedSum", "DrasticSum", "EinsteinSum", "HamacherSum", "NilpotentMaximum",
+    "NormalizedSum", "UnboundedSum", "none", "Centroid", "Bisector", "MeanOfMaximum",
+    "SmallestOfMaximum", "LargestOfMaximum", "WeightedAverage", "WeightedSum", "TakagiSugeno",
+    "Tsukamoto", "Automatic", "General", "First", "Last", "Highest", "Lowest", "Proportional",
+    "Threshold", "not", "very", "somewhat", "seldom", "extremely", "any", "if", "then", "and",
+    "or", "with", "is", "true", "false", "nan", "inf", "range", "term", "rule", "default",
+    "lock-range", "lock-previous", "enabled", "aggregation", "defuzzifier", "activation",
+    "conjunction", "disjunction", "implication", "InputVariable", "OutputVariable", "RuleBlock",
+)
+FLL_SNIPPETS = (  # whole property lines
+    "  lock-previous: true", "  lock-range: true", "  default: nan", "  activation: Highest 0",
+    "  activation: First 3 0.5", "  activation: Last 1 1", "  activation: Lowest 5",
+    "  activation: Proportional", "  activation: Threshold != 0", "  activation: Threshold < 1",
+    "  term: f Function x ^ 2", "  term: f Function 1 / (x - x)", "  term: l Linear 1 2 3",
+    "  term: c Constant nan", "  term: d Discrete 0 0 0 1 1 1", "  term: b Binary 0 -inf",
+    "  defuzzifier: WeightedAverage Tsukamoto", "  defuzzifier: WeightedSum", "  range: 0 0",
+    "  defuzzifier: Centroid 3", "  aggregation: NormalizedSum", "  enabled: false",
 )
 
 
@@ -231,6 +277,43 @@ def _nest(text: str, rng: random.Random) -> str:
     return text[:cond_start] + new + text[end:]
 
 
+def _fll(text: str, rng: random.Random) -> str:
+    """FLL edits: a hedge chain, a deep or long formula, a swapped word or a property line."""
+    if "Engine:" not in text:
+        return _keyword(text, rng)
+    op = rng.randrange(4)
+    if op == 0:  # hedges after an "is"
+        spots = [m.end() for m in re.finditer(r" is ", text)]
+        if spots:
+            i = rng.choice(spots)
+            depth = rng.choice((2, 30, 400, 3000))
+            chain = " ".join(rng.choice(("not", "very", "somewhat", "seldom", "extremely"))
+                             for _ in range(depth))
+            return text[:i] + chain + " " + text[i:]
+    if op == 1:  # a formula: deep parentheses, long sums, power towers, unary minus chains
+        depth = rng.choice((3, 60, 200, 1200, 5000))
+        body = rng.choice((
+            "(" * depth + "x" + ")" * depth,
+            " + ".join(["x"] * depth),
+            " ^ ".join(["1.0001"] * depth) + " * x",
+            "-" * depth + "x",
+            "max(" * depth + "x" + ", 1)" * depth,
+            "exp(exp(x * 1000))",
+            "log(x - x)",
+        ))
+        lines = text.split("\n")
+        i = rng.randrange(len(lines) + 1)
+        return "\n".join([*lines[:i], f"  term: f{depth} Function {body}", *lines[i:]])
+    if op == 2:
+        words = list(re.finditer(r"[A-Za-z_][A-Za-z0-9_-]*", text))
+        if words:
+            m = rng.choice(words)
+            return text[: m.start()] + rng.choice(FLL_WORDS) + text[m.end() :]
+    lines = text.split("\n")
+    i = rng.randrange(len(lines) + 1)
+    return "\n".join([*lines[:i], rng.choice(FLL_SNIPPETS), *lines[i:]])
+
+
 def _truncate(text: str, rng: random.Random) -> str:
     return text[: rng.randrange(len(text) + 1)]
 
@@ -243,6 +326,7 @@ MUTATORS = (
     (_lines, 2),
     (_keyword, 2),
     (_nest, 1),
+    (_fll, 2),
     (_truncate, 0.3),
 )
 

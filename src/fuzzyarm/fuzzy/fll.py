@@ -71,6 +71,7 @@ from fuzzyarm.fuzzy.membership import (
     ZShape,
 )
 from fuzzyarm.fuzzy.model import (
+    MAX_DEPTH,
     And,
     Controller,
     InputVariable,
@@ -236,9 +237,11 @@ class _Reader:
             except DefinitionError as exc:
                 raise self.at(spec["head"], str(exc), 1) from None
         try:
-            return Controller(
+            ctl = Controller(
                 name, tuple(built_inputs), tuple(built_outputs), tuple(blocks_final), out_of_range
             )
+            ctl.plan()  # what only evaluation would find (overflowing sums, cycles) is found now
+            return ctl
         except DefinitionError as exc:
             raise self.error(str(exc), self.lines[0].number, 1) from None
 
@@ -513,6 +516,7 @@ class _RuleParser:
             for m in re.finditer(r"\(|\)|[^\s()]+", line.value)
         ]
         self.i = 0
+        self.depth = 0  # open parentheses (parsing recurses: at most MAX_DEPTH)
 
     def fail(self, message: str) -> ParseError:
         col = (
@@ -580,9 +584,14 @@ class _RuleParser:
         return args[0] if len(args) == 1 else And(*args)
 
     def primary(self):
-        if self.take("("):
+        if self.peek() == "(":
+            if self.depth >= MAX_DEPTH:
+                raise self.fail(f"condition nested deeper than {MAX_DEPTH} parentheses")
+            self.i += 1
+            self.depth += 1
             node = self.disjunction()
             self.expect(")")
+            self.depth -= 1
             return node
         start = self.i
         variable = self.word("a variable")
@@ -659,7 +668,11 @@ def _nums(*values: float) -> str:
     return " ".join(_num(v) for v in values)
 
 
-def _term_text(mf, where: str) -> str:
+def _term_text(mf, where: str, on_input: bool = False) -> str:
+    """FLL for term ``mf`` (a singleton on an input is fuzzylite's zero-width Rectangle: its
+    ``Constant`` is a degree there, not a point)."""
+    if on_input and isinstance(mf, Singleton):
+        return f"Rectangle {_nums(mf.value, mf.value)}"
     simple = {
         Triangle: ("a", "b", "c"),
         Trapezoid: ("a", "b", "c", "d"),
@@ -777,7 +790,10 @@ def dumps_fll(ctl: Controller) -> str:
             f"  range: {_nums(*var.range)}",
             f"  lock-range: {'true' if ctl.out_of_range == 'clamp' else 'false'}",
         ]
-        lines += [f"  term: {t.name} {_term_text(t.mf, f'{var.name}.{t.name}')}" for t in var.terms]
+        lines += [
+            f"  term: {t.name} {_term_text(t.mf, f'{var.name}.{t.name}', on_input=True)}"
+            for t in var.terms
+        ]
     for var in ctl.outputs:
         acc = aggregation.get(var.name)
         if acc == "nsum":

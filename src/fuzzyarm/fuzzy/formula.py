@@ -6,6 +6,8 @@ argument, variable names in TSK consequents, the constants ``pi`` and ``e``), ``
 functions ``abs fabs sqrt exp log log10 sin cos tan asin acos atan sinh cosh tanh floor ceil
 round`` of one argument and ``pow atan2 fmod min max eq neq lt le gt ge`` of two (comparisons
 give 1 or 0). A formula is parsed once, at construction; errors raise ``DefinitionError``.
+Parentheses, function calls, signs and powers nest at most ``MAX_NESTING`` deep (chains such as
+``a + b + c …`` do not nest and may be of any length).
 """
 
 from __future__ import annotations
@@ -20,7 +22,9 @@ import numpy as np
 from fuzzyarm.errors import DefinitionError
 from fuzzyarm.fuzzy.membership import MembershipFunction
 
-__all__ = ["Function"]
+__all__ = ["MAX_NESTING", "Function"]
+
+MAX_NESTING = 50  # parentheses, calls, signs and powers inside one another (parsing recurses)
 
 _UNARY: dict[str, Callable] = {
     "abs": np.abs, "fabs": np.abs, "sqrt": np.sqrt, "exp": np.exp, "log": np.log,
@@ -67,6 +71,17 @@ class _Parser:
         self.toks = _tokens(text)
         self.i = 0
         self.names: set[str] = set()
+        self.depth = 0
+
+    def nested(self, parse, *args):
+        """``parse(*args)`` one level deeper (``DefinitionError`` beyond ``MAX_NESTING``)."""
+        if self.depth >= MAX_NESTING:
+            raise self.fail(f"nested deeper than {MAX_NESTING} parentheses, calls, signs or powers")
+        self.depth += 1
+        try:
+            return parse(*args)
+        finally:
+            self.depth -= 1
 
     def fail(self, message: str):
         return DefinitionError(f"function {self.text!r}: {message}")
@@ -94,25 +109,35 @@ class _Parser:
     def binary(self, level: int):
         if level == len(self._LEVELS):
             return self.unary()
-        left = self.binary(level + 1)
+        first = self.binary(level + 1)
+        rest = []
         while (tok := self.peek()) is not None and tok[1] in self._LEVELS[level]:
             self.i += 1
-            right = self.binary(level + 1)
-            left = (lambda f, a, b: lambda env: f(a(env), b(env)))(_OPS[tok[1]], left, right)
-        return left
+            rest.append((_OPS[tok[1]], self.binary(level + 1)))
+        if not rest:
+            return first
+
+        def chain(env):  # left to right in a loop: a long chain does not nest closures
+            value = first(env)
+            for op, arg in rest:
+                value = op(value, arg(env))
+            return value
+
+        return chain
 
     def unary(self):
         if self.take("-"):
-            arg = self.unary()
+            arg = self.nested(self.unary)
             return lambda env: -arg(env)
         if self.take("+"):
-            return self.unary()
+            return self.nested(self.unary)
         return self.power()
 
     def power(self):
         base = self.atom()
         if self.take("^"):
-            exponent = self.unary()  # right-associative, binds tighter than * and unary minus
+            # right-associative, binds tighter than * and unary minus
+            exponent = self.nested(self.unary)
             return lambda env: np.power(base(env), exponent(env))
         return base
 
@@ -126,13 +151,13 @@ class _Parser:
             v = float(value)
             return lambda env: v
         if kind == "sym" and value == "(":
-            node = self.binary(0)
+            node = self.nested(self.binary, 0)
             if not self.take(")"):
                 raise self.fail("missing ')'")
             return node
         if kind == "name":
             if self.take("("):
-                return self.call(value)
+                return self.nested(self.call, value)
             if value in _CONSTANTS:
                 c = _CONSTANTS[value]
                 return lambda env: c

@@ -551,6 +551,12 @@ class Plan:
         self.outside_ok = ctl.out_of_range != "raise"
         #: why the fast path does not apply ("" if it does; then ``general`` is None)
         self.general_reason = general.reason(ctl)
+        for v in ctl.outputs:  # both evaluators: sums that can overflow are refused up front
+            counts = [
+                sum(c == (v.name, t.name) for r in ctl.rules for c in r.consequents)
+                for t in v.terms
+            ]
+            _check_output(v, counts, self.ranges)
         self.general = general.GeneralPlan(ctl) if self.general_reason else None
         self.scalar_path = None
         if self.general is not None:
@@ -580,11 +586,6 @@ class Plan:
                     activation[vname] = b.activation
                 k += 1
         self.n_rules = k
-        for v in ctl.outputs:
-            counts = [0] * len(v.terms)
-            for _, t in rules_terms[v.name]:
-                counts[t] += 1
-            _check_output(v, counts, self.ranges)
         self.outputs = [
             _Output(v, rules_terms[v.name], k, accumulation[v.name], activation[v.name])
             for v in ctl.outputs

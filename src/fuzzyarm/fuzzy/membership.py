@@ -13,6 +13,7 @@ readers) prefix it with the variable and term names.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, fields
 from typing import ClassVar
@@ -78,6 +79,15 @@ def _result(x, y: np.ndarray):
     return float(y) if np.ndim(x) == 0 and not isinstance(x, np.ndarray) else y
 
 
+def _quiet(method):
+    @functools.wraps(method)
+    def quiet(self, x):
+        with np.errstate(all="ignore"):
+            return method(self, x)
+
+    return quiet
+
+
 class MembershipFunction:
     """Base class: ``mf(x)`` gives degrees in [0, 1] (x in the variable's unit).
 
@@ -87,6 +97,16 @@ class MembershipFunction:
 
     piecewise_linear: ClassVar[bool] = False
     monotonic: ClassVar[bool] = False
+
+    def __init_subclass__(cls, **kwargs):
+        """Evaluate every subclass's ``degrees``/``inverse`` with floating-point warnings off:
+        far tails and extreme parameters overflow in intermediate steps (to inf, then masked
+        or clipped to the right degree), which is not the user's concern."""
+        super().__init_subclass__(**kwargs)
+        for name in ("degrees", "inverse"):
+            method = cls.__dict__.get(name)
+            if method is not None:
+                setattr(cls, name, _quiet(method))
 
     def __call__(self, x):
         xa = np.asarray(x, dtype=float)
@@ -320,10 +340,7 @@ class Sigmoid(MembershipFunction):
         object.__setattr__(self, "center", c)
 
     def degrees(self, x: np.ndarray) -> np.ndarray:
-        with np.errstate(over="ignore", invalid="ignore"):  # NaN only for slope 0 × inf
-            z = np.nan_to_num(-self.slope * (x - self.center), nan=0.0)
-        z = np.clip(z, -700.0, 700.0)
-        return 1.0 / (1.0 + np.exp(z))
+        return _sigmoid(x, self.center, self.slope)
 
     monotonic: ClassVar[bool] = True
 
@@ -343,7 +360,7 @@ def _store(mf, kind: str) -> tuple[float, ...]:
 
 def _s_curve(x: np.ndarray, s: float, e: float) -> np.ndarray:
     """The smooth S from 0 at ``s`` to 1 at ``e`` (two parabolas meeting at the midpoint)."""
-    u = (x - s) / (e - s)
+    u = _unit(x, s, e)
     return np.where(
         x <= s,
         0.0,
@@ -354,6 +371,18 @@ def _s_curve(x: np.ndarray, s: float, e: float) -> np.ndarray:
 def _distinct(kind: str, a: float, b: float) -> None:
     if a == b:
         raise DefinitionError(f"{kind} needs start ≠ end, got {a}")
+    _span(kind, a, b)
+
+
+def _span(kind: str, a: float, b: float) -> None:
+    """Refuse parameters further apart than a float can hold (their difference overflows)."""
+    if not math.isfinite(b - a):
+        raise DefinitionError(f"{kind}: {a} and {b} are further apart than a float can hold")
+
+
+def _unit(x: np.ndarray, s: float, e: float) -> np.ndarray:
+    """(x − s)/(e − s) clipped to [0, 1]: 0 at and before ``s``, 1 at and beyond ``e``."""
+    return np.clip((x - s) / (e - s), 0.0, 1.0)
 
 
 @dataclass(frozen=True)
@@ -388,6 +417,7 @@ class SShape(MembershipFunction):
         v = _store(self, "s-shape")
         if not v[0] < v[1]:
             raise DefinitionError(f"s-shape needs start < end, got {v}")
+        _span("s-shape", *v)
 
     def degrees(self, x: np.ndarray) -> np.ndarray:
         return _s_curve(x, self.start, self.end)
@@ -413,6 +443,7 @@ class ZShape(MembershipFunction):
         v = _store(self, "z-shape")
         if not v[0] < v[1]:
             raise DefinitionError(f"z-shape needs start < end, got {v}")
+        _span("z-shape", *v)
 
     def degrees(self, x: np.ndarray) -> np.ndarray:
         return 1.0 - _s_curve(x, self.start, self.end)
@@ -439,6 +470,8 @@ class PiShape(MembershipFunction):
         v = _store(self, "pi-shape")
         if not (v[0] < v[1] and v[2] < v[3]):
             raise DefinitionError(f"pi-shape needs a < b and c < d, got {v}")
+        _span("pi-shape", v[0], v[1])
+        _span("pi-shape", v[2], v[3])
 
     def degrees(self, x: np.ndarray) -> np.ndarray:
         return _s_curve(x, self.a, self.b) * (1.0 - _s_curve(x, self.c, self.d))
@@ -475,7 +508,7 @@ class Spike(MembershipFunction):
             raise DefinitionError(f"spike width must be > 0, got {w}")
 
     def degrees(self, x: np.ndarray) -> np.ndarray:
-        return np.exp(-np.abs(10.0 / self.width * (x - self.center)))
+        return np.exp(-10.0 * (np.abs(x - self.center) / self.width))
 
 
 @dataclass(frozen=True)
@@ -491,17 +524,16 @@ class Concave(MembershipFunction):
         i, e = _store(self, "concave")
         if i == e:
             raise DefinitionError(f"concave needs inflection ≠ end, got {i}")
+        _span("concave", i, e)
 
     def degrees(self, x: np.ndarray) -> np.ndarray:
         i, e = self.inflection, self.end
-        with np.errstate(divide="ignore", invalid="ignore"):
-            if i < e:
-                return np.where(x < e, (e - i) / (2.0 * e - i - x), 1.0)
-            return np.where(x > e, (i - e) / (i - 2.0 * e + x), 1.0)
+        d = abs(e - i)
+        gap = e - x if i < e else x - e  # how far x is before the end (≤ 0: at or beyond it)
+        return np.where(gap > 0, d / (d + gap), 1.0)
 
     def inverse(self, y: np.ndarray) -> np.ndarray:
-        with np.errstate(divide="ignore"):
-            return (self.inflection - self.end) / y + 2.0 * self.end - self.inflection
+        return self.end + (self.inflection - self.end) * (1.0 / y - 1.0)
 
 
 @dataclass(frozen=True)
@@ -517,18 +549,12 @@ class Arc(MembershipFunction):
         _distinct("arc", *_store(self, "arc"))
 
     def degrees(self, x: np.ndarray) -> np.ndarray:
-        s, e = self.start, self.end
-        r = e - s
-        lo, hi = min(s, e), max(s, e)
-        on = (x >= lo) & (x <= hi)
-        circle = np.sqrt(np.maximum(r * r - (x - e) ** 2, 0.0)) / abs(r)
-        beyond = (x > e) if s < e else (x < e)
-        return np.where(on, circle, np.where(beyond, 1.0, 0.0))
+        u = _unit(x, self.start, self.end)  # the circle of radius 1 about u = 1
+        return np.sqrt(u * (2.0 - u))
 
     def inverse(self, y: np.ndarray) -> np.ndarray:
         r = self.end - self.start
-        sign = -1.0 if r > 0 else 1.0
-        return self.end + sign * np.sqrt(np.maximum(r * r - (y * r) ** 2, 0.0))
+        return self.end - r * np.sqrt(np.maximum(1.0 - y * y, 0.0))
 
 
 @dataclass(frozen=True)
@@ -542,12 +568,11 @@ class SemiEllipse(MembershipFunction):
         v = _store(self, "semi-ellipse")
         if not v[0] < v[1]:
             raise DefinitionError(f"semi-ellipse needs start < end, got {v}")
+        _span("semi-ellipse", *v)
 
     def degrees(self, x: np.ndarray) -> np.ndarray:
-        r = 0.5 * (self.end - self.start)
-        c = self.start + r
-        inside = (x >= self.start) & (x <= self.end)
-        return np.where(inside, np.sqrt(np.maximum(r * r - (x - c) ** 2, 0.0)) / r, 0.0)
+        u = _unit(x, self.start, self.end)  # the half circle over [0, 1], scaled to height 1
+        return 2.0 * np.sqrt(u * (1.0 - u))
 
 
 @dataclass(frozen=True)
@@ -598,7 +623,8 @@ class GaussianProduct(MembershipFunction):
 
 
 def _sigmoid(x: np.ndarray, center: float, slope: float) -> np.ndarray:
-    return 1.0 / (1.0 + np.exp(np.clip(-slope * (x - center), -700.0, 700.0)))
+    z = np.nan_to_num(-slope * (x - center), nan=0.0)  # NaN only for slope 0 × inf
+    return 1.0 / (1.0 + np.exp(np.clip(z, -700.0, 700.0)))
 
 
 @dataclass(frozen=True)
