@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -11,7 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from fuzzyarm import shipped
-from fuzzyarm.errors import DefinitionError
+from fuzzyarm.errors import DefinitionError, ParseError
 from fuzzyarm.fuzzy import (
     And,
     Bell,
@@ -407,3 +408,72 @@ def test_windows_line_endings_and_byte_order_mark(tmp_path):
     path = tmp_path / "crlf.fcl"
     path.write_bytes(b"\xef\xbb\xbf" + text.replace("\n", "\r\n").encode())
     assert load(path) == loads_fcl(text)
+
+
+# fuzzylite's FCL exports: an input without terms, a point TSK range, DEFAULT := NC
+EXPORT = """FUNCTION_BLOCK export
+VAR_INPUT
+    x : REAL;
+    unused : REAL;
+END_VAR
+VAR_OUTPUT
+    y : REAL;
+END_VAR
+FUZZIFY x
+    RANGE := (0 .. 1);
+    TERM lo := (0, 1) (1, 0);
+END_FUZZIFY
+FUZZIFY unused
+    RANGE := (-1 .. 1);
+END_FUZZIFY
+DEFUZZIFY y
+    RANGE := (0 .. 0);
+    TERM zero := Constant 0;
+    TERM one := Linear 1 0 0;
+    METHOD : COGS;
+    DEFAULT := {default};
+END_DEFUZZIFY
+RULEBLOCK r
+    AND : MIN;
+    RULE 1 : IF x IS lo THEN y IS one;
+END_RULEBLOCK
+END_FUNCTION_BLOCK
+"""
+
+
+@pytest.mark.parametrize(
+    ("default", "lock", "value"), [("NC", True, math.nan), ("2 | NC", True, 2.0), ("3", False, 3.0)]
+)
+def test_fuzzylite_exports_read_and_write_back(default, lock, value):
+    ctl = loads_fcl(EXPORT.format(default=default))
+    assert ctl.input_names == ("x", "unused") and ctl.inputs[1].terms == ()
+    y = ctl.outputs[0]
+    assert y.range == (0.0, 0.0) and y.lock_previous is lock
+    assert math.isnan(y.default) if math.isnan(value) else y.default == value
+    # x = 1: no rule fires; NC holds the previous point's value (NaN before any: the default)
+    got = ctl.evaluate({"x": np.array([1.0, 0.25, 1.0]), "unused": np.zeros(3)})["y"]
+    expect = [value, 0.25, 0.25 if lock else value]
+    np.testing.assert_allclose(got, expect, equal_nan=True)
+    text = dumps_fcl(ctl)
+    assert f"DEFAULT := {default};" in text
+    assert repr(loads_fcl(text)) == repr(ctl)
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "message"),
+    [
+        ("    RANGE := (-1 .. 1);\n", "", "variable 'unused' has no TERM and no RANGE"),
+        ("RANGE := (-1 .. 1)", "RANGE := (1 .. 1)", "RANGE needs finite limits with lo < hi"),
+        ("    TERM zero := Constant 0;\n    TERM one := Linear 1 0 0;\n", "", "'y' has no TERM"),
+        (
+            "    TERM zero := Constant 0;\n    TERM one := Linear 1 0 0;\n    METHOD : COGS;",
+            "    TERM one := (0, 0) (1, 1);\n    METHOD : COG;",
+            "range must be finite with lo < hi, got (0.0, 0.0)",  # a point only for TSK
+        ),
+    ],
+)
+def test_what_fuzzylite_exports_may_leave_out_is_still_checked(old, new, message):
+    text = EXPORT.format(default="NC")
+    assert old in text
+    with pytest.raises(ParseError, match=re.escape(message)):
+        loads_fcl(text.replace(old, new))

@@ -193,9 +193,9 @@ def test_the_unmodified_text_is_valid():
     ],
 )
 def test_fcl_errors_point_at_the_offending_token(old, new, line, column, message):
-    if old == "DEFAULT":  # NC: hold the previous value — stateless controllers cannot
-        text = GOOD_FCL.replace("METHOD : COGS;", "METHOD : COGS;\n    DEFAULT := NC;")
-        line, column, message = 17, 16, "DEFAULT := NC (hold the previous output) is not supported"
+    if old == "DEFAULT":  # "x | NC" holds the previous output; anything else after "|" is wrong
+        text = GOOD_FCL.replace("METHOD : COGS;", "METHOD : COGS;\n    DEFAULT := 1 | 2;")
+        line, column, message = 17, 20, "expected NC after 'DEFAULT := x |'"
     else:
         assert old in GOOD_FCL
         text = GOOD_FCL.replace(old, new, 1)

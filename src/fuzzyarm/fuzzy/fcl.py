@@ -12,7 +12,9 @@ point lists ``(x, y) (x, y) …`` (end values held beyond the first/last point),
 ``Discrete``, ``Constant``, ``Linear``, and fuzzylite's ``SShape``, ``ZShape``, ``PiShape``,
 ``GaussianProduct``, ``SigmoidDifference``, ``SigmoidProduct``, ``Cosine``, ``Spike``,
 ``Concave``, ``Arc``, ``SemiEllipse``, ``Binary`` with fuzzylite's parameter orders);
-``ACCU`` in the rule block or in ``DEFUZZIFY``.
+``ACCU`` in the rule block or in ``DEFUZZIFY``; ``DEFAULT := NC`` or ``DEFAULT := x | NC``
+(hold the previous output: ``lock_previous``, with default NaN or x); an input without terms
+(its ``RANGE`` needed); a point ``RANGE`` (lo = hi) for a Takagi–Sugeno output.
 In rule conditions ``NOT`` binds tightest, then ``AND``, then ``OR``.
 
 Writing uses the standard constructs, one statement per line: point lists for piecewise-linear
@@ -22,7 +24,8 @@ AND/OR (jFuzzyLogic gives AND and OR equal precedence). Gaussian, bell and sigmo
 written as jFuzzyLogic's ``GAUSS``/``GBELL``/``SIGM``, TSK consequents as fuzzylite's
 ``Constant``/``Linear``, the other smooth terms by fuzzylite's names (``Binary`` with a finite
 direction point); formula terms, hedges, chained rules, rule activation methods, operators
-and defuzzifiers FCL has no keyword for, and locked outputs are refused (FLL holds them). FCL
+and defuzzifiers FCL has no keyword for, and ``lock_range`` outputs are refused (FLL holds
+them); ``lock_previous`` is written as ``DEFAULT := NC`` (``x | NC`` with a default x). FCL
 has no place for an output's integration ``resolution`` or the controller's ``out_of_range``
 policy: the reader uses the defaults.
 """
@@ -243,6 +246,7 @@ class _Var:
     block: Token | None = None  # the FUZZIFY/DEFUZZIFY name token
     method: str | None = None
     default: float = 0.0
+    lock_previous: bool = False  # DEFAULT := NC
     accumulation: str | None = None
     extent: list | None = None  # x values of point lists as written (before simplification)
 
@@ -351,7 +355,7 @@ class _Parser:
         while not self.at("END_VAR"):
             if self.at("RANGE") and last is not None:  # jFuzzyLogic: after the declaration
                 tok = self.next()
-                last.range = self._checked_range(self.range_spec(), tok)
+                last.range = self._checked_range(self.range_spec(), tok, last.output)
                 self.sym(";", "after RANGE")
                 continue
             tok = self.name("a variable name or END_VAR")
@@ -364,14 +368,18 @@ class _Parser:
             last = self.vars[tok.text] = _Var(tok, output)
             if self.at("RANGE"):
                 rtok = self.next()
-                last.range = self._checked_range(self.range_spec(), rtok)
+                last.range = self._checked_range(self.range_spec(), rtok, output)
             self.sym(";", f"after the declaration of {tok.text!r}")
         self.next()
 
-    def _checked_range(self, rng: tuple[float, float], tok: Token) -> tuple[float, float]:
+    def _checked_range(
+        self, rng: tuple[float, float], tok: Token, output: bool
+    ) -> tuple[float, float]:
+        """Finite limits, lo < hi (lo = hi allowed for an output: a TSK one may be a point)."""
         lo, hi = rng
-        if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
-            raise self.error(f"RANGE needs finite limits with lo < hi, got ({lo} .. {hi})", tok)
+        if not (math.isfinite(lo) and math.isfinite(hi) and (lo < hi or (output and lo == hi))):
+            need = "lo ≤ hi" if output else "lo < hi"
+            raise self.error(f"RANGE needs finite limits with {need}, got ({lo} .. {hi})", tok)
         return rng
 
     def term_block(self) -> None:
@@ -393,7 +401,7 @@ class _Parser:
                 var.terms.append(self.term(var))
             elif self.at("RANGE"):
                 self.next()
-                var.range = self._checked_range(self.range_spec(), item)
+                var.range = self._checked_range(self.range_spec(), item, output)
                 self.sym(";", "after RANGE")
             elif output and self.at("METHOD"):
                 self.next()
@@ -403,14 +411,17 @@ class _Parser:
             elif output and self.at("DEFAULT"):
                 self.next()
                 self.sym(":=", "after DEFAULT")
-                if self.at("NC"):
-                    raise self.error(
-                        "DEFAULT := NC (hold the previous output) is not supported: "
-                        "controllers are stateless, give a number"
-                    )
-                var.default = self.number("a number after DEFAULT :=")
-                if self.peek().text == "|":
-                    raise self.error("DEFAULT ... | NC (hold the previous output) is not supported")
+                if self.at("NC"):  # no change: hold the previous output, NaN before any
+                    self.next()
+                    var.default, var.lock_previous = math.nan, True
+                else:
+                    var.default = self.number("a number or NC after DEFAULT :=")
+                    if self.peek().text == "|":
+                        self.next()
+                        if not self.at("NC"):
+                            raise self.error("expected NC after 'DEFAULT := x |'")
+                        self.next()
+                        var.lock_previous = True
                 self.sym(";", "after DEFAULT")
             elif output and self.at("ACCU"):  # fuzzylite writes ACCU here
                 self.next()
@@ -587,8 +598,9 @@ class _Parser:
             if var.block is None:
                 section = "DEFUZZIFY" if var.output else "FUZZIFY"
                 raise self.error(f"variable {var.name.text!r} has no {section} block", var.name)
-            if not var.terms:
-                raise self.error(f"variable {var.name.text!r} has no TERM", var.block)
+            if not var.terms and (var.output or var.range is None):
+                what = "TERM" if var.output else "TERM and no RANGE"
+                raise self.error(f"variable {var.name.text!r} has no {what}", var.block)
         inputs = [self.variable(v) for v in self.vars.values() if not v.output]
         outputs = [self.variable(v) for v in self.vars.values() if v.output]
         blocks = []
@@ -665,7 +677,12 @@ class _Parser:
             if tsk and method != "wa":
                 raise DefinitionError("Constant/Linear (TSK) terms need METHOD : COGS")
             return OutputVariable(
-                name, rng, tuple(terms), defuzzifier="tsk" if tsk else method, default=var.default
+                name,
+                rng,
+                tuple(terms),
+                defuzzifier="tsk" if tsk else method,
+                default=var.default,
+                lock_previous=var.lock_previous,
             )
         except DefinitionError as exc:
             raise self.error(str(exc), var.block) from None
@@ -855,9 +872,10 @@ def _check_fcl(ctl: Controller) -> None:
             raise DefinitionError(
                 f"output {var.name!r}: FCL has no defuzzifier {var.defuzzifier!r} (write it to FLL)"
             )
-        if var.lock_previous or var.lock_range:
-            what = "lock_previous" if var.lock_previous else "lock_range"
-            raise DefinitionError(f"output {var.name!r}: FCL cannot hold {what} (write it to FLL)")
+        if var.lock_range:
+            raise DefinitionError(
+                f"output {var.name!r}: FCL cannot hold lock_range (write it to FLL)"
+            )
 
 
 def dumps_fcl(ctl: Controller) -> str:
@@ -884,7 +902,11 @@ def dumps_fcl(ctl: Controller) -> str:
         out += [f"    TERM {t.name} := {_mf_text(t.mf)};" for t in var.terms]
         method = "wa" if var.defuzzifier == "tsk" else var.defuzzifier
         out.append(f"    METHOD : {_key(_METHODS, method)};")
-        out.append(f"    DEFAULT := {_num(var.default)};")
+        if not var.lock_previous:
+            default = _num(var.default)
+        else:
+            default = "NC" if math.isnan(var.default) else f"{_num(var.default)} | NC"
+        out.append(f"    DEFAULT := {default};")
         out += ["END_DEFUZZIFY", ""]
     for block in ctl.blocks:
         out.append(f"RULEBLOCK {block.name}")
