@@ -630,6 +630,11 @@ def _check_fis(ctl: Controller) -> None:
         if var.lock_previous or var.lock_range:
             what = "lock_previous" if var.lock_previous else "lock_range"
             raise DefinitionError(f"output {var.name!r}: a .fis file cannot hold {what}")
+        if var.range[0] == var.range[1]:
+            raise DefinitionError(
+                f"output {var.name!r}: a .fis Range needs lo < hi, got a point "
+                f"({var.range[0]}); write it to FCL or FLL"
+            )
 
 
 def dumps_fis(ctl: Controller) -> str:

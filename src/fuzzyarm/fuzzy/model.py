@@ -84,6 +84,7 @@ INTEGRATIONS = ("trapezoid", "midpoint")
 RULE_ACTIVATIONS = ("general", "first", "last", "highest", "lowest", "proportional", "threshold")
 COMPARISONS = ("<", "<=", "==", "!=", ">=", ">")
 OUT_OF_RANGE = ("clamp", "raise", "extend")
+MAX_RESOLUTION = 100_000  # points of an output's integration grid (memory: points × inputs)
 MAX_DEPTH = 100  # NOT/AND/OR levels above an atom (evaluation and printing recurse)
 
 
@@ -207,7 +208,8 @@ class OutputVariable:
     largest of maximum (MM/LM/RM), ``"tsk"`` Takagi–Sugeno (``Constant``/``Linear``/
     ``Function`` terms; the range may then be a point), ``"tsukamoto"`` weighted average of
     each monotonic term's inverse at its degree, ``"ws"`` weighted sum (TSK, no division).
-    ``resolution``: number of points on ``range`` used by the integrating defuzzifiers;
+    ``resolution``: number of points on ``range`` used by the integrating defuzzifiers
+    (3 … ``MAX_RESOLUTION``);
     ``integration``: ``"trapezoid"`` (the trapezoidal rule on ``resolution`` points including
     the ends, the default) or ``"midpoint"`` (``resolution`` cell midpoints, fuzzylite's rule).
     ``lock_previous``: along an array of points, a point where no rule fires takes the
@@ -246,8 +248,12 @@ class OutputVariable:
             if math.isinf(default):
                 raise DefinitionError("default must be finite (or NaN, explicitly)")
             object.__setattr__(self, "default", default)
-            if not isinstance(self.resolution, int) or self.resolution < 3:
-                raise DefinitionError(f"resolution must be an integer ≥ 3, got {self.resolution!r}")
+            res = self.resolution
+            if not isinstance(res, int) or not 3 <= res <= MAX_RESOLUTION:
+                shown = repr(res) if len(repr(res)) <= 20 else repr(res)[:20] + "…"
+                raise DefinitionError(
+                    f"resolution must be an integer in 3 … {MAX_RESOLUTION}, got {shown}"
+                )
             self._check_terms()
 
     def _check_terms(self) -> None:
