@@ -176,3 +176,13 @@ def test_a_point_range_goes_to_fcl_and_is_refused_by_fis():
     assert loads_fcl(dumps_fcl(ctl)).outputs[0].range == (0.0, 0.0)
     with pytest.raises(DefinitionError, match=r"a \.fis Range needs lo < hi"):
         dumps_fis(ctl)
+
+
+def test_constant_terms_of_a_centroid_output_are_written_to_fcl_as_singletons():
+    """FLL allows Constant terms under a Centroid; FCL's reader wants COGS for Constant, so the
+    writer gave a file it refused."""
+    text = FLL.replace("Triangle 0 0 1", "Constant 0.25").replace("Triangle 0 1 1", "Constant 1")
+    ctl = loads_fll(text)
+    back = loads_fcl(dumps_fcl(ctl))
+    x = {"x": np.linspace(0, 1, 5)}
+    np.testing.assert_allclose(back.evaluate(x)["y"], ctl.evaluate(x)["y"], rtol=1e-12)

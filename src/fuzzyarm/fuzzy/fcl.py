@@ -899,7 +899,10 @@ def dumps_fcl(ctl: Controller) -> str:
     for var in ctl.outputs:
         out.append(f"DEFUZZIFY {var.name}")
         out.append(f"    RANGE := ({_num(var.range[0])} .. {_num(var.range[1])});")
-        out += [f"    TERM {t.name} := {_mf_text(t.mf)};" for t in var.terms]
+        for t in var.terms:  # a Constant outside TSK is FCL's singleton (a number)
+            crisp = var.defuzzifier != "tsk" and isinstance(t.mf, Constant)
+            mf = Singleton(t.mf.value) if crisp else t.mf
+            out.append(f"    TERM {t.name} := {_mf_text(mf)};")
         method = "wa" if var.defuzzifier == "tsk" else var.defuzzifier
         out.append(f"    METHOD : {_key(_METHODS, method)};")
         if not var.lock_previous:
