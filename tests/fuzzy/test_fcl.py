@@ -464,7 +464,11 @@ def test_fuzzylite_exports_read_and_write_back(default, lock, value):
     [
         ("    RANGE := (-1 .. 1);\n", "", "variable 'unused' has no TERM and no RANGE"),
         ("RANGE := (-1 .. 1)", "RANGE := (1 .. 1)", "RANGE needs finite limits with lo < hi"),
-        ("    TERM zero := Constant 0;\n    TERM one := Linear 1 0 0;\n", "", "'y' has no TERM"),
+        (
+            "    RANGE := (0 .. 0);\n    TERM zero := Constant 0;\n    TERM one := Linear 1 0 0;\n",
+            "",
+            "'y' has no TERM and no RANGE",
+        ),
         (
             "    TERM zero := Constant 0;\n    TERM one := Linear 1 0 0;\n    METHOD : COGS;",
             "    TERM one := (0, 0) (1, 1);\n    METHOD : COG;",

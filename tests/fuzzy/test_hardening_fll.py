@@ -11,7 +11,11 @@ import pytest
 
 from fuzzyarm.errors import DefinitionError, ParseError
 from fuzzyarm.fuzzy import (
+    Controller,
+    InputVariable,
     OutputVariable,
+    Rule,
+    RuleBlock,
     Term,
     dumps_fcl,
     dumps_fis,
@@ -21,7 +25,7 @@ from fuzzyarm.fuzzy import (
 )
 from fuzzyarm.fuzzy import membership as mf
 from fuzzyarm.fuzzy.formula import MAX_NESTING, Function
-from fuzzyarm.fuzzy.model import MAX_DEPTH, MAX_RESOLUTION
+from fuzzyarm.fuzzy.model import MAX_DEPTH, MAX_RESOLUTION, Is
 
 FLL = """\
 Engine: e
@@ -149,9 +153,9 @@ def test_a_singleton_on_an_input_converts_to_fll_as_a_zero_width_rectangle():
     reading back."""
     ctl = loads_fcl(
         "FUNCTION_BLOCK f VAR_INPUT x : REAL; END_VAR VAR_OUTPUT y : REAL; END_VAR "
-        "FUZZIFY x RANGE := (-1 .. 1); TERM at := 0; TERM any := (-1, 1) (1, 1); END_FUZZIFY "
+        "FUZZIFY x RANGE := (-1 .. 1); TERM at := 0; TERM all := (-1, 1) (1, 1); END_FUZZIFY "
         "DEFUZZIFY y TERM a := 1; TERM b := 0; METHOD : COGS; END_DEFUZZIFY RULEBLOCK r "
-        "RULE 1 : IF x IS at THEN y IS a; RULE 2 : IF x IS any THEN y IS b; END_RULEBLOCK "
+        "RULE 1 : IF x IS at THEN y IS a; RULE 2 : IF x IS all THEN y IS b; END_RULEBLOCK "
         "END_FUNCTION_BLOCK"
     )
     text = dumps_fll(ctl)
@@ -186,3 +190,33 @@ def test_constant_terms_of_a_centroid_output_are_written_to_fcl_as_singletons():
     back = loads_fcl(dumps_fcl(ctl))
     x = {"x": np.linspace(0, 1, 5)}
     np.testing.assert_allclose(back.evaluate(x)["y"], ctl.evaluate(x)["y"], rtol=1e-12)
+
+
+def test_names_fll_cannot_split_as_one_word_are_refused_by_its_writer():
+    """A .fis term named '*)up' was written into an FLL rule that splits it at ')'."""
+    for bad in ("*)up", "very", "a#b", "any"):
+        ctl = Controller(
+            "c",
+            (InputVariable("x", (0, 1), (Term(bad, mf.Ramp(1, 0)),)),),
+            (OutputVariable("y", (0, 1), (Term("a", mf.Singleton(1.0)),)),),
+            (RuleBlock("r", (Rule(Is("x", bad), (("y", "a"),)),)),),
+        )
+        with pytest.raises(DefinitionError, match="cannot be written to FLL"):
+            dumps_fll(ctl)
+
+
+def test_an_fll_term_line_without_a_name_is_a_parse_error():
+    with pytest.raises(ParseError, match=r"<string>:6:.*a term needs a name and a type"):
+        loads_fll(FLL.replace("term: hi Ramp 0 1", "term: hi Ramp 0 1\n  term:"))
+
+
+def test_an_output_without_terms_goes_to_fcl_and_back():
+    text = FLL + "OutputVariable: idle\n  range: 0 2\n  defuzzifier: Centroid 50\n  default: 1\n"
+    back = loads_fcl(dumps_fcl(loads_fll(text)))
+    assert back.outputs[1].terms == () and back.evaluate({"x": 0.5})["idle"] == 1.0
+
+
+def test_fis_refuses_implications_it_has_no_name_for():
+    ctl = loads_fll(FLL.replace("RuleBlock: r", "RuleBlock: r\n  implication: BoundedDifference"))
+    with pytest.raises(DefinitionError, match=r"implication .bdif. has no \.fis equivalent"):
+        dumps_fis(ctl)

@@ -13,8 +13,8 @@ point lists ``(x, y) (x, y) …`` (end values held beyond the first/last point),
 ``GaussianProduct``, ``SigmoidDifference``, ``SigmoidProduct``, ``Cosine``, ``Spike``,
 ``Concave``, ``Arc``, ``SemiEllipse``, ``Binary`` with fuzzylite's parameter orders);
 ``ACCU`` in the rule block or in ``DEFUZZIFY``; ``DEFAULT := NC`` or ``DEFAULT := x | NC``
-(hold the previous output: ``lock_previous``, with default NaN or x); an input without terms
-(its ``RANGE`` needed); a point ``RANGE`` (lo = hi) for a Takagi–Sugeno output.
+(hold the previous output: ``lock_previous``, with default NaN or x); a variable without
+terms (its ``RANGE`` needed); a point ``RANGE`` (lo = hi) for a Takagi–Sugeno output.
 In rule conditions ``NOT`` binds tightest, then ``AND``, then ``OR``.
 
 Writing uses the standard constructs, one statement per line: point lists for piecewise-linear
@@ -598,9 +598,8 @@ class _Parser:
             if var.block is None:
                 section = "DEFUZZIFY" if var.output else "FUZZIFY"
                 raise self.error(f"variable {var.name.text!r} has no {section} block", var.name)
-            if not var.terms and (var.output or var.range is None):
-                what = "TERM" if var.output else "TERM and no RANGE"
-                raise self.error(f"variable {var.name.text!r} has no {what}", var.block)
+            if not var.terms and var.range is None:
+                raise self.error(f"variable {var.name.text!r} has no TERM and no RANGE", var.block)
         inputs = [self.variable(v) for v in self.vars.values() if not v.output]
         outputs = [self.variable(v) for v in self.vars.values() if v.output]
         blocks = []

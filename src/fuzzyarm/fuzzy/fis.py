@@ -619,6 +619,10 @@ def _check_fis(ctl: Controller) -> None:
             )
         if block.and_op not in _AND.values():
             raise DefinitionError(f"AND operator {block.and_op!r} has no .fis equivalent")
+        if block.activation not in _IMP.values():
+            raise DefinitionError(
+                f"implication {block.activation!r} has no .fis equivalent (write it to FLL)"
+            )
         for rule in block.rules:
             if any(rule.conclusion_hedges):
                 raise DefinitionError(f"rule '{rule}': a .fis rule has no hedges in conclusions")

@@ -506,6 +506,12 @@ class _Reader:
         return _RuleParser(self, line).rule()
 
 
+def _term_names(spec: dict) -> list[str]:
+    """The term names of a variable as written (a ``term:`` line without one is reported when
+    the terms are built)."""
+    return [words[0] for ln in spec["terms"] if (words := ln.value.split())]
+
+
 class _RuleParser:
     """``if A is [hedge…] t (and|or …) then B is t [and …] [with w]``."""
 
@@ -614,7 +620,7 @@ class _RuleParser:
             node = Is(variable, None, tuple(hedges))
         else:
             term = self.word("a term")
-            if term not in [ln.value.split()[0] for ln in spec["terms"]]:
+            if term not in _term_names(spec):
                 self.i -= 1
                 raise self.fail(f"variable {variable!r} has no term {term!r}")
             node = Is(variable, term, tuple(hedges))
@@ -636,7 +642,7 @@ class _RuleParser:
             hedges.append(self.toks[self.i][0])
             self.i += 1
         term = self.word("a term")
-        if term not in [ln.value.split()[0] for ln in spec["terms"]]:
+        if term not in _term_names(spec):
             self.i -= 1
             raise self.fail(f"variable {variable!r} has no term {term!r}")
         return variable, term, tuple(hedges)
@@ -766,8 +772,26 @@ def _activation_text(act: RuleActivation) -> str:
     return name
 
 
+_FLL_NAME = re.compile(r"[^\s()#:]+\Z")  # one word a rule line splits as one token
+_FLL_RESERVED = {"if", "then", "is", "and", "or", "with", "any", *HEDGES}
+
+
+def _check_names(ctl: Controller) -> None:
+    names = [("controller", ctl.name)] + [("rule block", b.name) for b in ctl.blocks]
+    for var in ctl.inputs + ctl.outputs:
+        names.append(("variable", var.name))
+        names += [(f"term of {var.name!r}", t.name) for t in var.terms]
+    for kind, name in names:
+        if not _FLL_NAME.match(name) or name in _FLL_RESERVED:
+            raise DefinitionError(
+                f"{kind} name {name!r} cannot be written to FLL: names must be one word without "
+                "'(', ')', '#' or ':', and not a rule keyword or hedge"
+            )
+
+
 def dumps_fll(ctl: Controller) -> str:
     """FLL text for ``ctl`` (``DefinitionError`` if FLL cannot express it; see the module)."""
+    _check_names(ctl)
     snorm = {v: k for k, v in SNORM_NAMES.items()}
     tnorm = {v: k for k, v in TNORM_NAMES.items()}
     aggregation: dict[str, str] = {}
