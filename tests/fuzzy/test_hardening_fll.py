@@ -220,3 +220,17 @@ def test_fis_refuses_implications_it_has_no_name_for():
     ctl = loads_fll(FLL.replace("RuleBlock: r", "RuleBlock: r\n  implication: BoundedDifference"))
     with pytest.raises(DefinitionError, match=r"implication .bdif. has no \.fis equivalent"):
         dumps_fis(ctl)
+
+
+@pytest.mark.parametrize("at", [0.5, 2.0**53, -(2.0**60)])
+def test_a_step_shoulder_converts_to_fll_and_fcl_beyond_two_to_the_53(at):
+    """A step at 2**53 was written as Binary(a, a + 1) = Binary(a, a), which reads back refused."""
+    ctl = loads_fcl(
+        "FUNCTION_BLOCK f VAR_INPUT x : REAL; END_VAR VAR_OUTPUT y : REAL; END_VAR FUZZIFY x "
+        f"RANGE := (0 .. 1); TERM s := ({at!r}, 0) ({at!r}, 1); END_FUZZIFY DEFUZZIFY y "
+        "TERM a := 1; METHOD : COGS; DEFAULT := 0; END_DEFUZZIFY RULEBLOCK r "
+        "RULE 1 : IF x IS s THEN y IS a; END_RULEBLOCK END_FUNCTION_BLOCK"
+    )
+    x = {"x": np.array([0.0, 0.5, 1.0])}
+    for back in (loads_fll(dumps_fll(ctl)), loads_fcl(dumps_fcl(loads_fll(dumps_fll(ctl))))):
+        np.testing.assert_array_equal(back.evaluate(x)["y"], ctl.evaluate(x)["y"])

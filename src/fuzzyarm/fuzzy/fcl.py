@@ -744,8 +744,12 @@ def _mf_text(mf) -> str:
     if isinstance(mf, Sigmoid):
         return f"SIGM {_num(mf.slope)} {_num(mf.center)}"
     if isinstance(mf, Binary):  # a finite direction point: FCL numbers have no infinity
-        side = 1.0 if mf.direction > mf.start else -1.0
-        return f"Binary {_num(mf.start)} {_num(mf.start + side)}"
+        # the next float on that side: start ± 1 is start itself beyond 2**53
+        side = math.inf if mf.direction > mf.start else -math.inf
+        point = math.nextafter(mf.start, side)
+        if math.isinf(point):
+            raise DefinitionError(f"FCL cannot write a Binary step at {mf.start} (write it to FLL)")
+        return f"Binary {_num(mf.start)} {_num(point)}"
     if type(mf) in _NAMED:
         return f"{type(mf).__name__} " + " ".join(_num(getattr(mf, f)) for f in _NAMED[type(mf)])
     try:

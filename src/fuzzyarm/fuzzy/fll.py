@@ -705,10 +705,10 @@ def _term_text(mf, where: str, on_input: bool = False) -> str:
     if type(mf) in simple:
         kind = "Constant" if isinstance(mf, Singleton) else type(mf).__name__
         return f"{kind} {_nums(*(getattr(mf, f) for f in simple[type(mf)]))}"
-    if isinstance(mf, LeftShoulder):
-        return f"Ramp {_nums(mf.b, mf.a)}" if mf.a < mf.b else f"Binary {_nums(mf.a, mf.a - 1)}"
+    if isinstance(mf, LeftShoulder):  # a step: fuzzylite's Binary towards -inf
+        return f"Ramp {_nums(mf.b, mf.a)}" if mf.a < mf.b else f"Binary {_nums(mf.a, -math.inf)}"
     if isinstance(mf, RightShoulder):
-        return f"Ramp {_nums(mf.a, mf.b)}" if mf.a < mf.b else f"Binary {_nums(mf.a, mf.a + 1)}"
+        return f"Ramp {_nums(mf.a, mf.b)}" if mf.a < mf.b else f"Binary {_nums(mf.a, math.inf)}"
     if isinstance(mf, Linear):
         return f"Linear {_nums(*mf.coefficients, mf.constant)}"
     if isinstance(mf, Function):
