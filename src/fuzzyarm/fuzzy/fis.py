@@ -619,6 +619,10 @@ def _check_fis(ctl: Controller) -> None:
             )
         if block.and_op not in _AND.values():
             raise DefinitionError(f"AND operator {block.and_op!r} has no .fis equivalent")
+        if block.activation not in _IMP.values():
+            raise DefinitionError(
+                f"implication {block.activation!r} has no .fis equivalent (write it to FLL)"
+            )
         for rule in block.rules:
             if any(rule.conclusion_hedges):
                 raise DefinitionError(f"rule '{rule}': a .fis rule has no hedges in conclusions")
@@ -630,6 +634,11 @@ def _check_fis(ctl: Controller) -> None:
         if var.lock_previous or var.lock_range:
             what = "lock_previous" if var.lock_previous else "lock_range"
             raise DefinitionError(f"output {var.name!r}: a .fis file cannot hold {what}")
+        if var.range[0] == var.range[1]:
+            raise DefinitionError(
+                f"output {var.name!r}: a .fis Range needs lo < hi, got a point "
+                f"({var.range[0]}); write it to FCL or FLL"
+            )
 
 
 def dumps_fis(ctl: Controller) -> str:

@@ -71,6 +71,7 @@ from fuzzyarm.fuzzy.membership import (
     ZShape,
 )
 from fuzzyarm.fuzzy.model import (
+    MAX_DEPTH,
     And,
     Controller,
     InputVariable,
@@ -236,9 +237,11 @@ class _Reader:
             except DefinitionError as exc:
                 raise self.at(spec["head"], str(exc), 1) from None
         try:
-            return Controller(
+            ctl = Controller(
                 name, tuple(built_inputs), tuple(built_outputs), tuple(blocks_final), out_of_range
             )
+            ctl.plan()  # what only evaluation would find (overflowing sums, cycles) is found now
+            return ctl
         except DefinitionError as exc:
             raise self.error(str(exc), self.lines[0].number, 1) from None
 
@@ -503,6 +506,12 @@ class _Reader:
         return _RuleParser(self, line).rule()
 
 
+def _term_names(spec: dict) -> list[str]:
+    """The term names of a variable as written (a ``term:`` line without one is reported when
+    the terms are built)."""
+    return [words[0] for ln in spec["terms"] if (words := ln.value.split())]
+
+
 class _RuleParser:
     """``if A is [hedge…] t (and|or …) then B is t [and …] [with w]``."""
 
@@ -513,6 +522,7 @@ class _RuleParser:
             for m in re.finditer(r"\(|\)|[^\s()]+", line.value)
         ]
         self.i = 0
+        self.depth = 0  # open parentheses (parsing recurses: at most MAX_DEPTH)
 
     def fail(self, message: str) -> ParseError:
         col = (
@@ -580,9 +590,14 @@ class _RuleParser:
         return args[0] if len(args) == 1 else And(*args)
 
     def primary(self):
-        if self.take("("):
+        if self.peek() == "(":
+            if self.depth >= MAX_DEPTH:
+                raise self.fail(f"condition nested deeper than {MAX_DEPTH} parentheses")
+            self.i += 1
+            self.depth += 1
             node = self.disjunction()
             self.expect(")")
+            self.depth -= 1
             return node
         start = self.i
         variable = self.word("a variable")
@@ -605,7 +620,7 @@ class _RuleParser:
             node = Is(variable, None, tuple(hedges))
         else:
             term = self.word("a term")
-            if term not in [ln.value.split()[0] for ln in spec["terms"]]:
+            if term not in _term_names(spec):
                 self.i -= 1
                 raise self.fail(f"variable {variable!r} has no term {term!r}")
             node = Is(variable, term, tuple(hedges))
@@ -627,7 +642,7 @@ class _RuleParser:
             hedges.append(self.toks[self.i][0])
             self.i += 1
         term = self.word("a term")
-        if term not in [ln.value.split()[0] for ln in spec["terms"]]:
+        if term not in _term_names(spec):
             self.i -= 1
             raise self.fail(f"variable {variable!r} has no term {term!r}")
         return variable, term, tuple(hedges)
@@ -659,7 +674,11 @@ def _nums(*values: float) -> str:
     return " ".join(_num(v) for v in values)
 
 
-def _term_text(mf, where: str) -> str:
+def _term_text(mf, where: str, on_input: bool = False) -> str:
+    """FLL for term ``mf`` (a singleton on an input is fuzzylite's zero-width Rectangle: its
+    ``Constant`` is a degree there, not a point)."""
+    if on_input and isinstance(mf, Singleton):
+        return f"Rectangle {_nums(mf.value, mf.value)}"
     simple = {
         Triangle: ("a", "b", "c"),
         Trapezoid: ("a", "b", "c", "d"),
@@ -686,10 +705,10 @@ def _term_text(mf, where: str) -> str:
     if type(mf) in simple:
         kind = "Constant" if isinstance(mf, Singleton) else type(mf).__name__
         return f"{kind} {_nums(*(getattr(mf, f) for f in simple[type(mf)]))}"
-    if isinstance(mf, LeftShoulder):
-        return f"Ramp {_nums(mf.b, mf.a)}" if mf.a < mf.b else f"Binary {_nums(mf.a, mf.a - 1)}"
+    if isinstance(mf, LeftShoulder):  # a step: fuzzylite's Binary towards -inf
+        return f"Ramp {_nums(mf.b, mf.a)}" if mf.a < mf.b else f"Binary {_nums(mf.a, -math.inf)}"
     if isinstance(mf, RightShoulder):
-        return f"Ramp {_nums(mf.a, mf.b)}" if mf.a < mf.b else f"Binary {_nums(mf.a, mf.a + 1)}"
+        return f"Ramp {_nums(mf.a, mf.b)}" if mf.a < mf.b else f"Binary {_nums(mf.a, math.inf)}"
     if isinstance(mf, Linear):
         return f"Linear {_nums(*mf.coefficients, mf.constant)}"
     if isinstance(mf, Function):
@@ -753,8 +772,26 @@ def _activation_text(act: RuleActivation) -> str:
     return name
 
 
+_FLL_NAME = re.compile(r"[^\s()#:]+\Z")  # one word a rule line splits as one token
+_FLL_RESERVED = {"if", "then", "is", "and", "or", "with", "any", *HEDGES}
+
+
+def _check_names(ctl: Controller) -> None:
+    names = [("controller", ctl.name)] + [("rule block", b.name) for b in ctl.blocks]
+    for var in ctl.inputs + ctl.outputs:
+        names.append(("variable", var.name))
+        names += [(f"term of {var.name!r}", t.name) for t in var.terms]
+    for kind, name in names:
+        if not _FLL_NAME.match(name) or name in _FLL_RESERVED:
+            raise DefinitionError(
+                f"{kind} name {name!r} cannot be written to FLL: names must be one word without "
+                "'(', ')', '#' or ':', and not a rule keyword or hedge"
+            )
+
+
 def dumps_fll(ctl: Controller) -> str:
     """FLL text for ``ctl`` (``DefinitionError`` if FLL cannot express it; see the module)."""
+    _check_names(ctl)
     snorm = {v: k for k, v in SNORM_NAMES.items()}
     tnorm = {v: k for k, v in TNORM_NAMES.items()}
     aggregation: dict[str, str] = {}
@@ -777,7 +814,10 @@ def dumps_fll(ctl: Controller) -> str:
             f"  range: {_nums(*var.range)}",
             f"  lock-range: {'true' if ctl.out_of_range == 'clamp' else 'false'}",
         ]
-        lines += [f"  term: {t.name} {_term_text(t.mf, f'{var.name}.{t.name}')}" for t in var.terms]
+        lines += [
+            f"  term: {t.name} {_term_text(t.mf, f'{var.name}.{t.name}', on_input=True)}"
+            for t in var.terms
+        ]
     for var in ctl.outputs:
         acc = aggregation.get(var.name)
         if acc == "nsum":
