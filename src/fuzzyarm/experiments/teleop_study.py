@@ -75,6 +75,17 @@ CLAIM_REASONS = (
 )
 
 
+def _session(config, duration: float):
+    """``run_session``, but an interrupted session (Ctrl-C, SIGTERM) interrupts the study:
+    the loop ends a session cleanly on KeyboardInterrupt, and a study cannot use half of one."""
+    from fuzzyarm.teleop import run_session
+
+    log = run_session(config, duration)
+    if log.meta.get("interrupted"):
+        raise KeyboardInterrupt
+    return log
+
+
 def script(robot_name: str, moves, start_rest: float = 1.0):
     """Bird waypoints for ``moves`` from the robot's home tip pose, the move windows
     [(t_start, t_stop, position length [in])] and the session duration [s]."""
@@ -106,7 +117,7 @@ def session(robot: str, moves=None, waypoints=None, duration=None, **config):
     take the task's FIKM parameters (:data:`FIKM_PARAMS`) under their own options."""
     from dataclasses import replace
 
-    from fuzzyarm.teleop import BirdConfig, SessionConfig, run_session
+    from fuzzyarm.teleop import BirdConfig, SessionConfig
 
     windows = []
     if moves is not None:
@@ -117,7 +128,7 @@ def session(robot: str, moves=None, waypoints=None, duration=None, **config):
         cfg = cfg.with_(scheme=None)
     elif FIKM_PARAMS.get():
         cfg = cfg.with_(solver_options={**FIKM_PARAMS.get(), **cfg.solver_options})
-    return run_session(cfg, duration), windows
+    return _session(cfg, duration), windows
 
 
 def _orientation_error(log) -> np.ndarray | None:
@@ -346,11 +357,11 @@ def plan(quick: bool = False) -> list[tuple[str, dict]]:
 
 def warm_up() -> None:
     """Compile (or load) the kernels of every session kind here, so workers find the cache."""
-    from fuzzyarm.teleop import SessionConfig, run_session
+    from fuzzyarm.teleop import SessionConfig
 
     for arm in _arms():
         for method in ("fikm", "dls", "pinv"):
-            run_session(SessionConfig(robot="sm2-planar3", method=method,
+            _session(SessionConfig(robot="sm2-planar3", method=method,
                                       scheme=3 if method == "fikm" else None, arm=arm),
                         0.2)
 
@@ -359,12 +370,12 @@ def realtime(quick: bool = False, seconds: float | None = None,
              fikm_params: dict | None = None) -> list[dict]:
     """Real-time sessions (wall clock) of the 7-DOF FIKM loop on the kinematic arm at rising
     rates; missed deadlines, compute and jitter per rate."""
-    from fuzzyarm.teleop import SessionConfig, run_session
+    from fuzzyarm.teleop import SessionConfig
 
     seconds = (1.0 if quick else 2.0) if seconds is None else seconds
     rows = []
     for rate in (40.0, 1000.0) if quick else REALTIME_RATES:
-        log = run_session(SessionConfig(robot="sm2", rate=rate, realtime=True,
+        log = _session(SessionConfig(robot="sm2", rate=rate, realtime=True,
                                         solver_options=dict(fikm_params or {})), seconds)
         s = log.summary()
         rows.append({"rate": rate, "seconds": seconds, "cycles": s["cycles"],
