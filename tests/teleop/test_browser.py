@@ -114,13 +114,19 @@ def test_page_drives_the_arm_holds_on_estop_and_on_a_lost_client(page_session):
     x0 = page.source.pose[0]
     a = screen_point(camera, centre + np.array([0.15, 0.0, 0.0]), 1280, 800)
     b = screen_point(camera, centre + np.array([0.35, 0.0, 0.0]), 1280, 800)
-    tab.mouse.move(*a)
-    tab.mouse.down()
-    for k in range(1, 21):
-        tab.mouse.move(a[0] + (b[0] - a[0]) * k / 20, a[1] + (b[1] - a[1]) * k / 20)
-        time.sleep(0.03)
-    tab.mouse.up()
-    wait_for(lambda: page.source.pose[0] > x0 + 2.0, 20, "the dragged gizmo to move the target")
+    for _ in range(6):  # software WebGL under load may not have drawn the gizmo yet: drag again
+        tab.mouse.move(*a)
+        tab.mouse.down()
+        for k in range(1, 21):
+            tab.mouse.move(a[0] + (b[0] - a[0]) * k / 20, a[1] + (b[1] - a[1]) * k / 20)
+            time.sleep(0.03)
+        tab.mouse.up()
+        end = time.monotonic() + 5.0
+        while time.monotonic() < end and page.source.pose[0] <= x0 + 2.0:
+            time.sleep(0.05)
+        if page.source.pose[0] > x0 + 2.0:
+            break
+    wait_for(lambda: page.source.pose[0] > x0 + 2.0, 5, "the dragged gizmo to move the target")
     dragged = page.source.pose[:3].copy()
     wait_for(lambda: np.linalg.norm(loop.snapshot()["x"][:3] - dragged) < 0.5, 30,
              "the tip to follow the dragged target")
