@@ -6,10 +6,7 @@ from __future__ import annotations
 import base64
 import io
 import json
-import sys
-import types
 from html.parser import HTMLParser
-from pathlib import Path
 
 import matplotlib.pyplot as plt
 import pytest
@@ -143,15 +140,16 @@ def test_report_renders_in_a_real_browser(quick_run, headless_chromium, tmp_path
 
 
 def test_a_failing_study_is_reported_and_the_others_complete(tmp_path, monkeypatch, capsys):
-    boom = types.ModuleType("fuzzyarm_test_boom")
-
-    def run_all(out_dir, quick=False, progress=True):
-        (Path(out_dir) / "steady_state.csv").write_text("half a result")
-        raise RuntimeError("the plant exploded")
-
-    boom.run_all = run_all
-    monkeypatch.setitem(sys.modules, "fuzzyarm_test_boom", boom)
+    code = tmp_path / "code"  # a module the worker processes can import too
+    code.mkdir()
+    (code / "fuzzyarm_test_boom.py").write_text(
+        "from pathlib import Path\n\n\n"
+        "def run_all(out_dir, quick=False, progress=True):\n"
+        "    (Path(out_dir) / 'steady_state.csv').write_text('half a result')\n"
+        "    raise RuntimeError('the plant exploded')\n")
+    monkeypatch.syspath_prepend(str(code))
     monkeypatch.setitem(STUDIES, "boom", Study("fuzzyarm_test_boom", "A study that raises"))
+    tmp_path = tmp_path / "results"
     assert main(["reproduce", "--only", "flc,boom", "--out", str(tmp_path),
                  "--no-progress"]) == 1
     captured = capsys.readouterr()

@@ -236,7 +236,7 @@ def reproduce(
     code, start = fingerprint(), time.perf_counter()
     summary: dict = {"quick": quick, "date": time.strftime("%Y-%m-%d %H:%M %Z"),
                      "machine": machine(), "code": code, "studies": {}}
-    side_by_side = quick and (os.cpu_count() or 1) > 1 and len(names) > 1
+    side_by_side = (os.cpu_count() or 1) > 1 and len(names) > 1
     run = _side_by_side if side_by_side else _one_by_one
     records = run(names, out, quick, progress, code, force)
     for name in names:
@@ -252,14 +252,17 @@ def reproduce(
 
 
 def _one_by_one(names, out, quick, progress, code, force) -> dict[str, dict]:
-    """Every study in turn, each free to use every CPU (the full configuration)."""
+    """Every study in turn, each with its own progress bar (one CPU, or one study)."""
     return {name: run_study(name, out, quick, progress, code, force) for name in names}
 
 
 def _side_by_side(names, out, quick, progress, code, force) -> dict[str, dict]:
-    """The quick configuration, whose studies run in one process each: their timing parts
-    alone first (preludes), then the rest side by side on one worker per CPU, then the
-    studies whose results are timings, alone."""
+    """The timing parts of the studies alone first (preludes), then the studies side by
+    side on one worker process per CPU (each may start workers of its own), then the
+    studies whose results are timings, alone. The results are the same as one by one,
+    except the timings themselves."""
+    from tqdm import tqdm
+
     from fuzzyarm.executor import executor_of
 
     records, tasks, last = {}, [], []
@@ -278,19 +281,25 @@ def _side_by_side(names, out, quick, progress, code, force) -> dict[str, dict]:
                     extra = {keyword: getattr(module, function)(quick=quick)}
                 except Exception:  # the study runs it again, alone, and reports the error
                     extra = None
-            tasks.append((name, str(out), quick, code, force, extra,
+            tasks.append((name, study, str(out), quick, code, force, extra,
                           time.perf_counter() - begin))
-    if tasks:
-        with executor_of(min(len(tasks), os.cpu_count() or 1)) as pool:
-            done = pool.map(_study_task, tasks)
-        records.update(zip([t[0] for t in tasks], done, strict=True))
-    for name in last:
-        records[name] = run_study(name, out, quick, progress, code, force)
+    with tqdm(total=len(tasks) + len(last), desc="reproduce", unit="study",
+              disable=not progress) as bar:
+        if tasks:
+            with executor_of(min(len(tasks), os.cpu_count() or 1)) as pool:
+                done = pool.map(_study_task, tasks, done=lambda i, r: (
+                    bar.set_postfix_str(f"{tasks[i][0]} done"), bar.update(1)))
+            records.update(zip([t[0] for t in tasks], done, strict=True))
+        for name in last:
+            records[name] = run_study(name, out, quick, False, code, force)
+            bar.update(1)
     return records
 
 
-def _study_task(name, out, quick, code, force, extra, seconds) -> dict:
-    """A study on a worker process (no progress bars side by side)."""
+def _study_task(name, study, out, quick, code, force, extra, seconds) -> dict:
+    """A study on a worker process (no progress bars side by side); the worker learns the
+    parent's study of that name (a registry entry added at run time, too)."""
+    STUDIES.setdefault(name, study)
     return run_study(name, Path(out), quick, False, code, force, extra, seconds)
 
 
