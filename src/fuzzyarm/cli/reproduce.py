@@ -39,6 +39,13 @@ def run(args: argparse.Namespace) -> int:
     if args.render_only and (args.only or args.quick or args.force):
         raise InputError("--render-only rebuilds the documents only: no --only, --quick or "
                          "--force")
+    unknown = [name for name in only or () if name not in STUDIES]
+    if unknown:
+        raise InputError(f"unknown study {unknown[0]!r}; valid: {', '.join(STUDIES)}")
+    if not args.render_only:
+        from fuzzyarm.cli._util import out_folder
+
+        out_folder(args.out)  # a folder we can write, before any study runs
     summary = reproduce(args.out, studies=only, quick=args.quick, progress=not args.no_progress,
                         force=args.force, render_only=args.render_only)
     width = max(len(name) for name in STUDIES)
