@@ -12,7 +12,8 @@ HELP = "tune every friction controller, regenerate Tables 2-6 and judge the repo
 
 def register(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", default="results/friction",
-                        help="output folder (default: results/friction)")
+                        help="output folder, replaced by this run's results when it completes "
+                             "(default: results/friction)")
     parser.add_argument("--quick", action="store_true",
                         help="smaller tuning budget and sweep (a smoke run)")
     parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")

@@ -21,8 +21,9 @@ def register(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("name", choices=NAMES, metavar="NAME",
                         help=f"study to run: {', '.join(NAMES)}")
     parser.add_argument("--out", default=None, metavar="DIR",
-                        help="output folder for CSV/JSON/PNG (default: results/fikm, "
-                             "results/fikm-recovery for recovery)")
+                        help="output folder for CSV/JSON/PNG, replaced by this run's results "
+                             "when it completes (default: results/fikm; recovery: "
+                             "results/fikm-recovery, kept for --resume)")
     parser.add_argument("--quick", action="store_true",
                         help="smaller benchmark subset (#1, #3, #7, #8) and fewer random "
                              "paths; recovery: also a 31-evaluation search")

@@ -11,7 +11,9 @@ HELP = ("reproduce the report's studies (FLC vectors, FIKM, friction, teleop, pe
 
 
 def register(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--out", default="results", help="output folder (default: results)")
+    parser.add_argument("--out", default="results",
+                        help="output folder (default: results); each study's subfolder is "
+                             "replaced by its new results when the study completes")
     parser.add_argument(
         "--quick", action="store_true", help="shorter configurations (for a smoke run)"
     )

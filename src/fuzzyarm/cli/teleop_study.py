@@ -10,7 +10,8 @@ HELP = "re-run the report's teleoperation observations (3-link 30 Hz, 7-DOF 15 H
 
 def register(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", default="results/teleop", metavar="DIR",
-                        help="output folder (default: results/teleop)")
+                        help="output folder, replaced by this run's results when it completes "
+                             "(default: results/teleop)")
     parser.add_argument("--quick", action="store_true", help="fewer runs (a smoke run)")
     parser.add_argument("--params", default=None, metavar="NAME|FILE",
                         help="FIKM parameter set for every FIKM session (spec, report-fit, or "
