@@ -8,10 +8,9 @@ number of joints n = 2 … 50 of planar arms. Run: ``python benchmarks/fikm.py``
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 
+from fuzzyarm.experiments.performance import per_cycle_us
 from fuzzyarm.ik import make_solver
 from fuzzyarm.ik.fikm import FIKM
 from fuzzyarm.ik.fikm_flc import default_tables
@@ -68,27 +67,11 @@ class NumpyFIKM:
         return dq
 
 
-def per_cycle_us(solvers: dict, q, dx, calls: int = 2000, repeats: int = 7) -> dict:
-    """Best-of-``repeats`` mean time of one ``step`` per solver [µs], measured interleaved so
-    that load from other processes affects every solver alike."""
-    best = dict.fromkeys(solvers, np.inf)
-    for s in solvers.values():
-        s.step(q, dx)
-    for _ in range(repeats):
-        for name, s in solvers.items():
-            n = calls if name != "numpy-fikm" else max(calls // 20, 50)
-            start = time.perf_counter()
-            for _ in range(n):
-                s.step(q, dx)
-            best[name] = min(best[name], (time.perf_counter() - start) / n)
-    return {name: t * 1e6 for name, t in best.items()}
-
-
 def _case(robot, q, dx):
     fikm = FIKM(robot)
     solvers = {"fikm": fikm, "dls": make_solver("dls", robot),
                "numpy-fikm": NumpyFIKM(robot, fikm)}
-    return per_cycle_us(solvers, q, dx)
+    return per_cycle_us(solvers, q, dx, fewer=frozenset({"numpy-fikm"}))
 
 
 def check_numpy_matches(robot, q, dx, steps: int = 50) -> float:

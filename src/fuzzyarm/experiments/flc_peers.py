@@ -190,21 +190,23 @@ PEERS = {"pyfuzzylite": build_fuzzylite, "simpful": build_simpful, "scikit-fuzzy
 EXACT = {"pyfuzzylite", "simpful"}  # can express singleton weighted average exactly
 
 
-def per_call(fn: Callable, args: list[tuple], budget: float) -> float:
-    """Median over 5 rounds of the mean time per call (seconds), cycling through ``args``."""
+def per_call(fn: Callable, args: list[tuple], budget: float, rounds: int = 5,
+             min_calls: int = 3) -> float:
+    """Median over ``rounds`` rounds of the mean time per call (seconds), cycling through
+    ``args``; a round is as many calls (at least ``min_calls``) as take ``budget`` / 10."""
     fn(*args[0])
     start = time.perf_counter()
     n = 0
-    while time.perf_counter() - start < budget / 10 or n < 3:
+    while time.perf_counter() - start < budget / 10 or n < min_calls:
         fn(*args[n % len(args)])
         n += 1
-    rounds = []
-    for _ in range(5):
+    times = []
+    for _ in range(rounds):
         t0 = time.perf_counter()
         for k in range(n):
             fn(*args[k % len(args)])
-        rounds.append((time.perf_counter() - t0) / n)
-    return float(np.median(rounds))
+        times.append((time.perf_counter() - t0) / n)
+    return float(np.median(times))
 
 
 def per_batch(fn: Callable, cols: list[np.ndarray], repeats: int) -> float:

@@ -37,7 +37,7 @@ REPORT_RATE = 15.0
 def flc_rows(quick: bool) -> list[dict]:
     """Per controller and evaluator: µs per single call, and fuzzyarm's speed-up over it."""
     from fuzzyarm import shipped
-    from fuzzyarm.experiments.flc_peers import PEERS, spec_of
+    from fuzzyarm.experiments.flc_peers import PEERS, per_call, spec_of
     from fuzzyarm.fuzzy import load
 
     rows = []
@@ -50,10 +50,10 @@ def flc_rows(quick: bool) -> list[dict]:
         singles = [tuple(float(rng.uniform(spec["inputs"][n][1][0], spec["inputs"][n][1][-1]))
                          for n in names) for _ in range(200)]
         compiled = ctl.compile()
-        ours = per_call(compiled, singles, budget)
+        ours = per_call(compiled, singles, budget, rounds=3, min_calls=1)
         timed = {"fuzzyarm interpreter": per_call(
             lambda *x, c=ctl, n=names: c.evaluate(dict(zip(n, x, strict=True))), singles,
-            budget)}
+            budget, rounds=3, min_calls=1)}
         for peer, build in ({} if quick else PEERS).items():
             # peers print banners and notes: keep them out of fuzzyarm's output
             with warnings.catch_warnings(), contextlib.redirect_stdout(io.StringIO()):
@@ -62,27 +62,29 @@ def flc_rows(quick: bool) -> list[dict]:
                     single, _ = build(spec)
                 except ImportError:
                     continue
-                timed[peer] = per_call(single, singles, budget)
+                timed[peer] = per_call(single, singles, budget, rounds=3, min_calls=1)
         rows += [{"measure": f"FLC call, {label}", "ours": "fuzzyarm compiled",
                   "ours_us": ours * 1e6, "baseline": name, "baseline_us": t * 1e6,
                   "ratio": t / ours} for name, t in timed.items()]
     return rows
 
 
-def per_call(fn, args: list[tuple], budget: float) -> float:
-    """Median of 3 rounds of the mean time of one call [s], each round about ``budget`` / 3
-    seconds long (at least one call), cycling through ``args``."""
-    start = time.perf_counter()
-    fn(*args[0])  # warm: caches, lazy compilation
-    fn(*args[1 % len(args)])
-    calls = max(1, int(budget / 3 / max((time.perf_counter() - start) / 2, 1e-9)))
-    rounds = []
-    for _ in range(3):
-        start = time.perf_counter()
-        for k in range(calls):
-            fn(*args[k % len(args)])
-        rounds.append((time.perf_counter() - start) / calls)
-    return float(np.median(rounds))
+def per_cycle_us(solvers: dict, q: np.ndarray, dx: np.ndarray, calls: int = 2000,
+                 repeats: int = 7, fewer: frozenset = frozenset()) -> dict[str, float]:
+    """Best-of-``repeats`` mean time of one ``step(q, dx)`` per solver [µs], measured
+    interleaved so that load from other processes affects every solver alike, after one
+    discarded round (lazy compilation, caches); solvers named in ``fewer`` (slow
+    references) take a twentieth of the ``calls``, at least 50."""
+    best = dict.fromkeys(solvers, np.inf)
+    for round_ in range(repeats + 1):
+        for name, solver in solvers.items():
+            n = max(calls // 20, 50) if name in fewer else calls
+            start = time.perf_counter()
+            for _ in range(n):
+                solver.step(q, dx)
+            if round_:
+                best[name] = min(best[name], (time.perf_counter() - start) / n)
+    return {name: t * 1e6 for name, t in best.items()}
 
 
 def fikm_rows(quick: bool) -> list[dict]:
@@ -95,18 +97,8 @@ def fikm_rows(quick: bool) -> list[dict]:
     q, dx = robot.q_home.copy(), np.zeros(robot.m)
     dx[list(robot.position_rows)] = 0.3
     solvers = {"fikm": FIKM(robot), "dls": make_solver("dls", robot)}
-    best = dict.fromkeys(solvers, np.inf)
-    calls = 300 if quick else 2000
-    for solver in solvers.values():  # warm: lazy compilation, caches
-        for _ in range(calls):
-            solver.step(q, dx)
-    for _ in range(3 if quick else 7):
-        for name, solver in solvers.items():
-            start = time.perf_counter()
-            for _ in range(calls):
-                solver.step(q, dx)
-            best[name] = min(best[name], (time.perf_counter() - start) / calls)
-    fikm_us, dls_us = best["fikm"] * 1e6, best["dls"] * 1e6
+    t = per_cycle_us(solvers, q, dx, calls=300 if quick else 2000, repeats=3 if quick else 7)
+    fikm_us, dls_us = t["fikm"], t["dls"]
     return [{"measure": "7-DOF IK cycle (SM², 6-D task)", "ours": "FIKM scheme 3",
              "ours_us": fikm_us, "baseline": "damped least squares (NumPy)",
              "baseline_us": dls_us, "ratio": dls_us / fikm_us},
@@ -141,12 +133,21 @@ def friction_rows(quick: bool) -> list[dict]:
 
 
 def machine() -> dict:
-    """Where the ratios were measured."""
-    import numba
+    """The machine and the versions the results were computed with."""
+    from importlib.metadata import PackageNotFoundError, version
 
-    return {"python": platform.python_version(), "platform": platform.platform(),
-            "processor": platform.processor() or platform.machine(),
-            "cpus": os.cpu_count(), "numpy": np.__version__, "numba": numba.__version__}
+    import fuzzyarm
+
+    info = {"fuzzyarm": fuzzyarm.__version__, "python": platform.python_version(),
+            "platform": platform.platform(), "processor": platform.processor()
+            or platform.machine(), "cpus": os.cpu_count()}
+    for package in ("numpy", "scipy", "numba", "matplotlib", "mujoco", "simpful",
+                    "scikit-fuzzy", "pyfuzzylite"):
+        try:
+            info[package] = version(package)
+        except PackageNotFoundError:
+            pass
+    return info
 
 
 def markdown(rows: list[dict], info: dict) -> str:

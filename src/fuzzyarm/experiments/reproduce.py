@@ -20,7 +20,6 @@ import hashlib
 import importlib
 import json
 import os
-import platform
 import re
 import time
 import traceback
@@ -29,6 +28,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from fuzzyarm.errors import FuzzyarmError, InputError
+from fuzzyarm.experiments import performance
 
 
 @dataclass(frozen=True)
@@ -100,24 +100,6 @@ def fingerprint() -> str:
 def config_key(name: str, quick: bool, code: str) -> str:
     """The cache key of one study's results."""
     return hashlib.sha256(json.dumps([name, quick, code]).encode()).hexdigest()[:16]
-
-
-def machine() -> dict:
-    """The machine and the versions the results were computed with."""
-    from importlib.metadata import PackageNotFoundError, version
-
-    import fuzzyarm
-
-    info = {"fuzzyarm": fuzzyarm.__version__, "python": platform.python_version(),
-            "platform": platform.platform(), "processor": platform.processor()
-            or platform.machine(), "cpus": os.cpu_count()}
-    for package in ("numpy", "scipy", "numba", "matplotlib", "mujoco", "simpful",
-                    "scikit-fuzzy", "pyfuzzylite"):
-        try:
-            info[package] = version(package)
-        except PackageNotFoundError:
-            pass
-    return info
 
 
 def command(name: str, file: str | None, out: Path, quick: bool) -> str:
@@ -235,7 +217,7 @@ def reproduce(
         raise InputError(f"unknown study {unknown[0]!r}; valid: {', '.join(STUDIES)}")
     code, start = fingerprint(), time.perf_counter()
     summary: dict = {"quick": quick, "date": time.strftime("%Y-%m-%d %H:%M %Z"),
-                     "machine": machine(), "code": code, "studies": {}}
+                     "machine": performance.machine(), "code": code, "studies": {}}
     side_by_side = (os.cpu_count() or 1) > 1 and len(names) > 1
     run = _side_by_side if side_by_side else _one_by_one
     records = run(names, out, quick, progress, code, force)
