@@ -41,6 +41,7 @@ import numpy as np
 
 from fuzzyarm.errors import DefinitionError
 from fuzzyarm.fuzzy.formula import Function
+from fuzzyarm.fuzzy.inference import maximum_of_points
 from fuzzyarm.fuzzy.membership import Constant, Linear, Singleton
 from fuzzyarm.fuzzy.model import And, Is, Not, atoms
 from fuzzyarm.fuzzy.norms import HEDGES, SNORMS, TNORMS
@@ -357,13 +358,5 @@ def _crisp_maximum(var, grouped: Mapping[int, tuple], n: int) -> np.ndarray:
     """Mean/smallest/largest of maximum over point-mass terms."""
     idx = sorted(grouped)
     a = np.array([np.broadcast_to(grouped[i][0], (n,)) for i in idx])
-    vals = np.array([var.terms[i].mf.value for i in idx])[:, None]
-    top = a.max(axis=0)
-    hit = (a >= top) & (top > 0)
-    if var.defuzzifier == "som":
-        u = np.where(hit, vals, np.inf).min(axis=0)
-    elif var.defuzzifier == "lom":
-        u = np.where(hit, vals, -np.inf).max(axis=0)
-    else:
-        u = (hit * vals).sum(axis=0) / np.maximum(hit.sum(axis=0), 1)
-    return np.where(top > 0, u, np.nan)
+    values = np.array([var.terms[i].mf.value for i in idx])
+    return maximum_of_points(var.defuzzifier, a, values)

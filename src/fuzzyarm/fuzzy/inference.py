@@ -224,6 +224,23 @@ class _Fuzzifier:
         return self.y0[k] + self.dy0[k] * t
 
 
+def maximum_of_points(kind: str, degrees: np.ndarray, values: np.ndarray,
+                      tolerance: float = 0.0) -> np.ndarray:
+    """Mean (``"mom"``), smallest (``"som"``) or largest (``"lom"``) of maximum over
+    point-mass terms: ``degrees`` (terms × points) at term ``values``; a term within
+    ``tolerance`` of the highest degree counts as maximal. NaN where no term fires."""
+    top = degrees.max(axis=0)
+    hit = (degrees >= top - tolerance) & (top > 0)
+    vals = values[:, None]
+    if kind == "som":
+        u = np.where(hit, vals, np.inf).min(axis=0)
+    elif kind == "lom":
+        u = np.where(hit, vals, -np.inf).max(axis=0)
+    else:
+        u = (hit * vals).sum(axis=0) / np.maximum(hit.sum(axis=0), 1)
+    return np.where(top > 0, u, np.nan)
+
+
 def _and(op: str, args: list[np.ndarray]) -> np.ndarray:
     out = args[0]
     for a in args[1:]:
@@ -385,16 +402,8 @@ class _Output:
 
     def _weighted(self, a: np.ndarray, x: list[np.ndarray]) -> np.ndarray:
         if self.kind in ("mom", "som", "lom"):
-            top = a.max(axis=0)
-            hit = (a >= top - 1e-12) & (top > 0)
-            vals = self.values[:, None]
-            if self.kind == "som":
-                u = np.where(hit, vals, np.inf).min(axis=0)
-            elif self.kind == "lom":
-                u = np.where(hit, vals, -np.inf).max(axis=0)
-            else:
-                u = (hit * vals).sum(axis=0) / np.maximum(hit.sum(axis=0), 1)
-            return np.where(top > 0, u, self.default)
+            u = maximum_of_points(self.kind, a, self.values, tolerance=1e-12)
+            return np.where(np.isnan(u), self.default, u)
         if a.shape[1] == 1 and not self.linear:  # cheap scalar path
             total = float(np.add.reduce(a[:, 0]))
             return np.array([float(self.values @ a[:, 0]) / total if total > 0 else self.default])
