@@ -4,6 +4,7 @@ project error with its position, or finite results, never a traceback or a silen
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -31,30 +32,8 @@ from fuzzyarm.fuzzy import (
 )
 from fuzzyarm.fuzzy.model import MAX_DEPTH, Is
 
-GOOD_FCL = """FUNCTION_BLOCK t
-VAR_INPUT
-    x : REAL;
-END_VAR
-VAR_OUTPUT
-    y : REAL;
-END_VAR
-FUZZIFY x
-    RANGE := (0 .. 1);
-    TERM a := (0, 1) (1, 0);
-    TERM b := (0, 0) (1, 1);
-END_FUZZIFY
-DEFUZZIFY y
-    TERM lo := 0;
-    TERM hi := 1;
-    METHOD : COGS;
-END_DEFUZZIFY
-RULEBLOCK r
-    AND : PROD;
-    RULE 1 : IF x IS a THEN y IS lo;
-    RULE 2 : IF x IS b THEN y IS hi;
-END_RULEBLOCK
-END_FUNCTION_BLOCK
-"""
+# the smallest complete FCL controller, shared with the other reader tests
+GOOD_FCL = (Path(__file__).parent / "cases" / "minimal.fcl").read_text(encoding="utf-8")
 
 RULE = "RULE 1 : IF x IS a THEN y IS lo;"
 

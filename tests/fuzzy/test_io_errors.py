@@ -14,30 +14,8 @@ from fuzzyarm.fuzzy import load, loads_fcl, loads_fis, save
 
 EXAMPLES = shipped.DATA / "controllers"
 
-GOOD_FCL = """FUNCTION_BLOCK t
-VAR_INPUT
-    x : REAL;
-END_VAR
-VAR_OUTPUT
-    y : REAL;
-END_VAR
-FUZZIFY x
-    RANGE := (0 .. 1);
-    TERM a := (0, 1) (1, 0);
-    TERM b := (0, 0) (1, 1);
-END_FUZZIFY
-DEFUZZIFY y
-    TERM lo := 0;
-    TERM hi := 1;
-    METHOD : COGS;
-END_DEFUZZIFY
-RULEBLOCK r
-    AND : PROD;
-    RULE 1 : IF x IS a THEN y IS lo;
-    RULE 2 : IF x IS b THEN y IS hi;
-END_RULEBLOCK
-END_FUNCTION_BLOCK
-"""
+# the smallest complete FCL controller, shared with the other reader tests
+GOOD_FCL = (Path(__file__).parent / "cases" / "minimal.fcl").read_text(encoding="utf-8")
 
 
 def test_the_unmodified_text_is_valid():
