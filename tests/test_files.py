@@ -144,3 +144,23 @@ def test_a_killed_study_command_leaves_the_previous_results(tmp_path):
     assert proc.returncode == 130 and "interrupted" in err and "Traceback" not in err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["teleop"]
     assert (out / "claims.json").read_text() == "the previous run"
+
+
+def test_a_kill_whose_interrupt_was_swallowed_still_completes_nothing(tmp_path, monkeypatch):
+    """numba's compiler can swallow the KeyboardInterrupt of a SIGTERM: the stop mark
+    still keeps the folder from completing, and the command says it was interrupted."""
+    import threading
+
+    import fuzzyarm.files as files
+    from fuzzyarm.cli import main
+    from fuzzyarm.files import MANIFEST, whole_folder
+
+    monkeypatch.setattr(files, "_STOPPING", threading.Event())
+    study = tmp_path / "study"
+    with whole_folder(study) as out:
+        (out / "claims.json").write_text("old")
+    with pytest.raises(KeyboardInterrupt), whole_folder(study) as out:
+        (out / "claims.json").write_text("new")
+        files.stop()  # the interrupt itself never arrives here
+    assert (study / "claims.json").read_text() == "old" and (study / MANIFEST).exists()
+    assert main(["flc", "eval", "joint1_error_only", "--input", "e=0.001"]) == 130

@@ -14,6 +14,7 @@ import math
 import os
 import shutil
 import tempfile
+import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -45,6 +46,21 @@ def atomic_write(path: str | os.PathLike, data: str | bytes) -> Path:
         Path(tmp).unlink(missing_ok=True)
         raise
     return path
+
+
+_STOPPING = threading.Event()
+
+
+def stop() -> None:
+    """Mark this process as stopping (a SIGTERM): from now on no result folder completes.
+    The KeyboardInterrupt that announces a kill can be lost on the way (raised inside a
+    callback whose exceptions are ignored, as in numba's compiler); this cannot."""
+    _STOPPING.set()
+
+
+def stopping() -> bool:
+    """Whether :func:`stop` was called."""
+    return _STOPPING.is_set()
 
 
 MANIFEST = "MANIFEST.json"
@@ -90,6 +106,8 @@ def whole_folder(path: str | os.PathLike) -> Iterator[Path]:
         folder.mkdir(parents=True)
         (folder / PARTIAL).write_text("")
         yield folder
+        if stopping():  # the kill's KeyboardInterrupt was swallowed: do not complete
+            raise KeyboardInterrupt
         (folder / PARTIAL).unlink()
         files = sorted(p for p in folder.rglob("*") if p.is_file())
         atomic_write(folder / MANIFEST, dumps_json(

@@ -99,6 +99,9 @@ def _join_negative_values(argv: Sequence[str]) -> list[str]:
 
 
 def _terminated(signum, frame) -> None:
+    from fuzzyarm.files import stop
+
+    stop()  # should the KeyboardInterrupt be swallowed on the way, nothing completes
     raise KeyboardInterrupt
 
 
@@ -113,7 +116,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     main_thread = threading.current_thread() is threading.main_thread()
     previous = signal.signal(signal.SIGTERM, _terminated) if main_thread else None
     try:  # a kill unwinds like Ctrl-C, so whole result folders are restored
-        return int(run(args) or 0)
+        code = int(run(args) or 0)
+        from fuzzyarm.files import stopping
+
+        if stopping():
+            raise KeyboardInterrupt  # a kill whose KeyboardInterrupt was swallowed
+        return code
     except FuzzyarmError as exc:
         print(f"fuzzyarm: error: {_one_line(str(exc))}", file=sys.stderr)
         return 2
