@@ -4,8 +4,8 @@
 The wheel is downloaded with ``pip download --no-deps pyfuzzylite==8.0.6`` (not installed, and
 its files are not copied anywhere: they are read from the wheel) into ``--cache`` (default
 ``~/.cache/fuzzyarm/fuzzylite``). For every controller it checks that the FLL loads, that every
-``.fld`` row is reproduced (|got − ref| ≤ 1e-6 · max(1, |ref|), NaN and ±inf matching
-themselves; the file's own
+``.fld`` row is reproduced (|got − ref| ≤ 1e-6 · max(1, |ref|), NaN matching NaN, and ±inf
+the output's default, which fuzzyarm gives where fuzzylite gives ±inf; the file's own
 resolution and fuzzylite's midpoint integration, as the FLL reader sets them), and that its FCL
 and FIS exports (``dumps_fcl``/``dumps_fis``) read back and, with what neither format stores
 (each output's resolution and integration rule, the out-of-range policy) restored, reproduce
@@ -121,7 +121,10 @@ def _bad_rows(ctl, head: list[str], rows: np.ndarray) -> tuple[int, float]:
     worst = 0.0
     for j, out in enumerate(head[n_in:]):
         ref, y = rows[:, n_in + j], np.asarray(got[out], dtype=float)
-        same = (np.isnan(ref) & np.isnan(y)) | (y == ref)  # NaN for NaN, ±inf for ±inf
+        default = ctl.outputs[ctl.output_names.index(out)].default
+        absent = np.isnan(y) if np.isnan(default) else y == default
+        # NaN for NaN; where fuzzylite gives ±inf, fuzzyarm gives the output's default
+        same = (np.isnan(ref) & np.isnan(y)) | (y == ref) | (np.isinf(ref) & absent)
         with np.errstate(invalid="ignore"):
             err = np.where(same, 0.0, np.abs(y - ref) / np.maximum(1.0, np.abs(ref)))
         err = np.where(np.isnan(err), np.inf, err)

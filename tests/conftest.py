@@ -1,4 +1,7 @@
-"""Shared fixtures: a real headless browser for the page and report tests."""
+"""Shared fixtures: a real headless browser for the page and report tests. The property-based
+tests replay the same examples on every run, so a red CI can be reproduced; with
+FUZZYARM_FUZZ_EXAMPLES set they draw fresh random ones instead (exploring, like the campaigns
+in tests/fuzz/)."""
 
 from __future__ import annotations
 
@@ -7,6 +10,11 @@ import shutil
 from pathlib import Path
 
 import pytest
+from hypothesis import settings
+
+settings.register_profile("replay", derandomize=True)
+settings.register_profile("explore", derandomize=False)
+settings.load_profile("explore" if os.environ.get("FUZZYARM_FUZZ_EXAMPLES") else "replay")
 
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
 BROWSER_FLAGS = ["--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",

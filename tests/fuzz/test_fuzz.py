@@ -5,6 +5,7 @@ harness."""
 
 from __future__ import annotations
 
+import os
 import random
 import warnings
 
@@ -18,7 +19,11 @@ from fuzzyarm.errors import InputError
 from fuzzyarm.fuzzy import loads_fcl
 
 SEEDS = oracle.seeds()
-FAST = settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+FAST = settings(  # FUZZYARM_FUZZ_EXAMPLES=N: N fresh random examples (tests/conftest.py)
+    max_examples=int(os.environ.get("FUZZYARM_FUZZ_EXAMPLES", 200)),
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow],
+)
 
 
 @pytest.fixture(autouse=True)

@@ -234,3 +234,16 @@ def test_a_step_shoulder_converts_to_fll_and_fcl_beyond_two_to_the_53(at):
     x = {"x": np.array([0.0, 0.5, 1.0])}
     for back in (loads_fll(dumps_fll(ctl)), loads_fcl(dumps_fcl(loads_fll(dumps_fll(ctl))))):
         np.testing.assert_array_equal(back.evaluate(x)["y"], ctl.evaluate(x)["y"])
+
+
+@pytest.mark.parametrize("default, expected", [("nan", np.nan), ("0.25", 0.25)])
+def test_a_tsukamoto_inverse_at_infinity_gives_the_default_not_inf(default, expected):
+    # a sigmoid reaches degree 1 only at +inf: the fired rule has no finite value
+    ctl = loads_fll(
+        "Engine: t\nInputVariable: x\n  range: 0 1\n  term: hi Ramp 0 1\n"
+        f"OutputVariable: y\n  range: 0 1\n  aggregation: none\n  default: {default}\n"
+        "  defuzzifier: WeightedAverage Tsukamoto\n  term: s Sigmoid 0.5 10\n"
+        "RuleBlock: r\n  rule: if x is hi then y is s\n"
+    )
+    y = ctl.evaluate({"x": np.array([1.0, 0.5])})["y"]
+    np.testing.assert_equal(y, [expected, 0.5])

@@ -334,6 +334,7 @@ class GeneralPlan:
     @staticmethod
     def _finish(var, y: np.ndarray) -> np.ndarray:
         y = np.array(y, dtype=float)
+        y[np.isinf(y)] = np.nan  # e.g. a Tsukamoto inverse at degree 1: no value, like NaN
         if var.lock_previous:
             previous = np.nan
             for i in range(len(y)):
@@ -342,7 +343,7 @@ class GeneralPlan:
                 else:
                     previous = y[i]
         if not np.isnan(var.default):
-            y[~np.isfinite(y)] = var.default
+            y[np.isnan(y)] = var.default
         if var.lock_range:
             y = np.clip(y, *var.range)
         return y

@@ -213,7 +213,8 @@ class OutputVariable:
     ``integration``: ``"trapezoid"`` (the trapezoidal rule on ``resolution`` points including
     the ends, the default) or ``"midpoint"`` (``resolution`` cell midpoints, fuzzylite's rule).
     ``lock_previous``: along an array of points, a point where no rule fires takes the
-    previous point's value (fuzzylite's ``lock-previous``; before ``default`` applies).
+    previous point's value (fuzzylite's ``lock-previous``; before ``default`` applies). An
+    infinite value (a Tsukamoto inverse at degree 0 or 1) counts as no value, like NaN.
     ``lock_range``: the crisp output is clipped to ``range``.
     """
 
