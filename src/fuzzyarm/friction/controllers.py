@@ -37,6 +37,7 @@ by the compiled closed loop in :mod:`fuzzyarm.friction.plant`, so both run the s
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -241,7 +242,7 @@ class JointController:
         """Torque [N·m] for error e [rad], measured and reference velocity [rad/s],
         reference acceleration [rad/s²] and cycle time dt [s]; NaN/inf → InputError."""
         values = (e, v, v_ref, a_ref, dt)
-        if not all(np.isfinite(values)):
+        if not all(map(math.isfinite, values)):
             raise InputError(f"controller {self.config.name}: non-finite input {values}")
         return float(control_law(self.kind, self.params, self.grid0, self.grid1, self.table,
                                  self.state, float(e), float(v), float(v_ref), float(a_ref),

@@ -176,6 +176,24 @@ def _arm_friction(fp, var, v, z, tau, payload, q, h, out):
 guard(_arm_friction, [Path(__file__).with_name("models.py")])
 
 
+@njit(cache=True)
+def _apply_friction(fp, var, qvel, qpos, driven, positions, z, drive, payload, h, fric, held,
+                    qfrc_applied):
+    """One physics step's applied forces: ``held`` with the driven joints' entries replaced by
+    ``drive`` minus their LuGre friction [N·m], written into ``qfrc_applied`` (MuJoCo's)."""
+    v = np.empty(driven.shape[0])
+    q = np.empty(driven.shape[0])
+    for j in range(driven.shape[0]):
+        v[j], q[j] = qvel[driven[j]], qpos[positions[j]]
+    _arm_friction(fp, var, v, z, drive, payload, q, h, fric)
+    qfrc_applied[:] = held
+    for j in range(driven.shape[0]):
+        qfrc_applied[driven[j]] = drive[j] - fric[j]
+
+
+guard(_apply_friction, [Path(__file__).with_name("models.py")])
+
+
 class MujocoArm:
     """A built arm: ``run(controllers, reference)`` simulates one experiment direction."""
 
@@ -303,6 +321,8 @@ class ArmServo:
         self._driven = np.array(arm.dof[:3])
         self._wrist = np.array(arm.dof[3:], dtype=int)
         self._positions = np.array(arm.qpos[:3])
+        self._qpos = np.array(arm.qpos, dtype=int)
+        self._no_torque = np.zeros(3)
         self.tau = np.zeros(3)
         self.q = self._angles()
         self.tip = self._tip_prev.copy()
@@ -313,7 +333,7 @@ class ArmServo:
         return self._k * self.dt
 
     def _angles(self) -> np.ndarray:
-        return np.array([self.arm.data.qpos[a] for a in self.arm.qpos])
+        return self.arm.data.qpos[self._qpos]
 
     def _measure(self, q: np.ndarray) -> np.ndarray:
         """Encoder reading of joints 1–3 in cycle ``self._k`` (jitter, then quantisation)."""
@@ -336,20 +356,21 @@ class ArmServo:
         self.q_meas = new_meas
         tau = np.array([ctl.step(q_ref[j] - new_meas[j], self._v_meas[j], v_ref[j], a_ref[j],
                                  dt) for j, ctl in enumerate(self.controllers)])
-        tau = np.clip(tau, -self._peak, self._peak)
+        tau = np.minimum(np.maximum(tau, -self._peak), self._peak)
         k, pending = self._k, self._pending
         pending[k % len(pending)] = tau
-        applied = pending[(k + 1) % len(pending)] if k >= plant.delay_cycles else 0.0 * tau
+        applied = pending[(k + 1) % len(pending)] if k >= plant.delay_cycles else self._no_torque
         extra = np.zeros(c.driven - 3)
         if c.driven == 7:  # wrist joints 4–7: the PID servo
-            qv = np.array([arm.data.qvel[d] for d in arm.dof[3:]])
+            qv = arm.data.qvel[self._wrist]
             e = q_ref[3:7] - q_now[3:]
             self._wrist_integral += e * dt
             kp, kd, ki = self._servo
             extra = kp * e + kd * (v_ref[3:7] - qv) + ki * self._wrist_integral
         # residual GC force: updated once per control cycle (it varies slowly)
         tip = arm.data.xpos[arm.tip].copy()
-        self._memory = np.clip(self._memory + (tip - self._tip_prev) / c.gc_play, -1.0, 1.0)
+        self._memory = np.minimum(np.maximum(self._memory + (tip - self._tip_prev) / c.gc_play,
+                                             -1.0), 1.0)
         self._tip_prev = tip
         memory = self._memory
         self._frc[:] = (-c.gc_xy * memory[0], -c.gc_xy * memory[1],
@@ -360,12 +381,12 @@ class ArmServo:
         drive = self._qfrc_gc[self._driven] + applied
         held = self._qfrc_gc.copy()
         held[self._wrist] += extra
+        data, model = arm.data, arm.model
         for _ in range(self.substeps):
-            _arm_friction(self._fp, self._var, arm.data.qvel[self._driven], self._z, drive,
-                          plant.payload, arm.data.qpos[self._positions], self.h, self._fric)
-            held[self._driven] = drive - self._fric
-            arm.data.qfrc_applied[:] = held
-            mujoco.mj_step(arm.model, arm.data)
+            _apply_friction(self._fp, self._var, data.qvel, data.qpos, self._driven,
+                            self._positions, self._z, drive, plant.payload, self.h, self._fric,
+                            held, data.qfrc_applied)
+            mujoco.mj_step(model, data)
         self._k += 1
         self.tau = tau
         self.q = self._angles()
