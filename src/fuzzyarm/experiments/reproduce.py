@@ -47,11 +47,14 @@ class Study:
     #: (function, keyword): a timing part measured alone first, ``fn(quick=…)``, and handed
     #: to ``run_all(…, keyword=result)`` when the rest of the study runs beside others
     prelude: tuple[str, str] | None = None
+    #: its share of the run time, measured (side by side, the heaviest studies start first)
+    weight: float = 1.0
 
 
 STUDIES: dict[str, Study] = {
     "flc": Study("fuzzyarm.experiments.flc_vectors",
-                 "FLC engine: the report's test vectors (SPEC §2.3, §4.3.3)", ("vectors.md",)),
+                 "FLC engine: the report's test vectors (SPEC §2.3, §4.3.3)", ("vectors.md",),
+                 weight=0.1),
     "fikm": Study(
         "fuzzyarm.experiments.fikm_study",
         "Fuzzy inverse kinematic mapping: Tables 10–13 and the §4.7 / §5.6 / §6 claims",
@@ -77,7 +80,7 @@ STUDIES: dict[str, Study] = {
     "teleop": Study("fuzzyarm.experiments.teleop_study",
                     "Real-time teleoperation: the §6.3–6.5 observations", ("teleop_study.md",),
                     (("*", "fuzzyarm teleop study --out {out}"),),
-                    prelude=("realtime", "realtime_rows")),
+                    prelude=("realtime", "realtime_rows"), weight=1.5),
     "performance": Study("fuzzyarm.experiments.performance",
                          "Performance against the tools one already uses", ("performance.md",),
                          alone=True),
@@ -265,6 +268,7 @@ def _side_by_side(names, out, quick, progress, code, force) -> dict[str, dict]:
                     extra = None
             tasks.append((name, study, str(out), quick, code, force, extra,
                           time.perf_counter() - begin))
+    tasks.sort(key=lambda task: -task[1].weight)  # stable: registry order among equals
     with tqdm(total=len(tasks) + len(last), desc="reproduce", unit="study",
               disable=not progress) as bar:
         if tasks:
