@@ -3,11 +3,13 @@ atheris``, Linux/macOS, CPython ≤ 3.11 wheels).
 
 ``python tests/fuzz/atheris_harness.py [-atheris_runs=N] [-max_total_time=S] CORPUS...``
 
-Each input is decoded as UTF-8 (invalid bytes replaced) and run through ``oracle.check`` as FCL
-or, if its first byte is odd, as .fis. A crash (``oracle.Crash``) is reported by atheris with
-the input written to ``crash-*``; copy it to ``tests/fuzz/corpus/`` (as ``.fcl``/``.fis``) so
-the test suite replays it. Start from the shipped controllers: pass
-``src/fuzzyarm/data/controllers tests/fuzzy/data tests/fuzz/corpus`` as corpus folders.
+Each input is decoded as UTF-8 (invalid bytes replaced) and run through ``oracle.check`` as
+.fis if it holds ``[System]``, as FCL if it holds ``FUNCTION_BLOCK``, else as FLL (so a
+mutated seed keeps its format). A crash (``oracle.Crash``) is reported by atheris
+with the input written to ``crash-*``; copy it to ``tests/fuzz/corpus/`` (with the extension of
+its format) so the test suite replays it. libFuzzer adds the inputs it finds to the first
+corpus folder: give a scratch folder first, then the seeds
+(``src/fuzzyarm/data/controllers tests/fuzzy/data tests/fuzz/seeds tests/fuzz/corpus``).
 """
 
 from __future__ import annotations
@@ -25,8 +27,10 @@ with atheris.instrument_imports():
 
 
 def one_input(data: bytes) -> None:
-    fmt = "fis" if data[:1] and data[0] % 2 else "fcl"
-    oracle.check(data.decode("utf-8", errors="replace"), fmt, compile_=len(data) % 4 == 0)
+    text = data.decode("utf-8", errors="replace")
+    upper = text.upper()
+    fmt = "fis" if "[SYSTEM]" in upper else "fcl" if "FUNCTION_BLOCK" in upper else "fll"
+    oracle.check(text, fmt, compile_=len(data) % 4 == 0)
 
 
 if __name__ == "__main__":
