@@ -60,7 +60,9 @@ def mujoco_real_time_factor(seconds: float = 5.0) -> float | None:
     return seconds / wall
 
 
-def highest_rate(seconds: float, rates=(1000.0, 2000.0, 4000.0, 8000.0)) -> list[dict]:
+def highest_rate(seconds: float,
+                 rates=(40.0, 250.0, 1000.0, 2000.0, 4000.0, 8000.0)) -> list[dict]:
+    """Real-time runs at rising rates [Hz], up to the first one that misses a deadline."""
     rows = []
     for rate in rates:
         loop = build_loop(SessionConfig(robot="sm2", rate=rate, realtime=True),
@@ -70,6 +72,8 @@ def highest_rate(seconds: float, rates=(1000.0, 2000.0, 4000.0, 8000.0)) -> list
         print(f"  {rate:>6g} Hz for {seconds:g} s: {s['missed_deadlines']} missed, compute "
               f"p50/p99 {s['compute_us_p50']:.0f}/{s['compute_us_p99']:.0f} µs, jitter p99 "
               f"{s['jitter_us_p99']:.0f} µs")
+        if s["missed_deadlines"]:
+            break
     return rows
 
 
@@ -101,7 +105,10 @@ def main() -> None:
     print(f"3. Highest rate with zero missed deadlines over {args.seconds:g} s (real time)")
     rows = highest_rate(args.seconds)
     held = [r["rate"] for r in rows if r["missed_deadlines"] == 0]
-    best = max(held, default=0.0)
+    if not held:
+        print(f"  no rate held: {rows[0]['rate']:g} Hz already missed a deadline (target ≥ 1 kHz)")
+        return
+    best = max(held)
     print(f"  highest: {best:g} Hz = {best / 15:.0f}× the report's 7-DOF 15 Hz, "
           f"{best / 30:.0f}× its 3-link 30 Hz (target ≥ 1 kHz)")
 

@@ -82,12 +82,21 @@ def joint_limits(robot: Robot, margin: float = 0.0) -> tuple[np.ndarray, np.ndar
 
 def condition_number(J: np.ndarray, robot: Robot) -> float:
     """σ_max/σ_min of the task Jacobian with position rows divided by l_max (dimensionless;
-    min(m, n) singular values, so 2×3 planar arms work); inf at a singularity."""
-    Js = np.array(J, dtype=float)
-    rows = list(robot.position_rows)
-    Js[rows] /= robot.l_max
-    sigma = np.linalg.svd(Js, compute_uv=False)
-    return math.inf if sigma[-1] <= 1e-12 * sigma[0] else float(sigma[0] / sigma[-1])
+    min(m, n) singular values, so 2×3 planar arms work); inf at a singularity (and for a
+    non-finite J, which is treated as one)."""
+    rows = np.array(robot.position_rows, dtype=np.int64)
+    return _condition(np.asarray(J, dtype=float), rows, float(robot.l_max))
+
+
+@njit(cache=True)
+def _condition(J, rows, l_max):
+    if not np.isfinite(J).all():
+        return math.inf
+    Js = J.copy()
+    for r in rows:
+        Js[r, :] /= l_max
+    sigma = np.linalg.svd(Js)[1]  # LAPACK's gesdd, as NumPy's, without its call overhead
+    return math.inf if sigma[-1] <= 1e-12 * sigma[0] else sigma[0] / sigma[-1]
 
 
 def singularity_scale(robot: Robot, q: np.ndarray, J: np.ndarray, dq: np.ndarray,
