@@ -141,7 +141,11 @@ def test_a_killed_study_command_leaves_the_previous_results(tmp_path):
     time.sleep(0.5)
     proc.send_signal(signal.SIGTERM)
     _, err = proc.communicate(timeout=60)
-    assert proc.returncode == 130 and "interrupted" in err and "Traceback" not in err
+    # 130, or death by SIGINT, which a shell reports as 130 too: CPython ends that way,
+    # although the command caught the KeyboardInterrupt and printed its line, when the kill
+    # lands while a module is being imported (seen in numpy.ma's and in re's compiler)
+    assert proc.returncode in (130, -signal.SIGINT), proc.returncode
+    assert "interrupted" in err and "Traceback" not in err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["teleop"]
     assert (out / "claims.json").read_text() == "the previous run"
 
