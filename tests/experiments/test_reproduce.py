@@ -83,12 +83,16 @@ class _Checked(HTMLParser):
         self.stack.pop()
 
 
+ONE_QUICK_RUN = pytest.mark.xdist_group("quick_run")  # its tests share one worker, so one run
+
+
 @pytest.fixture(scope="module")
 def quick_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("reproduce")
     return out, reproduce(out, quick=True, progress=False)
 
 
+@ONE_QUICK_RUN
 def test_quick_report_has_every_claim_every_figure_and_parses(quick_run):
     out, summary = quick_run
     assert not summary["failed"] and set(summary["studies"]) == set(STUDIES)
@@ -116,6 +120,7 @@ def test_quick_report_has_every_claim_every_figure_and_parses(quick_run):
     assert "| FLC call" in text  # the performance section
 
 
+@ONE_QUICK_RUN
 def test_render_only_rebuilds_the_same_documents(quick_run, capsys):
     out, _ = quick_run
     before = {n: (out / n).read_bytes() for n in ("report.html", "report.md")}
@@ -127,6 +132,7 @@ def test_render_only_rebuilds_the_same_documents(quick_run, capsys):
         reproduce(out / "elsewhere", render_only=True)
 
 
+@ONE_QUICK_RUN
 def test_report_renders_in_a_real_browser(quick_run, headless_chromium, tmp_path):
     out, _ = quick_run
     page = headless_chromium.new_page(viewport={"width": 1200, "height": 900})
