@@ -140,7 +140,8 @@ def slip_onsets(t, x, v):
 
 
 def test_lugre_stick_slip_benchmark_canudas_de_wit_1995():
-    fp = np.array([1.0, 1.5, 1e-3, 0.4, 1e5, np.sqrt(1e5), 2.0, 0.0])
+    fp = FrictionParams(fc=[1.0], fs=[1.5], vs=[1e-3], b=[0.4], sigma0=[1e5],
+                        sigma1=[np.sqrt(1e5)], delta=[2.0], dv=[0.0]).as_array()[0]  # classic
     h = 1e-3  # coarse step: the implicit update must stay accurate
     n = 15000
     x = v = z = 0.0
