@@ -121,7 +121,7 @@ def _bad_rows(ctl, head: list[str], rows: np.ndarray) -> tuple[int, float]:
     worst = 0.0
     for j, out in enumerate(head[n_in:]):
         ref, y = rows[:, n_in + j], np.asarray(got[out], dtype=float)
-        default = ctl.outputs[ctl.output_names.index(out)].default
+        default = ctl.variable(out).default
         absent = np.isnan(y) if np.isnan(default) else y == default
         # NaN for NaN; where fuzzylite gives ±inf, fuzzyarm gives the output's default
         same = (np.isnan(ref) & np.isnan(y)) | (y == ref) | (np.isinf(ref) & absent)

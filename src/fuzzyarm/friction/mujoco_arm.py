@@ -166,26 +166,16 @@ def build_mjcf(config: ArmConfig, q_start: np.ndarray) -> str:
 
 
 @njit(cache=True)
-def _arm_friction(fp, var, v, z, tau, payload, q, h, out):
-    """LuGre torques of the driven joints (rows of fp/var), bristle states z updated in place."""
-    for j in range(out.shape[0]):
-        z[j], out[j] = lugre_force(fp[j], load_multiplier(var[j], q[j], payload),
-                                   direction_multiplier(var[j], v[j], tau[j]), v[j], z[j], h)
-
-
-guard(_arm_friction, [Path(__file__).with_name("models.py")])
-
-
-@njit(cache=True)
 def _apply_friction(fp, var, qvel, qpos, driven, positions, z, drive, payload, h, fric, held,
                     qfrc_applied):
-    """One physics step's applied forces: ``held`` with the driven joints' entries replaced by
-    ``drive`` minus their LuGre friction [N·m], written into ``qfrc_applied`` (MuJoCo's)."""
-    v = np.empty(driven.shape[0])
-    q = np.empty(driven.shape[0])
+    """One physics step's applied forces: LuGre friction ``fric`` [N·m] of the driven joints
+    (rows of fp/var; bristle states z updated in place), then ``held`` with the driven joints'
+    entries replaced by ``drive`` minus their friction, written into MuJoCo's
+    ``qfrc_applied``."""
     for j in range(driven.shape[0]):
-        v[j], q[j] = qvel[driven[j]], qpos[positions[j]]
-    _arm_friction(fp, var, v, z, drive, payload, q, h, fric)
+        v = qvel[driven[j]]
+        z[j], fric[j] = lugre_force(fp[j], load_multiplier(var[j], qpos[positions[j]], payload),
+                                    direction_multiplier(var[j], v, drive[j]), v, z[j], h)
     qfrc_applied[:] = held
     for j in range(driven.shape[0]):
         qfrc_applied[driven[j]] = drive[j] - fric[j]
@@ -320,8 +310,8 @@ class ArmServo:
         self._qfrc_gc = np.zeros(arm.model.nv)
         self._driven = np.array(arm.dof[:3])
         self._wrist = np.array(arm.dof[3:], dtype=int)
-        self._positions = np.array(arm.qpos[:3])
         self._qpos = np.array(arm.qpos, dtype=int)
+        self._positions = self._qpos[:3]
         self._no_torque = np.zeros(3)
         self.tau = np.zeros(3)
         self.q = self._angles()
