@@ -35,6 +35,7 @@ from fuzzyarm.teleop.safety import (
     STATUS_CODE,
     SafetyConfig,
     Watchdog,
+    condition_number,
     joint_limits,
     limit_step,
     singularity_scale,
@@ -349,7 +350,9 @@ class TeleopLoop:
         q = self.q0.copy()
         self.solver.step(q.copy(), np.zeros(self.robot.m))
         self.solver.reset(q)
-        self.robot.fk_jacobian(q)
+        J = self.robot.fk_jacobian(q)[1]
+        if self.safety.singularity is not None:
+            condition_number(J, self.robot)
         limit_step(q, q, q, self.max_step, self.lo, self.hi, q.copy())
         self.source.latest(0.0)
 
