@@ -24,9 +24,9 @@ import warnings
 import numpy as np
 from numba import njit
 
-from fuzzyarm import shipped
 from fuzzyarm.experiments.flc_peers import EXACT, PEERS, per_batch, per_call, spec_of
 from fuzzyarm.fuzzy import Controller, load
+from fuzzyarm.infra import shipped
 
 # ------------------------------------------------------------------ the two controllers
 

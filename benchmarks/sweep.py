@@ -15,7 +15,6 @@ import argparse
 import tempfile
 import time
 
-from fuzzyarm.executor import make_executor
 from fuzzyarm.experiments.sweeps import (
     FikmSweep,
     FrictionSweep,
@@ -25,6 +24,7 @@ from fuzzyarm.experiments.sweeps import (
     warm_up_fikm,
 )
 from fuzzyarm.friction.tuning import load_tuned, warm_up
+from fuzzyarm.infra.executor import make_executor
 
 
 def throughput(kind: str, workers: int, cases, repeats: int = 3) -> dict:

@@ -11,7 +11,6 @@ from pathlib import Path
 
 import numpy as np
 
-from fuzzyarm import shipped
 from fuzzyarm.fuzzy import (
     Controller,
     InputVariable,
@@ -27,6 +26,7 @@ from fuzzyarm.fuzzy import (
     save,
 )
 from fuzzyarm.fuzzy.rules import parse_rule
+from fuzzyarm.infra import shipped
 
 # 1. A controller file (a shipped one: `fuzzyarm flc examples` lists them): input e [rad]
 #    (joint position error), output u in [-1, 1].

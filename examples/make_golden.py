@@ -18,8 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
-from fuzzyarm.files import atomic_write
 from fuzzyarm.fuzzy import load
+from fuzzyarm.infra.files import atomic_write
 
 DATA = Path(__file__).resolve().parents[1] / "src" / "fuzzyarm" / "data"  # the checkout's
 EVEN_POINTS = {1: 101, 2: 11}  # evenly spaced points per input, by number of inputs

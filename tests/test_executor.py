@@ -5,8 +5,8 @@ import sys
 
 import pytest
 
-from fuzzyarm.errors import InputError
-from fuzzyarm.executor import EXECUTORS, TaskError, executor_of, make_executor
+from fuzzyarm.infra.errors import InputError
+from fuzzyarm.infra.executor import EXECUTORS, TaskError, executor_of, make_executor
 
 
 def _local_kinds():

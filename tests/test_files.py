@@ -8,8 +8,8 @@ import math
 import numpy as np
 import pytest
 
-from fuzzyarm.errors import InputError
-from fuzzyarm.files import atomic_write, dumps_json, save_figure
+from fuzzyarm.infra.errors import InputError
+from fuzzyarm.infra.files import atomic_write, dumps_json, save_figure
 
 
 def test_atomic_write_replaces_whole_file(tmp_path):
@@ -55,7 +55,7 @@ def test_save_figure_rejects_unknown_format(tmp_path):
 
 
 def test_whole_folder_replaces_a_previous_run_only_when_the_new_one_completes(tmp_path):
-    from fuzzyarm.files import MANIFEST, whole_folder
+    from fuzzyarm.infra.files import MANIFEST, whole_folder
 
     study = tmp_path / "study"
     with whole_folder(study) as out:
@@ -76,7 +76,7 @@ def test_whole_folder_replaces_a_previous_run_only_when_the_new_one_completes(tm
 
 
 def test_whole_folder_repairs_what_a_killed_run_left(tmp_path):
-    from fuzzyarm.files import MANIFEST, whole_folder
+    from fuzzyarm.infra.files import MANIFEST, whole_folder
 
     study, previous = tmp_path / "study", tmp_path / ".study.previous"
     previous.mkdir()
@@ -91,7 +91,7 @@ def test_whole_folder_repairs_what_a_killed_run_left(tmp_path):
 
 
 def test_whole_folder_refuses_folders_it_did_not_write(tmp_path, monkeypatch):
-    from fuzzyarm.files import whole_folder
+    from fuzzyarm.infra.files import whole_folder
 
     mine = tmp_path / "documents"
     mine.mkdir()
@@ -108,7 +108,7 @@ def test_whole_folder_refuses_folders_it_did_not_write(tmp_path, monkeypatch):
 
 
 def test_whole_folder_removes_a_killed_runs_partial_folder(tmp_path):
-    from fuzzyarm.files import MANIFEST, PARTIAL, whole_folder
+    from fuzzyarm.infra.files import MANIFEST, PARTIAL, whole_folder
 
     study = tmp_path / "study"
     study.mkdir()
@@ -125,7 +125,7 @@ def test_a_killed_study_command_leaves_the_previous_results(tmp_path):
     import sys
     import time
 
-    from fuzzyarm.files import MANIFEST
+    from fuzzyarm.infra.files import MANIFEST
 
     out = tmp_path / "teleop"
     command = [sys.executable, "-m", "fuzzyarm", "teleop", "study", "--quick",
@@ -155,9 +155,9 @@ def test_a_kill_whose_interrupt_was_swallowed_still_completes_nothing(tmp_path, 
     still keeps the folder from completing, and the command says it was interrupted."""
     import threading
 
-    import fuzzyarm.files as files
+    import fuzzyarm.infra.files as files
     from fuzzyarm.cli import main
-    from fuzzyarm.files import MANIFEST, whole_folder
+    from fuzzyarm.infra.files import MANIFEST, whole_folder
 
     monkeypatch.setattr(files, "_STOPPING", threading.Event())
     study = tmp_path / "study"

@@ -6,7 +6,7 @@ import subprocess
 import sys
 import textwrap
 
-from fuzzyarm.jitcache import guard
+from fuzzyarm.infra.jitcache import guard
 
 
 def test_cache_guard_flushes_when_an_inlined_source_changes(tmp_path):
@@ -49,7 +49,7 @@ def test_guard_module_recompiles_after_a_callee_module_changes(tmp_path):
             """
             from numba import njit
             from callee import k
-            from fuzzyarm.jitcache import guard_module
+            from fuzzyarm.infra.jitcache import guard_module
 
             @njit(cache=True)
             def twice(x):

@@ -2,8 +2,8 @@
 
 import pytest
 
-from fuzzyarm.errors import ParseError
-from fuzzyarm.tables import ChunkedTable, parquet_available, read_table, write_rows
+from fuzzyarm.infra.errors import ParseError
+from fuzzyarm.infra.tables import ChunkedTable, parquet_available, read_table, write_rows
 
 ROWS = [{"task": "0001:fikm:3", "x": 0.1 + 0.2, "n": 3, "ok": True, "note": None},
         {"task": "0000:dls", "x": -1e-300, "n": 4, "ok": False, "note": "unknown scheme"}]

@@ -8,8 +8,8 @@ import io
 
 import pytest
 
-from fuzzyarm import shipped
 from fuzzyarm.cli import _command_modules, main
+from fuzzyarm.infra import shipped
 
 BIG = "9" * 5000
 UNWRITABLE = "{file}/out"  # below a regular file: no one can create it, root included

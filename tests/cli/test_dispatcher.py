@@ -9,7 +9,7 @@ import pytest
 
 from fuzzyarm.cli import _join_negative_values, build_parser, main
 from fuzzyarm.cli._util import parse_vector
-from fuzzyarm.errors import InputError, ParseError
+from fuzzyarm.infra.errors import InputError, ParseError
 
 
 def test_help_lists_commands(capsys):

@@ -9,9 +9,9 @@ from pathlib import Path
 
 import pytest
 
-from fuzzyarm import shipped
 from fuzzyarm.cli import main
 from fuzzyarm.fuzzy import load
+from fuzzyarm.infra import shipped
 
 EXAMPLES = shipped.DATA / "controllers"
 JOINT1 = str(EXAMPLES / "joint1_error_only.fcl")

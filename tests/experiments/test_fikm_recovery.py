@@ -6,12 +6,12 @@ import numpy as np
 import pytest
 
 from fuzzyarm.cli import main
-from fuzzyarm.errors import InputError
-from fuzzyarm.executor import executor_of
 from fuzzyarm.experiments import fikm_recovery as rec
 from fuzzyarm.experiments import fikm_study
 from fuzzyarm.ik.fikm import FIKM, make_config
 from fuzzyarm.ik.params import LEGIBLE, available, check, load_params, save_params
+from fuzzyarm.infra.errors import InputError
+from fuzzyarm.infra.executor import executor_of
 from fuzzyarm.kinematics import preset
 
 

@@ -5,9 +5,9 @@ import json
 import numpy as np
 import pytest
 
-from fuzzyarm.errors import InputError
 from fuzzyarm.experiments import fikm_study as study
 from fuzzyarm.ik.fikm import FIKM
+from fuzzyarm.infra.errors import InputError
 from fuzzyarm.kinematics import preset
 
 

@@ -12,9 +12,9 @@ import matplotlib.pyplot as plt
 import pytest
 
 from fuzzyarm.cli import main
-from fuzzyarm.errors import DefinitionError, InputError
 from fuzzyarm.experiments import flc_vectors
 from fuzzyarm.experiments.reproduce import STUDIES, Study, reproduce
+from fuzzyarm.infra.errors import DefinitionError, InputError
 
 
 def test_flc_vectors_all_reproduced():

@@ -10,8 +10,6 @@ import numpy as np
 import pytest
 
 from fuzzyarm.cli import main
-from fuzzyarm.errors import InputError
-from fuzzyarm.executor import Executor, make_executor
 from fuzzyarm.experiments.sweeps import (
     FikmSweep,
     FrictionSweep,
@@ -22,7 +20,9 @@ from fuzzyarm.experiments.sweeps import (
     run_sweep,
     warm_up_fikm,
 )
-from fuzzyarm.tables import ChunkedTable, read_table
+from fuzzyarm.infra.errors import InputError
+from fuzzyarm.infra.executor import Executor, make_executor
+from fuzzyarm.infra.tables import ChunkedTable, read_table
 
 SPEC = FikmSweep(robot="planar3", trajectories=40, methods=("fikm:3", "dls"), seed=5)
 

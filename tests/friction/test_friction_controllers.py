@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from fuzzyarm.errors import InputError
 from fuzzyarm.friction.controllers import ControllerConfig, JointController
 from fuzzyarm.friction.models import COMMAND_UNIT
 from fuzzyarm.friction.plant import JointPlant, simulate_joint
+from fuzzyarm.infra.errors import InputError
 
 
 @pytest.mark.parametrize(("e", "tau_units"), [(0.0026, 1498.5), (0.001, 576.35),

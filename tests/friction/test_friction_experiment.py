@@ -3,7 +3,6 @@
 import numpy as np
 import pytest
 
-from fuzzyarm.errors import InputError
 from fuzzyarm.friction import experiment as ex
 from fuzzyarm.friction.controllers import ControllerConfig
 from fuzzyarm.friction.plant import JointPlant
@@ -14,6 +13,7 @@ from fuzzyarm.friction.tuning import (
     stiffness_limit,
     tune_joint,
 )
+from fuzzyarm.infra.errors import InputError
 from fuzzyarm.kinematics import preset
 
 

@@ -5,11 +5,11 @@ import numpy as np
 import pytest
 
 from fuzzyarm.cli import main
-from fuzzyarm.errors import InputError
-from fuzzyarm.executor import executor_of
 from fuzzyarm.experiments import friction_map as fmap
 from fuzzyarm.experiments.friction_study import REPORT_TABLES
-from fuzzyarm.tables import write_rows
+from fuzzyarm.infra.errors import InputError
+from fuzzyarm.infra.executor import executor_of
+from fuzzyarm.infra.tables import write_rows
 
 SMALL = (("encoder_bits", (12.0, 18.0)), ("control_rate", (100.0, 500.0)),
          ("sensor", ("motor",)), ("friction_model", ("lugre",)))

@@ -6,7 +6,6 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from fuzzyarm.errors import DefinitionError
 from fuzzyarm.friction.models import (
     MODELS,
     FrictionParams,
@@ -20,6 +19,7 @@ from fuzzyarm.friction.models import (
     stribeck_curve,
 )
 from fuzzyarm.friction.plant import JointPlant, open_loop
+from fuzzyarm.infra.errors import DefinitionError
 
 
 def plain_plant(model: str, flexible: bool = False) -> JointPlant:

@@ -5,12 +5,12 @@ import pytest
 
 pytest.importorskip("mujoco")
 
-from fuzzyarm.errors import InputError
 from fuzzyarm.friction.controllers import ControllerConfig, JointController
 from fuzzyarm.friction.experiment import Q_N1
 from fuzzyarm.friction.models import JointFriction, sm2_friction
 from fuzzyarm.friction.mujoco_arm import INCH, ArmConfig, MujocoArm
 from fuzzyarm.friction.plant import JointPlant
+from fuzzyarm.infra.errors import InputError
 from fuzzyarm.kinematics import preset
 
 

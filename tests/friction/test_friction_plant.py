@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from fuzzyarm.errors import InputError
 from fuzzyarm.friction.controllers import ControllerConfig, JointController
 from fuzzyarm.friction.models import JointFriction, sm2_gravity_residual, sm2_variation
 from fuzzyarm.friction.plant import JointPlant, open_loop, simulate_joint
+from fuzzyarm.infra.errors import InputError
 
 
 def frictionless(**changes) -> JointPlant:

@@ -114,8 +114,8 @@ def test_worker_processes_give_the_in_process_gains_in_task_order():
 def test_a_worker_count_below_one_is_refused():
     import pytest
 
-    from fuzzyarm.errors import InputError
     from fuzzyarm.friction.tuning import tune_all
+    from fuzzyarm.infra.errors import InputError
 
     with pytest.raises(InputError, match="jobs"):
         tune_all(("pd",), jobs=0)

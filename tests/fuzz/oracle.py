@@ -22,8 +22,8 @@ from pathlib import Path
 
 import numpy as np
 
-from fuzzyarm.errors import FuzzyarmError
 from fuzzyarm.fuzzy import dumps_fcl, dumps_fis, dumps_fll, loads_fcl, loads_fis, loads_fll
+from fuzzyarm.infra.errors import FuzzyarmError
 
 ROOT = Path(__file__).resolve().parents[2]
 HERE = Path(__file__).resolve().parent

@@ -15,8 +15,8 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from fuzzyarm.errors import InputError
 from fuzzyarm.fuzzy import loads_fcl
+from fuzzyarm.infra.errors import InputError
 
 SEEDS = oracle.seeds()
 FAST = settings(  # FUZZYARM_FUZZ_EXAMPLES=N: N fresh random examples (tests/conftest.py)

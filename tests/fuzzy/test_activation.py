@@ -8,9 +8,9 @@ import math
 import numpy as np
 import pytest
 
-from fuzzyarm.errors import DefinitionError, ParseError
 from fuzzyarm.fuzzy import dumps_fcl, dumps_fis, dumps_fll, loads_fll
 from fuzzyarm.fuzzy.model import RuleActivation
+from fuzzyarm.infra.errors import DefinitionError, ParseError
 
 # at x = 0.3: lo = 0.7, mid = 0.6, hi = 0.3; at x = 0.5: lo = hi = 0.5, mid = 1.
 BLOCK = """\

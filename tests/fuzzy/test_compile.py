@@ -8,7 +8,6 @@ import numpy as np
 import pytest
 from numba import njit
 
-from fuzzyarm.errors import DefinitionError, InputError
 from fuzzyarm.fuzzy import (
     Controller,
     Gaussian,
@@ -23,6 +22,7 @@ from fuzzyarm.fuzzy import (
     parse_rule,
 )
 from fuzzyarm.fuzzy.kernels import interp1, interp2
+from fuzzyarm.infra.errors import DefinitionError, InputError
 
 RNG = np.random.default_rng(7)
 

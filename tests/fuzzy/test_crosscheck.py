@@ -16,8 +16,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fuzzyarm import shipped
 from fuzzyarm.fuzzy import load
+from fuzzyarm.infra import shipped
 
 simpful = pytest.importorskip("simpful")
 

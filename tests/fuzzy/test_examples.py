@@ -9,9 +9,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fuzzyarm import shipped
 from fuzzyarm.experiments.flc_vectors import VECTORS as SPEC_VECTORS
 from fuzzyarm.fuzzy import load
+from fuzzyarm.infra import shipped
 
 EXAMPLES = shipped.DATA / "controllers"
 STEMS = ["speed", "joint1_error_only", "fikm_element", "amplification"]

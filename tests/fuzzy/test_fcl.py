@@ -11,8 +11,6 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fuzzyarm import shipped
-from fuzzyarm.errors import DefinitionError, ParseError
 from fuzzyarm.fuzzy import (
     And,
     Bell,
@@ -41,6 +39,8 @@ from fuzzyarm.fuzzy import (
     loads_fcl,
 )
 from fuzzyarm.fuzzy.fcl import mf_from_points, tokenize
+from fuzzyarm.infra import shipped
+from fuzzyarm.infra.errors import DefinitionError, ParseError
 
 EXAMPLES = shipped.DATA / "controllers"
 DATA = Path(__file__).parent / "data"

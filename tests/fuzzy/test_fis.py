@@ -7,8 +7,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fuzzyarm import shipped
-from fuzzyarm.errors import DefinitionError
 from fuzzyarm.fuzzy import (
     And,
     Bell,
@@ -34,6 +32,8 @@ from fuzzyarm.fuzzy import (
     load,
     loads_fis,
 )
+from fuzzyarm.infra import shipped
+from fuzzyarm.infra.errors import DefinitionError
 
 EXAMPLES = shipped.DATA / "controllers"
 DATA = Path(__file__).parent / "data"

@@ -7,8 +7,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from fuzzyarm.errors import DefinitionError
 from fuzzyarm.fuzzy import dumps_fcl, dumps_fis, loads_fcl, loads_fis, loads_fll
+from fuzzyarm.infra.errors import DefinitionError
 
 X = np.linspace(0.0, 10.0, 201)
 

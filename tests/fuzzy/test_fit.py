@@ -7,9 +7,9 @@ import dataclasses
 import numpy as np
 import pytest
 
-from fuzzyarm.errors import DefinitionError, InputError
 from fuzzyarm.fuzzy import Singleton, Term, Triangle, fit_consequents
 from fuzzyarm.fuzzy.fit import design_matrix
+from fuzzyarm.infra.errors import DefinitionError, InputError
 
 
 def _zeroed(ctl):

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from fuzzyarm.cli import main
-from fuzzyarm.errors import DefinitionError, ParseError
 from fuzzyarm.fuzzy import Is, Not, dumps_fll, load, loads_fll, save
+from fuzzyarm.infra.errors import DefinitionError, ParseError
 
 CHAINED = """\
 Engine: chain

@@ -9,8 +9,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fuzzyarm import shipped
-from fuzzyarm.errors import DefinitionError, InputError, ParseError
 from fuzzyarm.fuzzy import (
     Controller,
     InputVariable,
@@ -31,6 +29,8 @@ from fuzzyarm.fuzzy import (
     parse_rule,
 )
 from fuzzyarm.fuzzy.model import MAX_DEPTH, Is
+from fuzzyarm.infra import shipped
+from fuzzyarm.infra.errors import DefinitionError, InputError, ParseError
 
 # the smallest complete FCL controller, shared with the other reader tests
 GOOD_FCL = (Path(__file__).parent / "cases" / "minimal.fcl").read_text(encoding="utf-8")

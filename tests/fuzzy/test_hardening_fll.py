@@ -9,7 +9,6 @@ import warnings
 import numpy as np
 import pytest
 
-from fuzzyarm.errors import DefinitionError, ParseError
 from fuzzyarm.fuzzy import (
     Controller,
     InputVariable,
@@ -26,6 +25,7 @@ from fuzzyarm.fuzzy import (
 from fuzzyarm.fuzzy import membership as mf
 from fuzzyarm.fuzzy.formula import MAX_NESTING, Function
 from fuzzyarm.fuzzy.model import MAX_DEPTH, MAX_RESOLUTION, Is
+from fuzzyarm.infra.errors import DefinitionError, ParseError
 
 FLL = """\
 Engine: e

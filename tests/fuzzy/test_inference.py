@@ -7,7 +7,6 @@ import math
 import numpy as np
 import pytest
 
-from fuzzyarm.errors import DefinitionError, InputError
 from fuzzyarm.fuzzy import (
     Constant,
     Controller,
@@ -24,6 +23,7 @@ from fuzzyarm.fuzzy import (
     Triangle,
     parse_rule,
 )
+from fuzzyarm.infra.errors import DefinitionError, InputError
 
 # ------------------------------------------------------------------ accumulation
 # (the SPEC's test vectors are in test_examples.py, on the FCL files and the Python builders)

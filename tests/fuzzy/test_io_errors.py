@@ -8,9 +8,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fuzzyarm import shipped
-from fuzzyarm.errors import FuzzyarmError, InputError, ParseError
 from fuzzyarm.fuzzy import load, loads_fcl, loads_fis, save
+from fuzzyarm.infra import shipped
+from fuzzyarm.infra.errors import FuzzyarmError, InputError, ParseError
 
 EXAMPLES = shipped.DATA / "controllers"
 

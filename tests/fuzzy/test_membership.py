@@ -7,7 +7,6 @@ import math
 import numpy as np
 import pytest
 
-from fuzzyarm.errors import DefinitionError, ParseError
 from fuzzyarm.fuzzy import (
     And,
     Bell,
@@ -35,6 +34,7 @@ from fuzzyarm.fuzzy import (
     parse_rule,
     rule_table,
 )
+from fuzzyarm.infra.errors import DefinitionError, ParseError
 
 
 def test_speed_example_spec_2_6():

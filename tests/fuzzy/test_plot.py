@@ -5,7 +5,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from fuzzyarm.errors import InputError
 from fuzzyarm.fuzzy import (
     Controller,
     InputVariable,
@@ -17,6 +16,7 @@ from fuzzyarm.fuzzy import (
     plot_memberships,
     plot_surface,
 )
+from fuzzyarm.infra.errors import InputError
 
 PNG = b"\x89PNG\r\n\x1a\n"
 

@@ -4,9 +4,9 @@ unreachable ones, options."""
 import numpy as np
 import pytest
 
-from fuzzyarm.errors import InputError
 from fuzzyarm.ik import IKSolver, make_solver
 from fuzzyarm.ik.baselines import dls_solve
+from fuzzyarm.infra.errors import InputError
 from fuzzyarm.kinematics import preset
 
 METHODS = ["pinv", "dls", "dls-adaptive", "sdls", "transpose"]

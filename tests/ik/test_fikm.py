@@ -4,8 +4,6 @@
 import numpy as np
 import pytest
 
-from fuzzyarm import shipped
-from fuzzyarm.errors import InputError
 from fuzzyarm.experiments.flc_vectors import VECTORS as SPEC_VECTORS
 from fuzzyarm.fuzzy import load
 from fuzzyarm.ik import make_solver
@@ -17,6 +15,8 @@ from fuzzyarm.ik.fikm_flc import (
     element_controller,
     output_singletons,
 )
+from fuzzyarm.infra import shipped
+from fuzzyarm.infra.errors import InputError
 from fuzzyarm.kinematics import preset
 from fuzzyarm.sim import ellipse3, simulate
 

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from fuzzyarm.errors import InputError
 from fuzzyarm.ik.oscillation import OscillationDetector
+from fuzzyarm.infra.errors import InputError
 
 
 def _run(detector, steps):

@@ -2,8 +2,8 @@
 
 import pytest
 
-from fuzzyarm.errors import InputError
 from fuzzyarm.ik import SOLVERS, make_solver, solver_options
+from fuzzyarm.infra.errors import InputError
 from fuzzyarm.kinematics import preset
 
 

@@ -7,7 +7,7 @@ import sys
 import numpy as np
 import pytest
 
-from fuzzyarm.errors import DefinitionError, InputError, ParseError
+from fuzzyarm.infra.errors import DefinitionError, InputError, ParseError
 from fuzzyarm.kinematics import load_robot, preset
 
 

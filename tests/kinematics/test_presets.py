@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from fuzzyarm.errors import DefinitionError, InputError
+from fuzzyarm.infra.errors import DefinitionError, InputError
 from fuzzyarm.kinematics import planar, preset, sm2_arm
 
 DELTA = 0.19645

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from fuzzyarm.errors import DefinitionError, InputError
+from fuzzyarm.infra.errors import DefinitionError, InputError
 from fuzzyarm.kinematics import from_dh, planar, preset
 
 # A generic 7-DOF standard-DH arm (shape loosely like a light-weight anthropomorphic arm, m).

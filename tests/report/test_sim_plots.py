@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from fuzzyarm.errors import InputError
 from fuzzyarm.ik import make_solver
+from fuzzyarm.infra.errors import InputError
 from fuzzyarm.kinematics import planar, preset
 from fuzzyarm.report.sim_plots import plot_errors, plot_joints, plot_path, plot_result
 from fuzzyarm.sim import SimResult, ellipse3, linear_profile, simulate

@@ -5,8 +5,8 @@ import os
 import numpy as np
 import pytest
 
-from fuzzyarm.errors import InputError, ParseError
 from fuzzyarm.ik import make_solver
+from fuzzyarm.infra.errors import InputError, ParseError
 from fuzzyarm.kinematics import planar, preset
 from fuzzyarm.sim import SimResult, ellipse3, linear, linear_profile, simulate
 

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from fuzzyarm.errors import DefinitionError
+from fuzzyarm.infra.errors import DefinitionError
 from fuzzyarm.kinematics import preset
 from fuzzyarm.sim import ellipse3, joint_linear, linear, linear_profile, profile_s
 

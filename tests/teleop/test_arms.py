@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from fuzzyarm.errors import InputError
+from fuzzyarm.infra.errors import InputError
 from fuzzyarm.kinematics import preset
 from fuzzyarm.teleop import KinematicArm, SessionConfig, run_session
 

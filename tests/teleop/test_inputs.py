@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from fuzzyarm.errors import InputError, ParseError
+from fuzzyarm.infra.errors import InputError, ParseError
 from fuzzyarm.kinematics import preset
 from fuzzyarm.teleop import (
     BirdConfig,

@@ -8,8 +8,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fuzzyarm.errors import InputError
 from fuzzyarm.ik import make_solver
+from fuzzyarm.infra.errors import InputError
 from fuzzyarm.kinematics import from_dh, preset
 from fuzzyarm.teleop import (
     CallbackSource,

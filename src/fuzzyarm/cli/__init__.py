@@ -25,7 +25,7 @@ import threading
 from collections.abc import Sequence
 
 from fuzzyarm import __version__
-from fuzzyarm.errors import FuzzyarmError
+from fuzzyarm.infra.errors import FuzzyarmError
 
 
 def _command_modules():
@@ -99,7 +99,7 @@ def _join_negative_values(argv: Sequence[str]) -> list[str]:
 
 
 def _terminated(signum, frame) -> None:
-    from fuzzyarm.files import stop
+    from fuzzyarm.infra.files import stop
 
     stop()  # should the KeyboardInterrupt be swallowed on the way, nothing completes
     raise KeyboardInterrupt
@@ -117,7 +117,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     previous = signal.signal(signal.SIGTERM, _terminated) if main_thread else None
     try:  # a kill unwinds like Ctrl-C, so whole result folders are restored
         code = int(run(args) or 0)
-        from fuzzyarm.files import stopping
+        from fuzzyarm.infra.files import stopping
 
         if stopping():
             raise KeyboardInterrupt  # a kill whose KeyboardInterrupt was swallowed

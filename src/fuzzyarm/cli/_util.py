@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from fuzzyarm.errors import InputError
+from fuzzyarm.infra.errors import InputError
 
 
 def parse_vector(text: str, name: str = "value") -> list[float]:
@@ -33,8 +33,8 @@ def add_executor_options(parser, default: str = "local") -> None:
 
 
 def executor_from(args):
-    """The :class:`fuzzyarm.executor.Executor` of the options of ``add_executor_options``."""
-    from fuzzyarm.executor import make_executor
+    """The :class:`fuzzyarm.infra.executor.Executor` of the options of ``add_executor_options``."""
+    from fuzzyarm.infra.executor import make_executor
 
     return make_executor(args.executor, args.workers, args.scheduler)
 

@@ -23,10 +23,10 @@ def register(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from fuzzyarm.errors import InputError
-    from fuzzyarm.files import dumps_json
     from fuzzyarm.fuzzy import load
-    from fuzzyarm.shipped import controller_file
+    from fuzzyarm.infra.errors import InputError
+    from fuzzyarm.infra.files import dumps_json
+    from fuzzyarm.infra.shipped import controller_file
 
     if args.resolution < 2:
         raise InputError(f"--resolution must be at least 2, got {args.resolution}")

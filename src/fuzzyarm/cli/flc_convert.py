@@ -16,7 +16,7 @@ def register(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from fuzzyarm.fuzzy import load, save
-    from fuzzyarm.shipped import controller_file
+    from fuzzyarm.infra.shipped import controller_file
 
     ctl = load(controller_file(args.source))
     path = save(ctl, args.target)

@@ -33,7 +33,7 @@ def parse_inputs(pairs: list[str], names: tuple[str, ...]) -> dict[str, float]:
     """``["e=0.001", ...]`` → ``{"e": 0.001}``; every input exactly once, finite numbers."""
     import math
 
-    from fuzzyarm.errors import InputError
+    from fuzzyarm.infra.errors import InputError
 
     values: dict[str, float] = {}
     for pair in pairs:
@@ -69,7 +69,7 @@ def read_csv(path: str, names: tuple[str, ...]) -> dict:
 
     import numpy as np
 
-    from fuzzyarm.errors import InputError
+    from fuzzyarm.infra.errors import InputError
 
     try:
         with open(path, newline="", encoding="utf-8-sig") as handle:
@@ -104,10 +104,10 @@ def read_csv(path: str, names: tuple[str, ...]) -> dict:
 
 
 def run(args: argparse.Namespace) -> int:
-    from fuzzyarm.errors import InputError
-    from fuzzyarm.files import atomic_write, dumps_json
     from fuzzyarm.fuzzy import load
-    from fuzzyarm.shipped import controller_file
+    from fuzzyarm.infra.errors import InputError
+    from fuzzyarm.infra.files import atomic_write, dumps_json
+    from fuzzyarm.infra.shipped import controller_file
 
     if args.out and not args.csv:
         raise InputError("--out needs --csv (it names the batch output file)")

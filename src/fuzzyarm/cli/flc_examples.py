@@ -14,7 +14,7 @@ def register(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from fuzzyarm import shipped
+    from fuzzyarm.infra import shipped
 
     if args.copy:
         for path in shipped.copy_controllers(args.copy):

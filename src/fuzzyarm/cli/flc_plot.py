@@ -29,7 +29,7 @@ def run(args: argparse.Namespace) -> int:
 
     from fuzzyarm.fuzzy import load
     from fuzzyarm.fuzzy.plot import plot_memberships, plot_surface
-    from fuzzyarm.shipped import controller_file
+    from fuzzyarm.infra.shipped import controller_file
 
     ctl = load(controller_file(args.file))
     out = Path(args.out)

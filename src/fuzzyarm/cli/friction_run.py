@@ -47,8 +47,8 @@ def _check_plot_path(path: str) -> None:
     """Fail before the simulation on a --plot path that cannot take a figure."""
     from pathlib import Path
 
-    from fuzzyarm.errors import InputError
-    from fuzzyarm.files import FIGURE_FORMATS
+    from fuzzyarm.infra.errors import InputError
+    from fuzzyarm.infra.files import FIGURE_FORMATS
 
     target = Path(path)
     if target.suffix.lstrip(".").lower() not in FIGURE_FORMATS:
@@ -63,7 +63,7 @@ def _check_plot_path(path: str) -> None:
 def run(args: argparse.Namespace) -> int:
     import math
 
-    from fuzzyarm.errors import InputError
+    from fuzzyarm.infra.errors import InputError
 
     if not 0 <= args.friction_scale <= MAX_FRICTION_SCALE:  # NaN fails too
         raise InputError(f"--friction-scale must be in 0 … {MAX_FRICTION_SCALE:g}, got "
@@ -79,9 +79,9 @@ def run(args: argparse.Namespace) -> int:
                                    or args.sensor != "motor"):
         raise InputError("--plant mujoco: only the LuGre model and the motor-side sensor")
 
-    from fuzzyarm.files import dumps_json
     from fuzzyarm.friction.experiment import average_directions
     from fuzzyarm.friction.run import run_controller
+    from fuzzyarm.infra.files import dumps_json
 
     rows = run_controller(args.controller, args.duration, plant=args.plant,
                           friction_scale=args.friction_scale, payload=args.payload,

@@ -34,10 +34,10 @@ def register(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from fuzzyarm.cli._util import executor_from
-    from fuzzyarm.errors import InputError
-    from fuzzyarm.executor import executor_of
     from fuzzyarm.experiments.friction_study import run_all
-    from fuzzyarm.files import whole_folder
+    from fuzzyarm.infra.errors import InputError
+    from fuzzyarm.infra.executor import executor_of
+    from fuzzyarm.infra.files import whole_folder
 
     if args.jobs is not None:
         if args.jobs < 1:

@@ -72,7 +72,7 @@ def register(parser: argparse.ArgumentParser) -> None:
 def parse_option(text: str) -> tuple[str, object]:
     """``"damping=0.5"`` → ("damping", 0.5); values become int, float or bool when possible,
     and comma lists a tuple (``"error_breakpoints=0.002,0.01,0.05"``)."""
-    from fuzzyarm.errors import InputError
+    from fuzzyarm.infra.errors import InputError
 
     key, sep, value = text.partition("=")
     key = key.strip().replace("-", "_")
@@ -102,7 +102,7 @@ def _scalar(text: str) -> object:
 def _robot(spec: str, tip: str | None = None):
     from pathlib import Path
 
-    from fuzzyarm.errors import InputError
+    from fuzzyarm.infra.errors import InputError
     from fuzzyarm.kinematics import PRESETS, load_robot, preset
 
     if spec in PRESETS and tip is None:
@@ -122,7 +122,7 @@ def _task_target(robot, values, start, name):
     (other rows held at the start value)."""
     import numpy as np
 
-    from fuzzyarm.errors import InputError
+    from fuzzyarm.infra.errors import InputError
 
     values = np.asarray(values, dtype=float)
     limit = 1e3 * max(robot.reach, 1.0)
@@ -146,7 +146,7 @@ def build_trajectory(robot, args, demo: dict):
     import numpy as np
 
     from fuzzyarm.cli._util import parse_vector
-    from fuzzyarm.errors import InputError
+    from fuzzyarm.infra.errors import InputError
     from fuzzyarm.sim import ellipse3, joint_linear, linear, linear_profile
 
     q0 = parse_vector(args.q0, "q0") if args.q0 else demo.get("q0", robot.q_home)
@@ -202,8 +202,8 @@ def build_trajectory(robot, args, demo: dict):
 
 def _simulate(args: argparse.Namespace):
     """(result, robot, summary head) of a fresh simulation from the options."""
-    from fuzzyarm.errors import InputError
     from fuzzyarm.ik import make_solver
+    from fuzzyarm.infra.errors import InputError
     from fuzzyarm.sim import simulate
 
     robot = _robot(args.robot, args.tip)
@@ -229,7 +229,7 @@ def _simulate(args: argparse.Namespace):
 
 def _write_output(option: str, path: str, result, robot) -> None:
     """--save or --plot; an unwritable path is a one-line error naming the option."""
-    from fuzzyarm.errors import InputError
+    from fuzzyarm.infra.errors import InputError
 
     try:
         if option == "save":
@@ -244,7 +244,7 @@ def _write_output(option: str, path: str, result, robot) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from fuzzyarm.files import dumps_json
+    from fuzzyarm.infra.files import dumps_json
 
     if args.load:
         from fuzzyarm.sim import SimResult

@@ -44,8 +44,8 @@ def register(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from fuzzyarm.errors import InputError
-    from fuzzyarm.files import whole_folder
+    from fuzzyarm.infra.errors import InputError
+    from fuzzyarm.infra.files import whole_folder
 
     if args.name == "recovery":
         return _recovery(args)
@@ -73,8 +73,8 @@ def run(args: argparse.Namespace) -> int:
 
 def _recovery(args: argparse.Namespace) -> int:
     from fuzzyarm.cli._util import executor_from, out_folder
-    from fuzzyarm.errors import InputError
     from fuzzyarm.experiments import fikm_recovery as rec
+    from fuzzyarm.infra.errors import InputError
 
     if args.params is not None:
         raise InputError("--params: the recovery searches the parameters itself")

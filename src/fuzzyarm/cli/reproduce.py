@@ -32,8 +32,8 @@ def register(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from fuzzyarm.errors import InputError
     from fuzzyarm.experiments.reproduce import STUDIES, reproduce
+    from fuzzyarm.infra.errors import InputError
 
     only = None
     if args.only:

@@ -37,7 +37,7 @@ def register(parser: argparse.ArgumentParser) -> None:
 
 
 def methods(args) -> tuple[str, ...]:
-    from fuzzyarm.errors import InputError
+    from fuzzyarm.infra.errors import InputError
 
     names = [m.strip() for m in args.method.split(",") if m.strip()]
     schemes = [s.strip() for s in args.scheme.split(",") if s.strip()]

@@ -85,7 +85,7 @@ def register(parser: argparse.ArgumentParser) -> None:
 
 
 def _input(args) -> tuple[str, str | None]:
-    from fuzzyarm.errors import InputError
+    from fuzzyarm.infra.errors import InputError
 
     words = args.input or (["bird"] if args.headless else ["browser"])
     kind, rest = words[0], words[1:]
@@ -108,8 +108,8 @@ def session_config(args):
 
     from fuzzyarm.cli._util import parse_vector
     from fuzzyarm.cli.ik_simulate import parse_option
-    from fuzzyarm.errors import InputError
     from fuzzyarm.ik.params import with_params
+    from fuzzyarm.infra.errors import InputError
     from fuzzyarm.teleop import InputMap, SafetyConfig, SessionConfig
     from fuzzyarm.teleop.inputs import bird_config
 
@@ -176,8 +176,8 @@ def print_summary(summary: dict, log_path: str | None) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from fuzzyarm.errors import InputError
-    from fuzzyarm.files import dumps_json
+    from fuzzyarm.infra.errors import InputError
+    from fuzzyarm.infra.files import dumps_json
     from fuzzyarm.teleop import build_loop
 
     config = session_config(args)

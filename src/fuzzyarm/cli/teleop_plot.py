@@ -19,7 +19,7 @@ def register(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from fuzzyarm.errors import InputError
+    from fuzzyarm.infra.errors import InputError
     from fuzzyarm.report.teleop_figures import session_figure
     from fuzzyarm.teleop import SessionLog
 

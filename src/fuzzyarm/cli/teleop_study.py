@@ -20,10 +20,10 @@ def register(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from fuzzyarm.errors import InputError
     from fuzzyarm.experiments.teleop_study import run_all
-    from fuzzyarm.files import whole_folder
     from fuzzyarm.ik.params import load_params
+    from fuzzyarm.infra.errors import InputError
+    from fuzzyarm.infra.files import whole_folder
 
     params = None if args.params is None else load_params(args.params)
     try:  # fail before the runs, not after them

@@ -45,11 +45,11 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from fuzzyarm import shipped
-from fuzzyarm.errors import InputError
+from fuzzyarm.infra import shipped
+from fuzzyarm.infra.errors import InputError
 
 if TYPE_CHECKING:
-    from fuzzyarm.executor import Executor
+    from fuzzyarm.infra.executor import Executor
 
 
 @dataclass(frozen=True)
@@ -500,8 +500,8 @@ def _mark(ok: bool) -> str:
 def write_report(rows: list[dict], out_dir: str | os.PathLike) -> dict:
     """Write ``recovery.md``, ``recovery.json``, the sensitivity figure and the fitted
     parameter set ``report-fit.json`` into ``out_dir``; returns the report (+ files)."""
-    from fuzzyarm.files import atomic_write, dumps_json
     from fuzzyarm.ik.params import save_params
+    from fuzzyarm.infra.files import atomic_write, dumps_json
     from fuzzyarm.report.fikm_figures import recovery_figure
 
     out = Path(out_dir)
@@ -519,7 +519,7 @@ def write_report(rows: list[dict], out_dir: str | os.PathLike) -> dict:
 
 def load_rows(path: str | os.PathLike | None = None) -> list[dict]:
     """The rows of a recovery table (default: the committed one)."""
-    from fuzzyarm.tables import read_table
+    from fuzzyarm.infra.tables import read_table
 
     path = Path(CACHE if path is None else path)
     if path.is_dir():
@@ -546,8 +546,8 @@ def main() -> None:
     (``python -m fuzzyarm.experiments.fikm_recovery``; every CPU, resumable)."""
     import shutil
 
-    from fuzzyarm.executor import executor_of
-    from fuzzyarm.tables import read_table, write_rows
+    from fuzzyarm.infra.executor import executor_of
+    from fuzzyarm.infra.tables import read_table, write_rows
 
     folder = Path("results/fikm-recovery")
     result = run_recovery(folder, executor_of(None), resume=(folder / "parts").exists())

@@ -31,7 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
-from fuzzyarm.errors import InputError
+from fuzzyarm.infra.errors import InputError
 
 T_SET, T_END, RATE = 5.0, 7.0, 40.0
 STEADY_TOL = 1e-3
@@ -750,7 +750,7 @@ def table_11_beside_ours(rows: list[dict]) -> str:
 
 
 def _write(out: Path, name: str, data) -> Path:
-    from fuzzyarm.files import atomic_write, dumps_json
+    from fuzzyarm.infra.files import atomic_write, dumps_json
 
     if name.endswith(".csv"):
         return atomic_write(out / name, _csv(data))

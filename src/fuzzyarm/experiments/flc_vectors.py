@@ -1,6 +1,6 @@
 """The report's fuzzy controllers, checked against the SPEC's published test vectors.
 
-Loads the shipped FCL files (:mod:`fuzzyarm.shipped`) through the engine's reader, evaluates
+Loads the shipped FCL files (:mod:`fuzzyarm.infra.shipped`) through the engine's reader, evaluates
 them with the interpreter and the compiled evaluator, and compares with the values the report
 states or the SPEC reconstructs (SPEC §2.6, §3.3.1, §4.3.3, §4.6.3).
 """
@@ -12,8 +12,8 @@ import io
 import json
 from pathlib import Path
 
-from fuzzyarm import shipped
-from fuzzyarm.errors import DefinitionError
+from fuzzyarm.infra import shipped
+from fuzzyarm.infra.errors import DefinitionError
 
 EXAMPLES = shipped.DATA / "controllers"
 
@@ -113,7 +113,7 @@ def markdown(rows: list[dict]) -> str:
 def run_all(out_dir: str | Path, quick: bool = False, progress: bool = True) -> dict:
     """Check all vectors, write ``vectors.csv`` and ``vectors.md`` and return the claim
     verdicts."""
-    from fuzzyarm.files import atomic_write
+    from fuzzyarm.infra.files import atomic_write
 
     rows = check_vectors()
     buffer = io.StringIO()

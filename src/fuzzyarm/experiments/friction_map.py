@@ -26,8 +26,6 @@ import os
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from fuzzyarm import shipped
-from fuzzyarm.errors import InputError
 from fuzzyarm.experiments.friction_study import (
     LABELS,
     REPORT_RATIOS,
@@ -35,10 +33,12 @@ from fuzzyarm.experiments.friction_study import (
     markdown_table,
 )
 from fuzzyarm.experiments.sweeps import FrictionSweep
+from fuzzyarm.infra import shipped
+from fuzzyarm.infra.errors import InputError
 
 if TYPE_CHECKING:
-    from fuzzyarm.executor import Executor
     from fuzzyarm.friction.plant import JointPlant
+    from fuzzyarm.infra.executor import Executor
 
 #: the map's grid: (plant parameter, values) — see :data:`fuzzyarm.experiments.sweeps.PLANT_PARAMS`
 GRID: tuple[tuple[str, tuple], ...] = (
@@ -89,7 +89,7 @@ def run_map(out_dir: str | os.PathLike, executor: Executor,
 
 def load_map(path: str | os.PathLike | None = None) -> list[dict]:
     """The rows of a map table (default: the committed one)."""
-    from fuzzyarm.tables import read_table
+    from fuzzyarm.infra.tables import read_table
 
     path = Path(CACHE if path is None else path)
     if path.is_dir():
@@ -259,7 +259,7 @@ def write_report(rows: list[dict], out_dir: str | os.PathLike,
     """Judge a map's rows; write ``friction_map.md``, ``friction_map.json`` and the heat map
     ``friction_map.png`` into ``out_dir``. Returns the summary (with ``files`` and
     ``markdown``)."""
-    from fuzzyarm.files import atomic_write, dumps_json
+    from fuzzyarm.infra.files import atomic_write, dumps_json
     from fuzzyarm.report.friction_figures import plot_map
 
     out = Path(out_dir)
@@ -324,7 +324,7 @@ def main() -> None:
     CPU, resumable in ``results/friction-map``."""
     import shutil
 
-    from fuzzyarm.executor import executor_of
+    from fuzzyarm.infra.executor import executor_of
 
     folder = Path("results/friction-map")
     summary = run_map(folder, executor_of(None), resume=(folder / "parts").exists())
@@ -332,7 +332,7 @@ def main() -> None:
     if table.suffix == ".csv":
         shutil.copyfile(table, CACHE)
     else:
-        from fuzzyarm.tables import read_table, write_rows
+        from fuzzyarm.infra.tables import read_table, write_rows
 
         write_rows(read_table(table), CACHE)
     print(f"wrote {CACHE}; most consistent set: {describe(summary['best']['set'])}")

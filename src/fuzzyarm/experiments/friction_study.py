@@ -8,7 +8,7 @@ a stated criterion. The simulation is reported as it is: where it disagrees with
 the verdict says so and the ``detail`` says why.
 
 The simulations are independent runs; the functions that make many of them take ``jobs``
-(worker processes, or an open :class:`fuzzyarm.executor.Executor`; 1 = in this process,
+(worker processes, or an open :class:`fuzzyarm.infra.executor.Executor`; 1 = in this process,
 the default) and return the same rows, in the same order, whatever its value.
 """
 
@@ -25,9 +25,9 @@ from fuzzyarm.friction.controllers import CONTROLLERS
 from fuzzyarm.friction.experiment import DIRECTIONS
 
 if TYPE_CHECKING:
-    from fuzzyarm.executor import Executor
     from fuzzyarm.friction.controllers import ControllerConfig
     from fuzzyarm.friction.plant import JointPlant
+    from fuzzyarm.infra.executor import Executor
 
 # ------------------------------------------------------------------ the report's data (deg)
 
@@ -551,7 +551,7 @@ def run_set(out_dir: str | os.PathLike, quick: bool = False, progress: bool = Tr
 
     quick: tuning budget 16 (8 Sobol) instead of 48 (32 Sobol) evaluations and a 4-sample
     sweep instead of 12. jobs: worker processes (None: one per CPU; 1: all in this process)
-    or an open :class:`~fuzzyarm.executor.Executor`; the results do not depend on it.
+    or an open :class:`~fuzzyarm.infra.executor.Executor`; the results do not depend on it.
     hold [s]: end of every run, the tuner's too (15 s, the report's protocol; longer holds let
     slow hunting show and rule it out; the errors are still read up to 15 s). plant: the
     set's nominal plant (default: the default :class:`~fuzzyarm.friction.plant.JointPlant`),
@@ -563,10 +563,10 @@ def run_set(out_dir: str | os.PathLike, quick: bool = False, progress: bool = Tr
 
     from tqdm import tqdm
 
-    from fuzzyarm.files import atomic_write, dumps_json
     from fuzzyarm.friction.experiment import checked_hold
     from fuzzyarm.friction.plant import JointPlant
     from fuzzyarm.friction.tuning import VARIANTS, TuningSetup, executor, tune_all
+    from fuzzyarm.infra.files import atomic_write, dumps_json
     from fuzzyarm.report.friction_figures import plot_error_histories, plot_steady_state
 
     start = time.perf_counter()
@@ -654,8 +654,8 @@ def run_all(out_dir: str | os.PathLike, quick: bool = False, progress: bool = Tr
     import time
 
     from fuzzyarm.experiments import friction_map as fmap
-    from fuzzyarm.files import atomic_write, dumps_json
     from fuzzyarm.friction.tuning import executor, load_tuned
+    from fuzzyarm.infra.files import atomic_write, dumps_json
 
     start = time.perf_counter()
     consistent = not quick if consistent is None else consistent

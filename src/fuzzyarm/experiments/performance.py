@@ -36,9 +36,9 @@ REPORT_RATE = 15.0
 
 def flc_rows(quick: bool) -> list[dict]:
     """Per controller and evaluator: µs per single call, and fuzzyarm's speed-up over it."""
-    from fuzzyarm import shipped
     from fuzzyarm.experiments.flc_peers import PEERS, per_call, spec_of
     from fuzzyarm.fuzzy import load
+    from fuzzyarm.infra import shipped
 
     rows = []
     budget = 0.05 if quick else 0.3
@@ -168,8 +168,8 @@ def markdown(rows: list[dict], info: dict) -> str:
 
 def run_all(out_dir: str | os.PathLike, quick: bool = False, progress: bool = True) -> dict:
     """Every measurement into ``out_dir`` (``performance.csv``, ``performance.md``)."""
-    from fuzzyarm.files import atomic_write
-    from fuzzyarm.tables import write_rows
+    from fuzzyarm.infra.files import atomic_write
+    from fuzzyarm.infra.tables import write_rows
 
     out = Path(out_dir)
     rows = [*flc_rows(quick), *fikm_rows(quick), *friction_rows(quick)]

@@ -5,7 +5,7 @@ Every study module exposes ``run_all(out_dir, quick=False, progress=True) -> dic
 at least ``{"claims": [{"claim": str, "reproduced": bool, "detail": str}, ...]}`` and
 optionally ``"sections"``: Markdown sections (``## `` headings) added to ``SUMMARY.md``.
 
-Each study runs inside :func:`fuzzyarm.files.whole_folder` (``DIR/<study>/``) and leaves a
+Each study runs inside :func:`fuzzyarm.infra.files.whole_folder` (``DIR/<study>/``) and leaves a
 ``result.json`` there: its verdicts, documents, figures, time and the configuration key (the
 study, ``quick`` and a fingerprint of the installed package's code and data). A later run
 with the same key reuses it (``force`` recomputes). A study that raises is recorded with its
@@ -27,8 +27,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from fuzzyarm.errors import FuzzyarmError, InputError
 from fuzzyarm.experiments import performance
+from fuzzyarm.infra.errors import FuzzyarmError, InputError
 
 
 @dataclass(frozen=True)
@@ -147,7 +147,7 @@ def _result(name: str, result: dict, folder: Path, key: str, seconds: float,
 
 
 def _cached(folder: Path, key: str) -> dict | None:
-    from fuzzyarm.files import MANIFEST
+    from fuzzyarm.infra.files import MANIFEST
 
     path = folder / "result.json"
     if not (folder / MANIFEST).exists() or not path.exists():
@@ -164,7 +164,7 @@ def run_study(name: str, out: Path, quick: bool, progress: bool, code: str,
     """One study into ``out/<name>`` (reused when cached); its record, never an exception
     (a failed study's record has ``status: failed`` and its error). ``extra``: keywords
     for its ``run_all`` (a prelude measured beforehand, taking ``seconds``)."""
-    from fuzzyarm.files import atomic_write, dumps_json, whole_folder
+    from fuzzyarm.infra.files import atomic_write, dumps_json, whole_folder
 
     folder, key = out / name, config_key(name, quick, code)
     if not force and (saved := _cached(folder, key)) is not None:
@@ -201,7 +201,7 @@ def reproduce(
     was reused, and claim verdicts. ``render_only`` rebuilds the documents from the saved
     summary without running anything.
     """
-    from fuzzyarm.files import atomic_write, dumps_json
+    from fuzzyarm.infra.files import atomic_write, dumps_json
     from fuzzyarm.report.reproduction import write_documents
 
     out = Path(out_dir)
@@ -248,7 +248,7 @@ def _side_by_side(names, out, quick, progress, code, force) -> dict[str, dict]:
     except the timings themselves."""
     from tqdm import tqdm
 
-    from fuzzyarm.executor import executor_of
+    from fuzzyarm.infra.executor import executor_of
 
     records, tasks, last = {}, [], []
     for name in names:

@@ -27,9 +27,9 @@ from pathlib import Path
 
 import numpy as np
 
-from fuzzyarm.errors import FuzzyarmError, InputError
-from fuzzyarm.executor import Executor, TaskError
-from fuzzyarm.tables import ChunkedTable
+from fuzzyarm.infra.errors import FuzzyarmError, InputError
+from fuzzyarm.infra.executor import Executor, TaskError
+from fuzzyarm.infra.tables import ChunkedTable
 
 CHUNK_ROWS = 200
 """Rows per saved part (also saved every ``CHUNK_SECONDS``)."""

@@ -578,8 +578,8 @@ def run_all(out_dir, quick: bool = False, progress: bool = True, jobs=None,
 
     from tqdm import tqdm
 
-    from fuzzyarm.executor import executor_of
-    from fuzzyarm.files import atomic_write, dumps_json
+    from fuzzyarm.infra.executor import executor_of
+    from fuzzyarm.infra.files import atomic_write, dumps_json
     from fuzzyarm.report import teleop_figures as figs
 
     start = time.perf_counter()

@@ -44,10 +44,10 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
-from fuzzyarm import shipped
-from fuzzyarm.errors import DefinitionError, InputError
 from fuzzyarm.fuzzy.kernels import interp1, interp2
-from fuzzyarm.jitcache import guard
+from fuzzyarm.infra import shipped
+from fuzzyarm.infra.errors import DefinitionError, InputError
+from fuzzyarm.infra.jitcache import guard
 
 CONTROLLERS = ("pd", "pid", "fuzzy-e", "fuzzy-evd", "fuzzy-ev", "fuzzy-ee", "fuzzy-tune")
 KIND = {"pd": 0, "pid": 1, "fuzzy-e": 2, "fuzzy-evd": 3, "fuzzy-ev": 3, "fuzzy-ee": 3,
@@ -65,7 +65,7 @@ TUNABLE: dict[str, tuple[str, ...]] = {
     "fuzzy-tune": ("kp", "kv", "tau0"),
 }
 
-#: shipped FCL files of the fuzzy parts (:mod:`fuzzyarm.shipped`)
+#: shipped FCL files of the fuzzy parts (:mod:`fuzzyarm.infra.shipped`)
 FCL_FILES = {
     "fuzzy-e": shipped.controller("joint1_error_only"),
     "fuzzy-evd": shipped.controller("friction/error_velocity"),

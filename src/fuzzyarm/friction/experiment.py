@@ -22,7 +22,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numba import njit
 
-from fuzzyarm.errors import InputError
+from fuzzyarm.infra.errors import InputError
 
 if TYPE_CHECKING:
     from fuzzyarm.friction.controllers import ControllerConfig

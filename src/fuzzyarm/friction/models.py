@@ -30,7 +30,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 from numba import njit
 
-from fuzzyarm.errors import DefinitionError
+from fuzzyarm.infra.errors import DefinitionError
 
 #: N·m per SM² torque-command unit (the report's scale factors 4500/2800/2800 are full-scale
 #: commands; with this unit they equal the joints' peak torques 45/28/28 N·m).

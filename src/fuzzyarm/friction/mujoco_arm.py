@@ -34,25 +34,21 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
-from fuzzyarm.errors import DefinitionError, InputError
 from fuzzyarm.friction.models import (
     direction_multiplier,
     load_multiplier,
     lugre_force,
 )
 from fuzzyarm.friction.plant import JointPlant
-from fuzzyarm.jitcache import guard
+from fuzzyarm.infra.errors import DefinitionError, InputError
+from fuzzyarm.infra.jitcache import guard
+from fuzzyarm.infra.optional import require
 
 INCH = 0.0254  # m
 
 
 def _mujoco():
-    try:
-        import mujoco
-    except ImportError:  # pragma: no cover - depends on the environment
-        raise InputError("the MuJoCo arm needs the optional dependency 'mujoco' "
-                         "(pip install 'fuzzyarm[sim]')") from None
-    return mujoco
+    return require("mujoco", "sim", "the MuJoCo arm")
 
 
 @dataclass(frozen=True)

@@ -32,7 +32,6 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
-from fuzzyarm.errors import InputError
 from fuzzyarm.friction.controllers import JointController, control_law
 from fuzzyarm.friction.models import (
     SM2_PEAK_TORQUE,
@@ -42,7 +41,8 @@ from fuzzyarm.friction.models import (
     load_multiplier,
     model_code,
 )
-from fuzzyarm.jitcache import guard
+from fuzzyarm.infra.errors import InputError
+from fuzzyarm.infra.jitcache import guard
 
 #: log columns of :func:`simulate_joint` (one row per control cycle)
 LOG_FIELDS = ("t", "q", "q_meas", "v", "v_meas", "tau", "friction", "gc", "q_link", "v_link")
@@ -251,7 +251,7 @@ def _closed_loop(model, fp, var, gc, mech, peak, q_res, v_filter, payload, h, su
         log[k, 9] = st[5]
 
 
-#: source files whose njit code each cached kernel here inlines (see fuzzyarm.jitcache)
+#: source files whose njit code each cached kernel here inlines (see fuzzyarm.infra.jitcache)
 _HERE = Path(__file__).resolve().parent
 _PHYSICS_SOURCES = (_HERE / "models.py",)
 _LOOP_SOURCES = (*_PHYSICS_SOURCES, _HERE / "controllers.py", _HERE.parent / "fuzzy" / "kernels.py")

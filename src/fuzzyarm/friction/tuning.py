@@ -35,7 +35,7 @@ violation, so the search leaves it but still knows which way is better.
 The default budget is 48 evaluations (32 Sobol points, then 16 Nelder–Mead evaluations).
 Regenerate the committed gains with ``python -m fuzzyarm.friction.tuning``.
 
-Parallel runs (:mod:`fuzzyarm.executor`): the (controller, joint) tunings are independent,
+Parallel runs (:mod:`fuzzyarm.infra.executor`): the (controller, joint) tunings are independent,
 each seeded by its joint alone, so they run on any executor and give bit-for-bit the gains
 of the in-process run (``jobs=1``); results come in task order, not finishing order.
 """
@@ -50,12 +50,12 @@ from pathlib import Path
 
 import numpy as np
 
-from fuzzyarm import shipped
-from fuzzyarm.errors import InputError, ParseError
-from fuzzyarm.executor import Executor, executor_of
 from fuzzyarm.friction.controllers import CONTROLLERS, TUNABLE, ControllerConfig
 from fuzzyarm.friction.experiment import DIRECTIONS, peak_speeds, run_joint
 from fuzzyarm.friction.plant import JointPlant
+from fuzzyarm.infra import shipped
+from fuzzyarm.infra.errors import InputError, ParseError
+from fuzzyarm.infra.executor import Executor, executor_of
 
 TUNED_PATH = shipped.TUNED
 JOINTS = (0, 1, 2)
@@ -249,7 +249,7 @@ def tune_all(controllers: Sequence[str] = (*CONTROLLERS, *VARIANTS),
     """Tune every controller (and variant) on joints 1–3: the data stored in ``tuned.json``.
 
     ``jobs``: worker processes (None: one per CPU; 1: in this process) or an open
-    :class:`~fuzzyarm.executor.Executor`; the result does not depend on it.
+    :class:`~fuzzyarm.infra.executor.Executor`; the result does not depend on it.
     ``progress(name, joint)`` is called as each (controller, joint) tuning finishes, in
     finishing order."""
     plant = JointPlant() if plant is None else plant
@@ -263,7 +263,7 @@ def tune_all(controllers: Sequence[str] = (*CONTROLLERS, *VARIANTS),
 
 
 def executor(jobs: int | Executor | None) -> Executor:
-    """The executor of a ``jobs`` argument (:func:`fuzzyarm.executor.executor_of`), with the
+    """The executor of a ``jobs`` argument (:func:`fuzzyarm.infra.executor.executor_of`), with the
     closed-loop kernels compiled here first when tasks will run in other processes."""
     ex = executor_of(jobs)
     if ex.kind != "serial":
@@ -336,7 +336,7 @@ def tuned_configs(name: str, tuned: dict | None = None,
 
 def main() -> None:
     """Regenerate ``tuned.json`` next to this module (``python -m fuzzyarm.friction.tuning``)."""
-    from fuzzyarm.files import atomic_write
+    from fuzzyarm.infra.files import atomic_write
 
     data = tune_all(progress=lambda name, j: print(f"tuned {name} joint {j + 1}", flush=True),
                     jobs=None)

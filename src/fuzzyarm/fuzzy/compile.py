@@ -25,9 +25,9 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from fuzzyarm.errors import DefinitionError, InputError
 from fuzzyarm.fuzzy.inference import NUMBER_TYPES, _literals, check_column, input_columns
 from fuzzyarm.fuzzy.membership import Constant, Singleton
+from fuzzyarm.infra.errors import DefinitionError, InputError
 
 if TYPE_CHECKING:
     from fuzzyarm.fuzzy.model import Controller

@@ -36,7 +36,6 @@ import math
 import re
 from dataclasses import dataclass
 
-from fuzzyarm.errors import DefinitionError, ParseError
 from fuzzyarm.fuzzy.membership import (
     Arc,
     Bell,
@@ -79,6 +78,7 @@ from fuzzyarm.fuzzy.model import (
     atoms,
     named,
 )
+from fuzzyarm.infra.errors import DefinitionError, ParseError
 
 __all__ = ["dumps_fcl", "loads_fcl"]
 

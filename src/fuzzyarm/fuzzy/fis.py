@@ -37,7 +37,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from fuzzyarm.errors import DefinitionError, ParseError
 from fuzzyarm.fuzzy.fcl import mf_from_points
 from fuzzyarm.fuzzy.membership import (
     Bell,
@@ -73,6 +72,7 @@ from fuzzyarm.fuzzy.model import (
     RuleBlock,
     Term,
 )
+from fuzzyarm.infra.errors import DefinitionError, ParseError
 
 __all__ = ["dumps_fis", "loads_fis"]
 

@@ -15,9 +15,9 @@ from typing import Any
 
 import numpy as np
 
-from fuzzyarm.errors import DefinitionError, InputError
 from fuzzyarm.fuzzy.membership import Constant, Singleton
 from fuzzyarm.fuzzy.model import Controller, Term
+from fuzzyarm.infra.errors import DefinitionError, InputError
 
 __all__ = ["design_matrix", "fit_consequents"]
 

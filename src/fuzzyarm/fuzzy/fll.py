@@ -41,7 +41,6 @@ from __future__ import annotations
 import math
 import re
 
-from fuzzyarm.errors import DefinitionError, ParseError
 from fuzzyarm.fuzzy.formula import Function
 from fuzzyarm.fuzzy.membership import (
     Arc,
@@ -86,6 +85,7 @@ from fuzzyarm.fuzzy.model import (
     named,
 )
 from fuzzyarm.fuzzy.norms import HEDGES
+from fuzzyarm.infra.errors import DefinitionError, ParseError
 
 __all__ = ["dumps_fll", "loads_fll"]
 

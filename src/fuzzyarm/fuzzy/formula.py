@@ -19,8 +19,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from fuzzyarm.errors import DefinitionError
 from fuzzyarm.fuzzy.membership import MembershipFunction
+from fuzzyarm.infra.errors import DefinitionError
 
 __all__ = ["MAX_NESTING", "Function"]
 

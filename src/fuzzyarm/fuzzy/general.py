@@ -39,12 +39,12 @@ from typing import Any
 
 import numpy as np
 
-from fuzzyarm.errors import DefinitionError
 from fuzzyarm.fuzzy.formula import Function
 from fuzzyarm.fuzzy.inference import maximum_of_points
 from fuzzyarm.fuzzy.membership import Constant, Linear, Singleton
 from fuzzyarm.fuzzy.model import And, Is, Not, atoms
 from fuzzyarm.fuzzy.norms import HEDGES, SNORMS, TNORMS
+from fuzzyarm.infra.errors import DefinitionError
 
 __all__ = ["GeneralPlan", "reason"]
 

@@ -28,9 +28,9 @@ from typing import Any
 
 import numpy as np
 
-from fuzzyarm.errors import DefinitionError, InputError
 from fuzzyarm.fuzzy.membership import Constant, Linear, MembershipFunction, Singleton
 from fuzzyarm.fuzzy.model import And, Is, Not, Or
+from fuzzyarm.infra.errors import DefinitionError, InputError
 
 __all__ = ["term_centroid"]
 

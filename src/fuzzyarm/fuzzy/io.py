@@ -5,11 +5,11 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from fuzzyarm.errors import FuzzyarmError, InputError
 from fuzzyarm.fuzzy.fcl import dumps_fcl, loads_fcl
 from fuzzyarm.fuzzy.fis import dumps_fis, loads_fis
 from fuzzyarm.fuzzy.fll import dumps_fll, loads_fll
 from fuzzyarm.fuzzy.model import Controller
+from fuzzyarm.infra.errors import FuzzyarmError, InputError
 
 __all__ = ["load", "save"]
 
@@ -50,7 +50,7 @@ def save(ctl: Controller, path: str | os.PathLike) -> Path:
 
     Raises ``DefinitionError`` if the format cannot express the controller (nothing written).
     """
-    from fuzzyarm.files import atomic_write
+    from fuzzyarm.infra.files import atomic_write
 
     path = Path(path)
     _, dumps = _format(path)

@@ -20,7 +20,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from fuzzyarm.errors import DefinitionError
+from fuzzyarm.infra.errors import DefinitionError
 
 __all__ = [
     "Arc",

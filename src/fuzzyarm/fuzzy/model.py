@@ -31,7 +31,6 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Union
 
-from fuzzyarm.errors import DefinitionError
 from fuzzyarm.fuzzy.formula import Function
 from fuzzyarm.fuzzy.membership import (
     Constant,
@@ -43,6 +42,7 @@ from fuzzyarm.fuzzy.membership import (
     Triangle,
 )
 from fuzzyarm.fuzzy.norms import HEDGES, SNORMS, TNORMS
+from fuzzyarm.infra.errors import DefinitionError
 
 if TYPE_CHECKING:
     from fuzzyarm.fuzzy.compile import CompiledController

@@ -11,11 +11,11 @@ from pathlib import Path
 
 import numpy as np
 
-from fuzzyarm.errors import InputError
-from fuzzyarm.files import save_figure
 from fuzzyarm.fuzzy.formula import Function
 from fuzzyarm.fuzzy.membership import Constant, Linear, Singleton
 from fuzzyarm.fuzzy.model import WEIGHTED, Controller
+from fuzzyarm.infra.errors import InputError
+from fuzzyarm.infra.files import save_figure
 
 __all__ = ["plot_memberships", "plot_surface"]
 

@@ -16,8 +16,8 @@ from __future__ import annotations
 import re
 from collections.abc import Sequence
 
-from fuzzyarm.errors import DefinitionError, ParseError
 from fuzzyarm.fuzzy.model import MAX_DEPTH, And, Expr, Is, Not, Or, Rule
+from fuzzyarm.infra.errors import DefinitionError, ParseError
 
 __all__ = ["parse_rule", "rule_table"]
 

@@ -17,8 +17,8 @@ import numpy as np
 from numba import njit
 from numpy.typing import ArrayLike
 
-from fuzzyarm.errors import InputError
-from fuzzyarm.jitcache import guard_module
+from fuzzyarm.infra.errors import InputError
+from fuzzyarm.infra.jitcache import guard_module
 from fuzzyarm.kinematics import Robot
 from fuzzyarm.kinematics.kernels import chain_fk_jac, planar_fk_jac
 
@@ -348,5 +348,5 @@ class JacobianTranspose(_JacobianSolver):
         self._params[0] = -1.0 if self.gain is None else self.gain
 
 
-# the cached kernels above inline these other modules' njit code (see fuzzyarm.jitcache)
+# the cached kernels above inline these other modules' njit code (see fuzzyarm.infra.jitcache)
 guard_module(__name__, [chain_fk_jac, planar_fk_jac])

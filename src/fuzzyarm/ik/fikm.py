@@ -28,7 +28,6 @@ import numpy as np
 from numba import njit
 from numpy.typing import ArrayLike
 
-from fuzzyarm.errors import InputError
 from fuzzyarm.fuzzy.kernels import interp2
 from fuzzyarm.ik.fikm_flc import (
     RHO_SINGLETONS,
@@ -38,7 +37,8 @@ from fuzzyarm.ik.fikm_flc import (
     element_tables,
 )
 from fuzzyarm.ik.oscillation import DEADBAND, push_sign_flag
-from fuzzyarm.jitcache import guard_module
+from fuzzyarm.infra.errors import InputError
+from fuzzyarm.infra.jitcache import guard_module
 from fuzzyarm.kinematics import Robot
 from fuzzyarm.kinematics.kernels import chain_fk_jac, planar_fk_jac
 
@@ -585,5 +585,5 @@ class FIKM:
         return C
 
 
-# the cached kernels above inline these other modules' njit code (see fuzzyarm.jitcache)
+# the cached kernels above inline these other modules' njit code (see fuzzyarm.infra.jitcache)
 guard_module(__name__, [interp2, push_sign_flag, chain_fk_jac, planar_fk_jac])

@@ -8,7 +8,7 @@
   error / l_max) and ``oscillation`` (set flags, 0 … length), output ``rho`` with the singletons
   ONE, B, M, S, VS, VVS and the 2×3 rules of Table 9.
 
-The shipped ``fikm_element.fcl`` and ``amplification.fcl`` (:mod:`fuzzyarm.shipped`) hold the
+The shipped ``fikm_element.fcl`` and ``amplification.fcl`` (:mod:`fuzzyarm.infra.shipped`) hold the
 same controllers with the default parameters; these builders exist for non-default
 parameters (s, breakpoints).
 ``compiled_tables`` caches the compiled (grids, table) arrays the numba cycle interpolates.
@@ -20,7 +20,6 @@ from functools import lru_cache
 
 import numpy as np
 
-from fuzzyarm.errors import InputError
 from fuzzyarm.fuzzy.membership import LeftShoulder, Rectangle, RightShoulder, Singleton, Triangle
 from fuzzyarm.fuzzy.model import (
     And,
@@ -32,6 +31,7 @@ from fuzzyarm.fuzzy.model import (
     RuleBlock,
     Term,
 )
+from fuzzyarm.infra.errors import InputError
 
 C_TERMS = ("NM", "NS", "ZE", "PS", "PM")
 DX_TERMS = ("NB", "NM", "NS", "NVS", "ZE", "PVS", "PS", "PM", "PB")

@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from fuzzyarm.errors import InputError
+from fuzzyarm.infra.errors import InputError
 
 DEADBAND = 1e-9
 """Joint steps with |dθ_j| ≤ DEADBAND·max_k |dθ_k| count as zero for the sign comparison."""

@@ -17,8 +17,8 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from fuzzyarm import shipped
-from fuzzyarm.errors import InputError, ParseError
+from fuzzyarm.infra import shipped
+from fuzzyarm.infra.errors import InputError, ParseError
 
 FOLDER = shipped.DATA / "fikm_params"
 """Where the shipped parameter sets live."""
@@ -87,7 +87,7 @@ def load_params(name_or_path: str | Path) -> dict:
 
 def save_params(params: dict, path: str | Path, name: str, description: str = "") -> Path:
     """Write a parameter set (validated) atomically; tuples become lists."""
-    from fuzzyarm.files import atomic_write, dumps_json
+    from fuzzyarm.infra.files import atomic_write, dumps_json
 
     checked = check(params, name)
     return atomic_write(Path(path), dumps_json({"name": name, "description": description,

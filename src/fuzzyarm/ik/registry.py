@@ -10,8 +10,8 @@ import importlib
 import inspect
 from typing import TYPE_CHECKING, Any
 
-from fuzzyarm.errors import InputError
 from fuzzyarm.ik.base import IKSolver
+from fuzzyarm.infra.errors import InputError
 
 if TYPE_CHECKING:
     from fuzzyarm.kinematics import Robot

@@ -22,7 +22,8 @@ from typing import Any
 
 import numpy as np
 
-from fuzzyarm.errors import DefinitionError, InputError, ParseError
+from fuzzyarm.infra.errors import DefinitionError, InputError, ParseError
+from fuzzyarm.infra.optional import require
 from fuzzyarm.kinematics.robot import Robot, chain, from_dh, planar
 
 _COMMON = {"name", "type", "q_min", "q_max", "q_home", "l_max"}
@@ -146,11 +147,7 @@ def _parse(text: str, suffix: str, path: Path) -> Any:
 
 
 def _load_urdf(path: Path, tip: str | None) -> Robot:
-    try:
-        import yourdfpy
-    except ImportError:
-        raise InputError("loading URDF needs the optional dependency yourdfpy: "
-                         "pip install 'fuzzyarm[urdf]'") from None
+    yourdfpy = require("yourdfpy", "urdf", "loading URDF")
     try:
         model = yourdfpy.URDF.load(str(path), build_scene_graph=False, load_meshes=False)
     except Exception as exc:  # yourdfpy raises assorted XML/parse errors

@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from fuzzyarm.errors import DefinitionError, InputError
+from fuzzyarm.infra.errors import DefinitionError, InputError
 from fuzzyarm.kinematics.robot import Robot, from_dh, planar
 
 SM2_L2 = 38.23

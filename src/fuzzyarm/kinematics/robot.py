@@ -15,7 +15,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 from numpy.typing import ArrayLike
 
-from fuzzyarm.errors import DefinitionError, InputError
+from fuzzyarm.infra.errors import DefinitionError, InputError
 from fuzzyarm.kinematics import kernels
 
 DH_COLUMNS = ("theta_offset", "d", "a", "alpha")

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from fuzzyarm.files import save_figure
+from fuzzyarm.infra.files import save_figure
 from fuzzyarm.kinematics import preset
 from fuzzyarm.report.sim_plots import PathLike, draw_errors, draw_path, new_figure
 from fuzzyarm.sim import SimResult

@@ -79,7 +79,7 @@ def plot_error_histories(logs: dict[str, list[dict]], path: str | os.PathLike, j
 
 def _save(fig, path, plt) -> Path:
     """Write the figure atomically (.png/.svg/.pdf by extension) and release it."""
-    from fuzzyarm.files import save_figure
+    from fuzzyarm.infra.files import save_figure
 
     try:
         return save_figure(fig, path, dpi=120)

@@ -197,7 +197,7 @@ def html_document(out: Path, summary: dict) -> str:
 
 def write_documents(out: str | Path, summary: dict) -> list[Path]:
     """Write ``report.html`` and ``report.md`` into ``out`` (atomically)."""
-    from fuzzyarm.files import atomic_write
+    from fuzzyarm.infra.files import atomic_write
 
     out = Path(out)
     return [atomic_write(out / "report.html", html_document(out, summary)),

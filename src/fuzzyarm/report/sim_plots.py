@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from fuzzyarm.files import save_figure
+from fuzzyarm.infra.files import save_figure
 from fuzzyarm.sim.result import SimResult
 
 if TYPE_CHECKING:

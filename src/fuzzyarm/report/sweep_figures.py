@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from fuzzyarm.files import save_figure
+from fuzzyarm.infra.files import save_figure
 from fuzzyarm.report.sim_plots import PathLike, new_figure
 
 

@@ -17,8 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
-from fuzzyarm.errors import FuzzyarmError, InputError, ParseError
-from fuzzyarm.files import atomic_write, dumps_json
+from fuzzyarm.infra.errors import FuzzyarmError, InputError, ParseError
+from fuzzyarm.infra.files import atomic_write, dumps_json
 from fuzzyarm.sim.metrics import tracking_metrics
 
 STATUSES = ("ok", "unreachable", "joint-limit", "nan")

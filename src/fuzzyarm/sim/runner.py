@@ -15,8 +15,8 @@ from collections.abc import Callable
 import numpy as np
 from numpy.typing import ArrayLike
 
-from fuzzyarm.errors import InputError
 from fuzzyarm.ik.base import IKSolver
+from fuzzyarm.infra.errors import InputError
 from fuzzyarm.kinematics import Robot
 from fuzzyarm.sim.result import SimResult
 

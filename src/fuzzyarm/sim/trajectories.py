@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike
 
-from fuzzyarm.errors import DefinitionError
+from fuzzyarm.infra.errors import DefinitionError
 from fuzzyarm.kinematics import Robot
 
 

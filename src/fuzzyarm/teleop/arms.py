@@ -21,17 +21,14 @@ from typing import Protocol
 
 import numpy as np
 
-from fuzzyarm.errors import InputError
+from fuzzyarm.infra.errors import InputError
+from fuzzyarm.infra.optional import available
 from fuzzyarm.kinematics import Robot
 
 
 def have_mujoco() -> bool:
     """True when the optional MuJoCo dependency (``fuzzyarm[sim]``) is importable."""
-    try:
-        import mujoco  # noqa: F401
-    except ImportError:
-        return False
-    return True
+    return available("mujoco")
 
 
 SERVOS = ("pd", "pid", "fuzzy-e")

@@ -29,7 +29,8 @@ from collections import deque
 
 import numpy as np
 
-from fuzzyarm.errors import InputError
+from fuzzyarm.infra.errors import InputError
+from fuzzyarm.infra.optional import require
 from fuzzyarm.teleop.arms import have_mujoco
 from fuzzyarm.teleop.inputs import Sample
 from fuzzyarm.teleop.session import SessionConfig, build_loop, geometry, make_arm, make_ik
@@ -46,12 +47,7 @@ METHODS = {"FIKM scheme 1": ("fikm", 1), "FIKM scheme 2": ("fikm", 2),
 
 
 def _viser():
-    try:
-        import viser
-    except ImportError:
-        raise InputError("the browser page needs the optional dependency 'viser' "
-                         "(pip install 'fuzzyarm[ui]')") from None
-    return viser
+    return require("viser", "ui", "the browser page")
 
 
 class BrowserTarget:

@@ -11,7 +11,7 @@ import os
 import time
 from typing import Protocol
 
-from fuzzyarm.errors import InputError
+from fuzzyarm.infra.errors import InputError
 
 
 class Clock(Protocol):

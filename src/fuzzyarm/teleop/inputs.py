@@ -29,7 +29,7 @@ from typing import Protocol
 
 import numpy as np
 
-from fuzzyarm.errors import InputError, ParseError
+from fuzzyarm.infra.errors import InputError, ParseError
 from fuzzyarm.teleop.workspace import POSE_FIELDS, InputMap, TaskMap
 
 

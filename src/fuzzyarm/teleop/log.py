@@ -26,8 +26,8 @@ from pathlib import Path
 
 import numpy as np
 
-from fuzzyarm.errors import FuzzyarmError, InputError, ParseError
-from fuzzyarm.files import atomic_write, dumps_json
+from fuzzyarm.infra.errors import FuzzyarmError, InputError, ParseError
+from fuzzyarm.infra.files import atomic_write, dumps_json
 from fuzzyarm.teleop.safety import STATUS_CODE, STATUSES
 from fuzzyarm.teleop.workspace import POSE_FIELDS
 

@@ -24,8 +24,8 @@ from collections.abc import Callable
 
 import numpy as np
 
-from fuzzyarm.errors import FuzzyarmError, InputError
 from fuzzyarm.ik.base import IKSolver
+from fuzzyarm.infra.errors import FuzzyarmError, InputError
 from fuzzyarm.kinematics import Robot
 from fuzzyarm.teleop.arms import Arm
 from fuzzyarm.teleop.clock import Clock, SimulatedClock

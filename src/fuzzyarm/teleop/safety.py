@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from fuzzyarm.errors import InputError
+from fuzzyarm.infra.errors import InputError
 from fuzzyarm.kinematics import Robot
 
 STATUSES = ("ok", "decelerating", "singularity", "joint-bound", "watchdog", "e-stop",

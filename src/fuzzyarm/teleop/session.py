@@ -11,7 +11,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from fuzzyarm.errors import InputError
+from fuzzyarm.infra.errors import InputError
 from fuzzyarm.teleop.inputs import BirdConfig, BirdEmulator, InputSource, ReplaySource
 from fuzzyarm.teleop.loop import TeleopLoop
 from fuzzyarm.teleop.safety import SafetyConfig, joint_limits

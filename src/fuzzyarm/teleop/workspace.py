@@ -25,7 +25,7 @@ from functools import lru_cache
 import numpy as np
 from numpy.typing import ArrayLike
 
-from fuzzyarm.errors import InputError
+from fuzzyarm.infra.errors import InputError
 from fuzzyarm.kinematics import Robot
 
 POSE_FIELDS = ("x", "y", "z", "alpha", "gamma")

@@ -21,16 +21,14 @@ import os
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 
-from fuzzyarm.errors import InputError, ParseError
-from fuzzyarm.files import atomic_write
+from fuzzyarm.infra.errors import InputError, ParseError
+from fuzzyarm.infra.files import atomic_write
+from fuzzyarm.infra.optional import available
 
 
 def parquet_available() -> bool:
-    try:
-        import pyarrow  # noqa: F401
-    except ImportError:
-        return False
-    return True
+    """True when pyarrow (``fuzzyarm[dask]``) is importable, for Parquet tables."""
+    return available("pyarrow")
 
 
 def _cell(value) -> str:

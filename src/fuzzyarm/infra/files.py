@@ -20,7 +20,7 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from fuzzyarm.errors import InputError
+from fuzzyarm.infra.errors import InputError
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure

@@ -39,7 +39,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from fuzzyarm.errors import InputError
+from fuzzyarm.infra.errors import InputError
+from fuzzyarm.infra.optional import require
 
 EXECUTORS = ("serial", "local", "dask")
 _NOTHING = object()
@@ -210,11 +211,8 @@ class DaskExecutor(Executor):
     def __enter__(self) -> DaskExecutor:
         if self.client is not None or not self._owned:
             return self
-        try:
-            from distributed import Client, LocalCluster
-        except ImportError:
-            raise InputError("--executor dask needs the optional dependency 'distributed' "
-                             "(pip install 'fuzzyarm[dask]')") from None
+        distributed = require("distributed", "dask", "the Dask executor")
+        Client, LocalCluster = distributed.Client, distributed.LocalCluster
         try:
             if self.scheduler:
                 self.client = Client(self.scheduler, timeout="10s")

@@ -15,7 +15,7 @@ import shutil
 from importlib.resources import files
 from pathlib import Path
 
-from fuzzyarm.errors import InputError
+from fuzzyarm.infra.errors import InputError
 
 DATA = Path(str(files("fuzzyarm") / "data"))
 """The package's data folder."""
