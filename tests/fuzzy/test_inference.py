@@ -291,7 +291,7 @@ def test_bisector_needs_fuzzy_sets():
 
 def test_term_centroids_are_exact_for_piecewise_linear_sets():
     from fuzzyarm.fuzzy import PiecewiseLinear, Rectangle
-    from fuzzyarm.fuzzy.inference import term_centroid
+    from fuzzyarm.fuzzy.defuzzify import term_centroid
 
     assert term_centroid(Rectangle(1, 2), 0, 3) == pytest.approx(1.5, abs=1e-15)
     assert term_centroid(Triangle(1, 2, 6), 0, 10) == pytest.approx(3.0, abs=1e-14)

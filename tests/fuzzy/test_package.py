@@ -8,7 +8,9 @@ import pytest
 
 import fuzzyarm.fuzzy as fuzzy
 
-SUBMODULES = "compile fcl fis fit inference io kernels membership model plot rules".split()
+SUBMODULES = (
+    "compile controller defuzzify fcl fis fit io kernels membership model plot rules".split()
+)
 
 
 @pytest.mark.parametrize("name", SUBMODULES)

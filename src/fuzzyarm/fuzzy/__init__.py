@@ -8,13 +8,14 @@ not import numba.
 from typing import Any
 
 from fuzzyarm.fuzzy.compile import CompiledController, exactness
+from fuzzyarm.fuzzy.controller import Controller
+from fuzzyarm.fuzzy.defuzzify import term_centroid
 from fuzzyarm.fuzzy.fcl import dumps_fcl, loads_fcl
 from fuzzyarm.fuzzy.fis import dumps_fis, loads_fis
 from fuzzyarm.fuzzy.fit import design_matrix, fit_consequents
 from fuzzyarm.fuzzy.fll import dumps_fll, loads_fll
 from fuzzyarm.fuzzy.formula import Function
 from fuzzyarm.fuzzy.general import GeneralPlan
-from fuzzyarm.fuzzy.inference import term_centroid
 from fuzzyarm.fuzzy.io import load, save
 from fuzzyarm.fuzzy.membership import (
     Arc,
@@ -51,7 +52,6 @@ from fuzzyarm.fuzzy.model import (
     DEFUZZIFIERS,
     OR_OPS,
     And,
-    Controller,
     InputVariable,
     Is,
     Not,

@@ -25,12 +25,13 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from fuzzyarm.fuzzy.inference import NUMBER_TYPES, _literals, check_column, input_columns
+from fuzzyarm.fuzzy.inputs import NUMBER_TYPES, check_column, input_columns
 from fuzzyarm.fuzzy.membership import Constant, Singleton
+from fuzzyarm.fuzzy.model import literals
 from fuzzyarm.infra.errors import DefinitionError, InputError
 
 if TYPE_CHECKING:
-    from fuzzyarm.fuzzy.model import Controller
+    from fuzzyarm.fuzzy.controller import Controller
 
 __all__ = ["CompiledController", "exactness"]
 
@@ -279,7 +280,7 @@ def _structural_reason(ctl) -> str:
                 return f"output {var.name!r}, term {t.name!r} is not a singleton/constant"
     for block in ctl.blocks:
         for i, rule in enumerate(block.rules, start=1):
-            lits = _literals(rule.antecedent)
+            lits = literals(rule.antecedent)
             where = f"rule {i} of block {block.name!r}"
             if lits is None:
                 return f"{where} is not a conjunction of (negated) atoms"
@@ -312,7 +313,7 @@ def _max_reason(ctl, grids) -> str:
         counts: dict[tuple[str, str], np.ndarray] = {}
         for rule in block.rules:
             m = np.ones(shape, dtype=np.int32)
-            for atom, neg in _literals(rule.antecedent):
+            for atom, neg in literals(rule.antecedent):
                 view = [1] * len(shape)
                 view[index[atom.variable]] = shape[index[atom.variable]]
                 m = m * masks[(atom.variable, atom.term, neg)].reshape(view)
@@ -350,7 +351,7 @@ def _node_reason(ctl, grids) -> str:
     mesh = _node_inputs(ctl, grids)
     cols = [mesh[n].reshape(-1) for n in ctl.input_names]
     w = plan.strengths(cols)
-    for out in plan.outputs:
+    for out in plan.fast.outputs:
         raw = out.incidence @ w  # per-term plain sums
         if out.accumulation == "bsum" and np.max(raw, initial=0.0) > 1.0 + _TOL:
             return f"output {out.name!r}: bounded sum saturates at a grid node"

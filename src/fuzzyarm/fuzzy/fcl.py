@@ -36,6 +36,7 @@ import math
 import re
 from dataclasses import dataclass
 
+from fuzzyarm.fuzzy.controller import Controller
 from fuzzyarm.fuzzy.membership import (
     Arc,
     Bell,
@@ -66,7 +67,6 @@ from fuzzyarm.fuzzy.membership import (
 from fuzzyarm.fuzzy.model import (
     MAX_DEPTH,
     And,
-    Controller,
     InputVariable,
     Is,
     Not,

@@ -37,6 +37,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from fuzzyarm.fuzzy.controller import Controller
 from fuzzyarm.fuzzy.fcl import mf_from_points
 from fuzzyarm.fuzzy.membership import (
     Bell,
@@ -62,7 +63,6 @@ from fuzzyarm.fuzzy.membership import (
 )
 from fuzzyarm.fuzzy.model import (
     And,
-    Controller,
     InputVariable,
     Is,
     Not,

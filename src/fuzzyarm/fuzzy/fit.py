@@ -15,8 +15,9 @@ from typing import Any
 
 import numpy as np
 
+from fuzzyarm.fuzzy.controller import Controller
 from fuzzyarm.fuzzy.membership import Constant, Singleton
-from fuzzyarm.fuzzy.model import Controller, Term
+from fuzzyarm.fuzzy.model import Term
 from fuzzyarm.infra.errors import DefinitionError, InputError
 
 __all__ = ["design_matrix", "fit_consequents"]

@@ -41,6 +41,7 @@ from __future__ import annotations
 import math
 import re
 
+from fuzzyarm.fuzzy.controller import Controller
 from fuzzyarm.fuzzy.formula import Function
 from fuzzyarm.fuzzy.membership import (
     Arc,
@@ -72,7 +73,6 @@ from fuzzyarm.fuzzy.membership import (
 from fuzzyarm.fuzzy.model import (
     MAX_DEPTH,
     And,
-    Controller,
     InputVariable,
     Is,
     Not,

@@ -1,6 +1,6 @@
 """The general evaluator: fuzzylite's inference semantics, rule by rule, vectorised over points.
 
-Used (through :class:`fuzzyarm.fuzzy.inference.Plan`) for controllers outside the fast path:
+Used (through :class:`fuzzyarm.fuzzy.plan.Plan`) for controllers outside the fast path:
 hedges, operators beyond min/prod/max/probor/bsum, Tsukamoto or weighted-sum outputs, formula
 (``Function``) consequents, ``lock_previous``/``lock_range`` outputs, midpoint integration, and
 chained controllers, where an output appears in another rule's antecedent. :func:`reason` says
@@ -39,8 +39,8 @@ from typing import Any
 
 import numpy as np
 
+from fuzzyarm.fuzzy.defuzzify import maximum_of_points, set_value, term_centroid
 from fuzzyarm.fuzzy.formula import Function
-from fuzzyarm.fuzzy.inference import maximum_of_points
 from fuzzyarm.fuzzy.membership import Constant, Linear, Singleton
 from fuzzyarm.fuzzy.model import And, Is, Not, atoms
 from fuzzyarm.fuzzy.norms import HEDGES, SNORMS, TNORMS
@@ -274,8 +274,6 @@ class GeneralPlan:
                 elif var.defuzzifier == "tsukamoto":
                     z = mf.inverse(a)
                 else:
-                    from fuzzyarm.fuzzy.inference import term_centroid
-
                     z = term_centroid(mf, *var.range, var.resolution)
                 if seen is None:
                     num, den = num + a * z, den + a
@@ -316,20 +314,7 @@ class GeneralPlan:
             total = cum[:, -1:]
             k = np.argmax(cum >= 0.5 * total, axis=1)
             return np.where(total[:, 0] > 0, z[k], np.nan)
-        dz = np.diff(z)
-        seg = 0.5 * (y[:, :-1] + y[:, 1:]) * dz
-        area = seg.sum(axis=1)
-        if kind == "cog":
-            zm = 0.5 * (z[:-1] + z[1:])
-            moment = (seg * zm).sum(axis=1) + ((y[:, 1:] - y[:, :-1]) * dz**2 / 12.0).sum(axis=1)
-            return moment / area
-        cum = np.concatenate([np.zeros((n, 1)), np.cumsum(seg, axis=1)], axis=1)
-        half = 0.5 * area
-        k = np.clip((cum < half[:, None]).sum(axis=1), 1, len(z) - 1)
-        rows = np.arange(n)
-        lo, hi = cum[rows, k - 1], cum[rows, k]
-        frac = (half - lo) / np.where(hi > lo, hi - lo, 1.0)
-        return np.where(area > 0, z[k - 1] + frac * dz[k - 1], np.nan)
+        return set_value(kind, z, y)
 
     @staticmethod
     def _finish(var, y: np.ndarray) -> np.ndarray:
@@ -347,12 +332,6 @@ class GeneralPlan:
         if var.lock_range:
             y = np.clip(y, *var.range)
         return y
-
-    def evaluate(self, cols: list[np.ndarray], shape: tuple, scalar: bool) -> dict[str, Any]:
-        out = self.evaluate_columns(cols)
-        if scalar:
-            return {k: float(v[0]) for k, v in out.items()}
-        return {k: v.reshape(shape) for k, v in out.items()}
 
 
 def _crisp_maximum(var, grouped: Mapping[int, tuple], n: int) -> np.ndarray:

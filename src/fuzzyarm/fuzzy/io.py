@@ -5,10 +5,10 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
+from fuzzyarm.fuzzy.controller import Controller
 from fuzzyarm.fuzzy.fcl import dumps_fcl, loads_fcl
 from fuzzyarm.fuzzy.fis import dumps_fis, loads_fis
 from fuzzyarm.fuzzy.fll import dumps_fll, loads_fll
-from fuzzyarm.fuzzy.model import Controller
 from fuzzyarm.infra.errors import FuzzyarmError, InputError
 
 __all__ = ["load", "save"]

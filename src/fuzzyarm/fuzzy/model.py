@@ -1,8 +1,8 @@
-"""The controller definition: terms, variables, the rule AST, rule blocks and ``Controller``.
+"""The controller's definitions: terms, variables, the rule AST and rule blocks.
 
-Everything here is an immutable (frozen) dataclass validated at construction. A ``Controller``
-evaluates itself through :mod:`fuzzyarm.fuzzy.inference` (the plan is built once, on first use)
-and compiles itself to a fast interpolating evaluator through :mod:`fuzzyarm.fuzzy.compile`.
+Everything here is an immutable (frozen) dataclass validated at construction; the
+:class:`~fuzzyarm.fuzzy.controller.Controller` holding them (and checking them as a whole)
+lives in :mod:`fuzzyarm.fuzzy.controller`.
 
 Operator names (and their IEC 61131-7 FCL spelling):
 
@@ -19,17 +19,17 @@ Operator names (and their IEC 61131-7 FCL spelling):
 
 The t-norms and s-norms are listed in :mod:`fuzzyarm.fuzzy.norms`. Controllers using only the
 first-named operators, no hedges and no chaining run on the vectorised fast path of
-:mod:`fuzzyarm.fuzzy.inference`; the others on :mod:`fuzzyarm.fuzzy.general` (fuzzylite's
+:mod:`fuzzyarm.fuzzy.fast`; the others on :mod:`fuzzyarm.fuzzy.general` (fuzzylite's
 semantics, rule by rule).
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
-from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, Union
+from dataclasses import dataclass
+from typing import Any, Union
 
 from fuzzyarm.fuzzy.formula import Function
 from fuzzyarm.fuzzy.membership import (
@@ -44,10 +44,6 @@ from fuzzyarm.fuzzy.membership import (
 from fuzzyarm.fuzzy.norms import HEDGES, SNORMS, TNORMS
 from fuzzyarm.infra.errors import DefinitionError
 
-if TYPE_CHECKING:
-    from fuzzyarm.fuzzy.compile import CompiledController
-    from fuzzyarm.fuzzy.inference import Plan
-
 __all__ = [
     "ACCUMULATIONS",
     "ACTIVATIONS",
@@ -55,7 +51,6 @@ __all__ = [
     "DEFUZZIFIERS",
     "OR_OPS",
     "And",
-    "Controller",
     "InputVariable",
     "Is",
     "Not",
@@ -83,7 +78,6 @@ WEIGHTED = ("wa", "tsk", "tsukamoto", "ws")
 INTEGRATIONS = ("trapezoid", "midpoint")
 RULE_ACTIVATIONS = ("general", "first", "last", "highest", "lowest", "proportional", "threshold")
 COMPARISONS = ("<", "<=", "==", "!=", ">=", ">")
-OUT_OF_RANGE = ("clamp", "raise", "extend")
 MAX_RESOLUTION = 100_000  # points of an output's integration grid (memory: points × inputs)
 MAX_DEPTH = 100  # NOT/AND/OR levels above an atom (evaluation and printing recurse)
 
@@ -104,7 +98,7 @@ def named(variable: str, term: str | None = None) -> Iterator[None]:
         raise DefinitionError(f"{where}: {message}") from None
 
 
-def _check_name(kind: str, name: Any) -> str:
+def check_name(kind: str, name: Any) -> str:
     if not isinstance(name, str) or not name.strip() or any(ch.isspace() for ch in name):
         raise DefinitionError(f"{kind} name must be a non-empty word, got {name!r}")
     return name
@@ -118,7 +112,7 @@ class Term:
     mf: MembershipFunction | Constant | Linear | Function
 
     def __post_init__(self):
-        _check_name("term", self.name)
+        check_name("term", self.name)
         if not isinstance(self.mf, MembershipFunction | Constant | Linear):
             raise DefinitionError(
                 f"term {self.name!r}: expected a membership function, got {self.mf!r}"
@@ -126,7 +120,7 @@ class Term:
 
 
 def _check_variable(var, kind: str, point_ok: bool = False) -> None:
-    _check_name(f"{kind} variable", var.name)
+    check_name(f"{kind} variable", var.name)
     with named(var.name):
         try:
             lo, hi = (float(v) for v in var.range)
@@ -412,6 +406,27 @@ def atoms(expr: Expr) -> Iterator[Is]:
             yield from atoms(a)
 
 
+def has_not(expr: Expr) -> bool:
+    """True if the condition negates anything (a ``Not`` outside any atom)."""
+    if isinstance(expr, Not):
+        return True
+    return isinstance(expr, And | Or) and any(has_not(a) for a in expr.args)
+
+
+def literals(expr: Expr) -> list[tuple[Is, bool]] | None:
+    """A conjunction of (possibly negated) atoms as [(atom, negated)], else None."""
+    parts = expr.args if isinstance(expr, And) else (expr,)
+    out = []
+    for p in parts:
+        if isinstance(p, Is):
+            out.append((p, False))
+        elif isinstance(p, Not) and isinstance(p.arg, Is):
+            out.append((p.arg, True))
+        else:
+            return None
+    return out
+
+
 @dataclass(frozen=True)
 class Rule:
     """``IF antecedent THEN var IS [hedge …] term [AND …] WITH weight`` (weight in [0, 1]).
@@ -523,7 +538,7 @@ class RuleBlock:
     rule_activation: RuleActivation = RuleActivation()
 
     def __post_init__(self):
-        _check_name("rule block", self.name)
+        check_name("rule block", self.name)
         rules = tuple(self.rules)
         for r in rules:
             if not isinstance(r, Rule):
@@ -545,147 +560,3 @@ class RuleBlock:
                     f"rule block {self.name!r}: unknown {attr} {getattr(self, attr)!r} "
                     f"(valid: {', '.join(valid)})"
                 )
-
-
-@dataclass(frozen=True)
-class Controller:
-    """A fuzzy logic controller: inputs, outputs and rule blocks.
-
-    ``out_of_range``: ``"clamp"`` (inputs are clamped to their range) or ``"raise"``
-    (``InputError``). NaN/inf inputs always raise ``InputError``.
-    """
-
-    name: str
-    inputs: tuple[InputVariable, ...]
-    outputs: tuple[OutputVariable, ...]
-    blocks: tuple[RuleBlock, ...]
-    out_of_range: str = "clamp"
-    _plan: Any = field(default=None, init=False, repr=False, compare=False)
-
-    def __post_init__(self):
-        _check_name("controller", self.name)
-        for attr, cls in (
-            ("inputs", InputVariable),
-            ("outputs", OutputVariable),
-            ("blocks", RuleBlock),
-        ):
-            items = tuple(getattr(self, attr))
-            for it in items:
-                if not isinstance(it, cls):
-                    raise DefinitionError(f"{attr} must be {cls.__name__} objects, got {it!r}")
-            object.__setattr__(self, attr, items)
-        if not self.inputs or not self.outputs:
-            raise DefinitionError(f"controller {self.name!r} needs at least one input and output")
-        names = [v.name for v in self.inputs + self.outputs]
-        dup = sorted({n for n in names if names.count(n) > 1})
-        if dup:
-            raise DefinitionError(f"controller {self.name!r}: duplicate variable {dup[0]!r}")
-        if self.out_of_range not in OUT_OF_RANGE:
-            raise DefinitionError(
-                f"out_of_range must be one of {', '.join(OUT_OF_RANGE)}, got {self.out_of_range!r}"
-            )
-        self._check_rules()
-
-    def _check_rules(self) -> None:
-        ins = {v.name: v for v in self.inputs}
-        outs = {v.name: v for v in self.outputs}
-        accumulation: dict[str, str] = {}
-        activation: dict[str, str] = {}
-        for block in self.blocks:
-            for i, rule in enumerate(block.rules, start=1):
-                where = f"rule {i} of block {block.name!r} ({rule})"
-                for atom in atoms(rule.antecedent):
-                    var = ins.get(atom.variable) or outs.get(atom.variable)
-                    if var is None:
-                        raise DefinitionError(
-                            f"{where}: unknown input variable {atom.variable!r} "
-                            f"(inputs: {', '.join(ins)}; outputs: {', '.join(outs)})"
-                        )
-                    if atom.term is not None and atom.term not in var.term_names:
-                        raise DefinitionError(f"{where}: {_unknown_term(var, atom.term)}")
-                for vname, tname in rule.consequents:
-                    var = outs.get(vname)
-                    if var is None:
-                        raise DefinitionError(
-                            f"{where}: unknown output variable {vname!r} "
-                            f"(outputs: {', '.join(outs)})"
-                        )
-                    if tname not in var.term_names:
-                        raise DefinitionError(f"{where}: {_unknown_term(var, tname)}")
-                    for kind, seen, value in (
-                        ("accumulated", accumulation, block.accumulation),
-                        ("activated", activation, block.activation),
-                    ):
-                        previous = seen.setdefault(vname, value)
-                        if previous != value:
-                            raise DefinitionError(
-                                f"output {vname!r} is {kind} with both {previous!r} and "
-                                f"{value!r} (block {block.name!r})"
-                            )
-        names = set(ins) | set(outs)
-        for var in self.outputs:
-            for t in var.terms:
-                if isinstance(t.mf, Linear) and len(t.mf.coefficients) != len(self.inputs):
-                    raise DefinitionError(
-                        f"variable {var.name!r}, term {t.name!r}: linear consequent has "
-                        f"{len(t.mf.coefficients)} coefficients for {len(self.inputs)} inputs"
-                    )
-                weighted = var.defuzzifier in WEIGHTED
-                if isinstance(t.mf, Function) and weighted and not t.mf.names <= names:
-                    raise DefinitionError(
-                        f"variable {var.name!r}, term {t.name!r}: function reads unknown "
-                        f"variable {sorted(t.mf.names - names)[0]!r}"
-                    )
-
-    @property
-    def input_names(self) -> tuple[str, ...]:
-        """Input names in controller order (the order of grids, kernels and positional calls)."""
-        return tuple(v.name for v in self.inputs)
-
-    @property
-    def output_names(self) -> tuple[str, ...]:
-        """Output names in controller order."""
-        return tuple(v.name for v in self.outputs)
-
-    @property
-    def rules(self) -> tuple[Rule, ...]:
-        """All rules of all blocks, in order."""
-        return tuple(r for b in self.blocks for r in b.rules)
-
-    def variable(self, name: str) -> InputVariable | OutputVariable:
-        """The input or output variable called ``name``."""
-        for v in self.inputs + self.outputs:
-            if v.name == name:
-                return v
-        raise DefinitionError(
-            f"controller {self.name!r} has no variable {name!r} "
-            f"(variables: {', '.join(self.input_names + self.output_names)})"
-        )
-
-    def plan(self) -> Plan:
-        """The precomputed evaluation plan (built once, on first use)."""
-        if self._plan is None:
-            from fuzzyarm.fuzzy.inference import Plan
-
-            object.__setattr__(self, "_plan", Plan(self))
-        return self._plan
-
-    def evaluate(self, inputs: Mapping[str, Any]) -> dict[str, Any]:
-        """Crisp outputs for ``inputs`` {name: value or array} (units of each variable).
-
-        Scalars give floats, arrays give ndarrays of the broadcast shape.
-        """
-        return self.plan().evaluate(inputs)
-
-    def compile(self, resolution: int = 201, check_points: int = 20000) -> CompiledController:
-        """A fast ``CompiledController`` (exact multilinear, or a lookup table).
-
-        See :func:`fuzzyarm.fuzzy.compile.compile_controller`.
-        """
-        from fuzzyarm.fuzzy.compile import compile_controller
-
-        return compile_controller(self, resolution=resolution, check_points=check_points)
-
-
-def _unknown_term(var, term: str) -> str:
-    return f"variable {var.name!r} has no term {term!r} (terms: {', '.join(var.term_names)})"

@@ -30,7 +30,7 @@ s-norm              a ⊕ b                                        fuzzylite / F
 ==================  ===========================================  ==============================
 
 ``nsum`` (FCL NSUM) is not a binary operator: it divides the summed set by its largest value
-(see :mod:`fuzzyarm.fuzzy.inference`).
+(see :mod:`fuzzyarm.fuzzy.fast`).
 
 Hedges modify a degree before it enters a rule: ``not`` 1 − x, ``very`` x², ``somewhat`` √x,
 ``extremely`` 2x² below ½ and 1 − 2(1 − x)² above, ``seldom`` √(x/2) below ½ and

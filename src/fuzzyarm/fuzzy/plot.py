@@ -11,9 +11,10 @@ from pathlib import Path
 
 import numpy as np
 
+from fuzzyarm.fuzzy.controller import Controller
 from fuzzyarm.fuzzy.formula import Function
 from fuzzyarm.fuzzy.membership import Constant, Linear, Singleton
-from fuzzyarm.fuzzy.model import WEIGHTED, Controller
+from fuzzyarm.fuzzy.model import WEIGHTED
 from fuzzyarm.infra.errors import InputError
 from fuzzyarm.infra.files import save_figure
 

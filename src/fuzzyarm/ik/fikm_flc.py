@@ -20,10 +20,10 @@ from functools import lru_cache
 
 import numpy as np
 
+from fuzzyarm.fuzzy.controller import Controller
 from fuzzyarm.fuzzy.membership import LeftShoulder, Rectangle, RightShoulder, Singleton, Triangle
 from fuzzyarm.fuzzy.model import (
     And,
-    Controller,
     InputVariable,
     Is,
     OutputVariable,

@@ -1,8 +1,10 @@
-"""Inference: fuzzification, rule firing, activation, accumulation and defuzzification.
+"""The fast evaluator: vectorised inference for the common controller form.
 
-A :class:`Plan` is built once per controller (precomputed NumPy breakpoint arrays, rule index
-tables, consequent incidence matrices) and then evaluates any number of input points at once:
-every input is flattened to shape (N,), so a scalar call is simply N = 1.
+Applies when :func:`fuzzyarm.fuzzy.general.reason` finds nothing beyond it (min/prod AND,
+max/probor/bsum OR, min/prod activation, sum/max/bsum/nsum accumulation, no hedges, no
+chaining). A :class:`FastPlan` is built once per controller (precomputed NumPy breakpoint
+arrays, rule index tables, consequent incidence matrices) and then evaluates any number of
+input points at once: every input is a flat column (N,), so a scalar call is simply N = 1.
 
 Semantics (FCL, IEC 61131-7):
 
@@ -21,172 +23,25 @@ When no rule fires (Σ A = 0, or an empty accumulated set) the output's ``defaul
 from __future__ import annotations
 
 import bisect
-import itertools
-import math
-from collections.abc import Mapping
-from typing import Any
 
 import numpy as np
 
-from fuzzyarm.fuzzy.membership import Constant, Linear, MembershipFunction, Singleton
-from fuzzyarm.fuzzy.model import And, Is, Not, Or
-from fuzzyarm.infra.errors import DefinitionError, InputError
+from fuzzyarm.fuzzy.bounds import check_spans
+from fuzzyarm.fuzzy.defuzzify import maximum_of_points, set_value, term_centroid
+from fuzzyarm.fuzzy.membership import Constant, Linear, Singleton
+from fuzzyarm.fuzzy.model import And, Is, Not, Or, has_not, literals
+from fuzzyarm.infra.errors import DefinitionError
 
-__all__ = ["term_centroid"]
-
-#: scalar types taken by the cheap single-point paths (others go through NumPy arrays)
-NUMBER_TYPES = (float, int, np.float64, np.float32, np.int64, np.int32)
+__all__ = ["FastPlan"]
 
 _SET_CHUNK = 2_000_000  # max elements of one (points × terms × resolution) work array
-
-
-def input_columns(
-    inputs: Mapping[str, Any], names: tuple[str, ...]
-) -> tuple[list[np.ndarray], tuple[int, ...], bool]:
-    """Inputs (name → number or array, in the input's unit) as flat float columns (N,) in
-    ``names`` order, their broadcast shape, and whether all were scalars.
-
-    ``InputError`` for a non-mapping, an unknown or missing name, a non-numeric value, or
-    shapes that do not broadcast.
-    """
-    if not isinstance(inputs, Mapping):
-        raise InputError(f"inputs must be a mapping of name to value, got {inputs!r}")
-    for name in inputs:
-        if name not in names:
-            raise InputError(f"unknown input {name!r} (inputs: {', '.join(names)})")
-    arrays = []
-    for name in names:
-        if name not in inputs:
-            raise InputError(f"missing input {name!r} (inputs: {', '.join(names)})")
-        try:
-            arrays.append(np.asarray(inputs[name], dtype=float))
-        except OverflowError:
-            raise InputError(f"input {name!r} is too large for a float") from None
-        except (TypeError, ValueError):
-            got = _brief(inputs[name])
-            raise InputError(f"input {name!r} must be numeric, got {got}") from None
-    scalar = all(a.ndim == 0 for a in arrays)
-    try:
-        arrays = np.broadcast_arrays(*arrays)
-    except ValueError:
-        shapes = ", ".join(f"{n}: {a.shape}" for n, a in zip(names, arrays, strict=True))
-        raise InputError(f"input shapes do not broadcast ({shapes})") from None
-    return [a.reshape(-1) for a in arrays], arrays[0].shape, scalar
-
-
-def _brief(value: Any) -> str:
-    """A short description of ``value`` for a message (at most 60 characters)."""
-    try:
-        text = repr(value)
-    except ValueError:  # an integer beyond Python's digit limit for str()
-        return "a huge integer"
-    return text if len(text) <= 60 else text[:57] + "..."
-
-
-def check_column(name: str, x: np.ndarray, lo: float, hi: float, outside_ok: bool) -> None:
-    """``InputError`` if input ``name``'s values ``x`` are not finite, or (unless
-    ``outside_ok``) leave its range [lo, hi] (input unit)."""
-    if not np.isfinite(x).all():
-        raise InputError(f"input {name!r} is not finite ({x[~np.isfinite(x)][0]})")
-    if not outside_ok and x.size and (x.min() < lo or x.max() > hi):
-        bad = x[(x < lo) | (x > hi)][0]
-        raise InputError(f"input {name!r} = {bad:g} is outside its range [{lo:g}, {hi:g}]")
-
-
-def term_centroid(mf: MembershipFunction, lo: float, hi: float, resolution: int = 1001) -> float:
-    """Centroid of membership function ``mf`` restricted to [lo, hi] (output unit).
-
-    Exact for piecewise-linear functions, trapezoidal rule on ``resolution`` points otherwise.
-    Raises ``DefinitionError`` if the function has no area on [lo, hi].
-    """
-    if isinstance(mf, Singleton | Constant):
-        return mf.value
-    if mf.piecewise_linear:
-        area = moment = 0.0
-        pts = mf.points()
-        # linear pieces between the points (vertical edges have no width) and the held ends
-        pieces = [((-math.inf, pts[0][1]), pts[0])]
-        pieces += [(pts[i], pts[i + 1]) for i in range(len(pts) - 1)]
-        pieces.append((pts[-1], (math.inf, pts[-1][1])))
-        for (x0, y0), (x1, y1) in pieces:
-            a, b = max(x0, lo), min(x1, hi)
-            if b <= a:
-                continue
-            slope = 0.0 if math.isinf(x0) or math.isinf(x1) else (y1 - y0) / (x1 - x0)
-            ref_x, ref_y = (x0, y0) if math.isfinite(x0) else (x1, y1)
-            ya, yb = ref_y + slope * (a - ref_x), ref_y + slope * (b - ref_x)
-            area += (b - a) * (ya + yb) / 2.0
-            moment += (b - a) / 6.0 * (a * (2 * ya + yb) + b * (ya + 2 * yb))
-    else:
-        z = np.linspace(lo, hi, resolution)
-        ys = mf.degrees(z)
-        h = np.diff(z)
-        area = float(np.sum(h * (ys[:-1] + ys[1:]) / 2.0))
-        moment = float(np.sum(h * (ys[:-1] * z[:-1] + ys[1:] * z[1:]) / 2.0))
-    if area <= 0.0:
-        raise DefinitionError(f"term has no area on the output range [{lo:g}, {hi:g}]")
-    return moment / area
-
-
-#: largest magnitude an output's weighted sums may reach (a margin below the float maximum)
-MAGNITUDE_LIMIT = 1e300
-
-
-def _check_spans(var) -> None:
-    """``DefinitionError`` if two neighbouring corner points of a term are further apart than
-    a float can hold (their difference overflows, and so would every degree between them)."""
-    for t in var.terms:
-        if isinstance(t.mf, MembershipFunction) and t.mf.piecewise_linear:
-            xs = [p[0] for p in t.mf.points()]
-            if any(not math.isfinite(b - a) for a, b in itertools.pairwise(xs)):
-                raise DefinitionError(
-                    f"variable {var.name!r}, term {t.name!r}: neighbouring points are further "
-                    "apart than a float can hold"
-                )
-
-
-def _value_bound(mf, input_ranges) -> float:
-    """Largest |value| an output term contributes (singleton, TSK value or centroid)."""
-    if isinstance(mf, Singleton | Constant):
-        return abs(mf.value)
-    if isinstance(mf, Linear):
-        reach = [max(abs(lo), abs(hi)) for lo, hi in input_ranges]
-        return sum(abs(c) * r for c, r in zip(mf.coefficients, reach, strict=True)) + abs(
-            mf.constant
-        )
-    return 0.0  # a fuzzy set: its centroid lies in the range, bounded by _check_output
-
-
-def _check_output(var, per_term: list[int], input_ranges) -> None:
-    """Reject up front an output whose sums can overflow a float (``DefinitionError``).
-
-    Bound: Σ_t (rules concluding t) × |value of t| for weighted averages; (rules) × width ×
-    (reach + width) for the integrating defuzzifiers and for term centroids.
-    """
-    lo, hi = var.range
-    width, reach = hi - lo, max(abs(lo), abs(hi))
-    rules = max(1, sum(per_term))
-    point_masses = all(isinstance(t.mf, Singleton | Constant | Linear) for t in var.terms)
-    bound = sum(
-        max(1, n) * _value_bound(t.mf, input_ranges)
-        for t, n in zip(var.terms, per_term, strict=True)
-    )
-    if not point_masses:
-        bound = max(bound, rules * width * (reach + width))
-    if not bound <= MAGNITUDE_LIMIT:  # NaN and inf included
-        raise DefinitionError(
-            f"output {var.name!r}: its range and term values are too large: sums over its "
-            f"{rules} rule(s) reach {bound:.3g}, beyond {MAGNITUDE_LIMIT:g} (floats overflow); "
-            "rescale the output"
-        )
-    _check_spans(var)
 
 
 class _Fuzzifier:
     """Degrees of all terms of one input variable: x (N,) → (T, N)."""
 
     def __init__(self, var):
-        _check_spans(var)
+        check_spans(var)
         mfs = [t.mf for t in var.terms]
         self.merged = all(mf.piecewise_linear and mf.is_continuous() for mf in mfs)
         if self.merged:
@@ -224,23 +79,6 @@ class _Fuzzifier:
         return self.y0[k] + self.dy0[k] * t
 
 
-def maximum_of_points(kind: str, degrees: np.ndarray, values: np.ndarray,
-                      tolerance: float = 0.0) -> np.ndarray:
-    """Mean (``"mom"``), smallest (``"som"``) or largest (``"lom"``) of maximum over
-    point-mass terms: ``degrees`` (terms × points) at term ``values``; a term within
-    ``tolerance`` of the highest degree counts as maximal. NaN where no term fires."""
-    top = degrees.max(axis=0)
-    hit = (degrees >= top - tolerance) & (top > 0)
-    vals = values[:, None]
-    if kind == "som":
-        u = np.where(hit, vals, np.inf).min(axis=0)
-    elif kind == "lom":
-        u = np.where(hit, vals, -np.inf).max(axis=0)
-    else:
-        u = (hit * vals).sum(axis=0) / np.maximum(hit.sum(axis=0), 1)
-    return np.where(top > 0, u, np.nan)
-
-
 def _and(op: str, args: list[np.ndarray]) -> np.ndarray:
     out = args[0]
     for a in args[1:]:
@@ -273,33 +111,13 @@ def _eval_expr(expr, degrees, block) -> np.ndarray:
     raise DefinitionError(f"unknown rule expression {expr!r}")
 
 
-def _has_not(expr) -> bool:
-    if isinstance(expr, Not):
-        return True
-    return isinstance(expr, And | Or) and any(_has_not(a) for a in expr.args)
-
-
-def _literals(expr) -> list[tuple[Is, bool]] | None:
-    """A conjunction of (possibly negated) atoms as [(atom, negated)], else None."""
-    parts = expr.args if isinstance(expr, And) else (expr,)
-    out = []
-    for p in parts:
-        if isinstance(p, Is):
-            out.append((p, False))
-        elif isinstance(p, Not) and isinstance(p.arg, Is):
-            out.append((p.arg, True))
-        else:
-            return None
-    return out
-
-
 class _Block:
     """Firing strengths of one rule block: degree rows (M, N) → (R, N)."""
 
     def __init__(self, block, row_of: dict[tuple[str, str], int], n_rows: int, with_not: bool):
         self.block = block
         self.weights = np.array([r.weight for r in block.rules])[:, None]
-        lits = [_literals(r.antecedent) for r in block.rules]
+        lits = [literals(r.antecedent) for r in block.rules]
         self.fast = all(lit is not None for lit in lits)
         if self.fast and block.rules:
             width = max(len(lit) for lit in lits)
@@ -445,22 +263,8 @@ class _Output:
             else:
                 u = (hit * z).sum(axis=1) / np.maximum(hit.sum(axis=1), 1)
             return np.where(top[:, 0] > 0, u, self.default)
-        dz = np.diff(z)
-        seg = 0.5 * (s[:, :-1] + s[:, 1:]) * dz  # (N, Z-1) area per segment
-        area = seg.sum(axis=1)
-        fired = area > 0
-        if self.kind == "cog":
-            zm = 0.5 * (z[:-1] + z[1:])
-            moment = (seg * zm).sum(axis=1) + ((s[:, 1:] - s[:, :-1]) * dz**2 / 12.0).sum(axis=1)
-            return np.where(fired, moment / np.where(fired, area, 1.0), self.default)
-        # bisector: the z splitting the area in two halves (interpolated within a segment)
-        cum = np.concatenate([np.zeros((len(s), 1)), np.cumsum(seg, axis=1)], axis=1)
-        half = 0.5 * area
-        k = np.clip((cum < half[:, None]).sum(axis=1), 1, len(z) - 1)
-        rows = np.arange(len(s))
-        lo, hi = cum[rows, k - 1], cum[rows, k]
-        frac = (half - lo) / np.where(hi > lo, hi - lo, 1.0)
-        return np.where(fired, z[k - 1] + frac * dz[k - 1], self.default)
+        u = set_value(self.kind, z, s)
+        return np.where(np.isnan(u), self.default, u)
 
 
 class _ScalarPath:
@@ -472,7 +276,7 @@ class _ScalarPath:
     weighted average without linear TSK terms; the result equals the array path to rounding.
     """
 
-    def __init__(self, plan: Plan):
+    def __init__(self, plan: FastPlan):
         self.inputs = []
         for f in plan.fuzzifiers:
             segments = [(f.Y[:, k].tolist(), f.dY[:, k].tolist()) for k in range(len(f.xs) - 1)]
@@ -494,7 +298,7 @@ class _ScalarPath:
         ]
 
     @staticmethod
-    def applies(plan: Plan) -> bool:
+    def applies(plan: FastPlan) -> bool:
         return (
             all(f.merged and len(f.xs) > 1 for f in plan.fuzzifiers)
             and all(b.fast and b.block.rules for b in plan.blocks)
@@ -547,30 +351,12 @@ class _ScalarPath:
         return out
 
 
-class Plan:
-    """Precomputed evaluation of a controller (built by ``Controller.plan()``)."""
+class FastPlan:
+    """The fast evaluation of a controller of the form above (built by ``Plan``)."""
 
     def __init__(self, ctl):
-        from fuzzyarm.fuzzy import general
-
-        self.ctl = ctl
-        self.names = ctl.input_names
-        self.ranges = [v.range for v in ctl.inputs]
-        self.clamp = ctl.out_of_range == "clamp"
-        self.outside_ok = ctl.out_of_range != "raise"
-        #: why the fast path does not apply ("" if it does; then ``general`` is None)
-        self.general_reason = general.reason(ctl)
-        for v in ctl.outputs:  # both evaluators: sums that can overflow are refused up front
-            counts = [
-                sum(c == (v.name, t.name) for r in ctl.rules for c in r.consequents)
-                for t in v.terms
-            ]
-            _check_output(v, counts, self.ranges)
-        self.general = general.GeneralPlan(ctl) if self.general_reason else None
-        self.scalar_path = None
-        if self.general is not None:
-            return
         self.fuzzifiers = [_Fuzzifier(v) for v in ctl.inputs]
+        self.names = ctl.input_names
         self.term_names = [v.term_names for v in ctl.inputs]
         row_of, r = {}, 0
         for v in ctl.inputs:
@@ -579,7 +365,7 @@ class Plan:
                 r += 1
         self.n_rows = r
         self._one = np.ones((1, 1))
-        self.with_not = any(_has_not(rule.antecedent) for rule in ctl.rules)
+        self.with_not = any(has_not(rule.antecedent) for rule in ctl.rules)
         self.blocks = [_Block(b, row_of, r, self.with_not) for b in ctl.blocks]
         self.need_dict = any(not b.fast for b in self.blocks)
         rules_terms: dict[str, list[tuple[int, int]]] = {v.name: [] for v in ctl.outputs}
@@ -599,58 +385,11 @@ class Plan:
             _Output(v, rules_terms[v.name], k, accumulation[v.name], activation[v.name])
             for v in ctl.outputs
         ]
+        #: plain-float evaluation of one point, when the controller's form allows it
         self.scalar_path = _ScalarPath(self) if _ScalarPath.applies(self) else None
-
-    # -- input handling ---------------------------------------------------------------------
-    def prepare(self, inputs: Mapping[str, Any]) -> tuple[list[np.ndarray], tuple, bool]:
-        """Validate and clamp inputs: (flat float columns (N,), broadcast shape, all scalar)."""
-        if self._plain_numbers(inputs):
-            return [np.array([x]) for x in self._scalars(inputs)], (), True
-        cols, shape, scalar = input_columns(inputs, self.names)
-        for k, (name, (lo, hi)) in enumerate(zip(self.names, self.ranges, strict=True)):
-            check_column(name, cols[k], lo, hi, outside_ok=self.outside_ok)
-            if self.clamp:
-                cols[k] = np.minimum(np.maximum(cols[k], lo), hi)
-        return cols, shape, scalar
-
-    def _scalars(self, inputs: Mapping[str, Any]) -> list[float]:
-        """Validated, clamped floats for a mapping of plain Python numbers."""
-        xs = []
-        for name, (lo, hi) in zip(self.names, self.ranges, strict=True):
-            try:
-                x = float(inputs[name])
-            except OverflowError:
-                raise InputError(f"input {name!r} is too large for a float") from None
-            if not math.isfinite(x):
-                raise InputError(f"input {name!r} is not finite ({x})")
-            if x < lo or x > hi:
-                if not self.outside_ok:
-                    raise InputError(
-                        f"input {name!r} = {x:g} is outside its range [{lo:g}, {hi:g}]"
-                    )
-                if self.clamp:
-                    x = min(max(x, lo), hi)
-            xs.append(x)
-        return xs
-
-    def _plain_numbers(self, inputs: Mapping[str, Any]) -> bool:
-        return (
-            type(inputs) is dict
-            and len(inputs) == len(self.names)
-            and all(type(inputs.get(n)) in NUMBER_TYPES for n in self.names)
-        )
-
-    # -- inference --------------------------------------------------------------------------
-    def _fast_only(self, what: str) -> None:
-        if self.general is not None:
-            raise DefinitionError(
-                f"controller {self.ctl.name!r}: {what} needs the fast path, but "
-                f"{self.general_reason}"
-            )
 
     def strengths(self, cols: list[np.ndarray]) -> np.ndarray:
         """Firing strength of every rule (all blocks, in order): (R, N)."""
-        self._fast_only("rule strengths")
         deg = [f(x) for f, x in zip(self.fuzzifiers, cols, strict=True)]
         n = len(cols[0])
         parts = deg + [1.0 - d for d in deg] if self.with_not else deg
@@ -671,16 +410,7 @@ class Plan:
         w = self.strengths(cols)
         return {o.name: o.term_degrees(w) for o in self.outputs}
 
-    def evaluate(self, inputs: Mapping[str, Any]) -> dict[str, Any]:
-        if self.scalar_path is not None and self._plain_numbers(inputs):
-            values = self.scalar_path(self._scalars(inputs))
-            return dict(zip(self.ctl.output_names, values, strict=True))
-        cols, shape, scalar = self.prepare(inputs)
-        if self.general is not None:
-            return self.general.evaluate(cols, shape, scalar)
+    def evaluate_columns(self, cols: list[np.ndarray]) -> dict[str, np.ndarray]:
+        """Crisp outputs (N,) for validated input columns (N,) in controller order."""
         w = self.strengths(cols)
-        result = {}
-        for o in self.outputs:
-            u = o.defuzzify(w, cols)
-            result[o.name] = float(u[0]) if scalar else u.reshape(shape)
-        return result
+        return {o.name: o.defuzzify(w, cols) for o in self.outputs}
