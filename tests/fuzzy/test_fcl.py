@@ -38,7 +38,8 @@ from fuzzyarm.fuzzy import (
     load,
     loads_fcl,
 )
-from fuzzyarm.fuzzy.fcl import mf_from_points, tokenize
+from fuzzyarm.fuzzy.catalogue import mf_from_points
+from fuzzyarm.fuzzy.fcl import tokenize
 from fuzzyarm.infra import shipped
 from fuzzyarm.infra.errors import DefinitionError, ParseError
 

@@ -36,33 +36,20 @@ import math
 import re
 from dataclasses import dataclass
 
+from fuzzyarm.fuzzy.catalogue import build, mf_from_points, parameters, spelling, spellings
+from fuzzyarm.fuzzy.catalogue import number_text as _num
 from fuzzyarm.fuzzy.controller import Controller
 from fuzzyarm.fuzzy.membership import (
-    Arc,
     Bell,
     Binary,
-    Concave,
     Constant,
-    Cosine,
     Gaussian,
-    GaussianProduct,
     LeftShoulder,
     Linear,
     MembershipFunction,
-    PiecewiseLinear,
-    PiShape,
-    Rectangle,
     RightShoulder,
-    SemiEllipse,
     Sigmoid,
-    SigmoidDifference,
-    SigmoidProduct,
     Singleton,
-    Spike,
-    SShape,
-    Trapezoid,
-    Triangle,
-    ZShape,
 )
 from fuzzyarm.fuzzy.model import (
     MAX_DEPTH,
@@ -155,83 +142,13 @@ def tokenize(text: str, file: str = "<string>") -> list[Token]:
 # ----------------------------------------------------------------------------- shapes
 
 
-def mf_from_points(points) -> MembershipFunction:
-    """The simplest named shape whose corner points are exactly ``points``.
-
-    ``(a,0) (b,1) (c,0)`` is a ``Triangle``, ``(a,1) (b,0)`` a ``LeftShoulder`` and so on
-    (flat end segments are dropped first: end values are held anyway); anything else stays a
-    ``PiecewiseLinear``. The result evaluates identically either way.
-    """
-    pts = [(float(x), float(y)) for x, y in points]
-    while len(pts) > 2 and pts[0][1] == pts[1][1]:  # a flat start is held anyway
-        pts.pop(0)
-    while len(pts) > 2 and pts[-1][1] == pts[-2][1]:
-        pts.pop()
-    pts = tuple(pts)
-    xs = [p[0] for p in pts]
-    candidates = {
-        2: (LeftShoulder, RightShoulder),
-        3: (Triangle,),
-        4: (Rectangle, Trapezoid),
-    }.get(len(pts), ())
-    for cls in candidates:
-        args = (xs[0], xs[-1]) if cls is Rectangle else tuple(xs)
-        try:
-            mf = cls(*args)
-        except DefinitionError:
-            continue
-        if mf.points() == pts:
-            return mf
-    return PiecewiseLinear(pts)
-
-
-# name (upper case) → (constructor from the numbers, arity or None for "any")
 def _ramp(start: float, end: float) -> MembershipFunction:
+    """FCL's ``RAMP start end``: a shoulder rising (start ≤ end) or falling from start to end."""
     return RightShoulder(start, end) if start <= end else LeftShoulder(end, start)
 
 
-def _discrete(*v: float) -> MembershipFunction:
-    if len(v) % 2:
-        raise DefinitionError(f"Discrete needs x y pairs, got {len(v)} numbers")
-    return mf_from_points(zip(v[0::2], v[1::2], strict=True))
-
-
-def _linear(*v: float) -> Linear:
-    if not v:
-        raise DefinitionError("Linear takes one coefficient per input and then a constant")
-    return Linear(v[:-1], v[-1])
-
-
-_SHAPES = {
-    "TRIAN": (Triangle, 3),
-    "TRIANGLE": (Triangle, 3),
-    "TRAPE": (Trapezoid, 4),
-    "TRAPEZOID": (Trapezoid, 4),
-    "RAMP": (_ramp, 2),
-    "RECTANGLE": (Rectangle, 2),
-    "GAUSS": (Gaussian, 2),  # jFuzzyLogic: mean, sigma
-    "GAUSSIAN": (Gaussian, 2),  # fuzzylite: mean, sigma
-    "GBELL": (Bell, 3),  # jFuzzyLogic: width a, slope b, centre c
-    "BELL": (lambda c, a, b: Bell(a, b, c), 3),  # fuzzylite: centre, width, slope
-    "SIGM": (Sigmoid, 2),  # jFuzzyLogic: slope, centre
-    "SIGMOID": (lambda c, s: Sigmoid(s, c), 2),  # fuzzylite: inflection, slope
-    "SSHAPE": (SShape, 2),  # fuzzylite's names and parameter orders from here on
-    "ZSHAPE": (ZShape, 2),
-    "PISHAPE": (PiShape, 4),
-    "GAUSSIANPRODUCT": (GaussianProduct, 4),
-    "SIGMOIDDIFFERENCE": (SigmoidDifference, 4),
-    "SIGMOIDPRODUCT": (SigmoidProduct, 4),
-    "COSINE": (Cosine, 2),
-    "SPIKE": (Spike, 2),
-    "CONCAVE": (Concave, 2),
-    "ARC": (Arc, 2),
-    "SEMIELLIPSE": (SemiEllipse, 2),
-    "BINARY": (Binary, 2),
-    "DISCRETE": (_discrete, None),
-    "SINGLETON": (Singleton, 1),
-    "CONSTANT": (Constant, 1),
-    "LINEAR": (_linear, None),
-}
+# the names FCL reads (upper case; jFuzzyLogic's and fuzzylite's, see the term catalogue)
+_SHAPES = spellings("fcl", str.upper)
 
 
 # ----------------------------------------------------------------------------- parser
@@ -454,9 +371,10 @@ class _Parser:
                     mf = mf_from_points(points)
                 elif start.kind == "number":
                     mf = Singleton(self.number("a singleton value"))
-                elif start.kind == "name" and start.text.upper() in _SHAPES:
+                elif start.kind == "name" and start.text.upper() in (*_SHAPES, "RAMP"):
                     self.next()
-                    make, arity = _SHAPES[start.text.upper()]
+                    shape = _SHAPES.get(start.text.upper())
+                    arity = 2 if shape is None else shape.arity
                     values = []
                     while self.at_number():
                         values.append(self.number("a number"))
@@ -464,11 +382,11 @@ class _Parser:
                         raise self.error(
                             f"{start.text} takes {arity} numbers, got {len(values)}", start
                         )
-                    mf = make(*values)
+                    mf = _ramp(*values) if shape is None else build(shape, values, mf_from_points)
                 elif start.kind == "name":
                     raise self.error(
-                        f"unknown membership function {start.text!r} "
-                        f"(supported: point list, number, {', '.join(sorted(_SHAPES))})",
+                        f"unknown membership function {start.text!r} (supported: point list, "
+                        f"number, {', '.join(sorted([*_SHAPES, 'RAMP']))})",
                         start,
                     )
                 else:
@@ -724,57 +642,24 @@ def loads_fcl(text: str, file: str = "<string>") -> Controller:
 # ----------------------------------------------------------------------------- writer
 
 
-def _num(x: float) -> str:
-    """Shortest text that reads back as exactly ``x``."""
-    text = repr(float(x))
-    return text[:-2] if text.endswith(".0") else text
-
-
 def _mf_text(mf) -> str:
+    """FCL for term ``mf``: a point list if piecewise linear, a number if a singleton, else
+    its name in the term catalogue with its parameters."""
+    if getattr(mf, "piecewise_linear", False):
+        return " ".join(f"({_num(x)}, {_num(y)})" for x, y in mf.points())
     if isinstance(mf, Singleton):
         return _num(mf.value)
-    if isinstance(mf, Constant):
-        return f"Constant {_num(mf.value)}"
-    if isinstance(mf, Linear):
-        return "Linear " + " ".join(_num(v) for v in (*mf.coefficients, mf.constant))
-    if isinstance(mf, Gaussian):
-        return f"GAUSS {_num(mf.mean)} {_num(mf.sigma)}"
-    if isinstance(mf, Bell):
-        return f"GBELL {_num(mf.a)} {_num(mf.b)} {_num(mf.c)}"
-    if isinstance(mf, Sigmoid):
-        return f"SIGM {_num(mf.slope)} {_num(mf.center)}"
     if isinstance(mf, Binary):  # a finite direction point: FCL numbers have no infinity
         # the next float on that side: start ± 1 is start itself beyond 2**53
         side = math.inf if mf.direction > mf.start else -math.inf
         point = math.nextafter(mf.start, side)
         if math.isinf(point):
             raise DefinitionError(f"FCL cannot write a Binary step at {mf.start} (write it to FLL)")
-        return f"Binary {_num(mf.start)} {_num(point)}"
-    if type(mf) in _NAMED:
-        return f"{type(mf).__name__} " + " ".join(_num(getattr(mf, f)) for f in _NAMED[type(mf)])
-    try:
-        points = mf.points()
-    except DefinitionError:
-        raise DefinitionError(
-            f"FCL has no term type for {type(mf).__name__} (write it to FLL)"
-        ) from None
-    return " ".join(f"({_num(x)}, {_num(y)})" for x, y in points)
-
-
-# fuzzylite's FCL names for the smooth terms, with their parameters in fuzzylite's order
-_NAMED = {
-    SShape: ("start", "end"),
-    ZShape: ("start", "end"),
-    PiShape: ("a", "b", "c", "d"),
-    GaussianProduct: ("mean_a", "sigma_a", "mean_b", "sigma_b"),
-    SigmoidDifference: ("left", "rising", "falling", "right"),
-    SigmoidProduct: ("left", "rising", "falling", "right"),
-    Cosine: ("center", "width"),
-    Spike: ("center", "width"),
-    Concave: ("inflection", "end"),
-    Arc: ("start", "end"),
-    SemiEllipse: ("start", "end"),
-}
+        mf = Binary(mf.start, point)
+    shape = spelling("fcl", mf)
+    if shape is None:
+        raise DefinitionError(f"FCL has no term type for {type(mf).__name__} (write it to FLL)")
+    return " ".join([shape.name, *map(_num, parameters(shape, mf))])
 
 
 def _expr_text(expr, parent: str = "") -> str:

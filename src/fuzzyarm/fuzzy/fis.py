@@ -37,29 +37,19 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from fuzzyarm.fuzzy.catalogue import build, mf_from_points, parameters, spelling, spellings
+from fuzzyarm.fuzzy.catalogue import number_text as _num
 from fuzzyarm.fuzzy.controller import Controller
-from fuzzyarm.fuzzy.fcl import mf_from_points
 from fuzzyarm.fuzzy.membership import (
-    Bell,
     Constant,
-    Gaussian,
-    GaussianProduct,
     LeftShoulder,
     Linear,
     MembershipFunction,
     PiecewiseLinear,
-    PiShape,
     Ramp,
     Rectangle,
     RightShoulder,
-    Sigmoid,
-    SigmoidDifference,
-    SigmoidProduct,
     Singleton,
-    SShape,
-    Trapezoid,
-    Triangle,
-    ZShape,
 )
 from fuzzyarm.fuzzy.model import (
     And,
@@ -387,40 +377,25 @@ class _Reader:
         return var.terms[k - 1].name
 
 
-# MATLAB name -> (number of parameters, term from MATLAB's parameter order)
-_MATLAB = {
-    "trimf": (3, lambda a, b, c: Triangle(a, b, c)),
-    "gaussmf": (2, lambda sigma, c: Gaussian(c, sigma)),
-    "gauss2mf": (4, lambda s1, c1, s2, c2: GaussianProduct(c1, s1, c2, s2)),
-    "gbellmf": (3, lambda a, b, c: Bell(a, b, c)),
-    "sigmf": (2, lambda a, c: Sigmoid(a, c)),
-    "dsigmf": (4, lambda a1, c1, a2, c2: SigmoidDifference(c1, a1, a2, c2)),
-    "psigmf": (4, lambda a1, c1, a2, c2: SigmoidProduct(c1, a1, a2, c2)),
-    "pimf": (4, lambda a, b, c, d: PiShape(a, b, c, d)),
-    "smf": (2, lambda a, b: SShape(a, b)),
-    "zmf": (2, lambda a, b: ZShape(a, b)),
-    "linsmf": (2, lambda a, b: Ramp(a, b)),  # 0 at a rising to 1 at b
-    "linzmf": (2, lambda a, b: Ramp(b, a)),  # 1 at a falling to 0 at b
-}
+_MATLAB = spellings("fis")  # MATLAB's names (see the term catalogue)
 
 
 def _mf(mf_type: str, p: list[float], rng: tuple[float, float], output: bool, kind: str):
     lo, hi = rng
-    arity = {"trapmf": 4, "constant": 1} | {k: n for k, (n, _) in _MATLAB.items()}
-    if mf_type in arity and len(p) != arity[mf_type]:
-        raise DefinitionError(f"{mf_type} takes {arity[mf_type]} parameters, got {len(p)}")
+    shape = _MATLAB.get(mf_type)
+    if shape is not None and shape.arity is not None and len(p) != shape.arity:
+        raise DefinitionError(f"{mf_type} takes {shape.arity} parameters, got {len(p)}")
     if mf_type in ("constant", "linear"):
         if not output or kind != "sugeno":
             raise DefinitionError(f"{mf_type} terms are only valid for Sugeno outputs")
-        if mf_type == "constant":
-            return Singleton(p[0])
         if not p:
             raise DefinitionError("linear takes the input coefficients and a constant")
-        return Linear(tuple(p[:-1]), p[-1])
-    if output and kind == "sugeno":
+    elif output and kind == "sugeno":
         raise DefinitionError("Sugeno outputs need constant or linear terms")
-    if mf_type in _MATLAB:
-        return _MATLAB[mf_type][1](*p)
+    if shape is None:
+        raise DefinitionError(
+            f"unsupported membership function type (supported: {', '.join(_MATLAB)})"
+        )
     if mf_type == "trapmf":
         a, b, c, d = p
         if a == b and c == d and b < c:
@@ -429,11 +404,7 @@ def _mf(mf_type: str, p: list[float], rng: tuple[float, float], output: bool, ki
             return LeftShoulder(c, d)
         if c == d >= hi and a < b:
             return RightShoulder(a, b)
-        return Trapezoid(a, b, c, d)
-    raise DefinitionError(
-        "unsupported membership function type "
-        f"(supported: trapmf, {', '.join(_MATLAB)}, constant, linear)"
-    )
+    return build(shape, p)
 
 
 def loads_fis(text: str, file: str = "<string>") -> Controller:
@@ -442,11 +413,6 @@ def loads_fis(text: str, file: str = "<string>") -> Controller:
 
 
 # ----------------------------------------------------------------------------- writer
-
-
-def _num(x: float) -> str:
-    text = repr(float(x))
-    return text[:-2] if text.endswith(".0") else text
 
 
 def _vec(values) -> str:
@@ -488,14 +454,8 @@ def _mf_params(var, term) -> tuple[str, list[float]]:
     mf, (lo, hi) = term.mf, var.range
     if isinstance(mf, PiecewiseLinear):
         mf = mf_from_points(mf.points())
-    if isinstance(mf, Singleton | Constant):
-        return "constant", [mf.value]
-    if isinstance(mf, Linear):
-        return "linear", [*mf.coefficients, mf.constant]
-    if isinstance(mf, Triangle):
-        return "trimf", [mf.a, mf.b, mf.c]
-    if isinstance(mf, Trapezoid):
-        return "trapmf", [mf.a, mf.b, mf.c, mf.d]
+    if isinstance(mf, Constant):
+        mf = Singleton(mf.value)
     if isinstance(mf, Rectangle):
         return "trapmf", [mf.a, mf.a, mf.b, mf.b]
     if isinstance(mf, LeftShoulder):
@@ -504,29 +464,13 @@ def _mf_params(var, term) -> tuple[str, list[float]]:
     if isinstance(mf, RightShoulder):
         x1 = max(hi, mf.b)
         return "trapmf", [mf.a, mf.b, x1, x1]
-    if isinstance(mf, Ramp):
-        if mf.start < mf.end:
-            return "linsmf", [mf.start, mf.end]
-        return "linzmf", [mf.end, mf.start]
-    matlab = {
-        Gaussian: ("gaussmf", ("sigma", "mean")),
-        GaussianProduct: ("gauss2mf", ("sigma_a", "mean_a", "sigma_b", "mean_b")),
-        Bell: ("gbellmf", ("a", "b", "c")),
-        Sigmoid: ("sigmf", ("slope", "center")),
-        SigmoidDifference: ("dsigmf", ("rising", "left", "falling", "right")),
-        SigmoidProduct: ("psigmf", ("rising", "left", "falling", "right")),
-        PiShape: ("pimf", ("a", "b", "c", "d")),
-        SShape: ("smf", ("start", "end")),
-        ZShape: ("zmf", ("start", "end")),
-    }
-    if type(mf) in matlab:
-        name, fields = matlab[type(mf)]
-        return name, [getattr(mf, f) for f in fields]
-    raise DefinitionError(
-        f"variable {var.name!r}, term {term.name!r}: {type(mf).__name__} has no .fis "
-        "equivalent (MATLAB has trimf, trapmf, gaussmf, gauss2mf, gbellmf, sigmf, "
-        "dsigmf, psigmf, pimf, smf, zmf, linsmf, linzmf; write it to FLL)"
-    )
+    shape = _MATLAB["linzmf"] if isinstance(mf, Ramp) and mf.start > mf.end else spelling("fis", mf)
+    if shape is None:
+        raise DefinitionError(
+            f"variable {var.name!r}, term {term.name!r}: {type(mf).__name__} has no .fis "
+            f"equivalent (MATLAB has {', '.join(_MATLAB)}; write it to FLL)"
+        )
+    return shape.name, parameters(shape, mf)
 
 
 def _system_kind(ctl: Controller) -> str:

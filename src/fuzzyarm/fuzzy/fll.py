@@ -41,34 +41,16 @@ from __future__ import annotations
 import math
 import re
 
+from fuzzyarm.fuzzy.catalogue import build, parameters, spelling, spellings
+from fuzzyarm.fuzzy.catalogue import number_text as _num
 from fuzzyarm.fuzzy.controller import Controller
 from fuzzyarm.fuzzy.formula import Function
 from fuzzyarm.fuzzy.membership import (
-    Arc,
-    Bell,
-    Binary,
-    Concave,
     Constant,
-    Cosine,
-    Gaussian,
-    GaussianProduct,
     LeftShoulder,
     Linear,
-    PiecewiseLinear,
-    PiShape,
-    Ramp,
-    Rectangle,
     RightShoulder,
-    SemiEllipse,
-    Sigmoid,
-    SigmoidDifference,
-    SigmoidProduct,
     Singleton,
-    Spike,
-    SShape,
-    Trapezoid,
-    Triangle,
-    ZShape,
 )
 from fuzzyarm.fuzzy.model import (
     MAX_DEPTH,
@@ -118,29 +100,7 @@ _INTEGRAL = {
 }
 DEFAULT_RESOLUTION = 1000  # fuzzylite's integral defuzzifiers
 
-# FLL term name -> (constructor from the parameters, number of parameters (None: any))
-_TERMS = {
-    "Triangle": (lambda v: Triangle(*v), 3),
-    "Trapezoid": (lambda v: Trapezoid(*v), 4),
-    "Rectangle": (lambda v: Rectangle(min(v), max(v)), 2),
-    "Gaussian": (lambda v: Gaussian(*v), 2),
-    "GaussianProduct": (lambda v: GaussianProduct(*v), 4),
-    "Bell": (lambda v: Bell(v[1], v[2], v[0]), 3),
-    "Sigmoid": (lambda v: Sigmoid(v[1], v[0]), 2),
-    "SigmoidDifference": (lambda v: SigmoidDifference(*v), 4),
-    "SigmoidProduct": (lambda v: SigmoidProduct(*v), 4),
-    "Ramp": (lambda v: Ramp(*v), 2),
-    "SShape": (lambda v: SShape(*v), 2),
-    "ZShape": (lambda v: ZShape(*v), 2),
-    "PiShape": (lambda v: PiShape(*v), 4),
-    "Cosine": (lambda v: Cosine(*v), 2),
-    "Spike": (lambda v: Spike(*v), 2),
-    "Concave": (lambda v: Concave(*v), 2),
-    "Arc": (lambda v: Arc(*v), 2),
-    "SemiEllipse": (lambda v: SemiEllipse(*v), 2),
-    "Binary": (lambda v: Binary(*v), 2),
-    "Constant": (lambda v: Constant(*v), 1),
-}
+_TERMS = spellings("fll")  # FLL term names (see the term catalogue)
 _WORD = re.compile(r"\S+")
 
 
@@ -332,29 +292,28 @@ class _Reader:
         if kind == "Function":
             return Function(rest.strip())
         values = self.numbers(line, rest, offset, f"term type {kind}")
-        if kind == "Discrete":
-            if len(values) % 2:
-                values, height = values[:-1], values[-1]
-                self.height(line, height)
-            return PiecewiseLinear(list(zip(values[::2], values[1::2], strict=True)))
-        if kind == "Linear":
-            if len(values) != n_inputs + 1:
+        shape = _TERMS.get(kind)
+        if shape is None:
+            raise DefinitionError(
+                f"unknown term type {kind!r} (valid: Function, {', '.join(_TERMS)})"
+            )
+        count = shape.arity
+        if count is None:  # Discrete x y … [height], Linear c… k
+            if kind == "Discrete" and len(values) % 2:
+                self.height(line, values.pop())
+            if kind == "Linear" and len(values) != n_inputs + 1:
                 raise DefinitionError(
                     f"Linear needs {n_inputs + 1} numbers (one per input and a constant), "
                     f"got {len(values)}"
                 )
-            return Linear(tuple(values[:-1]), values[-1])
-        if kind not in _TERMS:
-            raise DefinitionError(
-                f"unknown term type {kind!r} (valid: Discrete, Function, Linear, "
-                f"{', '.join(_TERMS)})"
-            )
-        make, count = _TERMS[kind]
+            return build(shape, values)
         if len(values) == count + 1 and kind != "Constant":
             self.height(line, values.pop())
         if len(values) != count:
             raise DefinitionError(f"{kind} needs {count} numbers, got {len(values)}")
-        return make(values)
+        if kind == "Rectangle":  # fuzzylite takes the two ends in either order
+            values = [min(values), max(values)]
+        return build(shape, values)
 
     def height(self, line: _Line, height: float) -> None:
         if height != 1.0:
@@ -660,16 +619,6 @@ def loads_fll(text: str, file: str = "<string>") -> Controller:
 # ----------------------------------------------------------------------------- writer
 
 
-def _num(x: float) -> str:
-    """Shortest text that reads back as exactly ``x`` (``nan``/``inf`` as fuzzylite)."""
-    if math.isnan(x):
-        return "nan"
-    if math.isinf(x):
-        return "inf" if x > 0 else "-inf"
-    text = repr(float(x))
-    return text[:-2] if text.endswith(".0") else text
-
-
 def _nums(*values: float) -> str:
     return " ".join(_num(v) for v in values)
 
@@ -677,45 +626,20 @@ def _nums(*values: float) -> str:
 def _term_text(mf, where: str, on_input: bool = False) -> str:
     """FLL for term ``mf`` (a singleton on an input is fuzzylite's zero-width Rectangle: its
     ``Constant`` is a degree there, not a point)."""
-    if on_input and isinstance(mf, Singleton):
-        return f"Rectangle {_nums(mf.value, mf.value)}"
-    simple = {
-        Triangle: ("a", "b", "c"),
-        Trapezoid: ("a", "b", "c", "d"),
-        Rectangle: ("a", "b"),
-        Gaussian: ("mean", "sigma"),
-        GaussianProduct: ("mean_a", "sigma_a", "mean_b", "sigma_b"),
-        Bell: ("c", "a", "b"),
-        Sigmoid: ("center", "slope"),
-        SigmoidDifference: ("left", "rising", "falling", "right"),
-        SigmoidProduct: ("left", "rising", "falling", "right"),
-        Ramp: ("start", "end"),
-        SShape: ("start", "end"),
-        ZShape: ("start", "end"),
-        PiShape: ("a", "b", "c", "d"),
-        Cosine: ("center", "width"),
-        Spike: ("center", "width"),
-        Concave: ("inflection", "end"),
-        Arc: ("start", "end"),
-        SemiEllipse: ("start", "end"),
-        Binary: ("start", "direction"),
-        Constant: ("value",),
-        Singleton: ("value",),
-    }
-    if type(mf) in simple:
-        kind = "Constant" if isinstance(mf, Singleton) else type(mf).__name__
-        return f"{kind} {_nums(*(getattr(mf, f) for f in simple[type(mf)]))}"
+    if isinstance(mf, Singleton):
+        if on_input:
+            return f"Rectangle {_nums(mf.value, mf.value)}"
+        mf = Constant(mf.value)
     if isinstance(mf, LeftShoulder):  # a step: fuzzylite's Binary towards -inf
         return f"Ramp {_nums(mf.b, mf.a)}" if mf.a < mf.b else f"Binary {_nums(mf.a, -math.inf)}"
     if isinstance(mf, RightShoulder):
         return f"Ramp {_nums(mf.a, mf.b)}" if mf.a < mf.b else f"Binary {_nums(mf.a, math.inf)}"
-    if isinstance(mf, Linear):
-        return f"Linear {_nums(*mf.coefficients, mf.constant)}"
     if isinstance(mf, Function):
         return f"Function {mf.formula}"
-    if isinstance(mf, PiecewiseLinear):
-        return "Discrete " + " ".join(_nums(x, y) for x, y in mf.points())
-    raise DefinitionError(f"{where}: FLL has no term type for {type(mf).__name__}")
+    shape = spelling("fll", mf)
+    if shape is None:
+        raise DefinitionError(f"{where}: FLL has no term type for {type(mf).__name__}")
+    return f"{shape.name} {_nums(*parameters(shape, mf))}"
 
 
 def _atom_text(atom: Is) -> str:
