@@ -1,13 +1,13 @@
 """The term catalogue: every membership-function kind and how each file format spells it.
 
 One table, read by the FCL, FLL and FIS readers and writers alike. A row gives a kind (its
-class: the canonical name, its dataclass fields the canonical parameter order) and, for each
-format, the names it is written by: ``"NAME"`` takes the parameters in the canonical order,
-``"NAME: p q …"`` in the order listed (a per-format reordering), ``"A | B"`` lists several
-names (a reader accepts each; a writer uses the first), ``""`` means the format has no name
-for the kind (its reader and writer handle it, if at all, by its own rule: FCL writes
-piecewise-linear terms as point lists, FLL singletons as ``Constant`` terms, FIS shoulders
-and rectangles as ``trapmf``).
+class: the canonical name; its dataclass fields: the canonical parameter order) and, for each
+format, the names it goes by: ``"A | B"`` lists several (a reader accepts each, a writer uses
+the first), ``""`` means the format has no name for the kind (its reader and writer handle it,
+if at all, by a rule of their own: FCL writes piecewise-linear terms as point lists, FLL
+singletons as ``Constant`` terms, FIS shoulders and rectangles as ``trapmf``). A name takes
+the parameters in the canonical order unless ``_ORDERS`` gives its own (fuzzylite's ``Bell c
+a b``, MATLAB's ``gaussmf sigma mean`` …).
 
 Two kinds take any number of parameters: ``Linear`` (one coefficient per input, then the
 constant) and ``PiecewiseLinear`` (``x y`` pairs, FCL's and FLL's ``Discrete``).
@@ -37,37 +37,43 @@ __all__ = [
 FORMATS = ("fcl", "fll", "fis")
 _VARIADIC = (m.Linear, m.PiecewiseLinear)
 
-#    kind                 FCL                             FLL                      FIS
+#    kind                  FCL                  FLL                  FIS
 _TABLE = (
-    (m.Triangle,           "TRIAN | Triangle",             "Triangle",              "trimf"),
-    (m.Trapezoid,          "TRAPE | Trapezoid",            "Trapezoid",             "trapmf"),
-    (m.Rectangle,          "Rectangle",                    "Rectangle",             ""),
-    (m.Gaussian,           "GAUSS | Gaussian",             "Gaussian",
-                                                                             "gaussmf: sigma mean"),
-    (m.GaussianProduct,    "GaussianProduct",              "GaussianProduct",
-                                                         "gauss2mf: sigma_a mean_a sigma_b mean_b"),
-    (m.Bell,               "GBELL | Bell: c a b",          "Bell: c a b",           "gbellmf"),
-    (m.Sigmoid,            "SIGM | Sigmoid: center slope", "Sigmoid: center slope", "sigmf"),
-    (m.SigmoidDifference,  "SigmoidDifference",            "SigmoidDifference",
-                                                               "dsigmf: rising left falling right"),
-    (m.SigmoidProduct,     "SigmoidProduct",               "SigmoidProduct",
-                                                               "psigmf: rising left falling right"),
-    (m.Ramp,               "",                             "Ramp",
-                                                                      "linsmf | linzmf: end start"),
-    (m.SShape,             "SShape",                       "SShape",                "smf"),
-    (m.ZShape,             "ZShape",                       "ZShape",                "zmf"),
-    (m.PiShape,            "PiShape",                      "PiShape",               "pimf"),
-    (m.Cosine,             "Cosine",                       "Cosine",                ""),
-    (m.Spike,              "Spike",                        "Spike",                 ""),
-    (m.Concave,            "Concave",                      "Concave",               ""),
-    (m.Arc,                "Arc",                          "Arc",                   ""),
-    (m.SemiEllipse,        "SemiEllipse",                  "SemiEllipse",           ""),
-    (m.Binary,             "Binary",                       "Binary",                ""),
-    (m.Constant,           "Constant",                     "Constant",              ""),
-    (m.Singleton,          "Singleton",                    "",                      "constant"),
-    (m.Linear,             "Linear",                       "Linear",                "linear"),
-    (m.PiecewiseLinear,    "Discrete",                     "Discrete",              ""),
+    (m.Triangle,           "TRIAN | Triangle",  "Triangle",          "trimf"),
+    (m.Trapezoid,          "TRAPE | Trapezoid", "Trapezoid",         "trapmf"),
+    (m.Rectangle,          "Rectangle",         "Rectangle",         ""),
+    (m.Gaussian,           "GAUSS | Gaussian",  "Gaussian",          "gaussmf"),
+    (m.GaussianProduct,    "GaussianProduct",   "GaussianProduct",   "gauss2mf"),
+    (m.Bell,               "GBELL | Bell",      "Bell",              "gbellmf"),
+    (m.Sigmoid,            "SIGM | Sigmoid",    "Sigmoid",           "sigmf"),
+    (m.SigmoidDifference,  "SigmoidDifference", "SigmoidDifference", "dsigmf"),
+    (m.SigmoidProduct,     "SigmoidProduct",    "SigmoidProduct",    "psigmf"),
+    (m.Ramp,               "",                  "Ramp",              "linsmf | linzmf"),
+    (m.SShape,             "SShape",            "SShape",            "smf"),
+    (m.ZShape,             "ZShape",            "ZShape",            "zmf"),
+    (m.PiShape,            "PiShape",           "PiShape",           "pimf"),
+    (m.Cosine,             "Cosine",            "Cosine",            ""),
+    (m.Spike,              "Spike",             "Spike",             ""),
+    (m.Concave,            "Concave",           "Concave",           ""),
+    (m.Arc,                "Arc",               "Arc",               ""),
+    (m.SemiEllipse,        "SemiEllipse",       "SemiEllipse",       ""),
+    (m.Binary,             "Binary",            "Binary",            ""),
+    (m.Constant,           "Constant",          "Constant",          ""),
+    (m.Singleton,          "Singleton",         "",                  "constant"),
+    (m.Linear,             "Linear",            "Linear",            "linear"),
+    (m.PiecewiseLinear,    "Discrete",          "Discrete",          ""),
 )  # fmt: skip
+
+# parameter orders of the names that take them in another order than the kind's fields
+_ORDERS = {
+    "Bell": "c a b",  # fuzzylite (FCL and FLL)
+    "Sigmoid": "center slope",  # fuzzylite (FCL and FLL)
+    "gaussmf": "sigma mean",  # MATLAB
+    "gauss2mf": "sigma_a mean_a sigma_b mean_b",  # MATLAB
+    "dsigmf": "rising left falling right",  # MATLAB
+    "psigmf": "rising left falling right",  # MATLAB
+    "linzmf": "end start",  # 1 at the first number, 0 at the second
+}
 
 
 @dataclass(frozen=True)
@@ -102,12 +108,11 @@ class Kind:
 
 def _spellings(cls: type, fields: tuple[str, ...], text: str) -> tuple[Spelling, ...]:
     out = []
-    for part in filter(None, (p.strip() for p in text.split("|"))):
-        name, _, order = part.partition(":")
-        names = tuple(order.split()) or fields
+    for name in filter(None, (p.strip() for p in text.split("|"))):
+        names = tuple(_ORDERS.get(name, "").split()) or fields
         if sorted(names) != sorted(fields):
             raise ValueError(f"{name}: parameters {names} are not those of {cls.__name__}")
-        out.append(Spelling(name.strip(), cls, names))
+        out.append(Spelling(name, cls, names))
     return tuple(out)
 
 
