@@ -28,7 +28,7 @@ from fuzzyarm.fuzzy import (
     loads_fis,
     parse_rule,
 )
-from fuzzyarm.fuzzy.model import MAX_DEPTH, Is
+from fuzzyarm.fuzzy.conditions import MAX_DEPTH, Is
 from fuzzyarm.infra import shipped
 from fuzzyarm.infra.errors import DefinitionError, InputError, ParseError
 

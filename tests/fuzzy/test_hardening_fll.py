@@ -23,8 +23,9 @@ from fuzzyarm.fuzzy import (
     loads_fll,
 )
 from fuzzyarm.fuzzy import membership as mf
+from fuzzyarm.fuzzy.conditions import MAX_DEPTH, Is
 from fuzzyarm.fuzzy.formula import MAX_NESTING, Function
-from fuzzyarm.fuzzy.model import MAX_DEPTH, MAX_RESOLUTION, Is
+from fuzzyarm.fuzzy.model import MAX_RESOLUTION
 from fuzzyarm.infra.errors import DefinitionError, ParseError
 
 FLL = """\

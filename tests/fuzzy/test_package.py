@@ -9,8 +9,8 @@ import pytest
 import fuzzyarm.fuzzy as fuzzy
 
 SUBMODULES = (
-    "compile controller defuzzify fcl fis fit io kernels membership model plot rules".split()
-)
+    "compile conditions controller defuzzify fcl fis fit io kernels membership model plot rules"
+).split()
 
 
 @pytest.mark.parametrize("name", SUBMODULES)

@@ -15,7 +15,7 @@ from collections.abc import Callable
 import numpy as np
 
 from fuzzyarm.fuzzy import Controller, LeftShoulder, RightShoulder, Triangle
-from fuzzyarm.fuzzy.model import atoms
+from fuzzyarm.fuzzy.conditions import atoms
 
 
 def spec_of(ctl: Controller) -> dict:

@@ -7,7 +7,9 @@ not import numba.
 
 from typing import Any
 
+from fuzzyarm.fuzzy import conditions, membership, model
 from fuzzyarm.fuzzy.compile import CompiledController, exactness
+from fuzzyarm.fuzzy.conditions import *  # noqa: F403 (re-exported whole: conditions.__all__)
 from fuzzyarm.fuzzy.controller import Controller
 from fuzzyarm.fuzzy.defuzzify import term_centroid
 from fuzzyarm.fuzzy.fcl import dumps_fcl, loads_fcl
@@ -17,52 +19,8 @@ from fuzzyarm.fuzzy.fll import dumps_fll, loads_fll
 from fuzzyarm.fuzzy.formula import Function
 from fuzzyarm.fuzzy.general import GeneralPlan
 from fuzzyarm.fuzzy.io import load, save
-from fuzzyarm.fuzzy.membership import (
-    Arc,
-    Bell,
-    Binary,
-    Concave,
-    Constant,
-    Cosine,
-    Gaussian,
-    GaussianProduct,
-    LeftShoulder,
-    Linear,
-    MembershipFunction,
-    PiecewiseLinear,
-    PiShape,
-    Ramp,
-    Rectangle,
-    RightShoulder,
-    SemiEllipse,
-    Sigmoid,
-    SigmoidDifference,
-    SigmoidProduct,
-    Singleton,
-    Spike,
-    SShape,
-    Trapezoid,
-    Triangle,
-    ZShape,
-)
-from fuzzyarm.fuzzy.model import (
-    ACCUMULATIONS,
-    ACTIVATIONS,
-    AND_OPS,
-    DEFUZZIFIERS,
-    OR_OPS,
-    And,
-    InputVariable,
-    Is,
-    Not,
-    Or,
-    OutputVariable,
-    Rule,
-    RuleActivation,
-    RuleBlock,
-    Term,
-    named,
-)
+from fuzzyarm.fuzzy.membership import *  # noqa: F403 (re-exported whole: membership.__all__)
+from fuzzyarm.fuzzy.model import *  # noqa: F403 (re-exported whole: model.__all__)
 from fuzzyarm.fuzzy.norms import HEDGES, SNORMS, TNORMS, hedge, snorm, tnorm
 from fuzzyarm.fuzzy.plot import plot_memberships, plot_surface
 from fuzzyarm.fuzzy.rules import parse_rule, rule_table
@@ -70,54 +28,13 @@ from fuzzyarm.fuzzy.rules import parse_rule, rule_table
 _KERNELS = ("interp1", "interp1_batch", "interp2", "interp2_batch", "interpn_batch")
 
 __all__ = [
-    "ACCUMULATIONS",
-    "ACTIVATIONS",
-    "AND_OPS",
-    "DEFUZZIFIERS",
     "HEDGES",
-    "OR_OPS",
     "SNORMS",
     "TNORMS",
-    "And",
-    "Arc",
-    "Bell",
-    "Binary",
     "CompiledController",
-    "Concave",
-    "Constant",
     "Controller",
-    "Cosine",
     "Function",
-    "Gaussian",
-    "GaussianProduct",
     "GeneralPlan",
-    "InputVariable",
-    "Is",
-    "LeftShoulder",
-    "Linear",
-    "MembershipFunction",
-    "Not",
-    "Or",
-    "OutputVariable",
-    "PiShape",
-    "PiecewiseLinear",
-    "Ramp",
-    "Rectangle",
-    "RightShoulder",
-    "Rule",
-    "RuleActivation",
-    "RuleBlock",
-    "SShape",
-    "SemiEllipse",
-    "Sigmoid",
-    "SigmoidDifference",
-    "SigmoidProduct",
-    "Singleton",
-    "Spike",
-    "Term",
-    "Trapezoid",
-    "Triangle",
-    "ZShape",
     "design_matrix",
     "dumps_fcl",
     "dumps_fis",
@@ -125,16 +42,10 @@ __all__ = [
     "exactness",
     "fit_consequents",
     "hedge",
-    "interp1",
-    "interp1_batch",
-    "interp2",
-    "interp2_batch",
-    "interpn_batch",
     "load",
     "loads_fcl",
     "loads_fis",
     "loads_fll",
-    "named",
     "parse_rule",
     "plot_memberships",
     "plot_surface",
@@ -143,7 +54,11 @@ __all__ = [
     "snorm",
     "term_centroid",
     "tnorm",
+    *_KERNELS,
 ]
+__all__ += conditions.__all__
+__all__ += membership.__all__
+__all__ += model.__all__
 
 
 def __getattr__(name: str) -> Any:

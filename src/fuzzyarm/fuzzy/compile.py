@@ -25,9 +25,9 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from fuzzyarm.fuzzy.conditions import literals
 from fuzzyarm.fuzzy.inputs import NUMBER_TYPES, check_column, input_columns
 from fuzzyarm.fuzzy.membership import Constant, Singleton
-from fuzzyarm.fuzzy.model import literals
 from fuzzyarm.infra.errors import DefinitionError, InputError
 
 if TYPE_CHECKING:

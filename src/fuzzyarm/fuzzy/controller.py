@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from fuzzyarm.fuzzy.compile import CompiledController, compile_controller
+from fuzzyarm.fuzzy.conditions import atoms
 from fuzzyarm.fuzzy.formula import Function
 from fuzzyarm.fuzzy.membership import Linear
 from fuzzyarm.fuzzy.model import (
@@ -21,7 +22,6 @@ from fuzzyarm.fuzzy.model import (
     OutputVariable,
     Rule,
     RuleBlock,
-    atoms,
     check_name,
 )
 from fuzzyarm.fuzzy.plan import Plan

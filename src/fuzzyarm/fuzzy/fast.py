@@ -27,9 +27,9 @@ import bisect
 import numpy as np
 
 from fuzzyarm.fuzzy.bounds import check_spans
+from fuzzyarm.fuzzy.conditions import And, Is, Not, Or, has_not, literals
 from fuzzyarm.fuzzy.defuzzify import maximum_of_points, set_value, term_centroid
 from fuzzyarm.fuzzy.membership import Constant, Linear, Singleton
-from fuzzyarm.fuzzy.model import And, Is, Not, Or, has_not, literals
 from fuzzyarm.infra.errors import DefinitionError
 
 __all__ = ["FastPlan"]

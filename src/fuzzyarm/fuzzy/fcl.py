@@ -38,6 +38,7 @@ from dataclasses import dataclass
 
 from fuzzyarm.fuzzy.catalogue import build, mf_from_points, parameters, spelling, spellings
 from fuzzyarm.fuzzy.catalogue import number_text as _num
+from fuzzyarm.fuzzy.conditions import MAX_DEPTH, And, Is, Not, Or, atoms
 from fuzzyarm.fuzzy.controller import Controller
 from fuzzyarm.fuzzy.membership import (
     Bell,
@@ -51,20 +52,7 @@ from fuzzyarm.fuzzy.membership import (
     Sigmoid,
     Singleton,
 )
-from fuzzyarm.fuzzy.model import (
-    MAX_DEPTH,
-    And,
-    InputVariable,
-    Is,
-    Not,
-    Or,
-    OutputVariable,
-    Rule,
-    RuleBlock,
-    Term,
-    atoms,
-    named,
-)
+from fuzzyarm.fuzzy.model import InputVariable, OutputVariable, Rule, RuleBlock, Term, named
 from fuzzyarm.infra.errors import DefinitionError, ParseError
 
 __all__ = ["dumps_fcl", "loads_fcl"]

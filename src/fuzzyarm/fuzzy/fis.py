@@ -39,6 +39,7 @@ import numpy as np
 
 from fuzzyarm.fuzzy.catalogue import build, mf_from_points, parameters, spelling, spellings
 from fuzzyarm.fuzzy.catalogue import number_text as _num
+from fuzzyarm.fuzzy.conditions import And, Is, Not, Or
 from fuzzyarm.fuzzy.controller import Controller
 from fuzzyarm.fuzzy.membership import (
     Constant,
@@ -51,17 +52,7 @@ from fuzzyarm.fuzzy.membership import (
     RightShoulder,
     Singleton,
 )
-from fuzzyarm.fuzzy.model import (
-    And,
-    InputVariable,
-    Is,
-    Not,
-    Or,
-    OutputVariable,
-    Rule,
-    RuleBlock,
-    Term,
-)
+from fuzzyarm.fuzzy.model import InputVariable, OutputVariable, Rule, RuleBlock, Term
 from fuzzyarm.infra.errors import DefinitionError, ParseError
 
 __all__ = ["dumps_fis", "loads_fis"]

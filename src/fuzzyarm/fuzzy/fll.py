@@ -43,6 +43,7 @@ import re
 
 from fuzzyarm.fuzzy.catalogue import build, parameters, spelling, spellings
 from fuzzyarm.fuzzy.catalogue import number_text as _num
+from fuzzyarm.fuzzy.conditions import MAX_DEPTH, And, Is, Not, Or
 from fuzzyarm.fuzzy.controller import Controller
 from fuzzyarm.fuzzy.formula import Function
 from fuzzyarm.fuzzy.membership import (
@@ -53,12 +54,7 @@ from fuzzyarm.fuzzy.membership import (
     Singleton,
 )
 from fuzzyarm.fuzzy.model import (
-    MAX_DEPTH,
-    And,
     InputVariable,
-    Is,
-    Not,
-    Or,
     OutputVariable,
     Rule,
     RuleActivation,

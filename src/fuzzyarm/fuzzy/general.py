@@ -39,10 +39,10 @@ from typing import Any
 
 import numpy as np
 
+from fuzzyarm.fuzzy.conditions import And, Is, Not, atoms
 from fuzzyarm.fuzzy.defuzzify import maximum_of_points, set_value, term_centroid
 from fuzzyarm.fuzzy.formula import Function
 from fuzzyarm.fuzzy.membership import Constant, Linear, Singleton
-from fuzzyarm.fuzzy.model import And, Is, Not, atoms
 from fuzzyarm.fuzzy.norms import HEDGES, SNORMS, TNORMS
 from fuzzyarm.infra.errors import DefinitionError
 

@@ -1,7 +1,8 @@
-"""The controller's definitions: terms, variables, the rule AST and rule blocks.
+"""The controller's definitions: terms, variables, rules and rule blocks.
 
-Everything here is an immutable (frozen) dataclass validated at construction; the
-:class:`~fuzzyarm.fuzzy.controller.Controller` holding them (and checking them as a whole)
+Everything here is an immutable (frozen) dataclass validated at construction. A rule's
+condition is built from :mod:`fuzzyarm.fuzzy.conditions`; the
+:class:`~fuzzyarm.fuzzy.controller.Controller` holding it all (and checking it as a whole)
 lives in :mod:`fuzzyarm.fuzzy.controller`.
 
 Operator names (and their IEC 61131-7 FCL spelling):
@@ -29,8 +30,9 @@ import math
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
-from typing import Any, Union
+from typing import Any
 
+from fuzzyarm.fuzzy.conditions import MAX_DEPTH, And, Expr, Is, Not, Or, depth
 from fuzzyarm.fuzzy.formula import Function
 from fuzzyarm.fuzzy.membership import (
     Constant,
@@ -50,11 +52,7 @@ __all__ = [
     "AND_OPS",
     "DEFUZZIFIERS",
     "OR_OPS",
-    "And",
     "InputVariable",
-    "Is",
-    "Not",
-    "Or",
     "OutputVariable",
     "Rule",
     "RuleActivation",
@@ -79,7 +77,6 @@ INTEGRATIONS = ("trapezoid", "midpoint")
 RULE_ACTIVATIONS = ("general", "first", "last", "highest", "lowest", "proportional", "threshold")
 COMPARISONS = ("<", "<=", "==", "!=", ">=", ">")
 MAX_RESOLUTION = 100_000  # points of an output's integration grid (memory: points × inputs)
-MAX_DEPTH = 100  # NOT/AND/OR levels above an atom (evaluation and printing recurse)
 
 
 @contextmanager
@@ -298,133 +295,6 @@ def _term(var, name: str) -> Term:
     raise DefinitionError(
         f"variable {var.name!r} has no term {name!r} (terms: {', '.join(var.term_names)})"
     )
-
-
-# ----------------------------------------------------------------------------- rule AST
-
-
-@dataclass(frozen=True)
-class Is:
-    """Atom ``variable IS [hedge …] term``.
-
-    ``hedges`` (names from :data:`fuzzyarm.fuzzy.norms.HEDGES`) apply right to left: ``very
-    somewhat A`` is very(somewhat(μ_A)). ``x IS any`` (degree 1) has ``term=None`` and ``any``
-    as its last hedge.
-    """
-
-    variable: str
-    term: str | None
-    hedges: tuple[str, ...] = ()
-
-    def __post_init__(self):
-        hedges = tuple(self.hedges)
-        for h in hedges:
-            if h not in HEDGES:
-                raise DefinitionError(f"unknown hedge {h!r} (valid: {', '.join(HEDGES)})")
-        if (self.term is None) != (bool(hedges) and hedges[-1] == "any"):
-            raise DefinitionError(
-                f"atom on {self.variable!r}: a term is needed unless the last hedge is 'any'"
-            )
-        object.__setattr__(self, "hedges", hedges)
-
-    def __str__(self) -> str:
-        words = [*self.hedges, *([self.term] if self.term is not None else [])]
-        return f"{self.variable} IS {' '.join(words)}"
-
-
-@dataclass(frozen=True)
-class Not:
-    """Complement ``NOT x`` (degree 1 − x)."""
-
-    arg: Expr
-
-    def __str__(self) -> str:
-        if isinstance(self.arg, Is):
-            return f"{self.arg.variable} IS NOT {self.arg.term}"
-        return f"NOT ({self.arg})"
-
-
-@dataclass(frozen=True, init=False)
-class And:
-    """Conjunction of two or more expressions (the block's ``and_op``)."""
-
-    args: tuple[Expr, ...]
-
-    def __init__(self, *args: Expr):
-        object.__setattr__(self, "args", _args("And", args))
-
-    def __str__(self) -> str:
-        return " AND ".join(f"({a})" if isinstance(a, Or) else str(a) for a in self.args)
-
-
-@dataclass(frozen=True, init=False)
-class Or:
-    """Disjunction of two or more expressions (the block's ``or_op``)."""
-
-    args: tuple[Expr, ...]
-
-    def __init__(self, *args: Expr):
-        object.__setattr__(self, "args", _args("Or", args))
-
-    def __str__(self) -> str:
-        return " OR ".join(f"({a})" if isinstance(a, And) else str(a) for a in self.args)
-
-
-Expr = Union[Is, Not, And, Or]  # noqa: UP007 (needed at runtime for isinstance-free typing)
-
-
-def _args(kind: str, args: tuple) -> tuple:
-    if len(args) < 2:
-        raise DefinitionError(f"{kind} needs at least two operands, got {len(args)}")
-    for a in args:
-        if not isinstance(a, Is | Not | And | Or):
-            raise DefinitionError(f"{kind} operands must be rule expressions, got {a!r}")
-    return tuple(args)
-
-
-def depth(expr: Expr) -> int:
-    """Nesting depth of a condition (an atom is 0), without recursion."""
-    deepest, stack = 0, [(expr, 0)]
-    while stack:
-        node, level = stack.pop()
-        deepest = max(deepest, level)
-        if isinstance(node, Not):
-            stack.append((node.arg, level + 1))
-        elif isinstance(node, And | Or):
-            stack.extend((a, level + 1) for a in node.args)
-    return deepest
-
-
-def atoms(expr: Expr) -> Iterator[Is]:
-    """All ``Is`` atoms of an expression, left to right."""
-    if isinstance(expr, Is):
-        yield expr
-    elif isinstance(expr, Not):
-        yield from atoms(expr.arg)
-    else:
-        for a in expr.args:
-            yield from atoms(a)
-
-
-def has_not(expr: Expr) -> bool:
-    """True if the condition negates anything (a ``Not`` outside any atom)."""
-    if isinstance(expr, Not):
-        return True
-    return isinstance(expr, And | Or) and any(has_not(a) for a in expr.args)
-
-
-def literals(expr: Expr) -> list[tuple[Is, bool]] | None:
-    """A conjunction of (possibly negated) atoms as [(atom, negated)], else None."""
-    parts = expr.args if isinstance(expr, And) else (expr,)
-    out = []
-    for p in parts:
-        if isinstance(p, Is):
-            out.append((p, False))
-        elif isinstance(p, Not) and isinstance(p.arg, Is):
-            out.append((p.arg, True))
-        else:
-            return None
-    return out
 
 
 @dataclass(frozen=True)

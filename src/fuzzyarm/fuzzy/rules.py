@@ -16,7 +16,8 @@ from __future__ import annotations
 import re
 from collections.abc import Sequence
 
-from fuzzyarm.fuzzy.model import MAX_DEPTH, And, Expr, Is, Not, Or, Rule
+from fuzzyarm.fuzzy.conditions import MAX_DEPTH, And, Expr, Is, Not, Or
+from fuzzyarm.fuzzy.model import Rule
 from fuzzyarm.infra.errors import DefinitionError, ParseError
 
 __all__ = ["parse_rule", "rule_table"]

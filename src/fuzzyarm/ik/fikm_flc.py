@@ -20,17 +20,10 @@ from functools import lru_cache
 
 import numpy as np
 
+from fuzzyarm.fuzzy.conditions import And, Is
 from fuzzyarm.fuzzy.controller import Controller
 from fuzzyarm.fuzzy.membership import LeftShoulder, Rectangle, RightShoulder, Singleton, Triangle
-from fuzzyarm.fuzzy.model import (
-    And,
-    InputVariable,
-    Is,
-    OutputVariable,
-    Rule,
-    RuleBlock,
-    Term,
-)
+from fuzzyarm.fuzzy.model import InputVariable, OutputVariable, Rule, RuleBlock, Term
 from fuzzyarm.infra.errors import InputError
 
 C_TERMS = ("NM", "NS", "ZE", "PS", "PM")
