@@ -137,6 +137,15 @@ class Controller:
         """All rules of all blocks, in order."""
         return tuple(r for b in self.blocks for r in b.rules)
 
+    def names(self) -> list[tuple[str, str]]:
+        """Every name the controller defines, with what it names: ``("controller", n)``,
+        ``("rule block", n)`` …, ``("variable", n)``, ``("term of 'v'", n)``."""
+        names = [("controller", self.name)] + [("rule block", b.name) for b in self.blocks]
+        for var in self.inputs + self.outputs:
+            names.append(("variable", var.name))
+            names += [(f"term of {var.name!r}", t.name) for t in var.terms]
+        return names
+
     def variable(self, name: str) -> InputVariable | OutputVariable:
         """The input or output variable called ``name``."""
         for v in self.inputs + self.outputs:

@@ -52,8 +52,9 @@ def term_centroid(mf: MembershipFunction, lo: float, hi: float, resolution: int 
     return moment / area
 
 
-def maximum_of_points(kind: str, degrees: np.ndarray, values: np.ndarray,
-                      tolerance: float = 0.0) -> np.ndarray:
+def maximum_of_points(
+    kind: str, degrees: np.ndarray, values: np.ndarray, tolerance: float = 0.0
+) -> np.ndarray:
     """Mean (``"mom"``), smallest (``"som"``) or largest (``"lom"``) of maximum over
     point-mass terms: ``degrees`` (terms × points) at term ``values``; a term within
     ``tolerance`` of the highest degree counts as maximal. NaN where no term fires."""

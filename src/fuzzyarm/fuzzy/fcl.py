@@ -670,41 +670,15 @@ def _expr_text(expr, parent: str = "") -> str:
 
 
 _IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
-_RESERVED = {
-    "IF",
-    "THEN",
-    "IS",
-    "NOT",
-    "AND",
-    "OR",
-    "WITH",
-    "RULE",
-    "TERM",
-    "RANGE",
-    "METHOD",
-    "DEFAULT",
-    "ACCU",
-    "ACT",
-    "NC",
-    "END_VAR",
-    "END_FUZZIFY",
-    "END_DEFUZZIFY",
-    "END_RULEBLOCK",
-    "END_FUNCTION_BLOCK",
-    "VAR_INPUT",
-    "VAR_OUTPUT",
-    "FUZZIFY",
-    "DEFUZZIFY",
-    "RULEBLOCK",
-}
+_RESERVED = set(  # FCL keywords
+    "IF THEN IS NOT AND OR WITH RULE TERM RANGE METHOD DEFAULT ACCU ACT NC END_VAR END_FUZZIFY"
+    " END_DEFUZZIFY END_RULEBLOCK END_FUNCTION_BLOCK VAR_INPUT VAR_OUTPUT FUZZIFY DEFUZZIFY"
+    " RULEBLOCK".split()
+)
 
 
 def _check_identifiers(ctl: Controller) -> None:
-    names = [("controller", ctl.name)] + [("rule block", b.name) for b in ctl.blocks]
-    for var in ctl.inputs + ctl.outputs:
-        names.append(("variable", var.name))
-        names += [(f"term of {var.name!r}", t.name) for t in var.terms]
-    for kind, name in names:
+    for kind, name in ctl.names():
         if not _IDENTIFIER.match(name) or name.upper() in _RESERVED:
             raise DefinitionError(
                 f"{kind} name {name!r} cannot be written to FCL: names must be identifiers "
@@ -725,12 +699,12 @@ def _check_fcl(ctl: Controller) -> None:
                 f"rule block {block.name!r}: FCL has no rule activation "
                 f"{block.rule_activation.method!r} (write it to FLL)"
             )
-        for attr, table in (("and_op", _AND), ("or_op", _OR), ("activation", _ACT),
-                            ("accumulation", _ACCU)):  # fmt: skip
-            if getattr(block, attr) not in table.values():
+        tables = {"and_op": _AND, "or_op": _OR, "activation": _ACT, "accumulation": _ACCU}
+        for attr, value in block.operators.items():
+            if value not in tables[attr].values():
                 raise DefinitionError(
-                    f"rule block {block.name!r}: FCL has no {attr} {getattr(block, attr)!r} "
-                    f"(valid: {', '.join(table.values())}; write it to FLL)"
+                    f"rule block {block.name!r}: FCL has no {attr} {value!r} "
+                    f"(valid: {', '.join(tables[attr].values())}; write it to FLL)"
                 )
         for rule in block.rules:
             if any(rule.conclusion_hedges):

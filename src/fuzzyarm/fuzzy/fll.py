@@ -222,12 +222,9 @@ class _Reader:
         self.vars[name] = spec
         for line in body:
             key = line.key
-            if key == "description":
+            if self.common(line, "variables"):
                 continue
-            if key == "enabled":
-                if self.boolean(line) is not True:
-                    raise self.at(line, "disabled variables are not supported")
-            elif key == "range":
+            if key == "range":
                 v = self.numbers(line, line.value, line.value_col, "range")
                 if len(v) != 2:
                     raise self.at(line, f"range needs two numbers, got {len(v)}")
@@ -252,6 +249,13 @@ class _Reader:
         if spec["range"] is None:
             raise self.at(head, f"variable {name!r} has no range")
         return spec
+
+    def common(self, line: _Line, what: str) -> bool:
+        """True if ``line`` sets a property every section has: ``description`` (dropped) or
+        ``enabled`` (``ParseError`` unless true: disabled ``what`` are not supported)."""
+        if line.key == "enabled" and self.boolean(line) is not True:
+            raise self.at(line, f"disabled {what} are not supported")
+        return line.key in ("description", "enabled")
 
     def boolean(self, line: _Line) -> bool:
         if line.value not in ("true", "false"):
@@ -386,12 +390,9 @@ class _Reader:
         }
         for line in body:
             key = line.key
-            if key == "description":
+            if self.common(line, "rule blocks"):
                 continue
-            if key == "enabled":
-                if self.boolean(line) is not True:
-                    raise self.at(line, "disabled rule blocks are not supported")
-            elif key == "conjunction":
+            if key == "conjunction":
                 spec["and_op"] = self.norm(line, TNORM_NAMES, "conjunction") or "min"
             elif key == "disjunction":
                 spec["or_op"] = self.norm(line, SNORM_NAMES, "disjunction") or "max"
@@ -697,11 +698,7 @@ _FLL_RESERVED = {"if", "then", "is", "and", "or", "with", "any", *HEDGES}
 
 
 def _check_names(ctl: Controller) -> None:
-    names = [("controller", ctl.name)] + [("rule block", b.name) for b in ctl.blocks]
-    for var in ctl.inputs + ctl.outputs:
-        names.append(("variable", var.name))
-        names += [(f"term of {var.name!r}", t.name) for t in var.terms]
-    for kind, name in names:
+    for kind, name in ctl.names():
         if not _FLL_NAME.match(name) or name in _FLL_RESERVED:
             raise DefinitionError(
                 f"{kind} name {name!r} cannot be written to FLL: names must be one word without "

@@ -48,23 +48,21 @@ from fuzzyarm.infra.errors import DefinitionError
 
 __all__ = ["GeneralPlan", "reason"]
 
-_FAST_AND = ("prod", "min")
-_FAST_OR = ("max", "probor", "bsum")
-_FAST_ACCUMULATION = ("sum", "max", "bsum", "nsum")
+_FAST = {  # the operators the fast path knows, by RuleBlock attribute
+    "and_op": ("prod", "min"),
+    "or_op": ("max", "probor", "bsum"),
+    "activation": ("prod", "min"),
+    "accumulation": ("sum", "max", "bsum", "nsum"),
+}
 
 
 def reason(ctl) -> str:
     """Why ``ctl`` needs the general evaluator ("" if the fast path applies)."""
     outputs = set(ctl.output_names)
     for block in ctl.blocks:
-        for attr, fast in (
-            ("and_op", _FAST_AND),
-            ("or_op", _FAST_OR),
-            ("activation", _FAST_AND),
-            ("accumulation", _FAST_ACCUMULATION),
-        ):
-            if getattr(block, attr) not in fast:
-                return f"block {block.name!r} uses {attr} {getattr(block, attr)!r}"
+        for attr, value in block.operators.items():
+            if value not in _FAST[attr]:
+                return f"block {block.name!r} uses {attr} {value!r}"
         for rule in block.rules:
             for atom in atoms(rule.antecedent):
                 if atom.hedges:

@@ -71,6 +71,13 @@ ACCUMULATIONS = (
     "nsum",
     *(n for n in SNORMS if n not in ("sum", "max", "bsum")),
 )
+#: the operator names a rule block takes, by attribute
+OPERATORS = {
+    "and_op": AND_OPS,
+    "or_op": OR_OPS,
+    "activation": ACTIVATIONS,
+    "accumulation": ACCUMULATIONS,
+}
 DEFUZZIFIERS = ("wa", "cog", "bisector", "mom", "som", "lom", "tsk", "tsukamoto", "ws")
 WEIGHTED = ("wa", "tsk", "tsukamoto", "ws")
 INTEGRATIONS = ("trapezoid", "midpoint")
@@ -419,14 +426,19 @@ class RuleBlock:
                 f"rule block {self.name!r}: rule_activation must be a RuleActivation, "
                 f"got {self.rule_activation!r}"
             )
-        for attr, valid in (
-            ("and_op", AND_OPS),
-            ("or_op", OR_OPS),
-            ("activation", ACTIVATIONS),
-            ("accumulation", ACCUMULATIONS),
-        ):
-            if getattr(self, attr) not in valid:
+        for attr, value in self.operators.items():
+            if value not in OPERATORS[attr]:
                 raise DefinitionError(
-                    f"rule block {self.name!r}: unknown {attr} {getattr(self, attr)!r} "
-                    f"(valid: {', '.join(valid)})"
+                    f"rule block {self.name!r}: unknown {attr} {value!r} "
+                    f"(valid: {', '.join(OPERATORS[attr])})"
                 )
+
+    @property
+    def operators(self) -> dict[str, str]:
+        """The block's operator names by attribute: and_op, or_op, activation, accumulation."""
+        return {
+            "and_op": self.and_op,
+            "or_op": self.or_op,
+            "activation": self.activation,
+            "accumulation": self.accumulation,
+        }
