@@ -368,6 +368,28 @@ def _s_curve(x: np.ndarray, s: float, e: float) -> np.ndarray:
     )
 
 
+def _s_inverse(y: np.ndarray, low: float, high: float, d: float) -> np.ndarray:
+    """Where a smooth S (or Z) reaches degree ``y``: low + d √(y/2) up to y = ½, then
+    high − d √((1 − y)/2) (``d`` = end − start for an S, start − end for a Z)."""
+    return np.where(
+        y <= 0.5,
+        low + d * np.sqrt(np.maximum(y, 0) / 2),
+        high - d * np.sqrt(np.maximum(1 - y, 0) / 2),
+    )
+
+
+def _increasing(kind: str, v: tuple[float, ...]) -> None:
+    """Refuse (start, end) unless start < end and their distance fits a float."""
+    if not v[0] < v[1]:
+        raise DefinitionError(f"{kind} needs start < end, got {v}")
+    _span(kind, *v)
+
+
+def _positive(what: str, value: float) -> None:
+    if value <= 0:
+        raise DefinitionError(f"{what} must be > 0, got {value}")
+
+
 def _distinct(kind: str, a: float, b: float) -> None:
     if a == b:
         raise DefinitionError(f"{kind} needs start ≠ end, got {a}")
@@ -414,21 +436,13 @@ class SShape(MembershipFunction):
     monotonic: ClassVar[bool] = True
 
     def __post_init__(self):
-        v = _store(self, "s-shape")
-        if not v[0] < v[1]:
-            raise DefinitionError(f"s-shape needs start < end, got {v}")
-        _span("s-shape", *v)
+        _increasing("s-shape", _store(self, "s-shape"))
 
     def degrees(self, x: np.ndarray) -> np.ndarray:
         return _s_curve(x, self.start, self.end)
 
     def inverse(self, y: np.ndarray) -> np.ndarray:
-        s, e = self.start, self.end
-        return np.where(
-            y <= 0.5,
-            s + (e - s) * np.sqrt(np.maximum(y, 0) / 2),
-            e - (e - s) * np.sqrt(np.maximum(1 - y, 0) / 2),
-        )
+        return _s_inverse(y, self.start, self.end, self.end - self.start)
 
 
 @dataclass(frozen=True)
@@ -440,21 +454,13 @@ class ZShape(MembershipFunction):
     monotonic: ClassVar[bool] = True
 
     def __post_init__(self):
-        v = _store(self, "z-shape")
-        if not v[0] < v[1]:
-            raise DefinitionError(f"z-shape needs start < end, got {v}")
-        _span("z-shape", *v)
+        _increasing("z-shape", _store(self, "z-shape"))
 
     def degrees(self, x: np.ndarray) -> np.ndarray:
         return 1.0 - _s_curve(x, self.start, self.end)
 
     def inverse(self, y: np.ndarray) -> np.ndarray:
-        s, e = self.start, self.end
-        return np.where(
-            y <= 0.5,
-            e - (e - s) * np.sqrt(np.maximum(y, 0) / 2),
-            s + (e - s) * np.sqrt(np.maximum(1 - y, 0) / 2),
-        )
+        return _s_inverse(y, self.end, self.start, -(self.end - self.start))
 
 
 @dataclass(frozen=True)
@@ -485,9 +491,7 @@ class Cosine(MembershipFunction):
     width: float
 
     def __post_init__(self):
-        _, w = _store(self, "cosine")
-        if w <= 0:
-            raise DefinitionError(f"cosine width must be > 0, got {w}")
+        _positive("cosine width", _store(self, "cosine")[1])
 
     def degrees(self, x: np.ndarray) -> np.ndarray:
         c, w = self.center, self.width
@@ -503,9 +507,7 @@ class Spike(MembershipFunction):
     width: float
 
     def __post_init__(self):
-        _, w = _store(self, "spike")
-        if w <= 0:
-            raise DefinitionError(f"spike width must be > 0, got {w}")
+        _positive("spike width", _store(self, "spike")[1])
 
     def degrees(self, x: np.ndarray) -> np.ndarray:
         return np.exp(-10.0 * (np.abs(x - self.center) / self.width))
@@ -565,10 +567,7 @@ class SemiEllipse(MembershipFunction):
     end: float
 
     def __post_init__(self):
-        v = _store(self, "semi-ellipse")
-        if not v[0] < v[1]:
-            raise DefinitionError(f"semi-ellipse needs start < end, got {v}")
-        _span("semi-ellipse", *v)
+        _increasing("semi-ellipse", _store(self, "semi-ellipse"))
 
     def degrees(self, x: np.ndarray) -> np.ndarray:
         u = _unit(x, self.start, self.end)  # the half circle over [0, 1], scaled to height 1
