@@ -34,7 +34,7 @@ def register(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from fuzzyarm.cli._util import executor_from
-    from fuzzyarm.experiments.friction_study import run_all
+    from fuzzyarm.experiments.friction.study import run_all
     from fuzzyarm.infra.errors import InputError
     from fuzzyarm.infra.executor import executor_of
     from fuzzyarm.infra.files import whole_folder
@@ -49,15 +49,15 @@ def run(args: argparse.Namespace) -> int:
         executor = executor_from(args)
     try:  # fail before the runs, not after them
         with executor, whole_folder(args.out) as target:  # this run's results only
-            summary = run_all(target, quick=args.quick, progress=not args.no_progress,
+            result = run_all(target, quick=args.quick, progress=not args.no_progress,
                               jobs=executor, hold=args.hold, map_path=args.map,
                               consistent=not args.default_only)
     except OSError as exc:
         raise InputError(f"--out {args.out}: cannot write {exc.filename or args.out} "
                          f"({exc.strerror})") from None
-    tables = summary["tables"]
-    by_set = summary["by_set"]
-    sets = summary["sets"]
+    tables = result.tables
+    by_set = result.data["by_set"]
+    sets = result.config["sets"]
     print(f"Default set: {_describe(sets['default'])}")
     print("Table 3 - steady-state error [deg], 5-s node-to-node motion "
           "(simulated, report in brackets)")
@@ -73,10 +73,10 @@ def run(args: argparse.Namespace) -> int:
     print(tables["ablation"])
     print()
     print("Why the simulation differs from the report:")
-    for line in summary["discussion"]:
+    for line in result.data["discussion"]:
         print(f"  - {line}")
     print()
-    m = summary["map"]
+    m = result.data["map"]
     print(f"Map of unmeasured parameters ({m['points']} points, committed or --map): ordering "
           f"fuzzy < PID < PD at {m['order_5s']} (5 s) / {m['order_10s']} (10 s) points; all "
           f"Table 3-4 averages within x3 at {m['all_within']}; most consistent set: "
@@ -86,21 +86,21 @@ def run(args: argparse.Namespace) -> int:
         print(f"Table 3 at the most consistent set ({_describe(sets['most consistent'])})")
         print(by_set["most consistent"]["tables"]["table3"])
     print()
-    for name, result in by_set.items():
-        ok = sum(c["reproduced"] for c in result["claims"])
-        print(f"Claims at the {name} set: {ok}/{len(result['claims'])} reproduced")
     names = list(by_set)
+    at = {n: {c.base_id: c for c in result.judged_at(f"{n} set")} for n in names}
+    for name in names:
+        ok = sum(c.reproduced for c in at[name].values())
+        print(f"Claims at the {name} set: {ok}/{len(at[name])} reproduced")
     print(f"  [{' | '.join(n[:7] for n in names)}] claim: detail at the default set")
-    for i, c in enumerate(by_set["default"]["claims"]):
-        marks = " | ".join(("yes" if by_set[n]["claims"][i]["reproduced"] else "NO ").ljust(7)
-                           for n in names)
-        print(f"  [{marks}] {c['claim']}: {c['detail']}")
+    for key, c in at["default"].items():
+        marks = " | ".join(("yes" if at[n][key].reproduced else "NO ").ljust(7) for n in names)
+        print(f"  [{marks}] {c.statement}: {c.measured}")
     print(f"files in {args.out} (friction_study.md, runs.csv, tuned.json, PNGs; map/, "
-          f"consistent/); {summary['seconds']:.1f} s")
+          f"consistent/); {result.seconds:.1f} s")
     return 0
 
 
 def _describe(point: dict) -> str:
-    from fuzzyarm.experiments.friction_map import describe
+    from fuzzyarm.experiments.friction.map import describe
 
     return describe(point)

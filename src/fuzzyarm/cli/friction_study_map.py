@@ -33,7 +33,7 @@ def register(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from fuzzyarm.cli._util import executor_from, out_folder
-    from fuzzyarm.experiments import friction_map as fmap
+    from fuzzyarm.experiments.friction import map as fmap
     from fuzzyarm.experiments.sweeps import parse_param
     from fuzzyarm.infra.errors import InputError
 

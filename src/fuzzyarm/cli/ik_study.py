@@ -13,7 +13,7 @@ HELP = ("run a FIKM study (Tables 10-13, steady state, JDN, baselines, 7-DOF) an
 
 NAMES = ("tables-10-11", "tables-12-13", "steady-state", "parity", "jdn", "baselines",
          "link-compensation", "spatial", "all", "recovery")
-"""Mirror of ``fuzzyarm.experiments.fikm_study.STUDY_NAMES`` + "recovery" (kept here for a
+"""Mirror of ``fuzzyarm.experiments.fikm.study.STUDY_NAMES`` + "recovery" (kept here for a
 fast --help)."""
 
 
@@ -52,28 +52,28 @@ def run(args: argparse.Namespace) -> int:
     for option in ("budget", "sobol", "cached", "resume"):
         if getattr(args, option) not in (None, False):
             raise InputError(f"--{option} applies to the recovery study only")
-    from fuzzyarm.experiments import fikm_study
+    from fuzzyarm.experiments.fikm import study
     from fuzzyarm.ik.params import load_params
 
     out = args.out or "results/fikm"
     params = None if args.params is None else load_params(args.params)
     try:  # fail before the runs, not after them
         with whole_folder(out) as target:  # the folder holds this run's results only
-            result = fikm_study.run(args.name, target, quick=args.quick,
-                                    progress=not args.no_progress, params=params)
+            result = study.run(args.name, target, quick=args.quick,
+                               progress=not args.no_progress, params=params)
     except OSError as exc:
         raise InputError(f"--out {out}: cannot write {exc.filename or ''} "
                          f"({exc.strerror})") from None
-    for verdict in result["claims"]:
-        mark = "yes" if verdict["reproduced"] else "NO "
-        print(f"[{mark}] {verdict['claim']}\n       {verdict['detail']}")
-    print(f"{len(result['files'])} files written to {out}")
+    for claim in result.claims:
+        mark = "yes" if claim.reproduced else "NO "
+        print(f"[{mark}] {claim.text}\n       {claim.measured}")
+    print(f"{len(result.files)} files written to {out}")
     return 0
 
 
 def _recovery(args: argparse.Namespace) -> int:
     from fuzzyarm.cli._util import executor_from, out_folder
-    from fuzzyarm.experiments import fikm_recovery as rec
+    from fuzzyarm.experiments.fikm import recovery as rec
     from fuzzyarm.infra.errors import InputError
 
     if args.params is not None:

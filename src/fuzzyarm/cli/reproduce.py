@@ -55,7 +55,7 @@ def run(args: argparse.Namespace) -> int:
         if study["status"] != "ok":
             print(f"{name:<{width}}  FAILED: {study['error']}")
             continue
-        verdicts = study["claims"]
+        verdicts = list(study["claims"].values())  # keyed by claim id
         ok = sum(1 for v in verdicts if v["reproduced"])
         reused = " (reused)" if study.get("cached") else ""
         what = f"{ok}/{len(verdicts)} claims reproduced" if verdicts else "measured"

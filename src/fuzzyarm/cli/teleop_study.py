@@ -20,7 +20,7 @@ def register(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from fuzzyarm.experiments.teleop_study import run_all
+    from fuzzyarm.experiments.teleop.study import run_all
     from fuzzyarm.ik.params import load_params
     from fuzzyarm.infra.errors import InputError
     from fuzzyarm.infra.files import whole_folder
@@ -33,8 +33,8 @@ def run(args: argparse.Namespace) -> int:
     except OSError as exc:
         raise InputError(f"--out {args.out}: cannot write {exc.filename or ''} "
                          f"({exc.strerror})") from None
-    for verdict in result["claims"]:
-        mark = "yes" if verdict["reproduced"] else "NO "
-        print(f"[{mark}] {verdict['claim']}\n       {verdict['detail']}")
-    print(f"{len(result['files'])} files written to {args.out} ({result['seconds']:.0f} s)")
+    for claim in result.claims:
+        mark = "yes" if claim.reproduced else "NO "
+        print(f"[{mark}] {claim.text}\n       {claim.measured}")
+    print(f"{len(result.files)} files written to {args.out} ({result.seconds:.0f} s)")
     return 0

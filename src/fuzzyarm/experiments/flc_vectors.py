@@ -12,6 +12,7 @@ import io
 import json
 from pathlib import Path
 
+from fuzzyarm.experiments.results import Claim, StudyResult
 from fuzzyarm.infra import shipped
 from fuzzyarm.infra.errors import DefinitionError
 
@@ -53,8 +54,8 @@ VECTORS: dict[str, tuple[str, list[tuple[str, dict[str, float], float, float]]]]
 }  # fmt: skip
 
 
-#: why a claim may not reproduce: (regex on the claim, what it depends on)
-CLAIM_REASONS = ((r".", "A legible test vector: a miss is an engine error."),)
+#: what every claim depends on (why it may not reproduce)
+DEPENDS_ON = "A legible test vector: a miss is an engine error."
 
 
 def check_vectors(examples_dir: str | Path = EXAMPLES) -> list[dict]:
@@ -110,19 +111,9 @@ def markdown(rows: list[dict]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def run_all(out_dir: str | Path, quick: bool = False, progress: bool = True) -> dict:
-    """Check all vectors, write ``vectors.csv`` and ``vectors.md`` and return the claim
-    verdicts."""
-    from fuzzyarm.infra.files import atomic_write
-
-    rows = check_vectors()
-    buffer = io.StringIO()
-    writer = csv.DictWriter(buffer, fieldnames=list(rows[0]))
-    writer.writeheader()
-    writer.writerows(rows)
-    atomic_write(Path(out_dir) / "vectors.csv", buffer.getvalue())
-    atomic_write(Path(out_dir) / "vectors.md", markdown(rows))
-    claims = []
+def claims(rows: list[dict]) -> list[Claim]:
+    """One claim per controller file (id ``flc.vectors.<file stem>``): all its vectors hold."""
+    out = []
     for file in dict.fromkeys(row["file"] for row in rows):
         mine = [row for row in rows if row["file"] == file]
         bad = [row for row in mine if not row["ok"]]
@@ -130,11 +121,23 @@ def run_all(out_dir: str | Path, quick: bool = False, progress: bool = True) -> 
             max(abs(r["interpreted"] - r["expected"]), abs(r["compiled"] - r["expected"]))
             for r in mine
         )
-        claims.append(
-            {
-                "claim": f"{file} reproduces {mine[0]['source']}",
-                "reproduced": not bad,
-                "detail": f"{len(mine) - len(bad)}/{len(mine)} vectors, max deviation {worst:.2e}",
-            }
-        )
-    return {"claims": claims, "rows": rows}
+        out.append(Claim(
+            f"flc.vectors.{Path(file).stem}", f"{file} reproduces {mine[0]['source']}",
+            f"{len(mine) - len(bad)}/{len(mine)} vectors, max deviation {worst:.2e}",
+            not bad, DEPENDS_ON))
+    return out
+
+
+def run_all(out_dir: str | Path, quick: bool = False, progress: bool = True) -> StudyResult:
+    """Check all vectors, write ``vectors.csv`` and ``vectors.md`` and return the claim
+    verdicts (``data["rows"]``: every vector)."""
+    from fuzzyarm.infra.files import atomic_write
+
+    rows = check_vectors()
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=list(rows[0]))
+    writer.writeheader()
+    writer.writerows(rows)
+    files = [atomic_write(Path(out_dir) / "vectors.csv", buffer.getvalue()),
+             atomic_write(Path(out_dir) / "vectors.md", markdown(rows))]
+    return StudyResult("flc", claims(rows), files=files, data={"rows": rows})

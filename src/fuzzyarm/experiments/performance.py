@@ -28,6 +28,8 @@ from pathlib import Path
 
 import numpy as np
 
+from fuzzyarm.experiments.results import StudyResult
+
 CONTROLLERS = (("joint-1 error-only FLC (SPEC §3.3.1)", "joint1_error_only.fcl"),
                ("FIKM element mapping (SPEC §4.3)", "fikm_element.fcl"))
 REPORT_RATE = 15.0
@@ -166,8 +168,10 @@ def markdown(rows: list[dict], info: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def run_all(out_dir: str | os.PathLike, quick: bool = False, progress: bool = True) -> dict:
-    """Every measurement into ``out_dir`` (``performance.csv``, ``performance.md``)."""
+def run_all(out_dir: str | os.PathLike, quick: bool = False,
+            progress: bool = True) -> StudyResult:
+    """Every measurement into ``out_dir`` (``performance.csv``, ``performance.md``); no
+    claims (``data``: the rows and the machine)."""
     from fuzzyarm.infra.files import atomic_write
     from fuzzyarm.infra.tables import write_rows
 
@@ -177,5 +181,4 @@ def run_all(out_dir: str | os.PathLike, quick: bool = False, progress: bool = Tr
     text = markdown(rows, info)
     files = [write_rows(rows, out / "performance.csv"),
              atomic_write(out / "performance.md", text)]
-    return {"claims": [], "rows": rows, "machine": info, "documents": ["performance.md"],
-            "files": [str(f) for f in files]}
+    return StudyResult("performance", files=files, data={"rows": rows, "machine": info})

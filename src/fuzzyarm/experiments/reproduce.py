@@ -1,15 +1,17 @@
 """One-command reproduction: run every study into its own folder, whole or not at all, and
 keep going when one fails.
 
-Every study module exposes ``run_all(out_dir, quick=False, progress=True) -> dict`` returning
-at least ``{"claims": [{"claim": str, "reproduced": bool, "detail": str}, ...]}`` and
-optionally ``"sections"``: Markdown sections (``## `` headings) added to ``SUMMARY.md``.
+Every study module exposes ``run_all(out_dir, quick=False, progress=True) ->
+StudyResult`` (:mod:`fuzzyarm.experiments.results`): its claims, each with a stable id and
+what it depends on, and optionally ``sections``: Markdown sections (``## `` headings) added
+to ``SUMMARY.md``.
 
-Each study runs inside :func:`fuzzyarm.infra.files.whole_folder` (``DIR/<study>/``) and leaves a
-``result.json`` there: its verdicts, documents, figures, time and the configuration key (the
-study, ``quick`` and a fingerprint of the installed package's code and data). A later run
-with the same key reuses it (``force`` recomputes). A study that raises is recorded with its
-error and the others still run. ``DIR/summary.json`` and ``SUMMARY.md`` collect the verdicts;
+Each study runs inside :func:`fuzzyarm.infra.files.whole_folder` (``DIR/<study>/``) and
+leaves a ``result.json`` there: its verdicts (claims keyed by id), documents, figures, time
+and the configuration key (the study, ``quick`` and a fingerprint of the installed
+package's code and data). A later run with the same key reuses it (``force`` recomputes).
+A study that raises is recorded with its error and the others still run.
+``DIR/summary.json`` and ``SUMMARY.md`` collect the verdicts;
 :mod:`fuzzyarm.report.reproduction` renders ``report.html`` and ``report.md`` from the saved
 results alone (``render_only``).
 """
@@ -28,6 +30,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from fuzzyarm.experiments import performance
+from fuzzyarm.experiments.results import StudyResult, claims_from_json
 from fuzzyarm.infra.errors import FuzzyarmError, InputError
 
 
@@ -56,7 +59,7 @@ STUDIES: dict[str, Study] = {
                  "FLC engine: the report's test vectors (SPEC §2.3, §4.3.3)", ("vectors.md",),
                  weight=0.1),
     "fikm": Study(
-        "fuzzyarm.experiments.fikm_study",
+        "fuzzyarm.experiments.fikm.study",
         "Fuzzy inverse kinematic mapping: Tables 10–13 and the §4.7 / §5.6 / §6 claims",
         ("tables_10_11.md", "tables_12_13.md", "recovery/recovery.md"),
         (("fikm_tables_10_11.png", "fuzzyarm ik study tables-10-11 --out {out}"),
@@ -73,11 +76,11 @@ STUDIES: dict[str, Study] = {
          ("fikm_spatial.png", "fuzzyarm ik study spatial --out {out}"),
          ("recovery/*", "fuzzyarm ik study recovery --cached --out {out}/recovery"))),
     "friction": Study(
-        "fuzzyarm.experiments.friction_study",
+        "fuzzyarm.experiments.friction.study",
         "Fuzzy friction compensation: Tables 2–6 and the §3 claims", ("friction_study.md",),
         (("map/*", "fuzzyarm friction study map --cached --out {out}/map"),
          ("*", "fuzzyarm friction study --out {out}"))),
-    "teleop": Study("fuzzyarm.experiments.teleop_study",
+    "teleop": Study("fuzzyarm.experiments.teleop.study",
                     "Real-time teleoperation: the §6.3–6.5 observations", ("teleop_study.md",),
                     (("*", "fuzzyarm teleop study --out {out}"),),
                     prelude=("realtime", "realtime_rows"), weight=1.5),
@@ -119,26 +122,18 @@ def command(name: str, file: str | None, out: Path, quick: bool) -> str:
     return cmd
 
 
-def reason(name: str, claim: str) -> str:
-    """What a claim depends on (why it may not reproduce), from the study module's
-    ``CLAIM_REASONS`` (first matching pattern); empty if it has none."""
-    module = importlib.import_module(STUDIES[name].module)
-    for pattern, text in getattr(module, "CLAIM_REASONS", ()):
-        if re.search(pattern, claim):
-            return text
-    return ""
-
-
-def _result(name: str, result: dict, folder: Path, key: str, seconds: float,
+def _result(name: str, result: StudyResult, folder: Path, key: str, seconds: float,
             quick: bool, shown: Path) -> dict:
-    """A study's saved record; ``shown``: its folder as the user named it (for commands)."""
+    """A study's saved record (its claims keyed by id); ``shown``: its folder as the user
+    named it (for commands)."""
+    if not isinstance(result, StudyResult):
+        raise InputError(f"study {name!r}: run_all returned {type(result).__name__}, "
+                         "not a StudyResult")
     figures = sorted(p.relative_to(folder).as_posix() for p in folder.rglob("*.png"))
     return {
         "status": "ok", "key": key, "seconds": round(seconds, 2),
-        "claims": [{**{k: v for k, v in c.items() if k in ("claim", "reproduced", "detail",
-                                                          "margin")},
-                    "reason": reason(name, c["claim"])} for c in result["claims"]],
-        "sections": list(result.get("sections", [])),
+        "claims": {c.id: c.to_json() for c in result.claims},
+        "sections": list(result.sections),
         "documents": [{"file": d, "command": command(name, d, shown, quick)}
                       for d in STUDIES[name].documents if (folder / d).exists()],
         "figures": [{"file": f, "command": command(name, f, shown, quick)} for f in figures],
@@ -181,7 +176,7 @@ def run_study(name: str, out: Path, quick: bool, progress: bool, code: str,
         kind = "" if isinstance(exc, FuzzyarmError) else f"{type(exc).__name__}: "
         return {"status": "failed", "key": key, "error": f"{kind}{exc}",
                 "traceback": traceback.format_exc(limit=-8),
-                "seconds": round(time.perf_counter() - start, 2), "claims": [],
+                "seconds": round(time.perf_counter() - start, 2), "claims": {},
                 "command": command(name, None, folder, quick)}
     return {**record, "cached": False}
 
@@ -198,8 +193,8 @@ def reproduce(
     ``summary.json``, ``SUMMARY.md``, ``report.html`` and ``report.md`` (atomically).
 
     Returns the summary: per study its status, folder, wall time in seconds, whether it
-    was reused, and claim verdicts. ``render_only`` rebuilds the documents from the saved
-    summary without running anything.
+    was reused, and claim verdicts keyed by claim id. ``render_only`` rebuilds the documents
+    from the saved summary without running anything.
     """
     from fuzzyarm.infra.files import atomic_write, dumps_json
     from fuzzyarm.report.reproduction import write_documents
@@ -298,11 +293,12 @@ def _markdown(summary: dict) -> str:
         if study["status"] != "ok":
             lines += [f"**failed**: {study['error']}", ""]
             continue
-        if study["claims"]:
+        claims = claims_from_json(study["claims"])
+        if claims:
             lines += ["| claim | reproduced | detail |", "|---|---|---|"]
-            for verdict in study["claims"]:
-                mark = "yes" if verdict["reproduced"] else "**no**"
-                lines.append(f"| {verdict['claim']} | {mark} | {verdict['detail']} |")
+            for c in claims:
+                lines.append(f"| {c.text} | {'yes' if c.reproduced else '**no**'} | "
+                             f"{c.measured} |")
             lines.append("")
         for section in study.get("sections", []):  # one heading level below the study's
             lines += [re.sub(r"^(#+) ", r"#\1 ", section, flags=re.MULTILINE), ""]

@@ -32,7 +32,7 @@ CONTROLLERS = {
 TUNED = DATA / "tuned.json"
 """The friction study's committed tuning (``python -m fuzzyarm.friction.tuning`` rewrites it)."""
 FRICTION_MAP = DATA / "friction_map.csv"
-"""The committed friction map (``python -m fuzzyarm.experiments.friction_map`` rewrites it)."""
+"""The committed friction map (``python -m fuzzyarm.experiments.friction.map`` rewrites it)."""
 
 
 def controller(name: str) -> Path:

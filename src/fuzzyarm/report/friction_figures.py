@@ -113,7 +113,7 @@ def plot_map(verdicts: list[dict], grid, path: str | os.PathLike, best: dict | N
     ✗ where it does not, a hatch where a controller is infeasible; the most consistent set
     framed in red, the default in white.
 
-    verdicts: :func:`fuzzyarm.experiments.friction_map.judge` rows; grid: (name, values)."""
+    verdicts: :func:`fuzzyarm.experiments.friction.map.judge` rows; grid: (name, values)."""
     plt = _pyplot()
     values = dict(grid)
     bits, rates = values["encoder_bits"], values["control_rate"]

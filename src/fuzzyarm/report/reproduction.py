@@ -15,6 +15,8 @@ import html
 import re
 from pathlib import Path
 
+from fuzzyarm.experiments.results import Claim, claims_from_json
+
 CSS = """
 body{font:15px/1.45 system-ui,-apple-system,"Segoe UI",sans-serif;max-width:72rem;margin:0 auto;
 padding:1.5rem;color:#1d232a}
@@ -35,9 +37,13 @@ border:1px solid #e5e8eb}figcaption{font-size:.82rem;color:#57606a}
 """
 
 
+def _claims(study: dict) -> tuple[Claim, ...]:
+    return claims_from_json(study.get("claims", {}))
+
+
 def _counts(study: dict) -> tuple[int, int]:
-    claims = study.get("claims", [])
-    return sum(bool(c["reproduced"]) for c in claims), len(claims)
+    claims = _claims(study)
+    return sum(c.reproduced for c in claims), len(claims)
 
 
 def _demote(text: str, levels: int) -> str:
@@ -105,10 +111,10 @@ def markdown(out: Path, summary: dict) -> str:
             lines += [f"{ok} of {n} claims reproduced.", "",
                       "| # | the report says | this run | reproduced | depends on |",
                       "|---|---|---|---|---|"]
-            for k, c in enumerate(study["claims"], 1):
-                lines.append(f"| {k} | {_cell(c['claim'])} | {_cell(c['detail'])} | "
-                             f"{'yes' if c['reproduced'] else '**no**'} | "
-                             f"{'' if c['reproduced'] else _cell(c.get('reason', ''))} |")
+            for k, c in enumerate(_claims(study), 1):
+                lines.append(f"| {k} | {_cell(c.text)} | {_cell(c.measured)} | "
+                             f"{'yes' if c.reproduced else '**no**'} | "
+                             f"{'' if c.reproduced else _cell(c.depends_on)} |")
             lines.append("")
         folder = out / name
         for doc in study.get("documents", []):
@@ -173,11 +179,11 @@ def html_document(out: Path, summary: dict) -> str:
             body.append(f"<p>{ok} of {n} claims reproduced.</p><table class='claims'><tr>"
                         "<th>#</th><th>the report says</th><th>this run</th>"
                         "<th>reproduced</th><th>depends on</th></tr>")
-            for k, c in enumerate(study["claims"], 1):
-                mark = _verdict(c["reproduced"])
-                why = "" if c["reproduced"] else c.get("reason", "")
-                body.append(f"<tr class='{mark}'><td>{k}</td><td>{e(c['claim'])}</td>"
-                            f"<td>{e(c['detail'])}</td><td class='verdict'>{mark}</td>"
+            for k, c in enumerate(_claims(study), 1):
+                mark = _verdict(c.reproduced)
+                why = "" if c.reproduced else c.depends_on
+                body.append(f"<tr class='{mark}'><td>{k}</td><td>{e(c.text)}</td>"
+                            f"<td>{e(c.measured)}</td><td class='verdict'>{mark}</td>"
                             f"<td>{e(why)}</td></tr>")
             body.append("</table>")
         folder = out / name

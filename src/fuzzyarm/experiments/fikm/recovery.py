@@ -13,7 +13,7 @@ checking them on the other half, fixed in advance (``FIT``, ``CHECK``):
   compensation, the JDN and the 7-DOF arm.
 
 Objective (lower is better): for each fitting claim that does not hold, 1 plus its
-shortfall (−margin of :func:`fuzzyarm.experiments.fikm_study.verdicts`, at most 1), plus the
+shortfall (−margin of :func:`fuzzyarm.experiments.fikm.verdicts.verdicts`, at most 1), plus the
 Table 11 term [decades] |median log10(I1/I3) − log10(26.88/5.26)| + |median
 log10(I2/I3) − log10(14.03/5.26)| over the benchmark trajectories (I = integral error of
 schemes 1, 2, 3; the column's trajectory is uncertain, so the typical trajectory is asked to
@@ -39,16 +39,19 @@ import json
 import math
 import os
 from dataclasses import dataclass
-from functools import lru_cache
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 
+from fuzzyarm.experiments.fikm import runs
+from fuzzyarm.experiments.fikm.data import CLAIMS
+from fuzzyarm.experiments.fikm.verdicts import verdicts
 from fuzzyarm.infra import shipped
 from fuzzyarm.infra.errors import InputError
 
 if TYPE_CHECKING:
+    from fuzzyarm.experiments.results import Claim
     from fuzzyarm.infra.executor import Executor
 
 
@@ -114,44 +117,23 @@ SPACE: tuple[Dimension, ...] = (
 row; the step structure (closed-loop dx, error of the last move) stays as proposed."""
 CONTINUOUS = tuple(d.name for d in SPACE if d.kind != "choice")
 
-#: the claims the search fits (§5.6.3, Table 11) — fixed before any search was run
-FIT = (
-    "Scheme 3 improves results considerably",
-    "Oscillation detection without the dx filter increases the maximum error",
-    "Oscillation detection decreases the integral error",
-    "dx low-pass filtering decreases both maximum and integral error",
-    "Integral error ordering scheme 1 > 2 > 3",
-    "Full scheme: errors decrease with higher f_c",
-    "Oscillation detection alone: at higher frequencies errors rise",
-    "Only the dx-filtered scheme improves both errors",
-    "2-link and 3-link errors are of the same magnitude",
-)
-#: the claims only checked (§4.3.1, §4.7, §6)
-CHECK = (
-    "Zero steady-state error",
-    "Convergence takes about 0.5 s after t_set",
-    "Near singular positions performance degrades",
-    "All links aligned and dx along the links",
-    "Near the stretched-out position the FIKM moves much more smoothly",
-    "Per-link compensation",
-    "The 7-DOF robot in 6-D space works at 15 Hz",
-    "No significant relation between error and JDN",
-)
+#: the claims the search fits (§5.6.3, Table 11) and those it only checks (§4.3.1, §4.7, §6):
+#: the halves of :data:`fuzzyarm.experiments.fikm.data.CLAIMS`, fixed before any search was run
+FIT = tuple(k for k, c in CLAIMS.items() if c.half == "fit")
+CHECK = tuple(k for k, c in CLAIMS.items() if c.half == "check")
 #: the legible Table 11 column [in·s] for schemes 1, 2, 3
 TABLE_11 = (26.88, 14.03, 5.26)
 CACHE = shipped.DATA / "fikm_recovery.csv"
 PRESET = shipped.DATA / "fikm_params" / "report-fit.json"
 
 
-def half(claim: str) -> str:
-    """"fit" or "check": which half a claim (its full text) belongs to."""
-    for prefix in FIT:
-        if claim.startswith(prefix):
-            return "fit"
-    for prefix in CHECK:
-        if claim.startswith(prefix):
-            return "check"
-    raise InputError(f"claim not assigned to a half: {claim!r}")
+def half(claim_id: str) -> str:
+    """"fit" or "check": which half a claim (its id, with or without a parameter set)
+    belongs to."""
+    spec = CLAIMS.get(claim_id.split("@")[0])
+    if spec is None:
+        raise InputError(f"not a FIKM study claim: {claim_id!r}")
+    return spec.half
 
 
 def spec_values() -> dict:
@@ -186,21 +168,19 @@ def params_of(values: dict) -> dict:
 
 
 # ---- one evaluation ------------------------------------------------------------------------
-def claims_at(params: dict, quick: bool = False) -> tuple[list[dict], float]:
+def claims_at(params: dict, quick: bool = False) -> tuple[list[Claim], float]:
     """Every FIKM study claim (with margins) under the FIKM ``params`` and the Table 11 term
     [decades] (see the module docstring)."""
-    from fuzzyarm.experiments import fikm_study as fs
-
-    data = {"tables_10_11": fs.tables_10_11(quick, params=params)}
-    data["steady_state"] = fs.steady_state(data["tables_10_11"])
-    data["parity"] = fs.parity(data["tables_10_11"])
-    data["aligned"] = fs.aligned_links(params)
-    data["tables_12_13"] = fs.tables_12_13(quick, params=params)
-    data["jdn"] = fs.jdn_study(count=2 if quick else 3, params=params)
-    data["baselines"] = fs.baselines(quick, params=params)
-    data["link_compensation"] = fs.link_compensation(quick, params=params)
-    data["spatial"] = fs.spatial(quick, fikm_options=params)
-    return fs.verdicts(data), table_11_term(data["tables_10_11"])
+    data = {"tables_10_11": runs.tables_10_11(quick, params=params)}
+    data["steady_state"] = runs.steady_state(data["tables_10_11"])
+    data["parity"] = runs.parity(data["tables_10_11"])
+    data["aligned"] = runs.aligned_links(params)
+    data["tables_12_13"] = runs.tables_12_13(quick, params=params)
+    data["jdn"] = runs.jdn_study(count=2 if quick else 3, params=params)
+    data["baselines"] = runs.baselines(quick, params=params)
+    data["link_compensation"] = runs.link_compensation(quick, params=params)
+    data["spatial"] = runs.spatial(quick, fikm_options=params)
+    return verdicts(data), table_11_term(data["tables_10_11"])
 
 
 def table_11_term(rows: list[dict]) -> float:
@@ -215,12 +195,12 @@ def table_11_term(rows: list[dict]) -> float:
     return float(np.sum(np.abs(np.median(logs, axis=0) - target)))
 
 
-def objective(claims: list[dict], table11: float) -> float:
+def objective(claims: list[Claim], table11: float) -> float:
     """The fitting objective: 1 + the shortfall (−margin, 0…1) of each fitting claim that
     does not hold, plus the Table 11 term [decades] — the verdicts first, the column's ratios
     second (a lost claim costs more than any plausible ratio gain)."""
-    short = [0.0 if c["reproduced"] else 1.0 + min(1.0, max(-c["margin"], 0.0))
-             for c in claims if half(c["claim"]) == "fit"]
+    short = [0.0 if c.reproduced else 1.0 + min(1.0, max(-c.margin, 0.0))
+             for c in claims if half(c.id) == "fit"]
     return float(sum(short) + table11)
 
 
@@ -249,11 +229,11 @@ def evaluate_task(spec: RecoverySpec, key: str, values_json: str) -> dict:
     claims, table11 = claims_at(params_of(values), spec.quick)
     row = {"task": key, "phase": key.split(":")[0], **_encode(values),
            "objective": objective(claims, table11), "table11": table11,
-           "fit_holds": sum(c["reproduced"] for c in claims if half(c["claim"]) == "fit"),
-           "check_holds": sum(c["reproduced"] for c in claims if half(c["claim"]) == "check")}
+           "fit_holds": sum(c.reproduced for c in claims if half(c.id) == "fit"),
+           "check_holds": sum(c.reproduced for c in claims if half(c.id) == "check")}
     for k, c in enumerate(claims):
-        row[f"claim{k + 1:02d}"] = c["reproduced"]
-        row[f"margin{k + 1:02d}"] = c["margin"]
+        row[f"claim{k + 1:02d}"] = c.reproduced
+        row[f"margin{k + 1:02d}"] = c.margin
     return row
 
 
@@ -375,25 +355,20 @@ def fitted_row(rows: list[dict]) -> dict:
     return _best([r for r in rows if r["task"] not in last])
 
 
-@lru_cache(maxsize=1)
-def claim_names() -> tuple[str, ...]:
-    """The study's claims, in verdict order (the texts do not depend on the parameters)."""
-    return tuple(c["claim"] for c in claims_at({}, quick=True)[0])
-
-
-def report(rows: list[dict], names: tuple[str, ...]) -> dict:
+def report(rows: list[dict], ids: tuple[str, ...] = tuple(CLAIMS)) -> dict:
     """The comparison of a finished search: SPEC and fitted sets, per-claim verdicts and
-    margins under both, sensitivity, the best margin any evaluated set reached."""
+    margins under both, sensitivity, the best margin any evaluated set reached; ``ids``:
+    the claims of the table's claim01… columns, in order."""
     spec_row = next(r for r in rows if r["phase"] == "a-spec")
     fit_row = fitted_row(rows)
     searched = rows
     moved = last_sensitivity(rows)
     claims = []
-    for k, name in enumerate(names, start=1):
+    for k, claim_id in enumerate(ids, start=1):
         key = f"margin{k:02d}"
         best = max(searched, key=lambda r: r[key])
         claims.append({
-            "claim": name, "half": half(name),
+            "id": claim_id, "claim": CLAIMS[claim_id].statement, "half": half(claim_id),
             "spec": bool(spec_row[f"claim{k:02d}"]), "spec_margin": spec_row[key],
             "fitted": bool(fit_row[f"claim{k:02d}"]), "fitted_margin": fit_row[key],
             "best_margin": best[key], "holds_in": sum(bool(r[f"claim{k:02d}"]) for r in searched),
@@ -409,8 +384,8 @@ def report(rows: list[dict], names: tuple[str, ...]) -> dict:
         sens.append({"parameter": d.name, "value": _encode({d.name: values[d.name]})[d.name],
                      "objective": r["objective"],
                      "delta": [r[f"margin{k:02d}"] - fit_row[f"margin{k:02d}"]
-                               for k in range(1, len(names) + 1)],
-                     "flips": [k for k in range(1, len(names) + 1)
+                               for k in range(1, len(ids) + 1)],
+                     "flips": [k for k in range(1, len(ids) + 1)
                                if bool(r[f"claim{k:02d}"]) != bool(fit_row[f"claim{k:02d}"])]})
     return {"spec": spec_values(), "fitted": fitted, "params": params_of(fitted),
             "spec_objective": spec_row["objective"], "fitted_objective": fit_row["objective"],
@@ -506,7 +481,7 @@ def write_report(rows: list[dict], out_dir: str | os.PathLike) -> dict:
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    result = report(rows, claim_names())
+    result = report(rows)
     text = markdown(result)
     files = [atomic_write(out / "recovery.md", text),
              atomic_write(out / "recovery.json", dumps_json(result, indent=1)),
@@ -543,7 +518,7 @@ def run_recovery(out_dir: str | os.PathLike, executor: Executor,
 
 def main() -> None:
     """Regenerate the committed search table and the ``report-fit`` parameter set
-    (``python -m fuzzyarm.experiments.fikm_recovery``; every CPU, resumable)."""
+    (``python -m fuzzyarm.experiments.fikm.recovery``; every CPU, resumable)."""
     import shutil
 
     from fuzzyarm.infra.executor import executor_of
