@@ -8,7 +8,7 @@ import pytest
 
 from fuzzyarm.cli import main
 from fuzzyarm.cli.ik_study import NAMES
-from fuzzyarm.experiments.fikm_study import STUDY_NAMES
+from fuzzyarm.experiments.fikm.study import STUDY_NAMES
 
 
 def test_names_mirror_the_study_module():
@@ -21,8 +21,8 @@ def test_parity_study_writes_files_and_prints_verdicts(capsys, tmp_path):
     out = capsys.readouterr().out
     assert "2-link and 3-link errors are of the same magnitude" in out
     assert (tmp_path / "parity.csv").read_text().startswith("trajectory,")
-    claims = json.loads((tmp_path / "claims.json").read_text())
-    assert any(c["claim"].startswith("2-link and 3-link") for c in claims)
+    claims = json.loads((tmp_path / "claims.json").read_text())  # keyed by id
+    assert claims["fikm.parity.same_magnitude"]["id"] == "fikm.parity.same_magnitude"
 
 
 def test_unwritable_out_folder_fails_before_running(capsys, tmp_path):

@@ -148,7 +148,7 @@ def test_study_quick_writes_claims_and_figures(tmp_path, capsys):
     assert main(["teleop", "study", "--quick", "--out", str(tmp_path), "--no-progress"]) == 0
     out = capsys.readouterr().out
     assert "3-link teleoperation" in out and "7-DOF teleoperation" in out
-    claims = json.loads((tmp_path / "claims.json").read_text())
-    assert len(claims) == 7
+    claims = json.loads((tmp_path / "claims.json").read_text())  # keyed by id
+    assert len(claims) == 7 and all(k.startswith("teleop.") for k in claims)
     assert (tmp_path / "teleop_planar_kinematic.png").is_file()
     assert (tmp_path / "teleop_study.md").read_text().startswith("# Teleoperation study")

@@ -1,13 +1,15 @@
 """Recovering the lost FIKM parameters: the space, the objective, the search, the preset."""
 
 import json
+from dataclasses import replace
 
 import numpy as np
 import pytest
 
 from fuzzyarm.cli import main
-from fuzzyarm.experiments import fikm_recovery as rec
-from fuzzyarm.experiments import fikm_study
+from fuzzyarm.experiments.fikm import recovery as rec
+from fuzzyarm.experiments.fikm import study as fikm_study
+from fuzzyarm.experiments.fikm.data import CLAIMS
 from fuzzyarm.ik.fikm import FIKM, make_config
 from fuzzyarm.ik.params import LEGIBLE, available, check, load_params, save_params
 from fuzzyarm.infra.errors import InputError
@@ -18,12 +20,13 @@ from fuzzyarm.kinematics import preset
 def test_the_spec_point_is_exactly_todays_study(tmp_path):
     assert rec.params_of(rec.spec_values()) == {}
     claims, _ = rec.claims_at({}, quick=True)
-    study = fikm_study.run("all", tmp_path, quick=True)["claims"]
-    assert [(c["claim"], c["reproduced"], c["detail"]) for c in claims] == \
-        [(c["claim"], c["reproduced"], c["detail"]) for c in study]
+    study = fikm_study.run("all", tmp_path, quick=True).claims
+    assert claims == list(study)
+    # the recovery table's claim01… columns are the study's claims in this order
+    assert [c.id for c in claims] == list(CLAIMS)
     # every margin has the verdict's sign, and every claim belongs to exactly one half
-    assert all((c["margin"] > 0) == c["reproduced"] for c in claims)
-    halves = [rec.half(c["claim"]) for c in claims]
+    assert all((c.margin > 0) == c.reproduced for c in claims)
+    halves = [rec.half(c.id) for c in claims]
     assert halves.count("fit") == len(rec.FIT) and halves.count("check") == len(rec.CHECK)
 
 
@@ -66,14 +69,13 @@ def test_search_is_deterministic_and_executor_independent(tmp_path):
 def test_objective_counts_lost_fitting_claims_first():
     claims, table11 = rec.claims_at({}, quick=True)
     base = rec.objective(claims, table11)
-    flipped = [dict(c) for c in claims]
-    k = next(i for i, c in enumerate(flipped) if c["reproduced"] and rec.half(c["claim"]) == "fit")
-    flipped[k].update(reproduced=False, margin=-0.01)
+    flipped = list(claims)
+    k = next(i for i, c in enumerate(flipped) if c.reproduced and rec.half(c.id) == "fit")
+    flipped[k] = replace(flipped[k], reproduced=False, margin=-0.01)
     assert rec.objective(flipped, table11) >= base + 1.0
-    checked = [dict(c) for c in claims]
-    k = next(i for i, c in enumerate(checked)
-             if c["reproduced"] and rec.half(c["claim"]) == "check")
-    checked[k].update(reproduced=False, margin=-0.5)
+    checked = list(claims)
+    k = next(i for i, c in enumerate(checked) if c.reproduced and rec.half(c.id) == "check")
+    checked[k] = replace(checked[k], reproduced=False, margin=-0.5)
     assert rec.objective(checked, table11) == base  # the checking half is never fitted
 
 

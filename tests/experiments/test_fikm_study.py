@@ -5,15 +5,16 @@ import json
 import numpy as np
 import pytest
 
-from fuzzyarm.experiments import fikm_study as study
+from fuzzyarm.experiments.fikm import data, runs, study
+from fuzzyarm.experiments.fikm.verdicts import verdicts
 from fuzzyarm.ik.fikm import FIKM
 from fuzzyarm.infra.errors import InputError
 from fuzzyarm.kinematics import preset
 
 
 def test_benchmark_set_is_fixed_and_covers_the_report_cases():
-    for robot in study.ROBOTS:
-        set_ = study.benchmarks(robot)
+    for robot in data.ROBOTS:
+        set_ = data.benchmarks(robot)
         assert len([b for b in set_ if b.via is None]) >= 6
         example = next(b for b in set_ if b.number == 7)
         assert example.q0[:2] == (-2.0, 2.2) and example.via == (60.0, 0.0)
@@ -22,22 +23,22 @@ def test_benchmark_set_is_fixed_and_covers_the_report_cases():
         arm = preset(robot)
         assert np.hypot(*stretched.via) == pytest.approx(np.sum(arm.dh[:, 2]))
     # the 2-link starts are the documented tips
-    tips = [preset("planar2").fk(np.array(b.q0)) for b in study.benchmarks("planar2")[:6]]
+    tips = [preset("planar2").fk(np.array(b.q0)) for b in data.benchmarks("planar2")[:6]]
     np.testing.assert_allclose(tips[2], [77.0, -12.0], atol=1e-2)
 
 
-@pytest.mark.parametrize("bench", study.BENCHMARKS, ids=lambda b: f"{b.robot}-{b.number}")
+@pytest.mark.parametrize("bench", data.BENCHMARKS, ids=lambda b: f"{b.robot}-{b.number}")
 def test_scheme_3_has_zero_steady_state_error_on_every_benchmark(bench):
-    result = study.simulate_benchmark(bench, scheme=3)
+    result = runs.simulate_benchmark(bench, scheme=3)
     assert result.status == "ok"
     assert np.all(np.isfinite(result.q)) and np.all(np.isfinite(result.dq))
-    assert result.metrics()["final_error"] < study.STEADY_TOL
+    assert result.metrics()["final_error"] < data.STEADY_TOL
 
 
 def test_unreachable_target_stays_finite_and_is_reported():
-    start = study.benchmarks("planar2")[0]
-    bench = study.Benchmark(9, "unreachable", "planar2", start.q0, study.UNREACHABLE["planar2"])
-    result = study.simulate_benchmark(bench, scheme=3)
+    start = data.benchmarks("planar2")[0]
+    bench = data.Benchmark(9, "unreachable", "planar2", start.q0, data.UNREACHABLE["planar2"])
+    result = runs.simulate_benchmark(bench, scheme=3)
     assert result.status == "unreachable"
     assert np.all(np.isfinite(result.dq))
     # the arm ends (nearly) stretched towards the target, at the reach circle
@@ -52,24 +53,31 @@ def _rows(values):
             for t in range(4) for s in (1, 2, 3)]
 
 
-def _claim(verdicts, start):
-    return next(v for v in verdicts if v["claim"].startswith(start))
+def _claim(claims, claim_id):
+    (claim,) = [c for c in claims if c.id == claim_id]
+    return claim
 
 
 def test_verdicts_follow_the_data():
-    report_like = study.verdicts({"tables_10_11": _rows({1: (2, 10), 2: (3, 5), 3: (1, 2)})})
-    assert _claim(report_like, "Oscillation detection without")["reproduced"]
-    assert _claim(report_like, "Oscillation detection decreases")["reproduced"]
-    assert _claim(report_like, "dx low-pass")["reproduced"]
-    assert _claim(report_like, "Integral error ordering")["reproduced"]
-    contrary = study.verdicts({"tables_10_11": _rows({1: (1, 2), 2: (1, 3), 3: (2, 4)})})
-    for start in ("Oscillation detection without", "Oscillation detection decreases",
-                  "dx low-pass", "Integral error ordering", "Scheme 3 improves"):
-        assert not _claim(contrary, start)["reproduced"]
-    ss = study.verdicts({"steady_state": [
+    report_like = verdicts({"tables_10_11": _rows({1: (2, 10), 2: (3, 5), 3: (1, 2)})})
+    assert _claim(report_like, "fikm.schemes.detection_raises_max").reproduced
+    assert _claim(report_like, "fikm.schemes.detection_lowers_integral").reproduced
+    assert _claim(report_like, "fikm.schemes.filter_lowers_both").reproduced
+    assert _claim(report_like, "fikm.table11.ordering").reproduced
+    contrary = verdicts({"tables_10_11": _rows({1: (1, 2), 2: (1, 3), 3: (2, 4)})})
+    for claim_id in ("fikm.schemes.detection_raises_max",
+                     "fikm.schemes.detection_lowers_integral", "fikm.schemes.filter_lowers_both",
+                     "fikm.table11.ordering", "fikm.schemes.s3_improves"):
+        assert not _claim(contrary, claim_id).reproduced
+    ss = verdicts({"steady_state": [
         {"robot": "planar2", "trajectory": 1, "final_error": 2e-3, "zero_steady_state": False,
          "settling_time": None}]})
-    assert not _claim(ss, "Zero steady-state")["reproduced"]
+    assert not _claim(ss, "fikm.steady_state.zero").reproduced
+
+
+def test_every_claim_has_a_stable_id_statement_and_half():
+    assert all(claim_id.startswith("fikm.") and spec.statement and spec.depends_on
+               and spec.half in ("fit", "check") for claim_id, spec in data.CLAIMS.items())
 
 
 def test_cycle_gain_predicts_the_asymptotic_convergence_rate():
@@ -84,11 +92,11 @@ def test_cycle_gain_predicts_the_asymptotic_convergence_rate():
         errors.append(np.linalg.norm(e))
         q = q + solver.step(q, e)
     measured = (errors[300] / errors[200]) ** (1 / 100)
-    gain = np.linalg.eigvals(study.cycle_gain(robot, q)).real
+    gain = np.linalg.eigvals(runs.cycle_gain(robot, q)).real
     assert measured == pytest.approx(1 - gain.min(), abs=2e-3)
     planar = preset("planar3")
-    assert study.cycle_gain(planar, planar.q_home).shape == (2, 2)
-    assert np.linalg.eigvals(study.cycle_gain(planar, planar.q_home)).real.min() > 2 * gain.min()
+    assert runs.cycle_gain(planar, planar.q_home).shape == (2, 2)
+    assert np.linalg.eigvals(runs.cycle_gain(planar, planar.q_home)).real.min() > 2 * gain.min()
 
 
 def test_spatial_verdict_reports_the_convergence_mechanism():
@@ -98,18 +106,18 @@ def test_spatial_verdict_reports_the_convergence_mechanism():
                 "cycles_after_t_set": int(2 * rate), "detected_after_t_set": 5,
                 "reached_after": reached}
 
-    slow = study.verdicts({"spatial": [row(15.0, 0.4, 0.045, 6.9), row(15.0, 1e-4, 0.125, 0.7),
-                                       row(40.0, 4e-3, 0.045, 1.5)]})
-    v = _claim(slow, "The 7-DOF robot")
-    assert not v["reproduced"]
-    assert "λ_min = 0.045–0.125" in v["detail"] and "30 cycles" in v["detail"]
-    assert "1/(f·λ_min) = 0.53–1.48 s" in v["detail"] and "reached 0.7–6.9 s" in v["detail"]
-    fast = study.verdicts({"spatial": [row(15.0, 1e-3, 0.2, 0.3)]})
-    assert _claim(fast, "The 7-DOF robot")["reproduced"]
+    slow = verdicts({"spatial": [row(15.0, 0.4, 0.045, 6.9), row(15.0, 1e-4, 0.125, 0.7),
+                                 row(40.0, 4e-3, 0.045, 1.5)]})
+    v = _claim(slow, "fikm.spatial.works_15hz")
+    assert not v.reproduced
+    assert "λ_min = 0.045–0.125" in v.measured and "30 cycles" in v.measured
+    assert "1/(f·λ_min) = 0.53–1.48 s" in v.measured and "reached 0.7–6.9 s" in v.measured
+    fast = verdicts({"spatial": [row(15.0, 1e-3, 0.2, 0.3)]})
+    assert _claim(fast, "fikm.spatial.works_15hz").reproduced
 
 
 def test_spatial_study_passes_fikm_options_to_every_fikm_run():
-    rows = study.spatial(quick=True, rates=(40.0,), fikm_options={"amplification": False})
+    rows = runs.spatial(quick=True, rates=(40.0,), fikm_options={"amplification": False})
     fikm = [r for r in rows if r["method"] == "fikm"]
     assert len(fikm) == 6 and all(r["rho_after_t_set"] == 1.0 for r in fikm)
     assert all(r["gain_min"] is None for r in rows if r["method"] == "dls")
@@ -122,10 +130,10 @@ def test_smoothness_verdict_compares_fikm_and_pinv_joint_speeds():
                 for t, name in ((8, "through stretched-out"), (9, "unreachable target"))
                 for method, speed in (("fikm", fikm), ("pinv", pinv))]
 
-    smooth = study.verdicts({"baselines": rows(1.0, 50.0)})
-    assert _claim(smooth, "Near the stretched-out")["reproduced"]
-    jerky = study.verdicts({"baselines": rows(50.0, 1.0)})
-    assert not _claim(jerky, "Near the stretched-out")["reproduced"]
+    smooth = verdicts({"baselines": rows(1.0, 50.0)})
+    assert _claim(smooth, "fikm.baselines.smooth_near_stretch").reproduced
+    jerky = verdicts({"baselines": rows(50.0, 1.0)})
+    assert not _claim(jerky, "fikm.baselines.smooth_near_stretch").reproduced
 
 
 def test_unknown_study_name_is_an_input_error(tmp_path):
@@ -134,17 +142,20 @@ def test_unknown_study_name_is_an_input_error(tmp_path):
 
 
 def test_run_all_quick_writes_tables_figures_and_verdicts(tmp_path):
-    summary = study.run_all(tmp_path, quick=True, progress=False)
+    result = study.run_all(tmp_path, quick=True, progress=False)
     for name in ("tables_10_11.csv", "tables_12_13.csv", "steady_state.csv", "parity.csv",
                  "jdn.csv", "jdn_summary.json", "baselines.csv", "claims.json", "spatial.csv",
                  "summary.json", "fikm_tables_10_11.png", "fikm_baselines.png",
                  "fikm_jdn_ratio.png", "fikm_planar2_7_s3_path.png", "fikm_steady_state.png",
                  "fikm_parity.png", "fikm_link_compensation.png", "fikm_spatial.png"):
         assert (tmp_path / name).stat().st_size > 0, name
-    claims = json.loads((tmp_path / "claims.json").read_text())
-    assert claims == summary["claims"] and len(claims) >= 12
-    assert all(set(c) == {"claim", "reproduced", "detail", "margin"} for c in claims)
-    assert all((c["margin"] > 0) == c["reproduced"] for c in claims)
-    assert _claim(claims, "Zero steady-state")["reproduced"]
+    claims = json.loads((tmp_path / "claims.json").read_text())  # keyed by id
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert claims == summary["claims"] == {c.id: c.to_json() for c in result.claims}
+    assert list(claims) == list(data.CLAIMS) and len(claims) >= 12  # quick: the SPEC set only
+    assert all(set(c) == {"id", "claim", "statement", "parameters", "reproduced", "detail",
+                          "reason", "margin"} for c in claims.values())
+    assert all((c["margin"] > 0) == c["reproduced"] for c in claims.values())
+    assert result.claim("fikm.steady_state.zero").reproduced
     header = (tmp_path / "tables_10_11.csv").read_text().splitlines()[0]
     assert "max_error" in header and "oscillation" in header

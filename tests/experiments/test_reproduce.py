@@ -45,8 +45,10 @@ def test_reproduce_writes_summary(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "4/4 claims reproduced" in out
     summary = json.loads((tmp_path / "summary.json").read_text())
-    claims = summary["studies"]["flc"]["claims"]
-    assert all(claim["reproduced"] for claim in claims)
+    claims = summary["studies"]["flc"]["claims"]  # keyed by id
+    assert list(claims) == [f"flc.vectors.{file.removesuffix('.fcl')}"
+                            for file in flc_vectors.VECTORS]
+    assert all(claim["reproduced"] and claim["id"] == key for key, claim in claims.items())
     assert (tmp_path / "flc" / "vectors.csv").is_file()
     assert "| claim | reproduced | detail |" in (tmp_path / "SUMMARY.md").read_text()
 
@@ -100,7 +102,7 @@ def test_quick_report_has_every_claim_every_figure_and_parses(quick_run):
     page.feed((out / "report.html").read_text(encoding="utf-8"))
     page.close()
     assert page.stack == []
-    claims = [c for s in summary["studies"].values() for c in s["claims"]]
+    claims = [c for s in summary["studies"].values() for c in s["claims"].values()]
     assert page.rows == ["yes" if c["reproduced"] else "no" for c in claims]
     assert all(c["reason"] for c in claims if not c["reproduced"])  # what it depends on
     figures = [f for s in summary["studies"].values() for f in s["figures"]]
@@ -112,7 +114,7 @@ def test_quick_report_has_every_claim_every_figure_and_parses(quick_run):
         assert image.shape[0] > 50 and image.shape[1] > 50
     text = (out / "report.md").read_text(encoding="utf-8")
     for name, study in summary["studies"].items():
-        for c in study["claims"]:
+        for c in study["claims"].values():
             assert c["claim"].replace("|", "\\|") in text
         for f in study["figures"]:
             assert f"]({name}/{f['file']})" in text and f["command"] in text
@@ -186,5 +188,5 @@ def test_side_by_side_quick_run_gives_the_same_verdicts_as_one_by_one(tmp_path, 
     monkeypatch.setattr(rep, "_side_by_side", rep._one_by_one)
     alone = reproduce(tmp_path / "b", studies=["flc", "fikm"], quick=True, progress=False)
     for name in ("flc", "fikm"):
-        assert ([c["detail"] for c in together["studies"][name]["claims"]]
-                == [c["detail"] for c in alone["studies"][name]["claims"]])
+        assert ({k: c["detail"] for k, c in together["studies"][name]["claims"].items()}
+                == {k: c["detail"] for k, c in alone["studies"][name]["claims"].items()})

@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 from fuzzyarm.cli import main
-from fuzzyarm.experiments import friction_map as fmap
-from fuzzyarm.experiments.friction_study import REPORT_TABLES
+from fuzzyarm.experiments.friction import map as fmap
+from fuzzyarm.experiments.friction.data import REPORT_TABLES
 from fuzzyarm.infra.errors import InputError
 from fuzzyarm.infra.executor import executor_of
 from fuzzyarm.infra.tables import write_rows

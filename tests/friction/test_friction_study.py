@@ -5,26 +5,26 @@ import json
 
 import pytest
 
-from fuzzyarm.experiments import friction_study as fs
+from fuzzyarm.experiments.friction import data, document, runs, study, verdicts
 from fuzzyarm.friction.experiment import DIRECTIONS
 
 
 def test_report_tables_are_consistent():
-    assert fs.integrity_check() == []
+    assert data.integrity_check() == []
 
 
 def test_a_corrupted_cell_is_detected(monkeypatch):
-    tables = copy.deepcopy(fs.REPORT_TABLES)
+    tables = copy.deepcopy(data.REPORT_TABLES)
     tables[5.0]["pid"][2] = (0.056, 0.539, 0.293)  # the uncertain 0.046 misread as 0.056
-    monkeypatch.setattr(fs, "REPORT_TABLES", tables)
-    problems = fs.integrity_check()
+    monkeypatch.setattr(data, "REPORT_TABLES", tables)
+    problems = data.integrity_check()
     assert any("5-s pid J2" in p for p in problems)
 
 
 def test_stored_ratios_match_the_text():
-    assert fs.REPORT_RATIOS[5.0][("fuzzy-e", "pd")][0] == 0.57  # "about 0.6 %"
-    assert fs.REPORT_TABLES[5.0]["fuzzy-e"][1][2] * (1 + 7.35) == pytest.approx(0.285, abs=2e-3)
-    assert fs.REPORT_TABLES[5.0]["fuzzy-e"][1][2] * (1 + 4.10) == pytest.approx(0.17, abs=5e-3)
+    assert data.REPORT_RATIOS[5.0][("fuzzy-e", "pd")][0] == 0.57  # "about 0.6 %"
+    assert data.REPORT_TABLES[5.0]["fuzzy-e"][1][2] * (1 + 7.35) == pytest.approx(0.285, abs=2e-3)
+    assert data.REPORT_TABLES[5.0]["fuzzy-e"][1][2] * (1 + 4.10) == pytest.approx(0.17, abs=5e-3)
 
 
 def synthetic_rows(ss: dict[str, float]) -> list[dict]:
@@ -47,26 +47,26 @@ def test_verdicts_follow_the_simulated_numbers():
     names = ("pd", "pid", "fuzzy-e", "fuzzy-evd", "fuzzy-ev", "fuzzy-ee", "fuzzy-tune")
     good = synthetic_rows(dict(zip(names, (6.0, 0.7, 0.03, 0.2, 0.3, 0.4, 0.1), strict=True)))
     sweep = [{**r, "sample": 0} for r in good if r["duration"] == 5.0]
-    verdict = {c["claim"]: c["reproduced"] for c in fs.claims(good, sweep, [])}
-    assert verdict["Joint 1, 5 s: fuzzy error-only < PID < PD (steady-state error)"]
+    verdict = {c.id: c.reproduced for c in verdicts.claims(good, sweep, [])}
+    assert verdict["friction.ordering.j1.5s"]
     bad = synthetic_rows(dict(zip(names, (0.01, 0.7, 0.03, 0.2, 0.3, 0.4, 0.1), strict=True)))
-    verdict = {c["claim"]: c["reproduced"] for c in fs.claims(bad, sweep, ["x"])}
-    assert not verdict["Joint 1, 5 s: fuzzy error-only < PID < PD (steady-state error)"]
-    assert not verdict["Report Tables 2–6 are internally consistent (averages, ratios)"]
+    verdict = {c.id: c.reproduced for c in verdicts.claims(bad, sweep, ["x"])}
+    assert not verdict["friction.ordering.j1.5s"]
+    assert not verdict["friction.integrity"]
 
 
 def test_table_layout_shows_report_values_beside_simulated():
     rows = synthetic_rows({"pd": 1.0, "pid": 0.5, "fuzzy-e": 0.1})
-    text = fs.format_table(rows, 5.0)
+    text = document.format_table(rows, 5.0)
     assert "(7.283)" in text and "(0.034)" in text
     assert text.splitlines()[0].startswith("Controller | J1 N1->N2")
-    ratios = fs.format_ratios(rows, 5.0)
+    ratios = document.format_ratios(rows, 5.0)
     assert "10.00 % (0.57 %)" in ratios
 
 
 def test_tunability_summarises_the_random_settings():
     tuned = {"controllers": {"pd": [{"cost": 0.1, "sobol_costs": [0.1, 0.15, 0.5, 2.0]}]}}
-    (row,) = fs.tunability(tuned, names=("pd",))
+    (row,) = runs.tunability(tuned, names=("pd",))
     assert row["median_random_cost"] == pytest.approx(0.325)
     assert row["good_share"] == pytest.approx(0.5)
 
@@ -77,11 +77,11 @@ def test_stick_band_is_breakaway_over_the_static_stiffness():
 
     plant = JointPlant()
     breakaway = plant.friction.params.fs[0] * (1 + 0.04 * plant.payload)
-    band = fs.stick_band(make_config("pd", 0, plant, {"kp": 500.0}), plant)
+    band = runs.stick_band(make_config("pd", 0, plant, {"kp": 500.0}), plant)
     assert band == pytest.approx(breakaway / 500.0, rel=0.03)  # 400-point log grid
     # a constant compensation above breakaway leaves only its band's share
     relay = make_config("pd", 0, plant, {"kp": 500.0, "tau0": 20.0, "eps": 1e-3})
-    assert fs.stick_band(relay, plant) == pytest.approx(breakaway / (500 + 20 / 1e-3),
+    assert runs.stick_band(relay, plant) == pytest.approx(breakaway / (500 + 20 / 1e-3),
                                                          rel=0.03)
 
 
@@ -92,7 +92,7 @@ def test_discussion_quotes_the_tuned_numbers_not_fixed_text():
     names = ("pd", "pid", "fuzzy-e", "fuzzy-evd", "fuzzy-ev", "fuzzy-ee", "fuzzy-tune")
     rows = synthetic_rows(dict(zip(names, (6.0, 0.7, 0.03, 0.2, 0.3, 0.4, 0.1), strict=True)))
     tuned["controllers"]["pd"][0]["gains"]["tau0"] = 9.0
-    text = " ".join(fs.discussion(rows, tuned))
+    text = " ".join(document.discussion(rows, tuned))
     assert "τ0 = 9.0 N·m (20 % of peak" in text
     assert "PD 7.500°" in text and "quantisation-level" not in text  # (6 + 9) / 2
 
@@ -100,7 +100,7 @@ def test_discussion_quotes_the_tuned_numbers_not_fixed_text():
 def test_sensitivity_reports_the_worst_small_change():
     from fuzzyarm.friction.tuning import load_tuned
 
-    (row,) = fs.sensitivity(load_tuned(), names=("fuzzy-e",))
+    (row,) = runs.sensitivity(load_tuned(), names=("fuzzy-e",))
     assert row["worst_ratio"] >= 1.0
     assert 0 <= row["infeasible_changes"] <= row["changes"] == 6
     assert row["worst_change"].split(" ")[0] in ("kp", "kd", "k_scale", "")
@@ -108,16 +108,19 @@ def test_sensitivity_reports_the_worst_small_change():
 
 @pytest.mark.slow
 def test_quick_study_end_to_end(tmp_path):
-    summary = fs.run_all(tmp_path, quick=True, progress=False, consistent=True)
+    result = study.run_all(tmp_path, quick=True, progress=False, consistent=True)
     for name in ("friction_study.md", "runs.csv", "tuned.json", "summary.json",
                  "friction_steady_state.png", "friction_errors.png", "tunability.json"):
         assert (tmp_path / name).stat().st_size > 0
-    assert all(set(c) == {"claim", "reproduced", "detail"} for c in summary["claims"])
-    verdict = {c["claim"]: c["reproduced"] for c in summary["claims"]}
-    for name in fs.SETS:  # every claim judged at both parameter sets, and says which
-        assert verdict[f"Report Tables 2–6 are internally consistent (averages, ratios) "
-                       f"[{name} set]"]
-        assert len(summary["by_set"][name]["claims"]) == len(summary["claims"]) // 2
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert summary["claims"] == {c.id: c.to_json() for c in result.claims}  # keyed by id
+    assert all({"claim", "reproduced", "detail", "reason"} <= set(c)
+               for c in summary["claims"].values())
+    for name, slug in study.SETS.items():  # every claim judged at both sets, and says which
+        claim = result.claim(f"friction.integrity@{slug}")
+        assert claim.reproduced and claim.text.endswith(f"[{name} set]")
+        assert len(result.judged_at(f"{name} set")) == len(result.claims) // 2
+        assert len(summary["by_set"][name]["claims"]) == len(result.claims) // 2
     assert "(5.929)" in summary["tables"]["table3"]
     best = summary["sets"]["most consistent"]
     consistent = json.loads((tmp_path / "consistent" / "summary.json").read_text())
@@ -141,5 +144,5 @@ def test_quick_study_uses_the_stored_tuning_and_the_default_set_only(tmp_path, m
         raise AssertionError("the quick study re-tuned")
 
     monkeypatch.setattr(tuning, "tune_all", no_tuning)
-    summary = fs.run_all(tmp_path, quick=True, progress=False)
-    assert list(summary["by_set"]) == ["default"] and not (tmp_path / "consistent").exists()
+    result = study.run_all(tmp_path, quick=True, progress=False)
+    assert list(result.data["by_set"]) == ["default"] and not (tmp_path / "consistent").exists()

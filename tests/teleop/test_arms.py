@@ -9,7 +9,7 @@ from fuzzyarm.teleop import KinematicArm, SessionConfig, run_session
 
 mujoco = pytest.importorskip("mujoco")
 
-from fuzzyarm.experiments.friction_study import stick_band  # noqa: E402
+from fuzzyarm.experiments.friction.runs import stick_band  # noqa: E402
 from fuzzyarm.friction.controllers import JointController  # noqa: E402
 from fuzzyarm.friction.mujoco_arm import ArmConfig, ArmServo, MujocoArm  # noqa: E402
 from fuzzyarm.friction.plant import JointPlant  # noqa: E402
