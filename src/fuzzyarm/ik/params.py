@@ -6,7 +6,7 @@ tuples). Shipped sets (``fuzzyarm/data/fikm_params/*.json``):
 
 - ``spec`` — the SPEC §4 reconstruction, the default everywhere (no overrides);
 - ``report-fit`` — the values recovered from the report's legible results by
-  ``fuzzyarm ik study recovery`` (:mod:`fuzzyarm.experiments.fikm_recovery`).
+  ``fuzzyarm ik study recovery`` (:mod:`fuzzyarm.experiments.fikm.recovery`).
 
 Every set is validated by :func:`fuzzyarm.ik.fikm.make_config`; a value that the report makes
 legible cannot be changed by a set (see :data:`LEGIBLE`).
