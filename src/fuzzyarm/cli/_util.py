@@ -52,3 +52,10 @@ def out_folder(path: str):
     except OSError as exc:
         raise InputError(f"--out {path}: cannot write there ({exc.strerror})") from None
     return folder
+
+
+def print_claims(claims) -> None:
+    """One block per claim: ``[yes]``/``[NO ]``, the claim, then what this run measured."""
+    for claim in claims:
+        mark = "yes" if claim.reproduced else "NO "
+        print(f"[{mark}] {claim.text}\n       {claim.measured}")

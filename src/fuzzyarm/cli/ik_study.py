@@ -52,6 +52,7 @@ def run(args: argparse.Namespace) -> int:
     for option in ("budget", "sobol", "cached", "resume"):
         if getattr(args, option) not in (None, False):
             raise InputError(f"--{option} applies to the recovery study only")
+    from fuzzyarm.cli._util import print_claims
     from fuzzyarm.experiments.fikm import study
     from fuzzyarm.ik.params import load_params
 
@@ -64,9 +65,7 @@ def run(args: argparse.Namespace) -> int:
     except OSError as exc:
         raise InputError(f"--out {out}: cannot write {exc.filename or ''} "
                          f"({exc.strerror})") from None
-    for claim in result.claims:
-        mark = "yes" if claim.reproduced else "NO "
-        print(f"[{mark}] {claim.text}\n       {claim.measured}")
+    print_claims(result.claims)
     print(f"{len(result.files)} files written to {out}")
     return 0
 

@@ -20,6 +20,7 @@ def register(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from fuzzyarm.cli._util import print_claims
     from fuzzyarm.experiments.teleop.study import run_all
     from fuzzyarm.ik.params import load_params
     from fuzzyarm.infra.errors import InputError
@@ -33,8 +34,6 @@ def run(args: argparse.Namespace) -> int:
     except OSError as exc:
         raise InputError(f"--out {args.out}: cannot write {exc.filename or ''} "
                          f"({exc.strerror})") from None
-    for claim in result.claims:
-        mark = "yes" if claim.reproduced else "NO "
-        print(f"[{mark}] {claim.text}\n       {claim.measured}")
+    print_claims(result.claims)
     print(f"{len(result.files)} files written to {args.out} ({result.seconds:.0f} s)")
     return 0
