@@ -71,7 +71,9 @@ def table_11_beside_ours(rows: list[dict]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _write(out: Path, name: str, data) -> Path:
+def write_file(out: Path, name: str, data) -> Path:
+    """``data`` into ``out/name`` (atomically): ``.csv`` rows as CSV, ``.md`` the text, else
+    JSON."""
     from fuzzyarm.infra.files import atomic_write, dumps_json
 
     if name.endswith(".csv"):

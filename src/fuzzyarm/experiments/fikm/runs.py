@@ -114,11 +114,11 @@ def parity(rows_10_11: list[dict]) -> list[dict]:
          "integral_error_3link": r["integral_error"],
          "max_ratio": r["max_error"] / base["max_error"],
          "integral_ratio": r["integral_error"] / base["integral_error"]}
-        for base, r in _parity_pairs(rows_10_11)
+        for base, r in parity_pairs(rows_10_11)
     ]
 
 
-def _parity_pairs(rows_10_11: list[dict]) -> list[tuple[dict, dict]]:
+def parity_pairs(rows_10_11: list[dict]) -> list[tuple[dict, dict]]:
     """(2-link row, 3-link row) per trajectory and scheme, in the 3-link rows' order."""
     two = {(r["trajectory"], r["scheme"]): r for r in rows_10_11 if r["robot"] == "planar2"}
     return [(two[(r["trajectory"], r["scheme"])], r) for r in rows_10_11
@@ -324,7 +324,7 @@ def spatial(quick: bool = False, bar=None, rates=(15.0, 40.0),
     return rows
 
 
-def _pairs(rows, key_a, key_b, field="scheme"):
+def paired_rows(rows, key_a, key_b, field="scheme"):
     """Per (robot, trajectory): rows with field == key_a and == key_b."""
     table = {}
     for r in rows:

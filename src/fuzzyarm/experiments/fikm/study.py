@@ -19,18 +19,18 @@ from fuzzyarm.experiments.fikm.data import (
     benchmarks,
 )
 from fuzzyarm.experiments.fikm.document import (
-    _write,
     report_table,
     table_11_beside_ours,
+    write_file,
 )
 from fuzzyarm.experiments.fikm.runs import (
-    _pairs,
-    _parity_pairs,
     aligned_links,
     baselines,
     jdn_study,
     link_compensation,
+    paired_rows,
     parity,
+    parity_pairs,
     simulate_benchmark,
     spatial,
     steady_state,
@@ -104,7 +104,7 @@ def _run(name: str, out: Path, quick: bool, bar, params: dict) -> StudyResult:
         data["parity"] = parity(data["tables_10_11"])
         if name in ("all", "tables-10-11"):
             t10 = data["tables_10_11"]
-            files += [_write(out, "tables_10_11.csv", t10), _write(
+            files += [write_file(out, "tables_10_11.csv", t10), write_file(
                 out, "tables_10_11.md",
                 "Table 10 (max error, in)\n\n" + report_table(t10, "max_error")
                 + "\nTable 11 (integral error, in·s)\n\n" + report_table(t10, "integral_error")
@@ -113,19 +113,19 @@ def _run(name: str, out: Path, quick: bool, bar, params: dict) -> StudyResult:
             runs = _example_results(out, params, quick)
             files += runs + figs.example_figures(runs, out)
         if name in ("all", "steady-state"):
-            files += [_write(out, "steady_state.csv", data["steady_state"])]
+            files += [write_file(out, "steady_state.csv", data["steady_state"])]
             files += figs.steady_state_figure(data["steady_state"],
                                               out / "fikm_steady_state.png", STEADY_TOL)
         if name in ("all", "parity"):
-            files += [_write(out, "parity.csv", data["parity"])]
+            files += [write_file(out, "parity.csv", data["parity"])]
             files += figs.paired_figure(
-                _parity_pairs(data["tables_10_11"]), ("2-link", "3-link"),
+                parity_pairs(data["tables_10_11"]), ("2-link", "3-link"),
                 "2-link vs 3-link, schemes 1-3, 40 Hz (§5.6.3 parity)", out / "fikm_parity.png")
         data["aligned"] = aligned_links(params)
     if "tables_12_13" in needs:
         data["tables_12_13"] = tables_12_13(quick, bar, params=params)
         t12 = data["tables_12_13"]
-        files += [_write(out, "tables_12_13.csv", t12), _write(
+        files += [write_file(out, "tables_12_13.csv", t12), write_file(
             out, "tables_12_13.md",
             "Table 12 (max error, in)\n\n" + report_table(t12, "max_error", "rate")
             + "\nTable 13 (integral error, in·s)\n\n"
@@ -136,27 +136,27 @@ def _run(name: str, out: Path, quick: bool, bar, params: dict) -> StudyResult:
         rows = [{"trajectory": s["trajectory"], "t": t, "error": e, "jdn": j, "ratio": r}
                 for s in data["jdn"]["series"]
                 for t, e, j, r in zip(s["t"], s["error"], s["jdn"], s["ratio"], strict=True)]
-        files += [_write(out, "jdn.csv", rows), _write(out, "jdn_summary.json",
+        files += [write_file(out, "jdn.csv", rows), write_file(out, "jdn_summary.json",
                                                        data["jdn"]["summary"])]
         files += figs.jdn_figure(data["jdn"]["series"], out / "fikm_jdn_ratio.png")
     if "baselines" in needs:
         data["baselines"] = baselines(quick, bar, params)
-        files += [_write(out, "baselines.csv", data["baselines"])]
+        files += [write_file(out, "baselines.csv", data["baselines"])]
         files += figs.baseline_figure(data["baselines"], out / "fikm_baselines.png")
     if "link_compensation" in needs:
         data["link_compensation"] = link_compensation(quick, bar, params)
-        files += [_write(out, "link_compensation.csv", data["link_compensation"])]
+        files += [write_file(out, "link_compensation.csv", data["link_compensation"])]
         files += figs.paired_figure(
-            _pairs(data["link_compensation"], False, True, field="compensate_links"),
+            paired_rows(data["link_compensation"], False, True, field="compensate_links"),
             ("l_max normalisation", "per-link compensation"),
             "3-link, scheme 3: per-link compensation (§4.3.1)",
             out / "fikm_link_compensation.png")
     if "spatial" in needs:
         data["spatial"] = spatial(quick, bar, fikm_options=params)
-        files += [_write(out, "spatial.csv", data["spatial"])]
+        files += [write_file(out, "spatial.csv", data["spatial"])]
         files += figs.spatial_figure(data["spatial"], out / "fikm_spatial.png")
     claims = verdicts(data)
-    files.append(_write(out, "claims.json", {c.id: c.to_json() for c in claims}))
+    files.append(write_file(out, "claims.json", {c.id: c.to_json() for c in claims}))
     return StudyResult("fikm", claims, figures=[f for f in files if f.suffix == ".png"],
                        files=files, config={"study": name, "quick": quick, "params": params})
 
@@ -184,6 +184,6 @@ def run_all(out_dir, quick: bool = False, progress: bool = True) -> StudyResult:
         files=[*result.files, *recovered["files"]], sections=[recovered["markdown"]],
         seconds=round(time.perf_counter() - start, 2),
         config={"quick": quick, "params": "spec" if quick else "spec, report-fit"})
-    _write(out, "claims.json", {c.id: c.to_json() for c in result.claims})
-    _write(out, "summary.json", result.to_json())
+    write_file(out, "claims.json", {c.id: c.to_json() for c in result.claims})
+    write_file(out, "summary.json", result.to_json())
     return result

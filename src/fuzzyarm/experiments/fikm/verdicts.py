@@ -20,7 +20,7 @@ from fuzzyarm.experiments.fikm.data import (
     T_END_LONG,
     T_SET,
 )
-from fuzzyarm.experiments.fikm.runs import _pairs
+from fuzzyarm.experiments.fikm.runs import paired_rows
 from fuzzyarm.experiments.results import Claim
 
 
@@ -52,7 +52,7 @@ def verdicts(data: dict) -> list[Claim]:
     out = []
     t10 = data.get("tables_10_11") or []
     if t10:
-        s31 = _pairs(t10, 3, 1)
+        s31 = paired_rows(t10, 3, 1)
         big = sorted(s31, key=lambda p: -p[0]["integral_error"])[: max(1, len(s31) // 2)]
         k, n = _share(b["max_error"] < a["max_error"] and b["integral_error"]
                       < a["integral_error"] for a, b in s31)
@@ -62,7 +62,7 @@ def verdicts(data: dict) -> list[Claim]:
             f"scheme 3 lowers max and integral error vs scheme 1 on {k}/{n} runs; halves the "
             f"integral error on {kb}/{nb} of the larger-error half",
             min(k / n - 0.5, kb / nb - 0.5)))
-        s21 = _pairs(t10, 1, 2)
+        s21 = paired_rows(t10, 1, 2)
         for key, word, claim in (
             ("max_error", "increases", "fikm.schemes.detection_raises_max"),
             ("integral_error", "decreases", "fikm.schemes.detection_lowers_integral"),
@@ -74,14 +74,14 @@ def verdicts(data: dict) -> list[Claim]:
                                 f"scheme 2 {word} the {key.replace('_', ' ')} vs scheme 1 on "
                                 f"{k}/{n} runs where detection changed the result "
                                 f"({len(s21) - n} unchanged)", k / n - 0.5 if n else -0.5))
-        s32 = _pairs(t10, 2, 3)
+        s32 = paired_rows(t10, 2, 3)
         k, n = _share(b["max_error"] < a["max_error"] and b["integral_error"]
                       < a["integral_error"] for a, b in s32)
         out.append(_verdict(
             "fikm.schemes.filter_lowers_both", k > n / 2,
             f"scheme 3 < scheme 2 in both errors on {k}/{n} runs", k / n - 0.5))
         k, n = _share(a["integral_error"] > b["integral_error"] > c["integral_error"]
-                      for (a, b), (_, c) in zip(_pairs(t10, 1, 2), _pairs(t10, 2, 3),
+                      for (a, b), (_, c) in zip(paired_rows(t10, 1, 2), paired_rows(t10, 2, 3),
                                                 strict=True))
         out.append(_verdict(
             "fikm.table11.ordering", k > n / 2, f"ordering holds on {k}/{n} runs",
@@ -169,7 +169,7 @@ def verdicts(data: dict) -> list[Claim]:
     base = data.get("baselines")
     if base:
         near = [r for r in base if r["name"] in ("through stretched-out", "unreachable target")]
-        pairs = _pairs(near, "fikm", "pinv", field="method")
+        pairs = paired_rows(near, "fikm", "pinv", field="method")
         k, n = _share(a["peak_joint_speed"] < b["peak_joint_speed"] for a, b in pairs)
         out.append(_verdict(
             "fikm.baselines.smooth_near_stretch", n > 0 and k == n,
@@ -181,7 +181,7 @@ def verdicts(data: dict) -> list[Claim]:
                 default=-1.0)))
     comp = data.get("link_compensation")
     if comp:
-        pairs = _pairs(comp, False, True, field="compensate_links")
+        pairs = paired_rows(comp, False, True, field="compensate_links")
         change = np.array([b["integral_error"] / a["integral_error"] - 1 for a, b in pairs])
         worse = int(np.sum(change > 0))
         out.append(_verdict(

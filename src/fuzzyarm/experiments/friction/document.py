@@ -14,8 +14,8 @@ import numpy as np
 from fuzzyarm.experiments.friction.data import LABELS, REPORT_RATIOS, REPORT_TABLES, label
 from fuzzyarm.experiments.friction.runs import (
     LONG_HOLD,
-    _feasible,
     averages,
+    feasible_everywhere,
     select,
     simulated_ratios,
     stick_band,
@@ -77,7 +77,7 @@ def format_all(rows: list[dict], sweep: list[dict]) -> str:
                          f"{t[1][2]:.3f} / {t[2][2]:.3f} / {t[3][2]:.3f}",
                          f"{a['dynamic_error']:.3f}", f"{a['max_error_deg']:.3f}",
                          "yes" if hunt else "no", f"{a['torque_ripple']:.2f}",
-                         "yes" if _feasible(rows, c, duration) else "**no**", sw])
+                         "yes" if feasible_everywhere(rows, c, duration) else "**no**", sw])
     return markdown_table(head, body)
 
 
@@ -201,7 +201,7 @@ def discussion(rows: list[dict], tuned: dict, ablated: list[dict] | None = None,
                  "tuned: " + ", ".join(f"{label(c)} {k:.0f} N·m/rad" for c, k in stiff.items())
                  + f" — the PD is {stiff['pd'] / needed:.1f}× the report's implied stiffness.")
     slow = [c for c in dict.fromkeys(r["controller"] for r in rows)
-            if select(rows, controller=c, duration=10.0) and not _feasible(rows, c, 10.0)]
+            if select(rows, controller=c, duration=10.0) and not feasible_everywhere(rows, c, 10.0)]
     if slow:
         lines.append("Tuned on the 5-s motion, these break the feasibility rule in the 10-s "
                      "motion (slower, more stick–slip): "

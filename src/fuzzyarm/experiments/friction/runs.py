@@ -235,7 +235,7 @@ def simulated_ratios(rows: list[dict], duration: float) -> dict:
     return out
 
 
-def _feasible(rows: list[dict], controller: str, duration: float) -> bool:
+def feasible_everywhere(rows: list[dict], controller: str, duration: float) -> bool:
     """The tuner's feasibility rule on every joint of one controller's runs."""
     from fuzzyarm.friction.plant import JointPlant
     from fuzzyarm.friction.tuning import feasible
@@ -291,7 +291,7 @@ def ablation(tuned: dict, names: Sequence[str] = ("pd", "pid", "fuzzy-e"),
     with executor(jobs) as ex:
         runs = ex.map(evaluate, [(name, tuned, nominal.with_(**ABLATION[label]), (5.0,))
                                       for label, name in cases])
-    return [{"controller": name, "plant": label, "feasible": _feasible(rows, name, 5.0),
+    return [{"controller": name, "plant": label, "feasible": feasible_everywhere(rows, name, 5.0),
              **averages(rows, name)} for (label, name), rows in zip(cases, runs, strict=True)]
 
 

@@ -16,8 +16,8 @@ from fuzzyarm.experiments.friction.data import (
     REPORT_TABLES,
 )
 from fuzzyarm.experiments.friction.runs import (
-    _feasible,
     averages,
+    feasible_everywhere,
     select,
     simulated_ratios,
     sweep_stats,
@@ -188,9 +188,9 @@ def claims(rows: list[dict], sweep: list[dict], integrity: list[str],
             "Beyond the report: consequents fitted from logged data match Table 1 (joint 1 "
             "steady state within ×2, and feasible)",
             fit <= 2 * base["fuzzy-e"]["steady_state_error_deg"]
-            and _feasible(rows, "fuzzy-e-fit", 5.0),
+            and feasible_everywhere(rows, "fuzzy-e-fit", 5.0),
             f"fitted {fit:.3f}° vs Table 1 {base['fuzzy-e']['steady_state_error_deg']:.3f}°, "
-            f"{'feasible' if _feasible(rows, 'fuzzy-e-fit', 5.0) else 'infeasible'}",
+            f"{'feasible' if feasible_everywhere(rows, 'fuzzy-e-fit', 5.0) else 'infeasible'}",
             (fit, base["fuzzy-e"]["steady_state_error_deg"]))
     return out
 
