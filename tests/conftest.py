@@ -1,19 +1,25 @@
 """Shared fixtures: a real headless browser for the page and report tests. The property-based
 tests replay the same examples on every run, so a red CI can be reproduced; with
 FUZZYARM_FUZZ_EXAMPLES set they draw fresh random ones instead (exploring, like the campaigns
-in tests/fuzz/)."""
+in tests/fuzz/). Neither profile times an example (no deadline, no too-slow health check): a
+busy machine must not fail a test. Tests marked ``network`` need the package index: they skip
+when it does not answer, except in CI (``CI=true``), where they fail."""
 
 from __future__ import annotations
 
+import functools
 import os
 import shutil
+import urllib.error
+import urllib.request
 from pathlib import Path
 
 import pytest
-from hypothesis import settings
+from hypothesis import HealthCheck, settings
 
-settings.register_profile("replay", derandomize=True)
-settings.register_profile("explore", derandomize=False)
+UNTIMED = {"deadline": None, "suppress_health_check": [HealthCheck.too_slow]}
+settings.register_profile("replay", derandomize=True, **UNTIMED)
+settings.register_profile("explore", derandomize=False, **UNTIMED)
 settings.load_profile("explore" if os.environ.get("FUZZYARM_FUZZ_EXAMPLES") else "replay")
 
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
@@ -43,3 +49,32 @@ def headless_chromium():
         yield browser
         if browser.is_connected():
             browser.close()
+
+
+INDEX = os.environ.get("PIP_INDEX_URL", "https://pypi.org/simple").rstrip("/")
+
+
+@functools.cache
+def _index_unreachable() -> str:
+    """Why the package index does not answer (a 5-s HEAD request for pip's page, once per
+    session), or "" when it does."""
+    if os.environ.get("FUZZYARM_OFFLINE") == "1":
+        return "FUZZYARM_OFFLINE=1"
+    try:
+        urllib.request.urlopen(urllib.request.Request(f"{INDEX}/pip/", method="HEAD"),
+                               timeout=5).close()
+    except urllib.error.HTTPError:
+        pass  # it answered
+    except (urllib.error.URLError, OSError) as exc:
+        return f"{INDEX} does not answer ({getattr(exc, 'reason', exc)})"
+    return ""
+
+
+def pytest_runtest_setup(item: pytest.Item) -> None:
+    if item.get_closest_marker("network") is None:
+        return
+    why = _index_unreachable()
+    if why:
+        if os.environ.get("CI") == "true":
+            pytest.fail(f"needs the package index, and in CI it must answer: {why}")
+        pytest.skip(f"needs the package index: {why}")

@@ -1,8 +1,9 @@
 """fuzzylite's example suite (pyfuzzylite 8.0.6, read from its wheel): every controller loads
 from FLL and reproduces its ``.fld`` table, except the known ones.
 
-The wheel is downloaded once into ``$FUZZYARM_CACHE`` (default ``~/.cache/fuzzyarm``). A failed
-download fails the test, unless ``FUZZYARM_OFFLINE=1`` says the machine has no network.
+The wheel is downloaded once into ``$FUZZYARM_CACHE`` (default ``~/.cache/fuzzyarm``). Without
+the package index (or with ``FUZZYARM_OFFLINE=1``) the test skips, except in CI (tests/conftest.py);
+a failed download from an index that answers fails it.
 """
 
 from __future__ import annotations
@@ -25,15 +26,11 @@ def _script():
     return module
 
 
+@pytest.mark.network
 def test_fuzzylite_examples_load_and_reproduce_their_tables():
     conf = _script()
     cache = Path(os.environ.get("FUZZYARM_CACHE", Path.home() / ".cache" / "fuzzyarm"))
-    try:
-        wheel = conf.fetch_wheel(cache / "fuzzylite")
-    except Exception as exc:
-        if os.environ.get("FUZZYARM_OFFLINE") == "1":
-            pytest.skip(f"offline (FUZZYARM_OFFLINE=1): {exc}")
-        raise
+    wheel = conf.fetch_wheel(cache / "fuzzylite")
     results = conf.run(wheel)
     assert len(results) == 61
     failed = [r for r in results if not r.reproduced and r.name not in conf.KNOWN]
