@@ -3,7 +3,9 @@ tests replay the same examples on every run, so a red CI can be reproduced; with
 FUZZYARM_FUZZ_EXAMPLES set they draw fresh random ones instead (exploring, like the campaigns
 in tests/fuzz/). Neither profile times an example (no deadline, no too-slow health check): a
 busy machine must not fail a test. Tests marked ``network`` need the package index: they skip
-when it does not answer, except in CI (``CI=true``), where they fail."""
+when it does not answer, except in CI (``CI=true``), where they fail. With ``-n``, tests
+of one ``xdist_group`` share a worker (``--dist loadgroup`` unless another ``--dist`` is given;
+set here, not in addopts, so that ``-p no:xdist`` still parses)."""
 
 from __future__ import annotations
 
@@ -21,6 +23,13 @@ UNTIMED = {"deadline": None, "suppress_health_check": [HealthCheck.too_slow]}
 settings.register_profile("replay", derandomize=True, **UNTIMED)
 settings.register_profile("explore", derandomize=False, **UNTIMED)
 settings.load_profile("explore" if os.environ.get("FUZZYARM_FUZZ_EXAMPLES") else "replay")
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    chosen = any(arg.startswith("--dist") for arg in config.invocation_params.args)
+    if getattr(config.option, "dist", None) == "load" and not chosen:
+        config.option.dist = "loadgroup"  # xdist's default for -n, grouped
+
 
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
 BROWSER_FLAGS = ["--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
