@@ -9,11 +9,14 @@
 - No module of ``fuzzyarm.teleop`` imports ``fuzzyarm.friction``: teleoperation drives plants,
   it does not reach into the friction study.
 - No source file over 800 lines.
+- Errors raised outside ``fuzzyarm.cli`` name Python parameters, never CLI flags (the CLI
+  spells the parameters as its flags when it prints an error).
 """
 
 from __future__ import annotations
 
 import ast
+import re
 from functools import cache
 from pathlib import Path
 
@@ -190,3 +193,21 @@ def test_no_source_file_over_800_lines():
     big = sorted(f"{path.relative_to(SRC)}: {n} lines" for path, n in sizes.items()
                  if n > MAX_LINES)
     assert not big, f"files over {MAX_LINES} lines:\n  " + "\n  ".join(big)
+
+
+FLAG = re.compile(r"(?<![\w-])--[a-z]")
+
+
+def test_library_errors_name_parameters_not_flags():
+    found = []
+    for module, path in modules().items():
+        if _within(module, "fuzzyarm.cli"):
+            continue
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.Raise) and node.exc is not None:
+                texts = [c.value for c in ast.walk(node.exc)
+                         if isinstance(c, ast.Constant) and isinstance(c.value, str)]
+                if any(FLAG.search(text) for text in texts):
+                    found.append(f"{path.relative_to(SRC)}:{node.lineno}")
+    assert not found, "errors that name a CLI flag (name the parameter, `name`):\n  " + \
+        "\n  ".join(found)

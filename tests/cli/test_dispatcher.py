@@ -7,7 +7,7 @@ import sys
 
 import pytest
 
-from fuzzyarm.cli import _join_negative_values, build_parser, main
+from fuzzyarm.cli import _join_negative_values, build_parser, flag_of, main
 from fuzzyarm.cli._util import parse_vector
 from fuzzyarm.infra.errors import InputError, ParseError
 
@@ -47,6 +47,22 @@ def test_user_error_is_one_line_without_traceback(capsys):
     assert code == 2
     assert err.startswith("fuzzyarm: error: unknown study 'nosuchstudy'")
     assert "Traceback" not in err
+
+
+def test_library_errors_name_parameters_and_the_cli_its_flags(capsys, tmp_path):
+    err = InputError("`scheme` applies to `method` 'fikm' only; `t_set` too")
+    assert err.parameter == "scheme" and err.parameters == ("scheme", "method", "t_set")
+    flags = frozenset({"--scheme", "--method", "--executor", "--param"})
+    assert err.spelled(lambda name: flag_of(name, flags)) == (
+        "--scheme applies to --method 'fikm' only; `t_set` too")  # no --t-set: unchanged
+    assert flag_of("kind", flags) == "--executor" and flag_of("params", flags) == "--param"
+    assert ParseError("got `x`", "f.fcl", 1, 2).parameters == ()  # quotes the file
+    assert main(["reproduce", "--render-only", "--out", str(tmp_path)]) == 2
+    assert capsys.readouterr().err.startswith("fuzzyarm: error: --render-only: no saved results")
+    blocked = tmp_path / "a-file"
+    blocked.write_text("")
+    assert main(["flc", "examples", "--copy", str(blocked / "out")]) == 2
+    assert capsys.readouterr().err.startswith(f"fuzzyarm: error: --copy {blocked / 'out'}: ")
 
 
 def test_every_command_module_registers():

@@ -174,13 +174,17 @@ def test_sweep_commands_write_tables_and_figures(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("argv,message", [
-    (["sweep", "fikm", "--trajectories", "0"], "--trajectories"),
+    (["sweep", "fikm", "--trajectories", "0"], "error: --trajectories must be a whole number"),
     (["sweep", "fikm", "--method", "magic"], "unknown IK method"),
-    (["sweep", "fikm", "--method", "dls", "--scheme", "2", "--rate", "-1"], "--rate"),
-    (["sweep", "friction", "--controller", "bang-bang"], "--controller"),
-    (["sweep", "friction", "--param", "payload"], "expected NAME"),
-    (["sweep", "friction", "--budget", "1", "--retune"], "--budget"),
-    (["sweep", "fikm", "--executor", "local", "--scheduler", "tcp://x:1"], "--scheduler"),
+    (["sweep", "fikm", "--method", "dls", "--scheme", "2", "--rate", "-1"],
+     "error: --rate must be in (0, 10000] Hz"),
+    (["sweep", "friction", "--controller", "bang-bang"], "error: --controller 'bang-bang'"),
+    (["sweep", "friction", "--param", "payload"], "error: --param: expected NAME"),
+    (["sweep", "friction", "--param", "payload=1", "--param", "payload=2"],
+     "error: --param: each parameter once"),
+    (["sweep", "friction", "--budget", "1", "--retune"], "error: --budget must be"),
+    (["sweep", "fikm", "--executor", "local", "--scheduler", "tcp://x:1"],
+     "error: --scheduler needs --executor 'dask'"),
 ])
 def test_sweep_mistakes_are_one_line_errors(tmp_path, capsys, argv, message):
     code = main([*argv, "--out", str(tmp_path), "--no-progress"])

@@ -9,7 +9,8 @@ Each sub-command lives in its own module of this package and declares::
 
 Modules are discovered at start-up; they must import only the standard library at module
 level (heavy imports go inside ``run``) so that ``fuzzyarm --help`` starts fast.
-A ``FuzzyarmError`` raised by ``run`` is printed as one line, exit status 2.
+A ``FuzzyarmError`` raised by ``run`` is printed as one line, exit status 2; the Python
+parameters it names are printed as the command's flags (:func:`flag_of`).
 """
 
 from __future__ import annotations
@@ -69,9 +70,22 @@ def build_parser() -> argparse.ArgumentParser:
             path[-1], help=module.HELP, description=module.HELP
         )
         module.register(leaf)
-        leaf.set_defaults(_run=module.run)
+        flags = frozenset(s for action in leaf._actions for s in action.option_strings)
+        leaf.set_defaults(_run=module.run, _flags=flags)
         parsers[path] = leaf
     return parser
+
+
+FLAGS = {"kind": ("--executor",), "controllers": ("--controller",),
+         "params": ("--params", "--param"), "folder": ("--copy",),
+         "priority": ("--rt-priority",)}
+"""Python parameters whose flag is not ``--`` + the name with dashes, with the flags to try."""
+
+
+def flag_of(name: str, flags: frozenset[str]) -> str | None:
+    """The flag among the command's ``flags`` that sets the Python parameter ``name``."""
+    candidates = (f"--{name.replace('_', '-')}", *FLAGS.get(name, ()))
+    return next((flag for flag in candidates if flag in flags), None)
 
 
 _NEGATIVE_VALUE = re.compile(r"^-\.?\d[\d.eE+\-]*(,[\d.eE+\-]*)*$")
@@ -123,7 +137,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             raise KeyboardInterrupt  # a kill whose KeyboardInterrupt was swallowed
         return code
     except FuzzyarmError as exc:
-        print(f"fuzzyarm: error: {_one_line(str(exc))}", file=sys.stderr)
+        message = exc.spelled(lambda name: flag_of(name, args._flags))
+        print(f"fuzzyarm: error: {_one_line(message)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("fuzzyarm: interrupted", file=sys.stderr)

@@ -208,7 +208,7 @@ def reproduce(
     if render_only:
         path = out / "summary.json"
         if not path.exists():
-            raise InputError(f"--render-only: no saved results in {out} (no summary.json); "
+            raise InputError(f"`render_only`: no saved results in {out} (no summary.json); "
                              "run `fuzzyarm reproduce` first")
         summary = json.loads(path.read_text(encoding="utf-8"))
         write_documents(out, summary)

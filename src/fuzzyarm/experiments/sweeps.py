@@ -106,7 +106,7 @@ class FikmSweep:
         from fuzzyarm.ik import SOLVERS
 
         if not (isinstance(self.trajectories, int) and 1 <= self.trajectories <= 10_000_000):
-            raise InputError(f"--trajectories must be a whole number >= 1, got "
+            raise InputError(f"`trajectories` must be a whole number >= 1, got "
                              f"{self.trajectories!r}")
         for spec in self.methods:
             method, _, scheme = spec.partition(":")
@@ -115,9 +115,9 @@ class FikmSweep:
             if scheme and (method != "fikm" or scheme not in ("0", "1", "2", "3")):
                 raise InputError(f"method {spec!r}: a scheme (:0 … :3) belongs to fikm only")
         if not (math.isfinite(self.rate) and 0 < self.rate <= 10_000):
-            raise InputError(f"--rate must be in (0, 10000] Hz, got {self.rate!r}")
+            raise InputError(f"`rate` must be in (0, 10000] Hz, got {self.rate!r}")
         if not (0 < self.t_set <= self.t_end and math.isfinite(self.t_end)):
-            raise InputError("need 0 < t_set <= t_end")
+            raise InputError("need 0 < `t_set` <= `t_end`")
 
     def tasks(self) -> list[tuple]:
         return [(f"{k:07d}:{m}", k, m) for k in range(self.trajectories) for m in self.methods]
@@ -227,9 +227,9 @@ def parse_param(text: str) -> tuple[str, tuple]:
     name = name.strip()
     fields = set(JointPlant.__dataclass_fields__)
     if not sep or not name:
-        raise InputError(f"--param: expected NAME=LO:HI:N or NAME=V1,V2,..., got {text!r}")
+        raise InputError(f"`param`: expected NAME=LO:HI:N or NAME=V1,V2,..., got {text!r}")
     if name not in PLANT_PARAMS and name not in fields:
-        raise InputError(f"--param {name!r}: valid names: {', '.join(PLANT_PARAMS)} (or a "
+        raise InputError(f"`param` {name!r}: valid names: {', '.join(PLANT_PARAMS)} (or a "
                          f"JointPlant field)")
     if name in ("friction_model", "sensor"):
         from fuzzyarm.friction.models import MODELS
@@ -238,7 +238,7 @@ def parse_param(text: str) -> tuple[str, tuple]:
         words = tuple(v.strip() for v in values.split(",") if v.strip())
         bad = [w for w in words if w not in valid]
         if not words or bad:
-            raise InputError(f"--param {name}: {bad[0] if bad else values!r} is not valid; "
+            raise InputError(f"`param` {name}: {bad[0] if bad else values!r} is not valid; "
                              f"valid: {', '.join(valid)}")
         return name, words
     try:
@@ -251,10 +251,10 @@ def parse_param(text: str) -> tuple[str, tuple]:
         else:
             grid = tuple(float(v) for v in values.split(",") if v.strip())
     except ValueError:
-        raise InputError(f"--param {name}: expected LO:HI:N (N = 1 … 1000) or V1,V2,..., got "
+        raise InputError(f"`param` {name}: expected LO:HI:N (N = 1 … 1000) or V1,V2,..., got "
                          f"{values!r}") from None
     if not grid or not all(math.isfinite(v) for v in grid):
-        raise InputError(f"--param {name}: values must be finite numbers, got {values!r}")
+        raise InputError(f"`param` {name}: values must be finite numbers, got {values!r}")
     return name, grid
 
 
@@ -307,17 +307,18 @@ class FrictionSweep:
 
         bad = [c for c in self.controllers if c not in CONTROLLERS]
         if not self.controllers or bad:
-            raise InputError(f"--controller {bad[0] if bad else ''!r}: valid: "
+            raise InputError(f"`controllers` {bad[0] if bad else ''!r}: valid: "
                              f"{', '.join(CONTROLLERS)}")
-        for d in (self.duration, *self.extra_durations):
+        for name, d in (("duration", self.duration),
+                        *(("extra_durations", d) for d in self.extra_durations)):
             if d not in (5.0, 10.0):
-                raise InputError(f"--duration must be 5 or 10 s (the report's experiments), "
+                raise InputError(f"`{name}` must be 5 or 10 s (the report's experiments), "
                                  f"got {d!r}")
         if not (isinstance(self.budget, int) and 3 <= self.budget <= 10_000):
-            raise InputError(f"--budget must be a whole number >= 3, got {self.budget!r}")
+            raise InputError(f"`budget` must be a whole number >= 3, got {self.budget!r}")
         names = [n for n, _ in self.params]
         if len(set(names)) != len(names):
-            raise InputError("--param: each parameter once")
+            raise InputError("`params`: each parameter once")
 
     def points(self) -> list[dict]:
         names = [n for n, _ in self.params]

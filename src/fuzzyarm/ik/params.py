@@ -72,7 +72,7 @@ def load_params(name_or_path: str | Path) -> dict:
         return {}
     path = FOLDER / f"{text}.json" if (FOLDER / f"{text}.json").exists() else Path(text)
     if not path.exists():
-        raise InputError(f"--params {text}: no such file, and not a shipped set "
+        raise InputError(f"`params` {text}: no such file, and not a shipped set "
                          f"({', '.join(available())})")
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
@@ -100,5 +100,5 @@ def with_params(options: dict, params: str | None, method: str = "fikm") -> dict
     if params is None:
         return dict(options)
     if method != "fikm":
-        raise InputError("--params applies to --method fikm only")
+        raise InputError("`params` applies to `method` 'fikm' only")
     return {**load_params(params), **options}

@@ -1,13 +1,37 @@
 """Project exceptions: every error a user can cause is a ``FuzzyarmError``.
 
-The CLI prints these as one clear line (no traceback) and exits with status 2.
+A message names the Python parameters (arguments, fields) it is about in backquotes, the one
+at fault first: ``"`port` must be 1 … 65535, got 0"``. A front end spells them its own way
+with :meth:`FuzzyarmError.spelled`: the CLI prints such errors as one line naming its flags
+(``--port must be 1 … 65535, got 0``), no traceback, and exits with status 2.
 """
 
 from __future__ import annotations
 
+import re
+from collections.abc import Callable
+
+_NAMED = re.compile(r"`([A-Za-z_][A-Za-z0-9_]*)`")
+
 
 class FuzzyarmError(Exception):
     """Base class for errors caused by user input (files, options, values)."""
+
+    @property
+    def parameters(self) -> tuple[str, ...]:
+        """The parameters the message names (in backquotes), in order, each once."""
+        return tuple(dict.fromkeys(_NAMED.findall(str(self))))
+
+    @property
+    def parameter(self) -> str | None:
+        """The parameter at fault (the first one named), if any."""
+        return next(iter(self.parameters), None)
+
+    def spelled(self, spell: Callable[[str], str | None]) -> str:
+        """The message with each named parameter written ``spell(name)`` (None: unchanged)."""
+        names = set(self.parameters)
+        return _NAMED.sub(lambda m: (spell(m[1]) if m[1] in names else None) or m[0],
+                          str(self))
 
 
 class DefinitionError(FuzzyarmError, ValueError):
@@ -19,7 +43,10 @@ class InputError(FuzzyarmError, ValueError):
 
 
 class ParseError(FuzzyarmError, ValueError):
-    """A malformed file; carries the file name, 1-based line and column."""
+    """A malformed file; carries the file name, 1-based line and column. It names no
+    parameter (backquotes in it quote the file)."""
+
+    parameters = ()
 
     def __init__(self, message: str, file: str = "<string>", line: int = 0, column: int = 0):
         self.file, self.line, self.column, self.reason = file, line, column, message

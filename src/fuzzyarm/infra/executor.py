@@ -171,7 +171,7 @@ class LocalExecutor(Executor):
 
     def _map(self, fn, tasks, shared, done, record) -> list:
         if self._pool is None:
-            raise InputError("local executor: use it inside `with` (its pool is not open)")
+            raise InputError("local executor: open it first, in a with statement (no pool)")
         from concurrent.futures import as_completed
 
         token = path = None
@@ -223,7 +223,7 @@ class DaskExecutor(Executor):
                 self.client = Client(self._cluster)
         except OSError as exc:
             self.__exit__(None, None, None)
-            raise InputError(f"--scheduler {self.scheduler}: cannot connect ({exc})") from None
+            raise InputError(f"`scheduler` {self.scheduler}: cannot connect ({exc})") from None
         return self
 
     def __exit__(self, *exc) -> None:
@@ -237,7 +237,7 @@ class DaskExecutor(Executor):
 
     def _map(self, fn, tasks, shared, done, record) -> list:
         if self.client is None:
-            raise InputError("dask executor: use it inside `with` (no client)")
+            raise InputError("dask executor: open it first, in a with statement (no client)")
         from distributed import as_completed
 
         with_shared = shared is not _NOTHING
@@ -265,7 +265,7 @@ class DaskExecutor(Executor):
 def _positive(value: int | None, default: int, name: str) -> int:
     value = default if value is None else value
     if isinstance(value, bool) or not isinstance(value, int) or value < 1:
-        raise InputError(f"{name}: need a whole number >= 1, got {value!r}")
+        raise InputError(f"`{name}`: need a whole number >= 1, got {value!r}")
     return value
 
 
@@ -274,11 +274,11 @@ def make_executor(kind: str = "local", workers: int | None = None,
     """An executor by name (``EXECUTORS``); open it with ``with``."""
     if kind == "serial":
         if scheduler:
-            raise InputError("--scheduler needs --executor dask")
+            raise InputError("`scheduler` needs `kind` 'dask'")
         return Executor()
     if kind == "local":
         if scheduler:
-            raise InputError("--scheduler needs --executor dask")
+            raise InputError("`scheduler` needs `kind` 'dask'")
         return LocalExecutor(workers)
     if kind == "dask":
         return DaskExecutor(workers, scheduler)

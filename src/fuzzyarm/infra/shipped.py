@@ -81,6 +81,6 @@ def copy_controllers(folder: str | Path) -> list[Path]:
             target.parent.mkdir(parents=True, exist_ok=True)
             shutil.copyfile(DATA / "controllers" / relative, target)
         except OSError as exc:
-            raise InputError(f"--copy {folder}: cannot write {target} ({exc.strerror})") from None
+            raise InputError(f"`folder` {folder}: cannot write {target} ({exc.strerror})") from None
         out.append(target)
     return out

@@ -161,7 +161,7 @@ def _load_urdf(path: Path, tip: str | None) -> Robot:
             raise DefinitionError(f"{path}: the URDF has no joints")
         if len(leaves) != 1:
             raise DefinitionError(f"{path}: the URDF has leaf links {leaves}; choose a tip link "
-                                  "(--tip)")
+                                  "(`tip`)")
         tip = leaves[0]
     if tip not in links:
         raise DefinitionError(f"{path}: tip link {tip!r} not found; links: {links}")

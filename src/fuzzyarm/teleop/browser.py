@@ -143,7 +143,7 @@ class TeleopPage:
                  port: int | None = None) -> None:
         viser = _viser()
         if port is not None and not (isinstance(port, int) and 0 < port < 65536):
-            raise InputError(f"--port must be 1 … 65535, got {port!r}")
+            raise InputError(f"`port` must be 1 … 65535, got {port!r}")
         self.config = config.with_(realtime=True)
         self.host, self.port = host, _free_port(host) if port is None else port
         robot, task_map, q0 = geometry(self.config)

@@ -77,7 +77,7 @@ def make_ik(config: SessionConfig, robot):
     if config.method == "fikm":
         options.setdefault("scheme", 3 if config.scheme is None else config.scheme)
     elif config.scheme is not None:
-        raise InputError("--scheme applies to --method fikm only")
+        raise InputError("`scheme` applies to `method` 'fikm' only")
     return make_solver(config.method, robot, **options)
 
 
@@ -127,7 +127,7 @@ def build_loop(config: SessionConfig, source: InputSource | None = None,
                                   joint_limits=joint_limits(robot, config.safety.joint_margin))
         elif config.input == "replay":
             if not config.replay:
-                raise InputError("--input replay needs a stream file: --input replay FILE")
+                raise InputError("`replay` must name a stream file for input 'replay'")
             source = ReplaySource.from_file(config.replay)
         else:
             raise InputError(f"input {config.input!r} needs a source object")
