@@ -1,8 +1,10 @@
-"""Small helpers shared by the command modules (argument parsing)."""
+"""Small helpers shared by the command modules: argument groups that several commands take
+(same flags, defaults and meanings everywhere), value parsing, results folders."""
 
 from __future__ import annotations
 
 import math
+from contextlib import contextmanager
 
 from fuzzyarm.infra.errors import InputError
 
@@ -52,3 +54,74 @@ def out_folder(path: str):
     except OSError as exc:
         raise InputError(f"--out {path}: cannot write there ({exc.strerror})") from None
     return folder
+
+
+def add_controller_file(parser) -> None:
+    """The positional FILE: a controller file or a shipped controller's name."""
+    parser.add_argument("file", metavar="FILE",
+                        help="controller file (.fcl or .fis), or a shipped controller's name "
+                             "(fuzzyarm flc examples)")
+
+
+def add_params(parser, where: str) -> None:
+    """--params NAME|FILE: a FIKM parameter set ``where`` (e.g. "for every FIKM run")."""
+    parser.add_argument("--params", default=None, metavar="NAME|FILE",
+                        help=f"FIKM parameter set {where}: spec (default: the SPEC "
+                             f"reconstruction), report-fit, or a parameter-set file")
+
+
+def add_solver_options(parser, example: str) -> None:
+    """--option KEY=VALUE (repeatable; ``example`` shows one) and --params of an IK solver."""
+    parser.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
+                        help=f"solver option, repeatable (e.g. --option {example})")
+    add_params(parser, "under the options")
+
+
+def add_out(parser, default: str, replaced: bool = False) -> None:
+    """--out DIR (default ``default``); ``replaced``: a run replaces the folder's content
+    when it completes."""
+    how = ", replaced by this run's results when it completes" if replaced else ""
+    parser.add_argument("--out", default=default, metavar="DIR",
+                        help=f"output folder{how} (default: {default})")
+
+
+def add_no_progress(parser) -> None:
+    parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+
+
+def add_cached(parser, what: str, scope: str = "") -> None:
+    """--cached: report the committed ``what`` instead of computing it (``scope``: to whom
+    the flag applies, e.g. "recovery: ")."""
+    parser.add_argument("--cached", action="store_true",
+                        help=f"{scope}do not recompute: report the committed {what}")
+
+
+def add_sweep_options(parser, out: str) -> None:
+    """Where a sweep's tasks run (:func:`add_executor_options`), --out DIR, --resume and
+    --no-progress."""
+    add_executor_options(parser)
+    add_out(parser, out)
+    parser.add_argument("--resume", action="store_true",
+                        help="continue from the rows already saved in --out")
+    add_no_progress(parser)
+
+
+@contextmanager
+def results_folder(out: str):
+    """``whole_folder(out)``: the folder holds this run's results only; a write failure, at
+    the start or later, is a one-line ``--out`` error."""
+    from fuzzyarm.infra.files import whole_folder
+
+    try:
+        with whole_folder(out) as target:
+            yield target
+    except OSError as exc:
+        raise InputError(f"--out {out}: cannot write {exc.filename or out} "
+                         f"({exc.strerror})") from None
+
+
+def print_claims(claims) -> None:
+    """A study's verdicts: ``[yes]`` or ``[NO ]``, the claim, and its detail below."""
+    for verdict in claims:
+        mark = "yes" if verdict["reproduced"] else "NO "
+        print(f"[{mark}] {verdict['claim']}\n       {verdict['detail']}")

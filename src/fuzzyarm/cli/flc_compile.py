@@ -4,21 +4,17 @@ from __future__ import annotations
 
 import argparse
 
+from fuzzyarm.cli._util import add_controller_file
+
 COMMAND = ("flc", "compile")
 HELP = "compile a controller to an interpolating evaluator; print its kind, max error, memory"
 
 
 def register(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("file", metavar="FILE",
-                        help="controller file (.fcl or .fis), or a shipped controller's name "
-                             "(fuzzyarm flc examples)")
-    parser.add_argument(
-        "--resolution",
-        type=int,
-        default=201,
-        metavar="N",
-        help="grid points per input for a lookup table (default 201; the exact path ignores it)",
-    )
+    add_controller_file(parser)
+    parser.add_argument("--resolution", type=int, default=201, metavar="N",
+                        help="grid points per input for a lookup table (default 201; the exact "
+                             "path ignores it)")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
 
 

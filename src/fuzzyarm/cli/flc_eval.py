@@ -5,33 +5,40 @@ from __future__ import annotations
 import argparse
 import sys
 
+from fuzzyarm.cli._util import add_controller_file
+
 COMMAND = ("flc", "eval")
 HELP = "evaluate a controller file (.fcl/.fis) for given inputs or for every row of a CSV file"
 
 
 def register(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("file", metavar="FILE",
-                        help="controller file (.fcl or .fis), or a shipped controller's name "
-                             "(fuzzyarm flc examples)")
-    parser.add_argument(
-        "--input",
-        action="append",
-        default=[],
-        metavar="NAME=VALUE",
-        help="value of one input variable, in its unit (repeat for each input)",
-    )
+    add_controller_file(parser)
+    parser.add_argument("--input", action="append", default=[], metavar="NAME=VALUE",
+                        help="value of one input variable, in its unit (repeat for each input)")
     parser.add_argument("--json", action="store_true", help="print one JSON object {output: value}")
-    parser.add_argument(
-        "--csv", metavar="IN.csv", help="batch: a CSV file whose header names the inputs"
-    )
-    parser.add_argument(
-        "--out", metavar="OUT.csv", help="with --csv: write inputs + outputs here (default stdout)"
-    )
+    parser.add_argument("--csv", metavar="IN.csv",
+                        help="batch: a CSV file whose header names the inputs")
+    parser.add_argument("--out", metavar="OUT.csv",
+                        help="with --csv: write inputs + outputs here (default stdout)")
+
+
+def _finite(text: str, where: str, what: str = "a number") -> float:
+    """``text`` as a finite float; else an error naming ``where`` and ``text``."""
+    import math
+
+    from fuzzyarm.infra.errors import InputError
+
+    try:
+        value = float(text)
+    except ValueError:
+        raise InputError(f"{where}: expected {what}, got {text!r}") from None
+    if not math.isfinite(value):
+        raise InputError(f"{where}: the value must be finite, got {text!r}")
+    return value
 
 
 def parse_inputs(pairs: list[str], names: tuple[str, ...]) -> dict[str, float]:
     """``["e=0.001", ...]`` → ``{"e": 0.001}``; every input exactly once, finite numbers."""
-    import math
 
     from fuzzyarm.infra.errors import InputError
 
@@ -47,13 +54,7 @@ def parse_inputs(pairs: list[str], names: tuple[str, ...]) -> dict[str, float]:
             )
         if name in values:
             raise InputError(f"--input {name!r} is given twice")
-        try:
-            value = float(text)
-        except ValueError:
-            raise InputError(f"--input {pair!r}: expected a number after '='") from None
-        if not math.isfinite(value):
-            raise InputError(f"--input {pair!r}: the value must be finite")
-        values[name] = value
+        values[name] = _finite(text, f"--input {pair!r}", "a number after '='")
     missing = [n for n in names if n not in values]
     if missing:
         raise InputError(
@@ -65,7 +66,6 @@ def parse_inputs(pairs: list[str], names: tuple[str, ...]) -> dict[str, float]:
 def read_csv(path: str, names: tuple[str, ...]) -> dict:
     """Columns of ``path`` (header = input names, any order) as float arrays."""
     import csv
-    import math
 
     import numpy as np
 
@@ -93,13 +93,7 @@ def read_csv(path: str, names: tuple[str, ...]) -> dict:
         if len(row) != len(header):
             raise InputError(f"{path}:{line}: expected {len(header)} values, got {len(row)}")
         for h, text in zip(header, row, strict=True):
-            try:
-                value = float(text)
-            except ValueError:
-                raise InputError(f"{path}:{line}: {h}: expected a number, got {text!r}") from None
-            if not math.isfinite(value):
-                raise InputError(f"{path}:{line}: {h}: the value must be finite, got {text!r}")
-            columns[h][line - 2] = value
+            columns[h][line - 2] = _finite(text, f"{path}:{line}: {h}")
     return columns
 
 

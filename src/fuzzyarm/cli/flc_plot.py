@@ -4,24 +4,19 @@ from __future__ import annotations
 
 import argparse
 
+from fuzzyarm.cli._util import add_controller_file
+
 COMMAND = ("flc", "plot")
 HELP = "plot the membership functions (OUT) and the control surface (OUT_surface) of a controller"
 
 
 def register(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("file", metavar="FILE",
-                        help="controller file (.fcl or .fis), or a shipped controller's name "
-                             "(fuzzyarm flc examples)")
-    parser.add_argument(
-        "-o",
-        "--out",
-        required=True,
-        metavar="OUT.png",
-        help="membership figure (.png/.svg/.pdf); the surface goes to OUT_surface.<ext>",
-    )
-    parser.add_argument(
-        "--output", default=None, help="output variable of the surface (default: the first)"
-    )
+    add_controller_file(parser)
+    parser.add_argument("-o", "--out", required=True, metavar="OUT.png",
+                        help="membership figure (.png/.svg/.pdf); the surface goes to "
+                             "OUT_surface.<ext>")
+    parser.add_argument("--output", default=None,
+                        help="output variable of the surface (default: the first)")
 
 
 def run(args: argparse.Namespace) -> int:

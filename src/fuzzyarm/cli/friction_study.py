@@ -4,19 +4,17 @@ from __future__ import annotations
 
 import argparse
 
-from fuzzyarm.cli._util import add_executor_options
+from fuzzyarm.cli._util import add_executor_options, add_no_progress, add_out
 
 COMMAND = ("friction", "study")
 HELP = "tune every friction controller, regenerate Tables 2-6 and judge the report's claims"
 
 
 def register(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--out", default="results/friction",
-                        help="output folder, replaced by this run's results when it completes "
-                             "(default: results/friction)")
+    add_out(parser, "results/friction", replaced=True)
     parser.add_argument("--quick", action="store_true",
                         help="smaller tuning budget and sweep (a smoke run)")
-    parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+    add_no_progress(parser)
     parser.add_argument("--jobs", type=int, default=None, metavar="N",
                         help="local worker processes (1: none); the same as --executor local "
                              "--workers N")
@@ -33,11 +31,10 @@ def register(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from fuzzyarm.cli._util import executor_from
+    from fuzzyarm.cli._util import executor_from, results_folder
     from fuzzyarm.experiments.friction_study import run_all
     from fuzzyarm.infra.errors import InputError
     from fuzzyarm.infra.executor import executor_of
-    from fuzzyarm.infra.files import whole_folder
 
     if args.jobs is not None:
         if args.jobs < 1:
@@ -47,14 +44,10 @@ def run(args: argparse.Namespace) -> int:
         executor = executor_of(args.jobs)
     else:
         executor = executor_from(args)
-    try:  # fail before the runs, not after them
-        with executor, whole_folder(args.out) as target:  # this run's results only
-            summary = run_all(target, quick=args.quick, progress=not args.no_progress,
-                              jobs=executor, hold=args.hold, map_path=args.map,
-                              consistent=not args.default_only)
-    except OSError as exc:
-        raise InputError(f"--out {args.out}: cannot write {exc.filename or args.out} "
-                         f"({exc.strerror})") from None
+    with executor, results_folder(args.out) as target:  # fails before the runs, not after
+        summary = run_all(target, quick=args.quick, progress=not args.no_progress,
+                          jobs=executor, hold=args.hold, map_path=args.map,
+                          consistent=not args.default_only)
     tables = summary["tables"]
     by_set = summary["by_set"]
     sets = summary["sets"]

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from fuzzyarm.cli._util import add_executor_options
+from fuzzyarm.cli._util import add_cached, add_sweep_options
 
 COMMAND = ("friction", "study", "map")
 HELP = ("retune PD, PID and fuzzy error-only over encoder resolution, servo rate, sensor "
@@ -12,8 +12,6 @@ HELP = ("retune PD, PID and fuzzy error-only over encoder resolution, servo rate
 
 
 def register(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--out", default="results/friction-map", metavar="DIR",
-                        help="output folder (default results/friction-map)")
     parser.add_argument("--param", action="append", default=[], metavar="NAME=V1,V2,...",
                         help="replace one axis of the grid, repeatable: encoder_bits, "
                              "control_rate, sensor, friction_model (default grid: 2^10..2^18 "
@@ -23,12 +21,8 @@ def register(parser: argparse.ArgumentParser) -> None:
                              "study's)")
     parser.add_argument("--quick", action="store_true",
                         help="a smoke run: a 2x2x2x2 grid (2^12, 2^18; 40, 500 Hz) at budget 12")
-    parser.add_argument("--cached", action="store_true",
-                        help="do not recompute: write the report of the committed map")
-    add_executor_options(parser)
-    parser.add_argument("--resume", action="store_true",
-                        help="continue from the rows already saved in --out")
-    parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+    add_cached(parser, "map")
+    add_sweep_options(parser, "results/friction-map")
 
 
 def run(args: argparse.Namespace) -> int:

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 
+from fuzzyarm.cli._util import add_solver_options
+
 COMMAND = ("ik", "simulate")
 HELP = "simulate an IK solver in closed loop along a trajectory and print tracking metrics"
 
@@ -46,11 +48,7 @@ def register(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--scheme", type=int, choices=(1, 2, 3), default=None,
                         help="FIKM scheme (1 amplification, 2 + oscillation detection, "
                              "3 + dx filter); --method fikm only")
-    parser.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
-                        help="solver option, repeatable (e.g. --option damping=0.5)")
-    parser.add_argument("--params", metavar="NAME|FILE",
-                        help="FIKM parameter set under the options: spec (default), "
-                             "report-fit, or a parameter-set file")
+    add_solver_options(parser, "damping=0.5")
     parser.add_argument("--rate", type=float,
                         default=40.0, help="controller rate f_c [Hz] (default 40)")
     parser.add_argument("--t-set", type=float,

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import argparse
 
-from fuzzyarm.cli._util import add_executor_options
+from fuzzyarm.cli._util import add_cached, add_executor_options, add_no_progress, add_params
 
 COMMAND = ("ik", "study")
 HELP = ("run a FIKM study (Tables 10-13, steady state, JDN, baselines, 7-DOF) and judge "
@@ -27,25 +27,22 @@ def register(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--quick", action="store_true",
                         help="smaller benchmark subset (#1, #3, #7, #8) and fewer random "
                              "paths; recovery: also a 31-evaluation search")
-    parser.add_argument("--params", default=None, metavar="NAME|FILE",
-                        help="FIKM parameter set for every FIKM run (spec, report-fit, or a "
-                             "file; default: the SPEC reconstruction)")
+    add_params(parser, "for every FIKM run")
     parser.add_argument("--budget", type=int, default=None, metavar="N",
                         help="recovery: evaluations (default 256; --quick 31)")
     parser.add_argument("--sobol", type=int, default=None, metavar="N",
                         help="recovery: quasi-random evaluations first (default 128; --quick 16)")
     parser.add_argument("--seed", type=int, default=1995, help="recovery: Sobol seed")
-    parser.add_argument("--cached", action="store_true",
-                        help="recovery: report the committed search instead of running one")
+    add_cached(parser, "search", "recovery: ")
     parser.add_argument("--resume", action="store_true",
                         help="recovery: continue from the evaluations saved in --out")
     add_executor_options(parser)
-    parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+    add_no_progress(parser)
 
 
 def run(args: argparse.Namespace) -> int:
+    from fuzzyarm.cli._util import print_claims, results_folder
     from fuzzyarm.infra.errors import InputError
-    from fuzzyarm.infra.files import whole_folder
 
     if args.name == "recovery":
         return _recovery(args)
@@ -57,16 +54,10 @@ def run(args: argparse.Namespace) -> int:
 
     out = args.out or "results/fikm"
     params = None if args.params is None else load_params(args.params)
-    try:  # fail before the runs, not after them
-        with whole_folder(out) as target:  # the folder holds this run's results only
-            result = fikm_study.run(args.name, target, quick=args.quick,
-                                    progress=not args.no_progress, params=params)
-    except OSError as exc:
-        raise InputError(f"--out {out}: cannot write {exc.filename or ''} "
-                         f"({exc.strerror})") from None
-    for verdict in result["claims"]:
-        mark = "yes" if verdict["reproduced"] else "NO "
-        print(f"[{mark}] {verdict['claim']}\n       {verdict['detail']}")
+    with results_folder(out) as target:  # fails before the runs, not after them
+        result = fikm_study.run(args.name, target, quick=args.quick,
+                                progress=not args.no_progress, params=params)
+    print_claims(result["claims"])
     print(f"{len(result['files'])} files written to {out}")
     return 0
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from fuzzyarm.cli._util import add_executor_options
+from fuzzyarm.cli._util import add_params, add_sweep_options
 
 COMMAND = ("sweep", "fikm")
 HELP = "run IK methods on N seeded random trajectories (serial, local processes or Dask)"
@@ -25,15 +25,8 @@ def register(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--t-set", type=float, default=5.0, help="time to the target [s]")
     parser.add_argument("--t-end", type=float, default=7.0, help="end of each run [s]")
     parser.add_argument("--seed", type=int, default=0, help="trajectory seed (default 0)")
-    parser.add_argument("--params", metavar="NAME|FILE",
-                        help="FIKM parameter set of the fikm methods: spec (default), "
-                             "report-fit, or a parameter-set file")
-    add_executor_options(parser)
-    parser.add_argument("--out", default="results/sweep-fikm", metavar="DIR",
-                        help="output folder (default results/sweep-fikm)")
-    parser.add_argument("--resume", action="store_true",
-                        help="continue a sweep from the rows already saved in --out")
-    parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+    add_params(parser, "of the fikm methods")
+    add_sweep_options(parser, "results/sweep-fikm")
 
 
 def methods(args) -> tuple[str, ...]:

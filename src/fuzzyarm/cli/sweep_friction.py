@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from fuzzyarm.cli._util import add_executor_options
+from fuzzyarm.cli._util import add_sweep_options
 
 COMMAND = ("sweep", "friction")
 HELP = "run (or retune) friction controllers over a grid of plant parameters"
@@ -24,12 +24,7 @@ def register(parser: argparse.ArgumentParser) -> None:
                         help="--retune: evaluations per joint (default 48, the study's)")
     parser.add_argument("--duration", type=float, default=5.0, choices=(5.0, 10.0),
                         help="node-to-node motion [s] (default 5)")
-    add_executor_options(parser)
-    parser.add_argument("--out", default="results/sweep-friction", metavar="DIR",
-                        help="output folder (default results/sweep-friction)")
-    parser.add_argument("--resume", action="store_true",
-                        help="continue a sweep from the rows already saved in --out")
-    parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+    add_sweep_options(parser, "results/sweep-friction")
 
 
 def run(args: argparse.Namespace) -> int:

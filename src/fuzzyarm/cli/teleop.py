@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 
+from fuzzyarm.cli._util import add_solver_options
+
 COMMAND = ("teleop",)
 HELP = "teleoperate the simulated SM2 in real time (bird emulator, recorded stream or browser)"
 
@@ -21,11 +23,7 @@ def register(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--scheme", type=int, choices=(0, 1, 2, 3), default=None,
                         help="FIKM scheme (default 3: amplification, oscillation detection, "
                              "dx filter); --method fikm only")
-    parser.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
-                        help="solver option, repeatable (e.g. --option c_dx=0.4)")
-    parser.add_argument("--params", metavar="NAME|FILE",
-                        help="FIKM parameter set under the options: spec (default), "
-                             "report-fit, or a parameter-set file")
+    add_solver_options(parser, "c_dx=0.4")
     parser.add_argument("--rate", type=float, default=40.0, help="loop rate [Hz] (default 40)")
     parser.add_argument("--input", nargs="+", metavar="SOURCE", default=None,
                         help="bird (the emulated 5-DOF bird), replay FILE (a CSV t,x,y,z,alpha,"
