@@ -51,7 +51,7 @@ def test_bad_executor_arguments_are_clear_errors(monkeypatch):
         make_executor("cluster")
     with pytest.raises(InputError, match="workers"):
         make_executor("local", workers=0)
-    with pytest.raises(InputError, match="`scheduler` needs `kind` 'dask'") as caught:
+    with pytest.raises(InputError, match="`scheduler` needs `kind` dask") as caught:
         make_executor("local", scheduler="tcp://127.0.0.1:1")
     assert caught.value.parameters == ("scheduler", "kind")
     with pytest.raises(InputError, match="jobs"):

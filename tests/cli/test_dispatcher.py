@@ -50,11 +50,11 @@ def test_user_error_is_one_line_without_traceback(capsys):
 
 
 def test_library_errors_name_parameters_and_the_cli_its_flags(capsys, tmp_path):
-    err = InputError("`scheme` applies to `method` 'fikm' only; `t_set` too")
+    err = InputError("`scheme` applies to `method` fikm only; `t_set` too")
     assert err.parameter == "scheme" and err.parameters == ("scheme", "method", "t_set")
     flags = frozenset({"--scheme", "--method", "--executor", "--param"})
     assert err.spelled(lambda name: flag_of(name, flags)) == (
-        "--scheme applies to --method 'fikm' only; `t_set` too")  # no --t-set: unchanged
+        "--scheme applies to --method fikm only; `t_set` too")  # no --t-set: unchanged
     assert flag_of("kind", flags) == "--executor" and flag_of("params", flags) == "--param"
     assert ParseError("got `x`", "f.fcl", 1, 2).parameters == ()  # quotes the file
     assert main(["reproduce", "--render-only", "--out", str(tmp_path)]) == 2

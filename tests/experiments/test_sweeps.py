@@ -184,7 +184,7 @@ def test_sweep_commands_write_tables_and_figures(tmp_path, capsys):
      "error: --param: each parameter once"),
     (["sweep", "friction", "--budget", "1", "--retune"], "error: --budget must be"),
     (["sweep", "fikm", "--executor", "local", "--scheduler", "tcp://x:1"],
-     "error: --scheduler needs --executor 'dask'"),
+     "error: --scheduler needs --executor dask"),
 ])
 def test_sweep_mistakes_are_one_line_errors(tmp_path, capsys, argv, message):
     code = main([*argv, "--out", str(tmp_path), "--no-progress"])

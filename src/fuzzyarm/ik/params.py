@@ -100,5 +100,5 @@ def with_params(options: dict, params: str | None, method: str = "fikm") -> dict
     if params is None:
         return dict(options)
     if method != "fikm":
-        raise InputError("`params` applies to `method` 'fikm' only")
+        raise InputError("`params` applies to `method` fikm only")
     return {**load_params(params), **options}

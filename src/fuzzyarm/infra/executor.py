@@ -274,11 +274,11 @@ def make_executor(kind: str = "local", workers: int | None = None,
     """An executor by name (``EXECUTORS``); open it with ``with``."""
     if kind == "serial":
         if scheduler:
-            raise InputError("`scheduler` needs `kind` 'dask'")
+            raise InputError("`scheduler` needs `kind` dask")
         return Executor()
     if kind == "local":
         if scheduler:
-            raise InputError("`scheduler` needs `kind` 'dask'")
+            raise InputError("`scheduler` needs `kind` dask")
         return LocalExecutor(workers)
     if kind == "dask":
         return DaskExecutor(workers, scheduler)

@@ -77,7 +77,7 @@ def make_ik(config: SessionConfig, robot):
     if config.method == "fikm":
         options.setdefault("scheme", 3 if config.scheme is None else config.scheme)
     elif config.scheme is not None:
-        raise InputError("`scheme` applies to `method` 'fikm' only")
+        raise InputError("`scheme` applies to `method` fikm only")
     return make_solver(config.method, robot, **options)
 
 
