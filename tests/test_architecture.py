@@ -211,3 +211,11 @@ def test_library_errors_name_parameters_not_flags():
                     found.append(f"{path.relative_to(SRC)}:{node.lineno}")
     assert not found, "errors that name a CLI flag (name the parameter, `name`):\n  " + \
         "\n  ".join(found)
+
+
+def test_every_source_folder_is_a_regular_package():
+    """A folder of modules without ``__init__.py`` is left out of the wheel by setuptools'
+    package finder (a namespace package works from the checkout only)."""
+    folders = {path.parent for path in (SRC / PACKAGE).rglob("*.py")}
+    missing = sorted(str(f.relative_to(SRC)) for f in folders if not (f / "__init__.py").exists())
+    assert not missing, "folders without __init__.py:\n  " + "\n  ".join(missing)
