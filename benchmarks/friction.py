@@ -17,7 +17,7 @@ import numpy as np
 
 from fuzzyarm.friction.controllers import ControllerConfig, JointController
 from fuzzyarm.friction.experiment import reference
-from fuzzyarm.friction.plant import JointPlant, simulate_joint
+from fuzzyarm.plants.joint import JointPlant, simulate_joint
 
 PHYSICS = 10000.0
 
@@ -83,7 +83,7 @@ def main() -> None:
     print(f"single-joint plant, NumPy loop   : {baseline:10.2f} x real time")
     print(f"  speed-up compiled / NumPy      : {compiled / baseline:10.0f} x")
     try:
-        from fuzzyarm.friction.mujoco_arm import ArmConfig, MujocoArm
+        from fuzzyarm.plants.mujoco_arm import ArmConfig, MujocoArm
     except ImportError:
         print("MuJoCo arm: mujoco not installed")
     else:
@@ -95,7 +95,7 @@ def main() -> None:
         print(f"MuJoCo SM² arm (3 driven), 10 kHz: {arm_speed:10.2f} x real time")
         print(f"  compiled joint plant / MuJoCo  : {compiled / arm_speed:10.0f} x")
     from fuzzyarm.friction.experiment import run_experiment
-    from fuzzyarm.friction.tuning import tuned_configs
+    from fuzzyarm.plants.gains import tuned_configs
 
     nominal = JointPlant()
     start = time.perf_counter()

@@ -23,8 +23,9 @@ from fuzzyarm.experiments.sweeps import (
     parse_param,
     warm_up_fikm,
 )
-from fuzzyarm.friction.tuning import load_tuned, warm_up
+from fuzzyarm.friction.tuning import warm_up
 from fuzzyarm.infra.executor import make_executor
+from fuzzyarm.plants.gains import load_tuned
 
 
 def throughput(kind: str, workers: int, cases, repeats: int = 3) -> dict:

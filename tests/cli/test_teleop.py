@@ -121,7 +121,7 @@ def test_text_summary_and_other_methods(capsys):
     (["--method", "dls", "--scheme", "2"], "--scheme applies"),
     (["--rate", "nan"], "--rate must be a positive"),
     (["--rate", "-5"], "--rate must be a positive"),
-    (["--rate", "1e9"], "loop rate must be in"),
+    (["--rate", "1e9"], "loop: rate must be in"),
     (["--singularity", "30,17"], "singularity thresholds"),
     (["--singularity", "17"], "two condition numbers"),
     (["--scale", "0"], "non-zero"),

@@ -5,8 +5,8 @@ import pytest
 
 from fuzzyarm.friction.controllers import ControllerConfig, JointController
 from fuzzyarm.friction.models import COMMAND_UNIT
-from fuzzyarm.friction.plant import JointPlant, simulate_joint
 from fuzzyarm.infra.errors import InputError
+from fuzzyarm.plants.joint import JointPlant, simulate_joint
 
 
 @pytest.mark.parametrize(("e", "tau_units"), [(0.0026, 1498.5), (0.001, 576.35),

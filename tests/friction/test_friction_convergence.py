@@ -13,8 +13,8 @@ import pytest
 
 from fuzzyarm.friction.controllers import CONTROLLERS
 from fuzzyarm.friction.experiment import DIRECTIONS, T_END, run_joint
-from fuzzyarm.friction.plant import JointPlant
-from fuzzyarm.friction.tuning import tuned_configs
+from fuzzyarm.plants.gains import tuned_configs
+from fuzzyarm.plants.joint import JointPlant
 
 SEEDS = 8
 METRICS = ("steady_state_error_deg", "dynamic_error", "max_error_deg")

@@ -5,16 +5,16 @@ import pytest
 
 from fuzzyarm.friction import experiment as ex
 from fuzzyarm.friction.controllers import ControllerConfig
-from fuzzyarm.friction.plant import JointPlant
 from fuzzyarm.friction.tuning import (
     TuningSetup,
-    make_config,
     rest_stiffness,
     stiffness_limit,
     tune_joint,
 )
 from fuzzyarm.infra.errors import InputError
 from fuzzyarm.kinematics import preset
+from fuzzyarm.plants.gains import servo_config
+from fuzzyarm.plants.joint import JointPlant
 
 
 @pytest.mark.parametrize("direction", ex.DIRECTIONS)
@@ -76,7 +76,7 @@ def test_pid_without_compensation_hunts_on_exact_stick_slip_over_a_long_hold():
     """Static > Coulomb level and an integrator: the joint sticks, winds up, slips past the
     target and sticks on the other side, every 10–30 s (Armstrong-Hélouvry & Amin 1996)."""
     plant = _stick_slip_plant()
-    cfg = make_config("pid", 0, plant, {"kp": 1000.0, "kd": 30.0, "ki": 1000.0, "tau0": 0.0,
+    cfg = servo_config("pid", 0, plant, {"kp": 1000.0, "kd": 30.0, "ki": 1000.0, "tau0": 0.0,
                                         "eps": 1e-3})
     long = ex.run_joint(plant, 0, cfg, "N1->N2", 5.0, hold=60.0)
     assert long["hunting"] and 10.0 < long["hunting_period_s"] < 30.0
@@ -88,7 +88,7 @@ def test_pid_without_compensation_hunts_on_exact_stick_slip_over_a_long_hold():
 
 def test_settled_runs_do_not_hunt():
     plant = _stick_slip_plant()
-    cfg = make_config("pd", 0, plant, {"kp": 800.0, "kd": 60.0, "tau0": 0.0, "eps": 1e-3})
+    cfg = servo_config("pd", 0, plant, {"kp": 800.0, "kd": 60.0, "tau0": 0.0, "eps": 1e-3})
     row = ex.run_joint(plant, 0, cfg, "N1->N2", 5.0, hold=60.0)
     assert not row["hunting"] and row["slips"] <= 1
     t = np.arange(30 * 500 + 1) / 500.0
@@ -98,7 +98,7 @@ def test_settled_runs_do_not_hunt():
 
 def test_hold_outside_the_protocol_range_is_refused():
     plant = JointPlant()
-    cfg = make_config("pd", 0, plant, {"kp": 800.0, "kd": 60.0, "tau0": 0.0, "eps": 1e-3})
+    cfg = servo_config("pd", 0, plant, {"kp": 800.0, "kd": 60.0, "tau0": 0.0, "eps": 1e-3})
     for hold in (10.0, float("nan"), 4000.0):
         with pytest.raises(InputError, match="hold"):
             ex.run_joint(plant, 0, cfg, "N1->N2", 5.0, hold=hold)
@@ -106,7 +106,7 @@ def test_hold_outside_the_protocol_range_is_refused():
 
 def test_residual_gravity_makes_the_directions_differ():
     plant = JointPlant()
-    cfg = make_config("pd", 1, plant, {"kp": 800.0, "kd": 80.0, "tau0": 0.1, "eps": 0.01})
+    cfg = servo_config("pd", 1, plant, {"kp": 800.0, "kd": 80.0, "tau0": 0.1, "eps": 0.01})
     rows = [ex.run_joint(plant, 1, cfg, d, 5.0) for d in ex.DIRECTIONS]
     a, b = (r["steady_state_error_deg"] for r in rows)
     assert abs(a - b) > 0.1 * (a + b) / 2
@@ -123,7 +123,7 @@ def test_short_tuning_spends_the_same_budget_and_respects_the_stiffness_cap():
     assert all(r["evaluations"] == 10 for r in results.values())
     for name, result in results.items():
         base = name.split("-vref")[0]
-        cfg = make_config(base, 0, plant, result["gains"])
+        cfg = servo_config(base, 0, plant, result["gains"])
         if name.endswith("-vref"):
             cfg = ControllerConfig(**{**cfg.__dict__, "compensation": "reference"})
         assert rest_stiffness(cfg, plant, 0) <= stiffness_limit(plant, 0) or not result["feasible"]

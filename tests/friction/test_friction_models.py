@@ -18,8 +18,8 @@ from fuzzyarm.friction.models import (
     steady_friction,
     stribeck_curve,
 )
-from fuzzyarm.friction.plant import JointPlant, open_loop
 from fuzzyarm.infra.errors import DefinitionError
+from fuzzyarm.plants.joint import JointPlant, open_loop
 
 
 def plain_plant(model: str, flexible: bool = False) -> JointPlant:

@@ -72,21 +72,21 @@ def test_tunability_summarises_the_random_settings():
 
 
 def test_stick_band_is_breakaway_over_the_static_stiffness():
-    from fuzzyarm.friction.plant import JointPlant
-    from fuzzyarm.friction.tuning import make_config
+    from fuzzyarm.plants.gains import servo_config
+    from fuzzyarm.plants.joint import JointPlant
 
     plant = JointPlant()
     breakaway = plant.friction.params.fs[0] * (1 + 0.04 * plant.payload)
-    band = runs.stick_band(make_config("pd", 0, plant, {"kp": 500.0}), plant)
+    band = runs.stick_band(servo_config("pd", 0, plant, {"kp": 500.0}), plant)
     assert band == pytest.approx(breakaway / 500.0, rel=0.03)  # 400-point log grid
     # a constant compensation above breakaway leaves only its band's share
-    relay = make_config("pd", 0, plant, {"kp": 500.0, "tau0": 20.0, "eps": 1e-3})
+    relay = servo_config("pd", 0, plant, {"kp": 500.0, "tau0": 20.0, "eps": 1e-3})
     assert runs.stick_band(relay, plant) == pytest.approx(breakaway / (500 + 20 / 1e-3),
                                                          rel=0.03)
 
 
 def test_discussion_quotes_the_tuned_numbers_not_fixed_text():
-    from fuzzyarm.friction.tuning import load_tuned
+    from fuzzyarm.plants.gains import load_tuned
 
     tuned = copy.deepcopy(load_tuned())
     names = ("pd", "pid", "fuzzy-e", "fuzzy-evd", "fuzzy-ev", "fuzzy-ee", "fuzzy-tune")
@@ -98,7 +98,7 @@ def test_discussion_quotes_the_tuned_numbers_not_fixed_text():
 
 
 def test_sensitivity_reports_the_worst_small_change():
-    from fuzzyarm.friction.tuning import load_tuned
+    from fuzzyarm.plants.gains import load_tuned
 
     (row,) = runs.sensitivity(load_tuned(), names=("fuzzy-e",))
     assert row["worst_ratio"] >= 1.0
@@ -130,7 +130,7 @@ def test_quick_study_end_to_end(tmp_path):
     assert "## The map of unmeasured parameters" in text
     assert "## Claims at each parameter set" in text
     assert (tmp_path / "map" / "friction_map.png").stat().st_size > 0
-    from fuzzyarm.friction.tuning import load_tuned
+    from fuzzyarm.plants.gains import load_tuned
 
     stored, used = load_tuned(), json.loads((tmp_path / "tuned.json").read_text())
     assert {k: used["controllers"][k] for k in stored["controllers"]} == stored["controllers"]

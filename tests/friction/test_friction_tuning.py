@@ -8,20 +8,20 @@ import pytest
 
 from fuzzyarm.friction.controllers import CONTROLLERS
 from fuzzyarm.friction.experiment import DIRECTIONS, run_joint, torque_ripple
-from fuzzyarm.friction.plant import JointPlant
 from fuzzyarm.friction.tuning import (
     INFEASIBLE,
     MAX_RIPPLE,
     TuningSetup,
     cost,
     feasible,
-    make_config,
     rest_stiffness,
     search_space,
     stiffness_limit,
     tune_joint,
     with_stiffness,
 )
+from fuzzyarm.plants.gains import servo_config
+from fuzzyarm.plants.joint import JointPlant
 
 
 def row(ripple=0.0, hunting=False, ss=0.01):
@@ -56,7 +56,7 @@ def test_relay_like_constant_compensation_is_infeasible_and_a_soft_one_is_not():
     relay = {"kp": 784.4, "kd": 38.1, "tau0": 16.5, "eps": 1.3e-4}
     soft = {"kp": 100.0, "kd": 30.0, "tau0": 5.0, "eps": 5e-3}
     for gains, ok in ((relay, False), (soft, True)):
-        rows = [run_joint(plant, 0, make_config("pd", 0, plant, gains), d, 5.0)
+        rows = [run_joint(plant, 0, servo_config("pd", 0, plant, gains), d, 5.0)
                 for d in DIRECTIONS]
         assert feasible(rows, plant.peak_torque[0]) is ok
 
@@ -64,8 +64,8 @@ def test_relay_like_constant_compensation_is_infeasible_and_a_soft_one_is_not():
 def test_rest_stiffness_of_a_pd_is_kp_plus_the_compensation_band_slope():
     plant = JointPlant()
     count = 2 * math.pi / plant.encoder_counts
-    wide = make_config("pd", 0, plant, {"kp": 100.0, "kd": 30.0, "tau0": 5.0, "eps": 5e-3})
-    narrow = make_config("pd", 0, plant, {"kp": 100.0, "kd": 30.0, "tau0": 5.0, "eps": 1e-5})
+    wide = servo_config("pd", 0, plant, {"kp": 100.0, "kd": 30.0, "tau0": 5.0, "eps": 5e-3})
+    narrow = servo_config("pd", 0, plant, {"kp": 100.0, "kd": 30.0, "tau0": 5.0, "eps": 1e-5})
     assert rest_stiffness(wide, plant, 0) == pytest.approx(100.0 + 5.0 / 5e-3)
     assert rest_stiffness(narrow, plant, 0) == pytest.approx(100.0 + 5.0 / count)
     # the limit: a 1.5-Hz loop on the joint's inertia
@@ -81,10 +81,10 @@ def test_stiffness_cap_applies_to_every_controller(name):
     limit = stiffness_limit(plant, 0)
     gains = {p: math.sqrt(lo * hi) for p, lo, hi in search_space(name, 0, plant)}
     calm = [row(), row()]  # runs that neither hunt nor chatter
-    base = make_config(name, 0, plant, gains)
+    base = servo_config(name, 0, plant, gains)
     k = rest_stiffness(base, plant, 0)
     factor = max(2.0, 2.0 * limit / k)
-    stiff = make_config(name, 0, plant, {p: v * factor if p in ("kp", "tau0", "k_scale") else v
+    stiff = servo_config(name, 0, plant, {p: v * factor if p in ("kp", "tau0", "k_scale") else v
                                          for p, v in gains.items()})
     assert rest_stiffness(stiff, plant, 0) == pytest.approx(factor * k, rel=1e-3)  # PID: ki·dt
     assert not feasible(with_stiffness(calm, stiff, plant, 0), peak)

@@ -30,7 +30,8 @@ def register(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from fuzzyarm.cli._util import executor_from, out_folder
     from fuzzyarm.experiments.sweeps import FrictionSweep, friction_task, parse_param, run_sweep
-    from fuzzyarm.friction.tuning import load_tuned, warm_up
+    from fuzzyarm.friction.tuning import warm_up
+    from fuzzyarm.plants.gains import load_tuned
     from fuzzyarm.report.sweep_figures import friction_heatmaps
 
     spec = FrictionSweep(

@@ -113,8 +113,8 @@ def friction_rows(quick: bool) -> list[dict]:
     """The compiled single-joint plant with the fuzzy error-only FLC: real-time factor."""
     from fuzzyarm.friction.controllers import JointController
     from fuzzyarm.friction.experiment import reference
-    from fuzzyarm.friction.plant import JointPlant, simulate_joint
-    from fuzzyarm.friction.tuning import tuned_configs
+    from fuzzyarm.plants.gains import tuned_configs
+    from fuzzyarm.plants.joint import JointPlant, simulate_joint
 
     plant = JointPlant()
     duration = 2.0 if quick else 5.0

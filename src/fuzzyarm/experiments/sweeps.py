@@ -221,7 +221,7 @@ DIRECTION_LABELS = {"N1->N2": "n1n2", "N2->N1": "n2n1"}
 
 def parse_param(text: str) -> tuple[str, tuple]:
     """``"NAME=LO:HI:N"`` (N values, evenly spaced) or ``"NAME=V1,V2,…"`` → (name, values)."""
-    from fuzzyarm.friction.plant import JointPlant
+    from fuzzyarm.plants.joint import JointPlant
 
     name, sep, values = text.partition("=")
     name = name.strip()
@@ -263,7 +263,7 @@ def plant_at(point: dict):
     from dataclasses import replace
 
     from fuzzyarm.friction.models import sm2_friction
-    from fuzzyarm.friction.plant import JointPlant
+    from fuzzyarm.plants.joint import JointPlant
 
     plant = JointPlant()
     changes = {}
@@ -341,11 +341,10 @@ def friction_task(spec: FrictionSweep, key: str, g: int, controller: str) -> dic
     from fuzzyarm.friction.tuning import (
         TuningSetup,
         feasible,
-        load_tuned,
         tune_all,
-        tuned_configs,
         with_stiffness,
     )
+    from fuzzyarm.plants.gains import load_tuned, tuned_configs
 
     point = spec.points()[g]
     plant = plant_at(point)

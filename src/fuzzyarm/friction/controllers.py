@@ -32,7 +32,7 @@ i.e. full scale = peak torque. Joints 2 and 3 use joint 1's membership functions
 file can be set with ``ControllerConfig.fcl``.
 
 The control law is one numba function (:func:`control_law`) shared by the Python objects and
-by the compiled closed loop in :mod:`fuzzyarm.friction.plant`, so both run the same code.
+by the compiled closed loop in :mod:`fuzzyarm.plants.joint`, so both run the same code.
 """
 
 from __future__ import annotations

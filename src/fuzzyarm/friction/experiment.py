@@ -23,16 +23,14 @@ import numpy as np
 from numba import njit
 
 from fuzzyarm.infra.errors import InputError
+from fuzzyarm.plants.mujoco_arm import Q_N1, Q_N2
 
 if TYPE_CHECKING:
     from fuzzyarm.friction.controllers import ControllerConfig
-    from fuzzyarm.friction.plant import JointPlant
+    from fuzzyarm.plants.joint import JointPlant
+    from fuzzyarm.plants.mujoco_arm import MujocoArm
 
 DIRECTIONS = ("N1->N2", "N2->N1")
-#: node N1 and N2 joint configurations [rad] (SM² sm2 model; joint 1 makes the major motion,
-#: θ4 and θ5 keep the tool orientation α, β constant)
-Q_N1 = (-0.35, 0.60, -1.40, 0.50, 0.0, 0.0, 0.0)
-Q_N2 = (0.35, 0.65, -1.50, 0.55, -0.70, 0.0, 0.0)
 #: end of the log [s] (steady-state error taken here) and the speed-profile ramp time [s]
 T_END = 15.0
 T_RAMP = 1.0
@@ -270,7 +268,7 @@ def run_joint(plant: JointPlant, joint: int, config: ControllerConfig, direction
     ``hold`` [s]: the log's end (≥ 15 s; longer holds let slow hunting show). The error is the
     sensed side's (``plant.sensor``)."""
     from fuzzyarm.friction.controllers import JointController
-    from fuzzyarm.friction.plant import simulate_joint
+    from fuzzyarm.plants.joint import simulate_joint
 
     ref = reference(direction, duration, plant.control_rate, t_end=checked_hold(hold))
     log = simulate_joint(plant, joint, JointController(config), ref.q[:, joint],
@@ -297,6 +295,22 @@ def run_direction(plant: JointPlant, configs: Sequence[ControllerConfig], direct
     """One direction on the joint plant, ``configs[j]`` the ControllerConfig of joint j."""
     return [run_joint(plant, j, c, direction, duration, keep_log, hold)
             for j, c in enumerate(configs)]
+
+
+def run_arm_direction(arm: MujocoArm, configs: Sequence[ControllerConfig], direction: str,
+                      duration: float, keep_log: bool = False,
+                      hold: float = T_END) -> list[dict]:
+    """One direction on the MuJoCo arm (rows as :func:`run_direction`); ``hold`` [s]: the
+    run's end (≥ 15 s)."""
+    from fuzzyarm.friction.controllers import JointController
+
+    ref = reference(direction, duration, arm.config.joint.control_rate,
+                    t_end=checked_hold(hold))
+    controllers = [JointController(c) for c in configs]
+    hyst0 = -np.sign(np.diff(ref.x[[0, -1], :3], axis=0)[0])
+    log = arm.run(controllers, ref.q, ref.v, ref.a, hyst0=hyst0)
+    return [metrics_row(ref, j, log["q"][:, j], log["tau"][:, j], keep_log,
+                        presliding(arm.config.joint, j)) for j in range(3)]
 
 
 def run_experiment(plant: JointPlant, configs: Sequence[ControllerConfig], duration: float,

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from fuzzyarm.friction.experiment import DIRECTIONS, run_experiment
-from fuzzyarm.friction.plant import JointPlant
-from fuzzyarm.friction.tuning import load_tuned, tuned_configs
+from fuzzyarm.friction.experiment import DIRECTIONS, run_arm_direction, run_experiment
+from fuzzyarm.plants.gains import load_tuned, tuned_configs
+from fuzzyarm.plants.joint import JointPlant
 
 
 def run_controller(name: str, duration: float = 5.0, plant: str = "joint",
@@ -37,10 +37,9 @@ def run_controller(name: str, duration: float = 5.0, plant: str = "joint",
     tuned = load_tuned() if tuned_path is None else load_tuned(tuned_path)
     configs = tuned_configs(name, tuned=tuned)
     if plant == "mujoco":
-        from fuzzyarm.friction import mujoco_arm
+        from fuzzyarm.plants.mujoco_arm import ArmConfig, MujocoArm
 
-        arm = mujoco_arm.MujocoArm(mujoco_arm.ArmConfig(joint=joint_plant, flexible=flexible,
-                                                        driven=driven))
+        arm = MujocoArm(ArmConfig(joint=joint_plant, flexible=flexible, driven=driven))
         return [row for d in DIRECTIONS
-                for row in mujoco_arm.run_direction(arm, configs, d, duration, keep_log, hold)]
+                for row in run_arm_direction(arm, configs, d, duration, keep_log, hold)]
     return run_experiment(joint_plant, configs, duration, keep_log, hold)

@@ -46,20 +46,14 @@ import json
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
-from pathlib import Path
 
 import numpy as np
 
 from fuzzyarm.friction.controllers import CONTROLLERS, TUNABLE, ControllerConfig
 from fuzzyarm.friction.experiment import DIRECTIONS, peak_speeds, run_joint
-from fuzzyarm.friction.plant import JointPlant
-from fuzzyarm.infra import shipped
-from fuzzyarm.infra.errors import InputError, ParseError
 from fuzzyarm.infra.executor import Executor, executor_of
-
-TUNED_PATH = shipped.TUNED
-JOINTS = (0, 1, 2)
-
+from fuzzyarm.plants.gains import JOINTS, TUNED_PATH, servo_config
+from fuzzyarm.plants.joint import JointPlant
 
 #: bandwidth [Hz] that bounds kp and the rest stiffness (PROPOSED: half the 3-Hz first mode)
 BANDWIDTH_HZ = 1.5
@@ -95,15 +89,6 @@ def search_space(name: str, joint: int, plant: JointPlant,
         "kv": (0.01 * peak / c_v, 1.0 * peak / c_v),            # N·m·s/rad
     }
     return [(p, *box[p]) for p in TUNABLE[name]]
-
-
-def make_config(name: str, joint: int, plant: JointPlant, gains: dict,
-                v_max: np.ndarray | None = None) -> ControllerConfig:
-    """The controller of joint ``joint`` with nominal inertia, K_j = peak torque and the FLC
-    velocity normalisation from the nominal 5-s experiment."""
-    v_max = peak_speeds() if v_max is None else v_max
-    return ControllerConfig(name, dict(gains), inertia=plant.joint_inertia(joint),
-                            k_fuzzy=float(plant.peak_torque[joint]), v_max=float(v_max[joint]))
 
 
 #: feasibility limit on the torque ripple, fraction of the joint's peak torque
@@ -196,7 +181,7 @@ def tune_joint(name: str, joint: int, plant: JointPlant | None = None,
     def objective(u):
         if len(evaluations) >= setup.budget:
             return 1e9  # budget spent: refuse further evaluations
-        config = replace(make_config(name, joint, plant, gains_of(u), v_max), **config_changes)
+        config = replace(servo_config(name, joint, plant, gains_of(u), v_max), **config_changes)
         rows = with_stiffness([run_joint(plant, joint, config, d, setup.duration,
                                          hold=setup.hold)
                                for d in DIRECTIONS], config, plant, joint, setup.bandwidth_hz)
@@ -284,54 +269,7 @@ def warm_up() -> None:
     plant = JointPlant()
     for name in CONTROLLERS:
         gains = {p: lo for p, lo, _ in search_space(name, 0, plant)}
-        run_joint(plant, 0, make_config(name, 0, plant, gains), DIRECTIONS[0], 5.0)
-
-
-def load_tuned(path: str | Path = TUNED_PATH) -> dict:
-    """The stored tuning (``tuned.json``): controllers → list of per-joint {gains, cost, …}."""
-    path = Path(path)
-    if not path.exists():
-        raise InputError(f"{path}: no tuned gains; run `python -m fuzzyarm.friction.tuning`")
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except json.JSONDecodeError as exc:
-        raise ParseError(exc.msg, str(path), exc.lineno, exc.colno) from None
-    except UnicodeDecodeError as exc:
-        raise ParseError(f"not UTF-8 text (byte {exc.start})", str(path), 1, 1) from None
-    except (RecursionError, ValueError):  # nested too deeply, an integer of 5000 digits
-        raise ParseError("not a tuning file (nested too deeply or a huge number)", str(path),
-                         1, 1) from None
-    except OSError as exc:
-        raise InputError(f"{path}: cannot read ({exc.strerror})") from None
-    if not isinstance(data, dict) or not isinstance(data.get("controllers"), dict):
-        raise InputError(f"{path}: not a tuning file (no 'controllers')")
-    return data
-
-
-def tuned_configs(name: str, tuned: dict | None = None,
-                  nominal: JointPlant | None = None) -> list[ControllerConfig]:
-    """Per-joint configs (joints 1–3) of a tuned controller (or variant). ``nominal``
-    (default: the default plant) fixes the controller's model (inertia), so a perturbed plant
-    does not retune it. Entries may name their base ``controller`` and fixed ``config``
-    fields; each must give every tunable gain of its controller."""
-    tuned = load_tuned() if tuned is None else tuned
-    if name not in tuned["controllers"]:
-        raise InputError(f"controller {name!r} not in the tuning file; valid: "
-                         f"{', '.join(tuned['controllers'])}")
-    entries = tuned["controllers"][name]
-    if not isinstance(entries, list) or len(entries) != len(JOINTS):
-        raise InputError(f"tuning of {name!r}: need one entry per joint 1-{len(JOINTS)}")
-    nominal = JointPlant() if nominal is None else nominal
-    configs = []
-    for j, entry in enumerate(entries):
-        base = entry.get("controller", name)
-        missing = set(TUNABLE.get(base, ())) - set(entry.get("gains", {}))
-        if missing:
-            raise InputError(f"tuning of {name!r}, joint {j + 1}: missing gain "
-                             f"{sorted(missing)[0]!r}")
-        configs.append(replace(make_config(base, j, nominal, entry["gains"]),
-                               **entry.get("config", {})))
-    return configs
+        run_joint(plant, 0, servo_config(name, 0, plant, gains), DIRECTIONS[0], 5.0)
 
 
 def main() -> None:

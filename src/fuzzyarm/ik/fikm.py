@@ -37,6 +37,7 @@ from fuzzyarm.ik.fikm_flc import (
     element_tables,
 )
 from fuzzyarm.ik.oscillation import DEADBAND, push_sign_flag
+from fuzzyarm.infra.checks import bounded, check_fields, number
 from fuzzyarm.infra.errors import InputError
 from fuzzyarm.infra.jitcache import guard_module
 from fuzzyarm.kinematics import Robot
@@ -76,8 +77,8 @@ class FIKMConfig:
     oscillation_detection: bool = True
     dx_filter: bool = True
     filter_first: bool = False
-    c_dx: float = 0.4
-    c_rho: float = 0.4
+    c_dx: float = bounded(0.4, above=0.0, at_most=1.0)
+    c_rho: float = bounded(0.4, above=0.0, at_most=1.0)
     rho_initial: float = 1.0
     s: float = 0.005
     dx_ratio: float = 2.0
@@ -89,13 +90,13 @@ class FIKMConfig:
     osc_length: int = 10
     osc_threshold: int = 4
     osc_ramp: bool = False
-    osc_deadband: float = DEADBAND
+    osc_deadband: float = bounded(DEADBAND, at_least=0.0, below=1.0)
     l_max: float | None = None
     compensate_links: bool = False
     link_lengths: tuple | None = None
     dither: bool = False
-    dither_amplitude: float = 1e-3
-    dither_tol: float = 1e-9
+    dither_amplitude: float = bounded(1e-3, at_least=0.0)
+    dither_tol: float = bounded(1e-9, at_least=0.0)
     orientation_scale: float | None = None
     orientation_coefficients: tuple | None = None
     element: object = None
@@ -129,20 +130,11 @@ def make_config(scheme: int = 3, **params) -> FIKMConfig:
             f"FIKM: unknown option {unknown[0]!r}; valid: scheme, {', '.join(_FIELDS)}"
         )
     cfg = _typed(replace(FIKMConfig(), **{**SCHEMES[scheme], **params}))
-    for name in ("c_dx", "c_rho"):
-        value = getattr(cfg, name)
-        if not 0.0 < value <= 1.0:
-            raise InputError(f"FIKM: {name} must be in (0, 1], got {value!r}")
+    check_fields(cfg, "FIKM")
     if not (isinstance(cfg.osc_length, int) and isinstance(cfg.osc_threshold, int)
             and 1 <= cfg.osc_threshold <= cfg.osc_length):
         raise InputError(f"FIKM: need integers 1 <= osc_threshold <= osc_length, got "
                          f"{cfg.osc_threshold!r} and {cfg.osc_length!r}")
-    for name in ("dither_amplitude", "dither_tol"):
-        if getattr(cfg, name) < 0.0:
-            raise InputError(f"FIKM: {name} must be >= 0, got {getattr(cfg, name)!r}")
-    if not 0.0 <= cfg.osc_deadband < 1.0:
-        raise InputError(f"FIKM: osc_deadband (a fraction of max |dθ|) must be in [0, 1), got "
-                         f"{cfg.osc_deadband!r}")
     return cfg
 
 
@@ -154,11 +146,7 @@ _OPTIONAL_NUMBERS = ("l_max", "orientation_scale")
 
 
 def _number(value, name: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise InputError(f"FIKM: {name} must be a number, got {value!r}")
-    if not math.isfinite(value):
-        raise InputError(f"FIKM: {name} must be finite, got {value!r}")
-    return float(value)
+    return number(value, name, "FIKM")
 
 
 def _typed(cfg: FIKMConfig) -> FIKMConfig:
@@ -439,14 +427,12 @@ class FIKM:
         self.name = "fikm"
         n, m = robot.n, robot.m
         l_max = float(robot.l_max if cfg.l_max is None else cfg.l_max)
-        if not (math.isfinite(l_max) and l_max > 0):
-            raise InputError(f"FIKM: l_max must be positive and finite, got {l_max}")
+        number(l_max, "l_max", "FIKM", above=0.0)
         self.l_max = l_max
         pos = [int(i) for i in robot.position_rows]
         ori = [i for i in range(m) if i not in pos]
         K = float(l_max if cfg.orientation_scale is None else cfg.orientation_scale)
-        if not (math.isfinite(K) and K > 0):
-            raise InputError(f"FIKM: orientation_scale must be positive and finite, got {K}")
+        number(K, "orientation_scale", "FIKM", above=0.0)
         self._ori_coef, use_ori = self._orientation(robot, cfg, K)
         (c_grid, dx_grid, self._dtable), (e_grid, n_grid, self._rtable) = self._tables(cfg)
         params_ = [l_max, cfg.c_dx, cfg.c_rho, K, cfg.dither_amplitude, cfg.dither_tol,

@@ -5,7 +5,7 @@ drives the arm from the emulated bird and returns a :class:`SessionLog`; ``build
 the :class:`TeleopLoop` itself (for other input sources, clocks and live control).
 """
 
-from fuzzyarm.teleop.arms import KinematicArm, MujocoTeleopArm
+from fuzzyarm.plants.arms import KinematicArm, MujocoTeleopArm
 from fuzzyarm.teleop.clock import SimulatedClock, WallClock
 from fuzzyarm.teleop.inputs import (
     BIRD_PRESETS,

@@ -31,7 +31,7 @@ import numpy as np
 
 from fuzzyarm.infra.errors import InputError
 from fuzzyarm.infra.optional import require
-from fuzzyarm.teleop.arms import have_mujoco
+from fuzzyarm.plants.arms import have_mujoco
 from fuzzyarm.teleop.inputs import Sample
 from fuzzyarm.teleop.session import SessionConfig, build_loop, geometry, make_arm, make_ik
 

@@ -29,6 +29,7 @@ from typing import Protocol
 
 import numpy as np
 
+from fuzzyarm.infra.checks import bounded, check_fields
 from fuzzyarm.infra.errors import InputError, ParseError
 from fuzzyarm.teleop.workspace import POSE_FIELDS, InputMap, TaskMap
 
@@ -44,6 +45,9 @@ class Sample:
 
 
 class InputSource(Protocol):
+    """Where the operator's samples come from. A source with compiled parts may also define
+    ``warm_up()``: run them once before the session's clock starts (the stream unchanged)."""
+
     def start(self, clock) -> None:
         """Bind to the session's clock (called once at session time 0)."""
 
@@ -72,34 +76,22 @@ class BirdConfig:
       ``min_move`` s each) with ``dwell`` s pauses — an operator's calm hand.
     """
 
-    rate: float = 20.0
-    jitter: float = 0.004
-    drop_probability: float = 0.01
-    latency: float = 0.030
-    full_scale: float = 36.0
-    bits: int = 16
-    position_noise: float = 0.02
-    angle_noise: float = math.radians(0.1)
-    speed: float = 4.0
-    min_move: float = 1.5
-    dwell: float = 0.5
-    spread: float = 0.5
+    rate: float = bounded(20.0, above=0.0, unit="Hz")
+    jitter: float = bounded(0.004, at_least=0.0, unit="s")
+    drop_probability: float = bounded(0.01, at_least=0.0, below=1.0)
+    latency: float = bounded(0.030, at_least=0.0, unit="s")
+    full_scale: float = bounded(36.0, above=0.0, unit="in")
+    bits: int = bounded(16, integer=True, at_least=2, at_most=32)
+    position_noise: float = bounded(0.02, at_least=0.0, unit="in")
+    angle_noise: float = bounded(math.radians(0.1), at_least=0.0, unit="rad")
+    speed: float = bounded(4.0, above=0.0, unit="in/s")
+    min_move: float = bounded(1.5, above=0.0, unit="s")
+    dwell: float = bounded(0.5, at_least=0.0, unit="s")
+    spread: float = bounded(0.5, at_least=0.0, unit="rad")
     waypoints: tuple | None = None
 
     def __post_init__(self) -> None:
-        for name in ("rate", "full_scale", "speed", "min_move"):
-            value = getattr(self, name)
-            if not (math.isfinite(value) and value > 0):
-                raise InputError(f"bird: {name} must be positive, got {value!r}")
-        for name in ("jitter", "latency", "position_noise", "angle_noise", "dwell", "spread"):
-            value = getattr(self, name)
-            if not (math.isfinite(value) and value >= 0):
-                raise InputError(f"bird: {name} must be >= 0, got {value!r}")
-        if not 0.0 <= self.drop_probability < 1.0:
-            raise InputError(f"bird: drop_probability must be in [0, 1), got "
-                             f"{self.drop_probability!r}")
-        if not (isinstance(self.bits, int) and 2 <= self.bits <= 32):
-            raise InputError(f"bird: bits must be an integer 2..32, got {self.bits!r}")
+        check_fields(self, "bird")
         if self.waypoints is not None:
             points = np.asarray(self.waypoints, dtype=float)
             if points.ndim != 2 or points.shape[1] != 6 or len(points) == 0 \
@@ -159,6 +151,11 @@ class BirdEmulator:
 
     def start(self, clock) -> None:
         pass
+
+    def warm_up(self) -> None:
+        """Generate the first motion segment: runs the kinematics and condition-number kernels
+        of the waypoint search (the same seed gives the same stream, whenever it is made)."""
+        self.true_pose(0.0)
 
     # ---- the true motion (robot frame) ---------------------------------------------------
     def true_pose(self, tau: float) -> np.ndarray:

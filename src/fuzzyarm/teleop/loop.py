@@ -21,13 +21,15 @@ import math
 import threading
 from collections import deque
 from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 
 from fuzzyarm.ik.base import IKSolver
+from fuzzyarm.infra.checks import number, one_of
 from fuzzyarm.infra.errors import FuzzyarmError, InputError
 from fuzzyarm.kinematics import Robot
-from fuzzyarm.teleop.arms import Arm
+from fuzzyarm.plants.base import Plant
 from fuzzyarm.teleop.clock import Clock, SimulatedClock
 from fuzzyarm.teleop.inputs import InputSource, Sample
 from fuzzyarm.teleop.log import Recorder, SessionLog, log_columns
@@ -47,6 +49,11 @@ MAX_RATE = 20000.0
 FEEDBACK = ("commanded", "measured")
 
 
+def _checked_rate(rate) -> float:
+    """The loop rate [Hz] as a float, if in (0, MAX_RATE]."""
+    return number(rate, "rate", "loop", above=0.0, at_most=MAX_RATE, unit="Hz")
+
+
 class TeleopLoop:
     """One teleoperation session of ``robot`` with ``solver`` from ``source`` on ``arm``.
 
@@ -58,18 +65,15 @@ class TeleopLoop:
     called from other threads while it runs.
     """
 
-    def __init__(self, robot: Robot, solver: IKSolver, source: InputSource, arm: Arm, *,
+    def __init__(self, robot: Robot, solver: IKSolver, source: InputSource, arm: Plant, *,
                  rate: float = 40.0, clock: Clock | None = None,
                  input_map: InputMap | None = None, task_map: TaskMap | None = None,
                  safety: SafetyConfig | None = None, feedback: str = "commanded",
                  q0: np.ndarray | None = None, meta: dict | None = None) -> None:
-        if not (isinstance(rate, (int, float)) and math.isfinite(rate)
-                and 0 < rate <= MAX_RATE):
-            raise InputError(f"loop rate must be in (0, {MAX_RATE:g}] Hz, got {rate!r}")
-        if feedback not in FEEDBACK:
-            raise InputError(f"feedback {feedback!r}; valid: {', '.join(FEEDBACK)}")
+        rate = _checked_rate(rate)
+        one_of(feedback, "feedback", FEEDBACK)
         self.robot, self.solver, self.source, self.arm = robot, solver, source, arm
-        self.rate, self.period = float(rate), 1.0 / float(rate)
+        self.rate, self.period = rate, 1.0 / rate
         arm.period = self.period
         self.clock = SimulatedClock() if clock is None else clock
         self.safety = SafetyConfig() if safety is None else safety
@@ -127,13 +131,11 @@ class TeleopLoop:
 
     def set_rate(self, rate: float) -> None:
         """Change the loop rate [Hz] from the next cycle on."""
-        if not (isinstance(rate, (int, float)) and math.isfinite(rate)
-                and 0 < rate <= MAX_RATE):
-            raise InputError(f"loop rate must be in (0, {MAX_RATE:g}] Hz, got {rate!r}")
+        rate = _checked_rate(rate)
         with self._lock:
-            self._pending["rate"] = float(rate)
+            self._pending["rate"] = rate
 
-    def set_arm(self, arm: Arm) -> None:
+    def set_arm(self, arm: Plant) -> None:
         """Drive another arm from the next cycle on; it starts at rest at the commanded pose."""
         with self._lock:
             self._pending["arm"] = arm
@@ -154,188 +156,242 @@ class TeleopLoop:
         arm fault (``meta["fault"]``). ``on_cycle(snapshot)`` is called after every cycle
         (keep it short).
         """
-        if duration is not None and not (math.isfinite(duration) and duration > 0):
-            raise InputError(f"duration must be > 0 s, got {duration!r}")
-        robot, clock = self.robot, self.clock
-        rec = Recorder(self._columns)
-        ix = rec.index
-        n, m, n_pos = robot.n, robot.m, len(self._rows)
-        c_in = slice(ix["in_t"], ix["in_t"] + 6)
-        c_target = slice(ix["in_gamma"] + 1, ix["q1"])
-        c_q, c_qm = slice(ix["q1"], ix["q1"] + n), slice(ix["qm1"], ix["qm1"] + n)
-        c_tip = slice(ix["qm1"] + n, ix["qm1"] + n + m)
-        counters = {"samples_received": 0, "samples_rejected": 0, "samples_clamped": 0}
-        ending: dict = {}  # how the session ended, if not by its duration
-        kernel, kargs = robot.kernel, robot.kernel_args()  # FK + Jacobian into our buffers
-        x_fb, J, J_scratch = np.empty(m), np.empty((m, n)), np.empty((m, n))
-        zeros = np.zeros(n)
-        self._warm_up()
-        q_meas = np.asarray(self.arm.reset(self.q0, self.period), dtype=float)
-        arm_at = 0.0  # session time of the arm's state
-        q_cmd = self.q0.copy()
-        self.solver.reset(q_cmd.copy())
-        last_seq = accepted_seq = None
-        sample: Sample | None = None  # newest accepted sample
-        in_pose = np.full(5, np.nan)  # robot frame
-        target = None
-        gc.collect()
-        gc.freeze()  # objects made so far stay out of the cycle collector's pauses
-        clock.start()
-        self.source.start(clock)
-        t_base, k = 0.0, 0  # deadline of cycle k: t_base + k·T (rebased on a rate change)
-        deadline = 0.0
+        if duration is not None:
+            number(duration, "duration", above=0.0, unit="s")
+        s = self._begin()
         end_time = math.inf if duration is None else duration
         try:
-            while deadline < end_time - 1e-9 * self.period and not (stop is not None
-                                                                   and stop.is_set()):
-                now = clock.wait_until(deadline)
-                with self._lock:
-                    estop, cleared, homing = self._estop, self._estop_cleared, self._homing
-                    pending, self._pending, self._estop_cleared = self._pending, {}, False
-                if "arm" in pending:  # the new arm starts at rest at the commanded pose
-                    self.arm = pending["arm"]
-                    q_meas = np.asarray(self.arm.reset(q_cmd, self.period), dtype=float)
-                    arm_at = deadline
-                if "rate" in pending:
-                    self._retime(pending["rate"])
-                    t_base, k = deadline, 0
-                T, arm = self.period, self.arm
-                if arm_at < deadline - 1e-12:  # after an overrun: the arm lived on meanwhile
-                    q_meas = np.asarray(arm.advance(deadline - arm_at), dtype=float)
-                    arm_at = deadline
-                row = rec.next_row()
-                # 1. input: validate new samples, map, clamp
-                p_in = clock.perf()
-                raw = self.source.latest(now)
-                p0 = clock.perf()
-                if raw is not None and raw.seq != last_seq:
-                    last_seq = raw.seq
-                    counters["samples_received"] += 1
-                    accepted = self._accept(raw, in_pose)
-                    if accepted is None:
-                        counters["samples_rejected"] += 1
-                    else:
-                        in_pose, clamped_target, clamped = accepted
-                        sample, target, accepted_seq = raw, clamped_target, raw.seq
-                        counters["samples_clamped"] += int(clamped)
-                elif raw is not None and raw.seq == accepted_seq and raw.t > sample.t:
-                    sample = raw  # a held input (the browser's target) confirmed again
-                holding = self.watchdog.check(now, None if sample is None else sample.t)
-                q_fb = q_cmd if self.feedback == "commanded" else q_meas
-                if "solver" in pending:
-                    self.solver = pending["solver"]
-                if pending or cleared or self.watchdog.resumed:
-                    self.solver.reset(q_fb.copy())
-                # 2. the step
-                status, scale, limited = "ok", 1.0, False
-                diag = None
-                if estop:
-                    status = "e-stop"
-                elif homing:
-                    status = "homing"
-                    q_new = np.empty(n)
-                    limited = limit_step(self.q0, zeros, q_cmd, self.max_step, self.lo, self.hi,
-                                         q_new)[0]
-                    q_cmd = q_new
-                    if not limited:  # arrived
-                        q_cmd = self.q0.copy()
-                        with self._lock:
-                            self._homing = False
-                        self.solver.reset(q_cmd.copy())
-                elif holding or target is None:
-                    status = "watchdog"
-                else:
-                    kernel(*kargs, q_fb, x_fb, J)
-                    dq = np.asarray(self.solver.step(q_fb.copy(), target - x_fb), dtype=float)
-                    diag = getattr(self.solver, "diagnostics", None)
-                    if dq.shape != (n,) or not np.isfinite(dq).all():
-                        status = "non-finite"
-                        self.solver.reset(q_fb.copy())
-                    else:
-                        if self.safety.singularity is not None:
-                            scale, status = singularity_scale(robot, q_fb, J, dq,
-                                                              *self.safety.singularity)
-                            dq = dq * scale
-                        q_new = np.empty(n)
-                        limited, bound = limit_step(q_fb, dq, q_cmd, self.max_step, self.lo,
-                                                    self.hi, q_new)
-                        if bound and status == "ok":
-                            status = "joint-bound"
-                        limited = limited or bound
-                        q_cmd = q_new
-                arm.command(q_cmd)
-                p1 = clock.perf()
-                # 3. the arm lives one period on
-                tip_p = arm.tip()
-                x_meas = np.empty(m)
-                kernel(*kargs, q_meas, x_meas, J_scratch)
-                if tip_p is not None:
-                    x_meas[self._rows] = self.task_map.position(tip_p)
-                q_meas_seen = q_meas
-                q_meas = np.asarray(arm.advance(T), dtype=float)
-                arm_at = deadline + T
-                p2 = clock.perf()
-                # 4. log
-                row[0], row[1] = deadline, now
-                if sample is not None:
-                    row[c_in] = (sample.t, *in_pose)
-                if target is not None:
-                    row[c_target] = target
-                    row[ix["error"]] = math.dist(target[:n_pos], x_meas[:n_pos])
-                row[c_q], row[c_qm], row[c_tip] = q_cmd, q_meas_seen, x_meas
-                row[ix["compute_us"]] = (p1 - p0) * 1e6
-                row[ix["jitter_us"]] = (now - deadline) * 1e6
-                row[ix["arm_us"]] = (p2 - p1) * 1e6
-                row[ix["input_us"]] = (p0 - p_in) * 1e6
-                row[ix["watchdog"]], row[ix["estop"]] = float(holding), float(estop)
-                row[ix["limit"]], row[ix["scale"]] = float(limited), scale
-                row[ix["status"]] = STATUS_CODE[status]
-                if diag:
-                    row[ix["rho"]] = diag.get("rho_filtered", np.nan)
-                    row[ix["oscillating"]] = diag.get("oscillating", np.nan)
-                # 5. deadline accounting: skip what was missed, never burst
-                end = clock.now() if clock.realtime else deadline
-                skipped = max(0, math.floor((end - deadline) / T - 1e-9)) if end > deadline + T \
-                    else 0
-                row[ix["missed"]] = skipped
-                k += 1 + skipped
-                snap = {"t": deadline, "status": status, "target": target,
-                        "q": q_cmd, "q_meas": q_meas_seen, "x": x_meas,
-                        "tip": None if tip_p is None else tip_p, "error": row[ix["error"]],
-                        "compute_us": row[ix["compute_us"]], "watchdog": holding,
-                        "estop": estop, "rho": row[ix["rho"]],
-                        "oscillating": row[ix["oscillating"]], "limit": limited,
-                        "rate": self.rate, "cycles": rec.rows, "trips": self.watchdog.trips}
-                with self._lock:
-                    self._snapshot = snap
-                    self._recent.append((now, row[ix["compute_us"]], row[ix["error"]]))
-                if on_cycle is not None:
-                    on_cycle(snap)
-                deadline = t_base + k * T
+            while s.deadline < end_time - 1e-9 * self.period and not (stop is not None
+                                                                     and stop.is_set()):
+                self._cycle(s, on_cycle)
         except KeyboardInterrupt:
-            ending["interrupted"] = True
+            s.ending["interrupted"] = True
         except FuzzyarmError as exc:  # e.g. the simulated arm diverged: keep the log so far
-            ending["fault"] = str(exc)
+            s.ending["fault"] = str(exc)
         finally:
-            clock.stop()
-        stop_time = deadline if duration is None else duration
-        if arm_at < stop_time - 1e-12 and "fault" not in ending:
-            q_meas = np.asarray(self.arm.advance(stop_time - arm_at), dtype=float)
+            self.clock.stop()
+        return self._finish(s, duration)
+
+    def _begin(self) -> _Session:
+        """Warm up, put the arm and the solver at q0, then start the clock (deadline 0)."""
+        s = _Session(self.robot, self._columns, self.q0)
+        self._warm_up()
+        s.q_meas = np.asarray(self.arm.reset(self.q0, self.period), dtype=float)
+        self.solver.reset(s.q_cmd.copy())
+        gc.collect()
+        gc.freeze()  # objects made so far stay out of the cycle collector's pauses
+        self.clock.start()
+        self.source.start(self.clock)
+        return s
+
+    def _cycle(self, s: _Session, on_cycle: Callable[[dict], None] | None) -> None:
+        """One cycle at deadline ``s.deadline``: its steps in order."""
+        clock = self.clock
+        c = _Cycle(now=clock.wait_until(s.deadline))
+        c.estop, cleared, homing, pending = self._take_controls(s)
+        self._catch_up_arm(s)
+        row = s.rec.next_row()  # (a cycle cut short by a fault leaves its row empty)
+        c.p_in = clock.perf()
+        raw = self.source.latest(c.now)
+        c.p0 = clock.perf()
+        c.holding = self._read_input(s, raw, c.now)
+        q_fb = self._feedback(s, pending, cleared)
+        c.status, c.scale, c.limited, c.diag = self._step(s, q_fb, c.estop, homing, c.holding)
+        self.arm.command(s.q_cmd)
+        c.p1 = clock.perf()
+        self._advance_arm(s, c)
+        c.p2 = clock.perf()
+        self._log(s, c, row)
+        self._pace(s, row)
+        self._publish(s, c, row, on_cycle)
+        s.deadline = s.t_base + s.k * self.period
+
+    def _take_controls(self, s: _Session) -> tuple[bool, bool, bool, dict]:
+        """Read the controls set from other threads: (e-stop, e-stop cleared, homing, pending
+        changes); a new arm starts at rest at the commanded pose, a new rate rebases the
+        deadlines on this one."""
+        with self._lock:
+            estop, cleared, homing = self._estop, self._estop_cleared, self._homing
+            pending, self._pending, self._estop_cleared = self._pending, {}, False
+        if "arm" in pending:
+            self.arm = pending["arm"]
+            s.q_meas = np.asarray(self.arm.reset(s.q_cmd, self.period), dtype=float)
+            s.arm_at = s.deadline
+        if "rate" in pending:
+            self._retime(pending["rate"])
+            s.t_base, s.k = s.deadline, 0
+        return estop, cleared, homing, pending
+
+    def _catch_up_arm(self, s: _Session) -> None:
+        """After an overrun the arm lived on meanwhile: simulate it to this deadline."""
+        if s.arm_at < s.deadline - 1e-12:
+            s.q_meas = np.asarray(self.arm.advance(s.deadline - s.arm_at), dtype=float)
+            s.arm_at = s.deadline
+
+    def _read_input(self, s: _Session, raw: Sample | None, now: float) -> bool:
+        """Validate, map and clamp a new sample (``raw``) into the target; returns whether the
+        watchdog holds the arm (input stale or never seen)."""
+        counters = s.counters
+        if raw is not None and raw.seq != s.last_seq:
+            s.last_seq = raw.seq
+            counters["samples_received"] += 1
+            accepted = self._accept(raw, s.in_pose)
+            if accepted is None:
+                counters["samples_rejected"] += 1
+            else:
+                s.in_pose, clamped_target, clamped = accepted
+                s.sample, s.target, s.accepted_seq = raw, clamped_target, raw.seq
+                counters["samples_clamped"] += int(clamped)
+        elif raw is not None and raw.seq == s.accepted_seq and raw.t > s.sample.t:
+            s.sample = raw  # a held input (the browser's target) confirmed again
+        return self.watchdog.check(now, None if s.sample is None else s.sample.t)
+
+    def _feedback(self, s: _Session, pending: dict, cleared: bool) -> np.ndarray:
+        """The joint angles the IK starts from (commanded or measured); a new solver, any
+        pending change, a cleared e-stop or resumed tracking restarts the solver there."""
+        q_fb = s.q_cmd if self.feedback == "commanded" else s.q_meas
+        if "solver" in pending:
+            self.solver = pending["solver"]
+        if pending or cleared or self.watchdog.resumed:
+            self.solver.reset(q_fb.copy())
+        return q_fb
+
+    def _step(self, s: _Session, q_fb: np.ndarray, estop: bool, homing: bool,
+              holding: bool) -> tuple[str, float, bool, dict | None]:
+        """The new commanded pose ``s.q_cmd``: held (e-stop, watchdog), homing, or an IK step
+        through the safety layer. Returns (status, singularity scale, limited, diagnostics)."""
+        if estop:
+            return "e-stop", 1.0, False, None
+        if homing:
+            return "homing", 1.0, self._home_step(s), None
+        if holding or s.target is None:
+            return "watchdog", 1.0, False, None
+        dq, diag = self._ik_step(s, q_fb)
+        if dq is None:
+            return "non-finite", 1.0, False, diag
+        status, scale, limited = self._safety(s, q_fb, dq)
+        return status, scale, limited, diag
+
+    def _home_step(self, s: _Session) -> bool:
+        """One step towards q0 at the speed limit; True while still on the way."""
+        q_new = np.empty(self.robot.n)
+        limited = limit_step(self.q0, s.zeros, s.q_cmd, self.max_step, self.lo, self.hi,
+                             q_new)[0]
+        s.q_cmd = q_new
+        if not limited:  # arrived
+            s.q_cmd = self.q0.copy()
+            with self._lock:
+                self._homing = False
+            self.solver.reset(s.q_cmd.copy())
+        return limited
+
+    def _ik_step(self, s: _Session, q_fb: np.ndarray) -> tuple[np.ndarray | None, dict | None]:
+        """The solver's dθ [rad] towards the target from q_fb (None if not finite: the solver
+        restarts) and its diagnostics."""
+        s.kernel(*s.kargs, q_fb, s.x_fb, s.J)
+        dq = np.asarray(self.solver.step(q_fb.copy(), s.target - s.x_fb), dtype=float)
+        diag = getattr(self.solver, "diagnostics", None)
+        if dq.shape != (self.robot.n,) or not np.isfinite(dq).all():
+            self.solver.reset(q_fb.copy())
+            return None, diag
+        return dq, diag
+
+    def _safety(self, s: _Session, q_fb: np.ndarray, dq: np.ndarray) -> tuple[str, float, bool]:
+        """Singularity slow-down, then the step scaled to the speed limits and stopped at the
+        joint bounds, into ``s.q_cmd``: (status, scale, limited)."""
+        status, scale = "ok", 1.0
+        if self.safety.singularity is not None:
+            scale, status = singularity_scale(self.robot, q_fb, s.J, dq,
+                                              *self.safety.singularity)
+            dq = dq * scale
+        q_new = np.empty(self.robot.n)
+        limited, bound = limit_step(q_fb, dq, s.q_cmd, self.max_step, self.lo, self.hi, q_new)
+        if bound and status == "ok":
+            status = "joint-bound"
+        s.q_cmd = q_new
+        return status, scale, limited or bound
+
+    def _advance_arm(self, s: _Session, c: _Cycle) -> None:
+        """The arm lives one period on. ``c`` keeps what was measured before: the tip the arm
+        reported (None: from the kinematics), the joint angles and their task pose."""
+        c.tip = self.arm.tip()
+        c.x_meas = np.empty(self.robot.m)
+        s.kernel(*s.kargs, s.q_meas, c.x_meas, s.J_scratch)
+        if c.tip is not None:
+            c.x_meas[self._rows] = self.task_map.position(c.tip)
+        c.q_meas = s.q_meas
+        s.q_meas = np.asarray(self.arm.advance(self.period), dtype=float)
+        s.arm_at = s.deadline + self.period
+
+    def _log(self, s: _Session, c: _Cycle, row: np.ndarray) -> None:
+        """The cycle's row: times, input, target, error, joints, tip, timings, flags and the
+        solver's diagnostics."""
+        ix = s.rec.index
+        row[0], row[1] = s.deadline, c.now
+        if s.sample is not None:
+            row[s.c_in] = (s.sample.t, *s.in_pose)
+        if s.target is not None:
+            n_pos = len(self._rows)
+            row[s.c_target] = s.target
+            row[ix["error"]] = math.dist(s.target[:n_pos], c.x_meas[:n_pos])
+        row[s.c_q], row[s.c_qm], row[s.c_tip] = s.q_cmd, c.q_meas, c.x_meas
+        row[ix["compute_us"]] = (c.p1 - c.p0) * 1e6
+        row[ix["jitter_us"]] = (c.now - s.deadline) * 1e6
+        row[ix["arm_us"]] = (c.p2 - c.p1) * 1e6
+        row[ix["input_us"]] = (c.p0 - c.p_in) * 1e6
+        row[ix["watchdog"]], row[ix["estop"]] = float(c.holding), float(c.estop)
+        row[ix["limit"]], row[ix["scale"]] = float(c.limited), c.scale
+        row[ix["status"]] = STATUS_CODE[c.status]
+        if c.diag:
+            row[ix["rho"]] = c.diag.get("rho_filtered", np.nan)
+            row[ix["oscillating"]] = c.diag.get("oscillating", np.nan)
+
+    def _pace(self, s: _Session, row: np.ndarray) -> None:
+        """Deadline accounting: skip the deadlines this cycle overran (counted), never burst."""
+        clock, T = self.clock, self.period
+        end = clock.now() if clock.realtime else s.deadline
+        skipped = max(0, math.floor((end - s.deadline) / T - 1e-9)) if end > s.deadline + T \
+            else 0
+        row[s.rec.index["missed"]] = skipped
+        s.k += 1 + skipped
+
+    def _publish(self, s: _Session, c: _Cycle, row: np.ndarray,
+                 on_cycle: Callable[[dict], None] | None) -> None:
+        """The cycle's snapshot for other threads (:meth:`snapshot`) and ``on_cycle``."""
+        ix = s.rec.index
+        snap = {"t": s.deadline, "status": c.status, "target": s.target,
+                "q": s.q_cmd, "q_meas": c.q_meas, "x": c.x_meas, "tip": c.tip,
+                "error": row[ix["error"]], "compute_us": row[ix["compute_us"]],
+                "watchdog": c.holding, "estop": c.estop, "rho": row[ix["rho"]],
+                "oscillating": row[ix["oscillating"]], "limit": c.limited,
+                "rate": self.rate, "cycles": s.rec.rows, "trips": self.watchdog.trips}
+        with self._lock:
+            self._snapshot = snap
+            self._recent.append((c.now, row[ix["compute_us"]], row[ix["error"]]))
+        if on_cycle is not None:
+            on_cycle(snap)
+
+    def _finish(self, s: _Session, duration: float | None) -> SessionLog:
+        """Simulate the arm to the session's end; the final error and the log."""
+        robot = self.robot
+        stop_time = s.deadline if duration is None else duration
+        if s.arm_at < stop_time - 1e-12 and "fault" not in s.ending:
+            s.q_meas = np.asarray(self.arm.advance(stop_time - s.arm_at), dtype=float)
         final_error = None
-        if target is not None:
+        if s.target is not None:
             tip_p = self.arm.tip()
-            x_end = robot.fk(q_meas)
+            x_end = robot.fk(s.q_meas)
             if tip_p is not None:
                 x_end[self._rows] = self.task_map.position(tip_p)
-            final_error = float(np.linalg.norm(target[self._rows] - x_end[self._rows]))
-        self.q_cmd, self.q_meas = q_cmd, q_meas
+            final_error = float(np.linalg.norm(s.target[self._rows] - x_end[self._rows]))
+        self.q_cmd, self.q_meas = s.q_cmd, s.q_meas
         meta = {**self.meta, "robot": robot.name, "rate": self._initial_rate,
-                "realtime": bool(clock.realtime), "duration": duration,
+                "realtime": bool(self.clock.realtime), "duration": duration,
                 "feedback": self.feedback, "q0": self.q0.tolist(),
                 "watchdog_timeout": self.watchdog.timeout,
-                "watchdog_trips": self.watchdog.trips, "final_error": final_error, **counters,
-                **ending}
-        return rec.log(meta)
+                "watchdog_trips": self.watchdog.trips, "final_error": final_error,
+                **s.counters, **s.ending}
+        return s.rec.log(meta)
 
     def _retime(self, rate: float) -> None:
         """Loop rate [Hz] and what depends on it: period, per-cycle speed limit, the arm's
@@ -346,7 +402,13 @@ class TeleopLoop:
         self.arm.period = self.period
 
     def _warm_up(self) -> None:
-        """Compile or load every numba kernel of a cycle before the clock starts."""
+        """Compile or load every numba kernel of a cycle before the clock starts: the solver's,
+        the kinematics', the safety layer's, and those of the input source and the arm (their
+        ``warm_up()``, where they have one)."""
+        for part in (self.source, self.arm):
+            warm_up = getattr(part, "warm_up", None)
+            if warm_up is not None:
+                warm_up()
         q = self.q0.copy()
         self.solver.step(q.copy(), np.zeros(self.robot.m))
         self.solver.reset(q)
@@ -376,3 +438,50 @@ class TeleopLoop:
             return None
         target, clamped = self.task_map.clamp(self.task_map.task(pose))
         return pose, target, clamped
+
+
+class _Session:
+    """What one session carries from cycle to cycle (see :meth:`TeleopLoop.run`): the log,
+    its column slices, the kinematics buffers, the joints, the input and the deadlines."""
+
+    def __init__(self, robot: Robot, columns: list[str], q0: np.ndarray) -> None:
+        self.rec = Recorder(columns)
+        ix, n, m = self.rec.index, robot.n, robot.m
+        self.c_in = slice(ix["in_t"], ix["in_t"] + 6)
+        self.c_target = slice(ix["in_gamma"] + 1, ix["q1"])
+        self.c_q, self.c_qm = slice(ix["q1"], ix["q1"] + n), slice(ix["qm1"], ix["qm1"] + n)
+        self.c_tip = slice(ix["qm1"] + n, ix["qm1"] + n + m)
+        self.counters = {"samples_received": 0, "samples_rejected": 0, "samples_clamped": 0}
+        self.ending: dict = {}  # how the session ended, if not by its duration
+        self.kernel, self.kargs = robot.kernel, robot.kernel_args()  # FK + Jacobian
+        self.x_fb, self.J, self.J_scratch = np.empty(m), np.empty((m, n)), np.empty((m, n))
+        self.zeros = np.zeros(n)
+        self.q_cmd = q0.copy()  # commanded joint angles [rad]
+        self.q_meas = q0.copy()  # measured joint angles [rad]
+        self.arm_at = 0.0  # session time of the arm's state [s]
+        self.last_seq = self.accepted_seq = None
+        self.sample: Sample | None = None  # newest accepted sample
+        self.in_pose = np.full(5, np.nan)  # its pose in the robot frame
+        self.target: np.ndarray | None = None  # its clamped task target
+        self.t_base, self.k = 0.0, 0  # deadline of cycle k: t_base + k·T (rebased by a new rate)
+        self.deadline = 0.0
+
+
+@dataclass(slots=True)
+class _Cycle:
+    """What one cycle's steps pass on to its log row and snapshot."""
+
+    now: float
+    estop: bool = False
+    holding: bool = False
+    status: str = "ok"
+    scale: float = 1.0
+    limited: bool = False
+    diag: dict | None = None
+    tip: np.ndarray | None = None
+    x_meas: np.ndarray | None = None
+    q_meas: np.ndarray | None = None
+    p_in: float = 0.0
+    p0: float = 0.0
+    p1: float = 0.0
+    p2: float = 0.0

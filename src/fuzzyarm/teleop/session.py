@@ -82,7 +82,7 @@ def make_ik(config: SessionConfig, robot):
 
 
 def make_arm(config: SessionConfig, robot):
-    from fuzzyarm.teleop.arms import KinematicArm, MujocoTeleopArm
+    from fuzzyarm.plants.arms import KinematicArm, MujocoTeleopArm
 
     if config.arm == "kinematic":
         return KinematicArm(robot.n)

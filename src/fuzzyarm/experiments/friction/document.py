@@ -27,7 +27,7 @@ from fuzzyarm.friction.experiment import DIRECTIONS
 
 if TYPE_CHECKING:
     from fuzzyarm.experiments.results import StudyResult
-    from fuzzyarm.friction.plant import JointPlant
+    from fuzzyarm.plants.joint import JointPlant
 
 
 def markdown_table(head: list[str], body: list[list[str]]) -> str:
@@ -141,14 +141,14 @@ def discussion(rows: list[dict], tuned: dict, ablated: list[dict] | None = None,
                plant: JointPlant | None = None, held: list[dict] | None = None) -> list[str]:
     """Data-backed explanations of where and why the simulation departs from the report.
     Every number is computed from ``rows``/``tuned``/``ablated``; nothing is asserted."""
-    from fuzzyarm.friction.plant import JointPlant
     from fuzzyarm.friction.tuning import (
         INFEASIBLE,
         MAX_RIPPLE,
         rest_stiffness,
         stiffness_limit,
-        tuned_configs,
     )
+    from fuzzyarm.plants.gains import tuned_configs
+    from fuzzyarm.plants.joint import JointPlant
 
     plant = JointPlant() if plant is None else plant
     peak = float(plant.peak_torque[0])

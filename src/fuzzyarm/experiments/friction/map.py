@@ -33,8 +33,8 @@ from fuzzyarm.infra import shipped
 from fuzzyarm.infra.errors import InputError
 
 if TYPE_CHECKING:
-    from fuzzyarm.friction.plant import JointPlant
     from fuzzyarm.infra.executor import Executor
+    from fuzzyarm.plants.joint import JointPlant
 
 #: the map's grid: (plant parameter, values) — see :data:`fuzzyarm.experiments.sweeps.PLANT_PARAMS`
 GRID: tuple[tuple[str, tuple], ...] = (
@@ -43,7 +43,7 @@ GRID: tuple[tuple[str, tuple], ...] = (
     ("sensor", ("motor", "link")),
     ("friction_model", ("lugre", "stick-slip")),
 )
-#: the study's default set (the PROPOSED values of :class:`~fuzzyarm.friction.plant.JointPlant`)
+#: the study's default set (the PROPOSED values of :class:`~fuzzyarm.plants.joint.JointPlant`)
 DEFAULT_SET = {"encoder_bits": 18.0, "control_rate": 500.0, "sensor": "motor",
                "friction_model": "lugre"}
 COMPARED = ("pd", "pid", "fuzzy-e")

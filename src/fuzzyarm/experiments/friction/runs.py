@@ -22,8 +22,8 @@ from fuzzyarm.friction.experiment import DIRECTIONS
 
 if TYPE_CHECKING:
     from fuzzyarm.friction.controllers import ControllerConfig
-    from fuzzyarm.friction.plant import JointPlant
     from fuzzyarm.infra.executor import Executor
+    from fuzzyarm.plants.joint import JointPlant
 
 
 def select(rows: list[dict], **match) -> list[dict]:
@@ -38,8 +38,9 @@ def evaluate(name: str, tuned: dict, plant: JointPlant | None = None,
     controller (see :func:`fuzzyarm.friction.tuning.with_stiffness`); runs end at ``hold``
     [s] (the steady state is read at 15 s whatever the hold)."""
     from fuzzyarm.friction.experiment import run_experiment
-    from fuzzyarm.friction.plant import JointPlant
-    from fuzzyarm.friction.tuning import tuned_configs, with_stiffness
+    from fuzzyarm.friction.tuning import with_stiffness
+    from fuzzyarm.plants.gains import tuned_configs
+    from fuzzyarm.plants.joint import JointPlant
 
     plant = JointPlant() if plant is None else plant
     configs = tuned_configs(name, tuned=tuned, nominal=plant)
@@ -71,8 +72,8 @@ def robustness(tuned: dict, controllers: Sequence[str], samples: int = 12, seed:
     Returns rows (controller, sample, friction_scale, payload [kg], joint, direction,
     metrics) on the 5-s experiment with the controllers left as tuned.
     """
-    from fuzzyarm.friction.plant import JointPlant
     from fuzzyarm.friction.tuning import executor
+    from fuzzyarm.plants.joint import JointPlant
 
     nominal = JointPlant() if plant is None else plant
     rng = np.random.default_rng(seed)
@@ -126,8 +127,9 @@ def _sensitivity_of(name: str, tuned: dict, joint: int, rel: float,
     from dataclasses import replace
 
     from fuzzyarm.friction.experiment import run_joint
-    from fuzzyarm.friction.plant import JointPlant
-    from fuzzyarm.friction.tuning import feasible, performance, tuned_configs, with_stiffness
+    from fuzzyarm.friction.tuning import feasible, performance, with_stiffness
+    from fuzzyarm.plants.gains import tuned_configs
+    from fuzzyarm.plants.joint import JointPlant
 
     plant = JointPlant() if plant is None else plant
     peak = float(plant.peak_torque[joint])
@@ -170,10 +172,10 @@ def fit_from_log(tuned: dict, out_dir: Path,
     """
     from fuzzyarm.friction.controllers import FCL_FILES
     from fuzzyarm.friction.experiment import reference, run_joint
-    from fuzzyarm.friction.plant import JointPlant
-    from fuzzyarm.friction.tuning import tuned_configs
     from fuzzyarm.fuzzy import fit_consequents, load
     from fuzzyarm.fuzzy.io import save
+    from fuzzyarm.plants.gains import tuned_configs
+    from fuzzyarm.plants.joint import JointPlant
 
     plant = JointPlant() if plant is None else plant
     configs = tuned_configs("fuzzy-e", tuned=tuned, nominal=plant)
@@ -237,8 +239,8 @@ def simulated_ratios(rows: list[dict], duration: float) -> dict:
 
 def feasible_everywhere(rows: list[dict], controller: str, duration: float) -> bool:
     """The tuner's feasibility rule on every joint of one controller's runs."""
-    from fuzzyarm.friction.plant import JointPlant
     from fuzzyarm.friction.tuning import feasible
+    from fuzzyarm.plants.joint import JointPlant
 
     peak = JointPlant().peak_torque
     return all(feasible(select(rows, controller=controller, duration=duration, joint=j),
@@ -283,8 +285,8 @@ def ablation(tuned: dict, names: Sequence[str] = ("pd", "pid", "fuzzy-e"),
              jobs: int | Executor | None = 1, plant: JointPlant | None = None) -> list[dict]:
     """The tuned controllers (left as tuned) on the plant with each fidelity effect removed:
     rows (controller, plant, joint-1 5-s averages, feasible on every joint)."""
-    from fuzzyarm.friction.plant import JointPlant
     from fuzzyarm.friction.tuning import executor
+    from fuzzyarm.plants.joint import JointPlant
 
     nominal = JointPlant() if plant is None else plant  # no variant changes the peak torques
     cases = [(label, name) for label in ABLATION for name in names]
@@ -307,8 +309,8 @@ def long_hold(tuned: dict, names: Sequence[str] = ("pd", "pid", "fuzzy-e"),
     from dataclasses import replace
 
     from fuzzyarm.friction.models import sm2_friction
-    from fuzzyarm.friction.plant import JointPlant
     from fuzzyarm.friction.tuning import executor
+    from fuzzyarm.plants.joint import JointPlant
 
     nominal = JointPlant() if plant is None else plant
     models = dict.fromkeys((nominal.friction.params.model, "stick-slip"))

@@ -35,8 +35,8 @@ from fuzzyarm.experiments.results import StudyResult
 from fuzzyarm.friction.controllers import CONTROLLERS
 
 if TYPE_CHECKING:
-    from fuzzyarm.friction.plant import JointPlant
     from fuzzyarm.infra.executor import Executor
+    from fuzzyarm.plants.joint import JointPlant
 
 #: the parameter sets of :func:`run_all`: name → the suffix of its claims' ids
 SETS = {"default": "default", "most consistent": "consistent"}
@@ -54,7 +54,7 @@ def run_set(out_dir: str | os.PathLike, quick: bool = False, progress: bool = Tr
     or an open :class:`~fuzzyarm.infra.executor.Executor`; the results do not depend on it.
     hold [s]: end of every run, the tuner's too (15 s, the report's protocol; longer holds let
     slow hunting show and rule it out; the errors are still read up to 15 s). plant: the
-    set's nominal plant (default: the default :class:`~fuzzyarm.friction.plant.JointPlant`),
+    set's nominal plant (default: the default :class:`~fuzzyarm.plants.joint.JointPlant`),
     named ``label`` in the outputs; ``name`` (a key of :data:`SETS`) names its claims
     ("default set", ids ``…@default``). tuned: gains to use instead of tuning (the stored
     ``tuned.json`` format; its setup is kept in the outputs).
@@ -66,9 +66,9 @@ def run_set(out_dir: str | os.PathLike, quick: bool = False, progress: bool = Tr
     from tqdm import tqdm
 
     from fuzzyarm.friction.experiment import checked_hold
-    from fuzzyarm.friction.plant import JointPlant
     from fuzzyarm.friction.tuning import VARIANTS, TuningSetup, executor, tune_all
     from fuzzyarm.infra.files import atomic_write, dumps_json
+    from fuzzyarm.plants.joint import JointPlant
     from fuzzyarm.report.friction_figures import plot_error_histories, plot_steady_state
 
     start = time.perf_counter()
@@ -160,8 +160,9 @@ def run_all(out_dir: str | os.PathLike, quick: bool = False, progress: bool = Tr
     """
     import time
 
-    from fuzzyarm.friction.tuning import executor, load_tuned
+    from fuzzyarm.friction.tuning import executor
     from fuzzyarm.infra.files import atomic_write, dumps_json
+    from fuzzyarm.plants.gains import load_tuned
 
     start = time.perf_counter()
     consistent = not quick if consistent is None else consistent

@@ -27,7 +27,7 @@ from fuzzyarm.experiments.results import Claim
 from fuzzyarm.friction.controllers import CONTROLLERS
 
 if TYPE_CHECKING:
-    from fuzzyarm.friction.plant import JointPlant
+    from fuzzyarm.plants.joint import JointPlant
 
 _ORDERING = ("Unmeasured plant parameters: the ordering holds at few of the map's sets; the "
              "report's PD is ~8× softer at rest than the tuned one, and the simulated PID's "
@@ -68,7 +68,7 @@ def claims(rows: list[dict], sweep: list[dict], integrity: list[str],
     """Verdict per claim of the report (and a few beyond it), each with its criterion;
     ``plant``: the nominal plant the rows ran on (its encoder count sets significance).
     Ids ``friction.<topic>…`` without a parameter set (:meth:`Claim.at` adds it)."""
-    from fuzzyarm.friction.plant import JointPlant
+    from fuzzyarm.plants.joint import JointPlant
 
     out = []
     plant = JointPlant() if plant is None else plant

@@ -39,7 +39,7 @@ from fuzzyarm.experiments.teleop.data import (
     STRETCH_FRACTIONS,
     STRETCH_NEAR,
 )
-from fuzzyarm.teleop.arms import have_mujoco
+from fuzzyarm.plants.arms import have_mujoco
 
 
 def _session(config, duration: float):

@@ -1,26 +1,28 @@
-"""The arms the teleoperation loop drives, behind one small interface.
+"""The setpoint-driven arms (:class:`~fuzzyarm.plants.base.Plant`) the teleoperation loop drives.
 
 An arm is reset to joint angles q0 [rad] with the loop period [s] (``period``, which the loop
 updates when its rate changes), receives joint setpoints with ``command(q)``, and
 ``advance(dt)`` simulates dt seconds, returning the measured joint angles [rad]. ``tip()`` is
 the true tip position [in, base frame] when the arm knows more than its joint angles (flexible
-booms), else None.
+booms), else None. ``warm_up()`` runs the arm's compiled kernels once (before a real-time
+session starts, so that nothing compiles inside its timed loop) and leaves the arm to be reset.
 
 - :class:`KinematicArm`: executes every setpoint ideally (the simulator's mode 2, SPEC §5.4);
-- :class:`MujocoTeleopArm`: the 7-DOF SM² in MuJoCo (:mod:`fuzzyarm.friction.mujoco_arm`)
+- :class:`MujocoTeleopArm`: the 7-DOF SM² in MuJoCo (:mod:`fuzzyarm.plants.mujoco_arm`)
   with lumped boom flexibility, LuGre joint friction and the gravity-compensation residual;
   its joint servos run at their own rate with a friction-study controller on joints 1–3
-  (the report's structure: fuzzy friction compensation in the servo path) and follow the
-  loop's setpoints interpolated linearly over one loop period.
+  (the report's structure: fuzzy friction compensation in the servo path, tuned gains from
+  :mod:`fuzzyarm.plants.gains`) and follow the loop's setpoints interpolated linearly over
+  one loop period.
 """
 
 from __future__ import annotations
 
 import math
-from typing import Protocol
 
 import numpy as np
 
+from fuzzyarm.infra.checks import number, one_of
 from fuzzyarm.infra.errors import InputError
 from fuzzyarm.infra.optional import available
 from fuzzyarm.kinematics import Robot
@@ -33,23 +35,6 @@ def have_mujoco() -> bool:
 
 SERVOS = ("pd", "pid", "fuzzy-e")
 """Servo controllers of the MuJoCo arm's joints 1–3 (tuned gains of the friction study)."""
-
-
-class Arm(Protocol):
-    n: int
-    period: float
-
-    def reset(self, q0: np.ndarray, period: float) -> np.ndarray:
-        """At rest at q0 [rad]; setpoints will arrive every ``period`` s. Returns measured q."""
-
-    def command(self, q: np.ndarray) -> None:
-        """New joint setpoint [rad] at the arm's current time."""
-
-    def advance(self, dt: float) -> np.ndarray:
-        """Simulate ``dt`` seconds; returns the measured joint angles [rad]."""
-
-    def tip(self) -> np.ndarray | None:
-        """True tip position (3,) [in] in the base frame, or None (use the kinematics)."""
 
 
 class KinematicArm:
@@ -72,6 +57,9 @@ class KinematicArm:
     def tip(self) -> None:
         return None
 
+    def warm_up(self) -> None:
+        """Nothing to compile."""
+
 
 class MujocoTeleopArm:
     """The SM² in MuJoCo, driven by setpoints of the ``sm2`` (7 joints) or ``sm2-planar3``
@@ -81,7 +69,7 @@ class MujocoTeleopArm:
     file ``tuned``; joints 4–7 have the arm's friction-free 3-Hz PD servo); ``servo_rate``
     [Hz]; ``flexible``: the booms' lumped mid-link springs; ``physics_rate`` [Hz] (None: the
     smallest multiple of the servo rate ≥ 2 kHz); ``plant``: a
-    :class:`~fuzzyarm.friction.plant.JointPlant` for the drives and friction (its control rate
+    :class:`~fuzzyarm.plants.joint.JointPlant` for the drives and friction (its control rate
     is replaced by ``servo_rate``).
     """
 
@@ -89,17 +77,16 @@ class MujocoTeleopArm:
                  flexible: bool = True, physics_rate: float | None = None, tuned=None,
                  plant=None, fixed=(0.0, 0.0, 0.0, 0.0)) -> None:
         from fuzzyarm.friction.controllers import JointController
-        from fuzzyarm.friction.mujoco_arm import ArmConfig, MujocoArm
-        from fuzzyarm.friction.plant import JointPlant
-        from fuzzyarm.friction.tuning import tuned_configs
+        from fuzzyarm.plants.gains import tuned_configs
+        from fuzzyarm.plants.joint import JointPlant
+        from fuzzyarm.plants.mujoco_arm import ArmConfig, MujocoArm
 
         if robot.name not in ("sm2", "sm2-planar3") or robot.n not in (7, 3):
             raise InputError(f"the MuJoCo arm is the SM²: use robot sm2 or sm2-planar3, not "
                              f"{robot.name!r}")
-        if servo not in SERVOS:
-            raise InputError(f"servo {servo!r}; valid: {', '.join(SERVOS)}")
-        if not (math.isfinite(servo_rate) and 40.0 <= servo_rate <= 20000.0):
-            raise InputError(f"servo rate must be 40 … 20000 Hz, got {servo_rate!r}")
+        one_of(servo, "servo", SERVOS)
+        servo_rate = number(servo_rate, "servo_rate", "MuJoCo arm", at_least=40.0,
+                            at_most=20000.0, unit="Hz")
         if physics_rate is None:
             physics_rate = servo_rate * math.ceil(2000.0 / servo_rate)
         plant = (JointPlant() if plant is None else plant).with_(control_rate=float(servo_rate))
@@ -126,10 +113,9 @@ class MujocoTeleopArm:
         return out
 
     def reset(self, q0: np.ndarray, period: float) -> np.ndarray:
-        from fuzzyarm.friction.mujoco_arm import ArmServo
+        from fuzzyarm.plants.mujoco_arm import ArmServo
 
-        if not (math.isfinite(period) and period > 0):
-            raise InputError(f"loop period must be > 0 s, got {period!r}")
+        number(period, "period", "MuJoCo arm", above=0.0, unit="s")
         q7 = self._embed(np.asarray(q0, dtype=float))
         self._servo = ArmServo(self._mujoco, self._controllers, q7)
         self.period, self.time = float(period), 0.0
@@ -168,9 +154,18 @@ class MujocoTeleopArm:
         return q7[self._joints]
 
     def tip(self) -> np.ndarray:
-        from fuzzyarm.friction.mujoco_arm import INCH
+        from fuzzyarm.plants.mujoco_arm import INCH
 
         return self._servo.tip / INCH
+
+    def warm_up(self) -> None:
+        """One servo cycle at the home pose: compiles (or loads) the servo's control law and
+        the friction kernel. The arm is then left to be reset."""
+        from fuzzyarm.plants.mujoco_arm import ArmServo
+
+        q7 = self._embed(np.asarray(self.robot.q_home, dtype=float))
+        servo = ArmServo(self._mujoco, self._controllers, q7)
+        servo.cycle(q7, np.zeros(7), np.zeros(7))
 
     @property
     def deflection(self) -> np.ndarray:

@@ -5,8 +5,8 @@ import pytest
 
 from fuzzyarm.friction.controllers import ControllerConfig, JointController
 from fuzzyarm.friction.models import JointFriction, sm2_gravity_residual, sm2_variation
-from fuzzyarm.friction.plant import JointPlant, open_loop, simulate_joint
 from fuzzyarm.infra.errors import InputError
+from fuzzyarm.plants.joint import JointPlant, open_loop, simulate_joint
 
 
 def frictionless(**changes) -> JointPlant:

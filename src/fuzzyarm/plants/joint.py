@@ -32,6 +32,8 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
+from fuzzyarm.friction import controllers as _controllers
+from fuzzyarm.friction import models as _models
 from fuzzyarm.friction.controllers import JointController, control_law
 from fuzzyarm.friction.models import (
     SM2_PEAK_TORQUE,
@@ -41,6 +43,8 @@ from fuzzyarm.friction.models import (
     load_multiplier,
     model_code,
 )
+from fuzzyarm.fuzzy import kernels as _kernels
+from fuzzyarm.infra.checks import bounded, check_fields, one_of
 from fuzzyarm.infra.errors import InputError
 from fuzzyarm.infra.jitcache import guard
 
@@ -54,7 +58,7 @@ NOMINAL_PAYLOAD = 2.0
 class JointPlant:
     """Joints 1–3 of SM² as independent single-joint plants (arrays of shape (n,)).
 
-    Defaults match the MuJoCo arm (:mod:`fuzzyarm.friction.mujoco_arm`) between nodes N1 and
+    Defaults match the MuJoCo arm (:mod:`fuzzyarm.plants.mujoco_arm`) between nodes N1 and
     N2: link inertia about each joint plus 0.5 kg·m² of reflected rotor inertia, and the
     tip's distance from each joint axis as payload radius.
 
@@ -82,20 +86,22 @@ class JointPlant:
     peak_torque: tuple = SM2_PEAK_TORQUE
     friction: JointFriction = field(default_factory=JointFriction)
     encoder_counts: int = 2**18
-    encoder_noise: float = 1.0
+    encoder_noise: float = bounded(1.0, at_least=0.0, unit="counts")
     noise_seed: int = 0
     velocity_filter: float = 0.005
-    payload: float = NOMINAL_PAYLOAD
-    friction_scale: float = 1.0
+    payload: float = bounded(NOMINAL_PAYLOAD, at_least=0.0, unit="kg")
+    friction_scale: float = bounded(1.0, at_least=0.0)
     flexible: bool = True
-    flex_frequency: float = 3.0
-    flex_damping: float = 0.02
-    delay_cycles: int = 1
+    flex_frequency: float = bounded(3.0, above=0.0, unit="Hz")
+    flex_damping: float = bounded(0.02, at_least=0.0, below=1.0)
+    delay_cycles: int = bounded(1, integer=True, at_least=0, at_most=100)
     physics_rate: float = 5000.0
     control_rate: float = 500.0
     sensor: str = "motor"
 
     def __post_init__(self):
+        check_fields(self, "plant")
+        one_of(self.sensor, "sensor", ("motor", "link"), "plant")
         n = len(self.inertia)
         for name in ("payload_radius", "peak_torque", "rotor_inertia"):
             if len(getattr(self, name)) != n:
@@ -105,27 +111,12 @@ class JointPlant:
         substeps = self.physics_rate / self.control_rate
         if self.control_rate <= 0 or substeps < 1 or abs(substeps - round(substeps)) > 1e-9:
             raise InputError("plant: physics_rate must be an integer multiple of control_rate")
-        if not (np.isfinite(self.payload) and self.payload >= 0):
-            raise InputError(f"plant: payload must be >= 0 kg, got {self.payload}")
-        if not (np.isfinite(self.friction_scale) and self.friction_scale >= 0):
-            raise InputError(f"plant: friction scale must be >= 0, got {self.friction_scale}")
         if not all(0 < r < i for r, i in zip(self.rotor_inertia, self.inertia, strict=True)):
             raise InputError("plant: rotor_inertia must be > 0 and below the total inertia")
-        if not (np.isfinite(self.flex_frequency) and self.flex_frequency > 0
-                and 0 <= self.flex_damping < 1):
-            raise InputError("plant: flex_frequency must be > 0 Hz and flex_damping in [0, 1)")
         if self.flexible and 2 * math.pi * max(self.natural_frequency(j) for j in range(n)) \
                 / self.physics_rate > 0.2:
             raise InputError("plant: physics_rate too low for the flexible mode "
                              "(need > 30 steps per period)")
-        if self.sensor not in ("motor", "link"):
-            raise InputError(f"plant: sensor must be 'motor' or 'link', got {self.sensor!r}")
-        if not (isinstance(self.delay_cycles, int) and 0 <= self.delay_cycles <= 100):
-            raise InputError(f"plant: delay_cycles must be an integer 0..100, got "
-                             f"{self.delay_cycles!r}")
-        if not (np.isfinite(self.encoder_noise) and self.encoder_noise >= 0):
-            raise InputError(f"plant: encoder_noise must be >= 0 counts, got "
-                             f"{self.encoder_noise}")
 
     @property
     def n(self) -> int:
@@ -252,9 +243,8 @@ def _closed_loop(model, fp, var, gc, mech, peak, q_res, v_filter, payload, h, su
 
 
 #: source files whose njit code each cached kernel here inlines (see fuzzyarm.infra.jitcache)
-_HERE = Path(__file__).resolve().parent
-_PHYSICS_SOURCES = (_HERE / "models.py",)
-_LOOP_SOURCES = (*_PHYSICS_SOURCES, _HERE / "controllers.py", _HERE.parent / "fuzzy" / "kernels.py")
+_PHYSICS_SOURCES = (Path(_models.__file__),)
+_LOOP_SOURCES = (*_PHYSICS_SOURCES, Path(_controllers.__file__), Path(_kernels.__file__))
 guard(_physics_step, _PHYSICS_SOURCES)
 guard(_closed_loop, _LOOP_SOURCES)
 

@@ -6,12 +6,11 @@ import pytest
 pytest.importorskip("mujoco")
 
 from fuzzyarm.friction.controllers import ControllerConfig, JointController
-from fuzzyarm.friction.experiment import Q_N1
 from fuzzyarm.friction.models import JointFriction, sm2_friction
-from fuzzyarm.friction.mujoco_arm import INCH, ArmConfig, MujocoArm
-from fuzzyarm.friction.plant import JointPlant
 from fuzzyarm.infra.errors import InputError
 from fuzzyarm.kinematics import preset
+from fuzzyarm.plants.joint import JointPlant
+from fuzzyarm.plants.mujoco_arm import INCH, Q_N1, ArmConfig, MujocoArm
 
 
 def hold(arm, seconds, q=Q_N1, controllers=None):

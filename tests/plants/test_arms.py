@@ -11,10 +11,10 @@ mujoco = pytest.importorskip("mujoco")
 
 from fuzzyarm.experiments.friction.runs import stick_band  # noqa: E402
 from fuzzyarm.friction.controllers import JointController  # noqa: E402
-from fuzzyarm.friction.mujoco_arm import ArmConfig, ArmServo, MujocoArm  # noqa: E402
-from fuzzyarm.friction.plant import JointPlant  # noqa: E402
-from fuzzyarm.friction.tuning import tuned_configs  # noqa: E402
-from fuzzyarm.teleop.arms import MujocoTeleopArm  # noqa: E402
+from fuzzyarm.plants.arms import MujocoTeleopArm  # noqa: E402
+from fuzzyarm.plants.gains import tuned_configs  # noqa: E402
+from fuzzyarm.plants.joint import JointPlant  # noqa: E402
+from fuzzyarm.plants.mujoco_arm import ArmConfig, ArmServo, MujocoArm  # noqa: E402
 
 
 def test_kinematic_arm_executes_setpoints_ideally():
@@ -89,7 +89,7 @@ def test_mujoco_arm_refuses_other_robots_and_servos():
         MujocoTeleopArm(preset("planar2"))
     with pytest.raises(InputError, match="servo"):
         MujocoTeleopArm(preset("sm2"), servo="fuzzy-tune")
-    with pytest.raises(InputError, match="servo rate"):
+    with pytest.raises(InputError, match="servo_rate"):
         MujocoTeleopArm(preset("sm2"), servo_rate=1e6)
 
 

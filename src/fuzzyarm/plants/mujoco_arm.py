@@ -34,17 +34,26 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
+from fuzzyarm.friction import models as _models
 from fuzzyarm.friction.models import (
     direction_multiplier,
     load_multiplier,
     lugre_force,
 )
-from fuzzyarm.friction.plant import JointPlant
+from fuzzyarm.infra.checks import bounded, check_fields, number, one_of
 from fuzzyarm.infra.errors import DefinitionError, InputError
 from fuzzyarm.infra.jitcache import guard
 from fuzzyarm.infra.optional import require
+from fuzzyarm.plants.joint import JointPlant
 
-INCH = 0.0254  # m
+INCH = 0.0254
+"""One inch [m]: the kinematic models are in inches, MuJoCo in metres."""
+#: SM²'s joint angles [rad] at truss nodes N1 and N2 (the ``sm2`` model; joint 1 makes the
+#: major motion, θ4 and θ5 keep the tool orientation α, β constant). N1 is the arm's default
+#: start pose, where its rotor inertias are calibrated; the standard experiment of the
+#: friction study moves between the two.
+Q_N1 = (-0.35, 0.60, -1.40, 0.50, 0.0, 0.0, 0.0)
+Q_N2 = (0.35, 0.65, -1.50, 0.55, -0.70, 0.0, 0.0)
 
 
 def _mujoco():
@@ -75,25 +84,23 @@ class ArmConfig:
     gc_z_stiffness: float = 20.0
     gc_z_drag: float = 3.0
     gc_play: float = 0.0127
-    physics_rate: float = 2000.0
-    wrist_armature: float = 0.05
+    physics_rate: float = bounded(2000.0, at_least=1000.0, unit="Hz")
+    wrist_armature: float = bounded(0.05, at_least=0.0, unit="kg·m²")
     wrist_bandwidth: float = 5.0
 
     def __post_init__(self):
-        if self.driven not in (3, 7):
-            raise InputError(f"MuJoCo arm: driven must be 3 or 7, got {self.driven}")
+        one_of(self.driven, "driven", (3, 7), "MuJoCo arm")
+        check_fields(self, "MuJoCo arm")
+        number(self.wrist_bandwidth, "wrist_bandwidth", "MuJoCo arm", above=0.0,
+               at_most=self.joint.control_rate / 20, unit="Hz")
         if self.joint.friction.params.model != "lugre":
             raise InputError("MuJoCo arm: only the 'lugre' friction model (smooth) can be "
                              "applied as an external force; use the joint plant for "
                              f"{self.joint.friction.params.model!r}")
         substeps = self.physics_rate / self.joint.control_rate
-        if self.physics_rate < 1000 or abs(substeps - round(substeps)) > 1e-9:
-            raise InputError("MuJoCo arm: physics_rate must be >= 1000 Hz and an integer "
-                             "multiple of the control rate")
-        if not (self.wrist_armature >= 0 and 0 < self.wrist_bandwidth
-                <= self.joint.control_rate / 20):
-            raise InputError("MuJoCo arm: wrist_armature must be >= 0 kg·m² and "
-                             "wrist_bandwidth in (0, control_rate/20] Hz")
+        if abs(substeps - round(substeps)) > 1e-9:
+            raise InputError("MuJoCo arm: physics_rate must be an integer multiple of the "
+                             "control rate")
 
 
 def _rot(axis: str, angle: float) -> np.ndarray:
@@ -177,15 +184,13 @@ def _apply_friction(fp, var, qvel, qpos, driven, positions, z, drive, payload, h
         qfrc_applied[driven[j]] = drive[j] - fric[j]
 
 
-guard(_apply_friction, [Path(__file__).with_name("models.py")])
+guard(_apply_friction, [Path(_models.__file__)])
 
 
 class MujocoArm:
     """A built arm: ``run(controllers, reference)`` simulates one experiment direction."""
 
     def __init__(self, config: ArmConfig = ArmConfig(), q_start=None):
-        from fuzzyarm.friction.experiment import Q_N1
-
         mujoco = _mujoco()
         self.config = config
         self.q_start = np.asarray(Q_N1 if q_start is None else q_start, dtype=float)
@@ -258,6 +263,7 @@ class MujocoArm:
         m = np.array([1.0 / inverse[d, d] for d in self.dof[3:]])
         w = 2 * np.pi * self.config.wrist_bandwidth
         return 3 * m * w**2, 3 * m * w, m * w**3
+
 
 class ArmServo:
     """The arm's joint servos run one control cycle at a time (batch runs and teleoperation).
@@ -377,19 +383,3 @@ class ArmServo:
         self.tau = tau
         self.q = self._angles()
         self.tip = arm.data.xpos[arm.tip].copy()
-
-
-def run_direction(arm: MujocoArm, configs, direction: str, duration: float,
-                  keep_log: bool = False, hold: float = 15.0) -> list[dict]:
-    """Standard-experiment rows (as :func:`fuzzyarm.friction.experiment.run_direction`);
-    ``hold`` [s]: the run's end (≥ 15 s)."""
-    from fuzzyarm.friction.controllers import JointController
-    from fuzzyarm.friction.experiment import checked_hold, metrics_row, presliding, reference
-
-    ref = reference(direction, duration, arm.config.joint.control_rate,
-                    t_end=checked_hold(hold))
-    controllers = [JointController(c) for c in configs]
-    hyst0 = -np.sign(np.diff(ref.x[[0, -1], :3], axis=0)[0])
-    log = arm.run(controllers, ref.q, ref.v, ref.a, hyst0=hyst0)
-    return [metrics_row(ref, j, log["q"][:, j], log["tau"][:, j], keep_log,
-                        presliding(arm.config.joint, j)) for j in range(3)]
