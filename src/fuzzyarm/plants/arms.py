@@ -8,6 +8,8 @@ booms), else None. ``warm_up()`` runs the arm's compiled kernels once (before a 
 session starts, so that nothing compiles inside its timed loop) and leaves the arm to be reset.
 
 - :class:`KinematicArm`: executes every setpoint ideally (the simulator's mode 2, SPEC §5.4);
+- :class:`JointServoArm`: SM²'s joints 1–3 as the friction study's joint plant, each under
+  its tuned servo (the servo path without the arm's coupling);
 - :class:`MujocoTeleopArm`: the 7-DOF SM² in MuJoCo (:mod:`fuzzyarm.plants.mujoco_arm`)
   with lumped boom flexibility, LuGre joint friction and the gravity-compensation residual;
   its joint servos run at their own rate with a friction-study controller on joints 1–3
@@ -26,6 +28,7 @@ from fuzzyarm.infra.checks import number, one_of
 from fuzzyarm.infra.errors import InputError
 from fuzzyarm.infra.optional import available
 from fuzzyarm.kinematics import Robot
+from fuzzyarm.plants.base import SetpointRamp
 
 
 def have_mujoco() -> bool:
@@ -59,6 +62,85 @@ class KinematicArm:
 
     def warm_up(self) -> None:
         """Nothing to compile."""
+
+
+class JointServoArm:
+    """SM²'s joints 1–3 as the joint plant (:class:`~fuzzyarm.plants.joint.JointPlant`: the
+    flexible drive, friction, delay and encoder of each joint, no coupling), each under its
+    servo, following setpoints interpolated over one period as :class:`MujocoTeleopArm` does.
+
+    ``servo``: the tuned controller of the joints (``SERVOS``, gains from the tuning file
+    ``tuned``, default the shipped one); ``plant``: the joint plant (default
+    ``JointPlant()``; its control rate is the servo rate). Measured angles: the encoders of the
+    last servo cycle (at :meth:`reset`: the quantised start angles). Along the same reference
+    it runs exactly as :func:`~fuzzyarm.plants.joint.simulate_joint`.
+    """
+
+    def __init__(self, plant=None, servo: str = "fuzzy-e", tuned=None) -> None:
+        from fuzzyarm.friction.controllers import JointController
+        from fuzzyarm.plants.gains import tuned_configs
+        from fuzzyarm.plants.joint import JointPlant
+
+        one_of(servo, "servo", SERVOS)
+        self.plant = JointPlant() if plant is None else plant
+        configs = tuned_configs(servo, tuned=tuned)
+        if self.plant.n != len(configs):
+            raise InputError(f"joint plant: {self.plant.n} joints, the servos drive "
+                             f"{len(configs)}")
+        self.n, self.servo_name = self.plant.n, servo
+        self.period, self.time = 1.0, 0.0
+        self._dt = 1.0 / self.plant.control_rate
+        self._controllers = [JointController(c) for c in configs]
+        self._servos: list = []
+        self._ramp = SetpointRamp(np.zeros(self.n))
+        self._q_meas = np.zeros(self.n)
+
+    def reset(self, q0: np.ndarray, period: float) -> np.ndarray:
+        from fuzzyarm.plants.joint import JointServo
+
+        number(period, "period", "joint plant", above=0.0, unit="s")
+        q0 = np.asarray(q0, dtype=float)
+        self._servos = [JointServo(self.plant, j, ctl, q0[j])
+                        for j, ctl in enumerate(self._controllers)]
+        self.period, self.time = float(period), 0.0
+        self._ramp = SetpointRamp(q0)
+        q_res = 2 * np.pi / self.plant.encoder_counts
+        self._q_meas = np.array([np.round(s.state[self.plant.sensed_index] / q_res) * q_res
+                                 for s in self._servos])
+        return self._q_meas.copy()
+
+    def command(self, q: np.ndarray) -> None:
+        self._ramp.command(self.time, np.asarray(q, dtype=float), self.period)
+
+    def advance(self, dt: float) -> np.ndarray:
+        end = self.time + dt
+        k0 = self._servos[0].cycles
+        count = 0
+        while (k0 + count) * self._dt < end - 1e-9 * self._dt:
+            count += 1
+        if count:
+            refs = [self._ramp.at((k0 + i) * self._dt, self.period) for i in range(count)]
+            q_ref = np.array([r[0] for r in refs])
+            v_ref = np.array([r[1] for r in refs])
+            zeros = np.zeros(count)
+            for j, servo in enumerate(self._servos):
+                log = servo.run(np.ascontiguousarray(q_ref[:, j]),
+                                np.ascontiguousarray(v_ref[:, j]), zeros)
+                self._q_meas[j] = log[-1, 2]
+        self.time = end
+        if not np.all(np.isfinite(self._q_meas)):
+            raise InputError("joint plant: simulation diverged (NaN)")
+        return self._q_meas.copy()
+
+    def tip(self) -> None:
+        return None
+
+    def warm_up(self) -> None:
+        """One servo cycle from rest at zero (compiles or loads the closed-loop kernel); the
+        arm is then left to be reset."""
+        self.reset(np.zeros(self.n), self._dt)
+        self.command(np.zeros(self.n))
+        self.advance(self._dt)
 
 
 class MujocoTeleopArm:
@@ -103,7 +185,7 @@ class MujocoTeleopArm:
         self._servo = None
         self.period = 1.0
         """Setpoint interpolation time [s] (the loop period)."""
-        self._ramp = (0.0, np.zeros(7), np.zeros(7))  # start time, start reference, setpoint
+        self._ramp = SetpointRamp(np.zeros(7))
 
     def _embed(self, q: np.ndarray) -> np.ndarray:
         """The 7 SM² joint angles of robot joint angles q."""
@@ -119,27 +201,18 @@ class MujocoTeleopArm:
         q7 = self._embed(np.asarray(q0, dtype=float))
         self._servo = ArmServo(self._mujoco, self._controllers, q7)
         self.period, self.time = float(period), 0.0
-        self._ramp = (0.0, q7, q7)
+        self._ramp = SetpointRamp(q7)
         return self._measured()
 
-    def _reference(self, t: float) -> tuple[np.ndarray, np.ndarray]:
-        """Servo reference [rad] and its velocity [rad/s] at arm time t."""
-        t0, start, goal = self._ramp
-        u = (t - t0) / self.period
-        if u >= 1.0:
-            return goal, np.zeros(7)
-        return start + max(u, 0.0) * (goal - start), (goal - start) / self.period
-
     def command(self, q: np.ndarray) -> None:
-        start, _ = self._reference(self.time)
-        self._ramp = (self.time, start, self._embed(np.asarray(q, dtype=float)))
+        self._ramp.command(self.time, self._embed(np.asarray(q, dtype=float)), self.period)
 
     def advance(self, dt: float) -> np.ndarray:
         servo = self._servo
         end = self.time + dt
         zeros = np.zeros(7)
         while servo.time < end - 1e-9 * servo.dt:
-            q_ref, v_ref = self._reference(servo.time)
+            q_ref, v_ref = self._ramp.at(servo.time, self.period)
             servo.cycle(q_ref, v_ref, zeros)
         self.time = end
         q = self._measured()

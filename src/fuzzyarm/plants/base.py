@@ -6,11 +6,12 @@ kinematic models' unit, :mod:`fuzzyarm.kinematics`).
 
 from __future__ import annotations
 
-from typing import Protocol
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 
 
+@runtime_checkable
 class Plant(Protocol):
     """A plant of ``n`` joints driven by setpoints that arrive every ``period`` seconds.
 
@@ -38,3 +39,24 @@ class Plant(Protocol):
 
     def tip(self) -> np.ndarray | None:
         """True tip position (3,) [in] in the base frame, or None (use the kinematics)."""
+
+
+class SetpointRamp:
+    """The reference a servo follows between setpoints: from where the reference is when a
+    setpoint arrives, linearly to it over one period, then held. Angles [rad], times [s]."""
+
+    def __init__(self, q: np.ndarray) -> None:
+        self._ramp = (0.0, q, q)  # start time, start reference, setpoint
+
+    def command(self, t: float, goal: np.ndarray, period: float) -> None:
+        """A new setpoint ``goal`` at time t, reached at t + period."""
+        start, _ = self.at(t, period)
+        self._ramp = (t, start, goal)
+
+    def at(self, t: float, period: float) -> tuple[np.ndarray, np.ndarray]:
+        """The reference [rad] and its velocity [rad/s] at time t."""
+        t0, start, goal = self._ramp
+        u = (t - t0) / period
+        if u >= 1.0:
+            return goal, np.zeros(len(goal))
+        return start + max(u, 0.0) * (goal - start), (goal - start) / period

@@ -203,25 +203,28 @@ def _physics_step(model, fp, var, gc, mech, payload, h, tau, st):
 
 @njit(cache=True)
 def _closed_loop(model, fp, var, gc, mech, peak, q_res, v_filter, payload, h, substeps,
-                 q_ref, v_ref, a_ref, noise, delay, sensed, st, kind, cp, g0, g1, tab, state, log):
-    """Run one joint: control at every row of q_ref (period substeps·h), physics in between.
+                 q_ref, v_ref, a_ref, noise, delay, sensed, st, kind, cp, g0, g1, tab, state,
+                 k0, meas, pending, log):
+    """Run one joint: control at every row of q_ref (period substeps·h), physics in between;
+    the rows are cycles k0, k0 + 1, … of a run (a run may go in pieces).
 
     sensed: the index in ``st`` the encoder reads (0 motor side, 4 link side).
     noise: encoder jitter [rad] per cycle; delay: cycles between computing and applying a
-    torque; st: initial physics state (see :func:`_physics_step`). log rows: t, q, q_meas,
-    v, v_meas, tau (commanded, saturated), mean friction, mean GC torque, q_link, v_link.
+    torque; st: physics state (see :func:`_physics_step`), meas: [measured q [rad], its
+    filtered velocity [rad/s]], pending: the ring buffer of commanded torques (delay + 1)
+    [N·m] — all three updated in place (start a run with meas and pending zero). log rows:
+    t, q, q_meas, v, v_meas, tau (commanded, saturated), mean friction, mean GC torque,
+    q_link, v_link.
     """
     dt = h * substeps
-    q_meas = np.round((st[sensed] + noise[0]) / q_res) * q_res
-    v_meas = 0.0
     alpha = dt / (v_filter + dt)
-    pending = np.zeros(delay + 1)  # ring buffer of commanded torques
-    for k in range(q_ref.shape[0]):
-        q_new_meas = np.round((st[sensed] + noise[k]) / q_res) * q_res
-        v_meas += alpha * ((q_new_meas - q_meas) / dt - v_meas) if k > 0 else 0.0
-        q_meas = q_new_meas
-        tau = control_law(kind, cp, g0, g1, tab, state, q_ref[k] - q_meas, v_meas, v_ref[k],
-                          a_ref[k], dt)
+    for i in range(q_ref.shape[0]):
+        k = k0 + i
+        q_new_meas = np.round((st[sensed] + noise[i]) / q_res) * q_res
+        meas[1] += alpha * ((q_new_meas - meas[0]) / dt - meas[1]) if k > 0 else 0.0
+        meas[0] = q_new_meas
+        tau = control_law(kind, cp, g0, g1, tab, state, q_ref[i] - meas[0], meas[1], v_ref[i],
+                          a_ref[i], dt)
         tau = min(peak, max(-peak, tau))
         pending[k % (delay + 1)] = tau
         applied = pending[(k + 1) % (delay + 1)] if k >= delay else 0.0
@@ -230,16 +233,16 @@ def _closed_loop(model, fp, var, gc, mech, peak, q_res, v_filter, payload, h, su
             f, tgc = _physics_step(model, fp, var, gc, mech, payload, h, applied, st)
             f_sum += f
             g_sum += tgc
-        log[k, 0] = k * dt
-        log[k, 1] = st[0]
-        log[k, 2] = q_meas
-        log[k, 3] = st[1]
-        log[k, 4] = v_meas
-        log[k, 5] = tau
-        log[k, 6] = f_sum / substeps
-        log[k, 7] = g_sum / substeps
-        log[k, 8] = st[4]
-        log[k, 9] = st[5]
+        log[i, 0] = k * dt
+        log[i, 1] = st[0]
+        log[i, 2] = meas[0]
+        log[i, 3] = st[1]
+        log[i, 4] = meas[1]
+        log[i, 5] = tau
+        log[i, 6] = f_sum / substeps
+        log[i, 7] = g_sum / substeps
+        log[i, 8] = st[4]
+        log[i, 9] = st[5]
 
 
 #: source files whose njit code each cached kernel here inlines (see fuzzyarm.infra.jitcache)
@@ -279,23 +282,50 @@ def simulate_joint(plant: JointPlant, joint: int, controller: JointController,
         raise InputError("simulate_joint: reference contains NaN/inf")
     if not 0 <= joint < plant.n:
         raise InputError(f"simulate_joint: joint index {joint} outside 0..{plant.n - 1}")
-    fr = plant.friction
-    params = fr.params.scaled(plant.friction_scale)
-    controller.reset()
-    log = np.zeros((len(q_ref), len(LOG_FIELDS)))
-    q_res = 2 * np.pi / plant.encoder_counts
-    rng = np.random.default_rng((plant.noise_seed, joint))
-    noise = rng.normal(0.0, plant.encoder_noise * q_res, len(q_ref))
-    st = _initial_state(plant, joint, float(q_ref[0] if q0 is None else q0), float(hyst0))
-    _closed_loop(model_code(params.model), params.as_array()[joint],
-                 fr.variation.as_array()[joint], fr.gravity.as_array()[joint],
-                 plant.drive(joint), float(plant.peak_torque[joint]), q_res,
-                 plant.velocity_filter, plant.payload, 1.0 / plant.physics_rate, plant.substeps,
-                 q_ref, v_ref, a_ref, noise, plant.delay_cycles, plant.sensed_index, st,
-                 controller.kind,
-                 controller.params, controller.grid0, controller.grid1, controller.table,
-                 controller.state, log)
+    servo = JointServo(plant, joint, controller, float(q_ref[0] if q0 is None else q0), hyst0)
+    log = servo.run(q_ref, v_ref, a_ref)
     return {name: log[:, i].copy() for i, name in enumerate(LOG_FIELDS)}
+
+
+class JointServo:
+    """Joint ``joint`` (0-based) of ``plant`` under ``controller``, run a block of control
+    cycles at a time: a run in blocks is the run in one piece (same arithmetic, same encoder
+    jitter stream). Starts at rest at q0 [rad] (GC direction memory hyst0 ∈ [−1, 1]) with the
+    controller reset; ``cycles`` counts the control cycles run."""
+
+    def __init__(self, plant: JointPlant, joint: int, controller: JointController, q0: float,
+                 hyst0: float = 0.0) -> None:
+        fr = plant.friction
+        params = fr.params.scaled(plant.friction_scale)
+        q_res = 2 * np.pi / plant.encoder_counts
+        self._physics = (model_code(params.model), params.as_array()[joint],
+                         fr.variation.as_array()[joint], fr.gravity.as_array()[joint],
+                         plant.drive(joint), float(plant.peak_torque[joint]), q_res,
+                         plant.velocity_filter, plant.payload, 1.0 / plant.physics_rate,
+                         plant.substeps)
+        self._delay, self._sensed = plant.delay_cycles, plant.sensed_index
+        self._rng = np.random.default_rng((plant.noise_seed, joint))
+        self._sigma = plant.encoder_noise * q_res
+        self.controller = controller
+        controller.reset()
+        self.state = _initial_state(plant, joint, float(q0), float(hyst0))
+        """Physics state [q_motor, v_motor, z, hyst, q_link, v_link] (rad, rad/s)."""
+        self.meas = np.zeros(2)
+        """[measured angle [rad], its filtered velocity [rad/s]] of the last cycle."""
+        self._pending = np.zeros(plant.delay_cycles + 1)
+        self.cycles = 0
+
+    def run(self, q_ref: np.ndarray, v_ref: np.ndarray, a_ref: np.ndarray) -> np.ndarray:
+        """The next len(q_ref) cycles along the reference [rad, rad/s, rad/s²]; their log rows
+        (columns :data:`LOG_FIELDS`)."""
+        noise = self._rng.normal(0.0, self._sigma, len(q_ref))
+        log = np.zeros((len(q_ref), len(LOG_FIELDS)))
+        c = self.controller
+        _closed_loop(*self._physics, q_ref, v_ref, a_ref, noise, self._delay, self._sensed,
+                     self.state, c.kind, c.params, c.grid0, c.grid1, c.table, c.state,
+                     self.cycles, self.meas, self._pending, log)
+        self.cycles += len(q_ref)
+        return log
 
 
 @njit(cache=True)
