@@ -49,6 +49,13 @@ MAX_RATE = 20000.0
 FEEDBACK = ("commanded", "measured")
 
 
+def _warm(part) -> None:
+    """Run the ``warm_up()`` of an input source or an arm, where it has one."""
+    warm_up = getattr(part, "warm_up", None)
+    if warm_up is not None:
+        warm_up()
+
+
 def _checked_rate(rate) -> float:
     """The loop rate [Hz] as a float, if in (0, MAX_RATE]."""
     return number(rate, "rate", "loop", above=0.0, at_most=MAX_RATE, unit="Hz")
@@ -125,7 +132,9 @@ class TeleopLoop:
             self._homing = True
 
     def set_solver(self, solver: IKSolver) -> None:
-        """Switch the IK solver at the next cycle (it restarts from the current pose)."""
+        """Switch the IK solver at the next cycle (it restarts from the current pose). Its
+        kernels are compiled (or loaded) here, in the caller's thread, not inside a cycle."""
+        self._warm_solver(solver)
         with self._lock:
             self._pending["solver"] = solver
 
@@ -136,7 +145,10 @@ class TeleopLoop:
             self._pending["rate"] = rate
 
     def set_arm(self, arm: Plant) -> None:
-        """Drive another arm from the next cycle on; it starts at rest at the commanded pose."""
+        """Drive another arm from the next cycle on; it starts at rest at the commanded pose.
+        Its kernels are compiled (or loaded) here, in the caller's thread."""
+        if arm is not self.arm:  # (the arm in use is warm, and its warm-up would reset it)
+            _warm(arm)
         with self._lock:
             self._pending["arm"] = arm
 
@@ -405,18 +417,21 @@ class TeleopLoop:
         """Compile or load every numba kernel of a cycle before the clock starts: the solver's,
         the kinematics', the safety layer's, and those of the input source and the arm (their
         ``warm_up()``, where they have one)."""
-        for part in (self.source, self.arm):
-            warm_up = getattr(part, "warm_up", None)
-            if warm_up is not None:
-                warm_up()
+        _warm(self.source)
+        _warm(self.arm)
+        self._warm_solver(self.solver)
         q = self.q0.copy()
-        self.solver.step(q.copy(), np.zeros(self.robot.m))
-        self.solver.reset(q)
         J = self.robot.fk_jacobian(q)[1]
         if self.safety.singularity is not None:
             condition_number(J, self.robot)
         limit_step(q, q, q, self.max_step, self.lo, self.hi, q.copy())
         self.source.latest(0.0)
+
+    def _warm_solver(self, solver: IKSolver) -> None:
+        """One step of ``solver`` from q0 (it is reset before it is used)."""
+        q = self.q0.copy()
+        solver.step(q.copy(), np.zeros(self.robot.m))
+        solver.reset(q)
 
     def _accept(self, raw: Sample, previous: np.ndarray):
         """(robot-frame pose, clamped target, clamped?) of a new sample, or None if it is
