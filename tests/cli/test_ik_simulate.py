@@ -177,7 +177,7 @@ def test_human_readable_output(capsys):
     (["--interp", "joint"], "--target-q"),
     (["--steps", "0"], "steps"),
     (["--load", "missing.npz"], "not found"),
-    (["--method", "fikm", "--option", "s=abc"], "s must be a number"),
+    (["--method", "fikm", "--option", "s=abc"], "`s` must be a number"),
     (["--method", "fikm", "--option", "error_breakpoints=0.01,0.02"], "3 numbers"),
 ])
 def test_user_errors_are_one_line(capsys, argv, message):

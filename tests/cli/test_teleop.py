@@ -121,7 +121,7 @@ def test_text_summary_and_other_methods(capsys):
     (["--method", "dls", "--scheme", "2"], "--scheme applies"),
     (["--rate", "nan"], "--rate must be a positive"),
     (["--rate", "-5"], "--rate must be a positive"),
-    (["--rate", "1e9"], "loop: rate must be in"),
+    (["--rate", "1e9"], "loop: --rate must be in"),
     (["--singularity", "30,17"], "singularity thresholds"),
     (["--singularity", "17"], "two condition numbers"),
     (["--scale", "0"], "non-zero"),
@@ -130,7 +130,7 @@ def test_text_summary_and_other_methods(capsys):
     (["--q0", "0,0,9,0,0,0,0"], "outside the joint limits"),
     (["--watchdog", "0"], "watchdog timeout"),
     (["--log", "out.txt"], ".csv or .npz"),
-    (["--option", "c_dx=7"], "c_dx must be in"),
+    (["--option", "c_dx=7"], "`c_dx` must be in"),
 ])
 def test_user_mistakes_are_one_line_errors(capsys, argv, message):
     code = main(["teleop", "--headless", "--no-realtime", "--duration", "1", *argv])

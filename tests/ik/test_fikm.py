@@ -148,7 +148,7 @@ def test_schemes_switch_the_steps():
 
 @pytest.mark.parametrize(("kwargs", "word"), [
     ({"scheme": 7}, "scheme"), ({"bogus": 1}, "bogus"), ({"c_dx": 0.0}, "c_dx"),
-    ({"s": -1.0}, "s"), ({"l_max": float("nan")}, "l_max"), ({"s": "abc"}, "s must be"),
+    ({"s": -1.0}, "s"), ({"l_max": float("nan")}, "l_max"), ({"s": "abc"}, "`s` must be"),
     ({"error_breakpoints": 1}, "error_breakpoints"), ({"rho_singletons": 1}, "rho_singletons"),
     ({"dither": "maybe"}, "dither"), ({"orientation_scale": "x"}, "orientation_scale"),
     ({"link_lengths": "a", "compensate_links": True}, "link_lengths"),

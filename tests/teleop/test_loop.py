@@ -381,7 +381,7 @@ def test_rate_and_arm_change_mid_session():
     np.testing.assert_allclose(dt[:9], 0.025)
     np.testing.assert_allclose(dt[10:], 0.01)
     assert log.cycles == 10 + round((1.0 - 0.25) * 100)
-    with pytest.raises(InputError, match="loop: rate must be"):
+    with pytest.raises(InputError, match="loop: `rate` must be"):
         loop.set_rate(-1.0)
 
 

@@ -1,8 +1,9 @@
 """Checks of parameter values, each written once, with one message format.
 
-Every failed check raises :class:`~fuzzyarm.infra.errors.InputError` naming the parameter
-(and its owner): ``number(-1.0, "rate", owner="bird", above=0)`` → ``bird: rate must be > 0,
-got -1.0``. A dataclass declares the range of a field next to it with :func:`bounded` and
+Every failed check raises :class:`~fuzzyarm.infra.errors.InputError` naming the parameter in
+backquotes (the project's convention, :mod:`fuzzyarm.infra.errors`) after its owner:
+``number(-1.0, "rate", owner="bird", above=0)`` → ``bird: `rate` must be > 0, got -1.0``.
+A dataclass declares the range of a field next to it with :func:`bounded` and
 checks all of them with :func:`check_fields`::
 
     @dataclass(frozen=True)
@@ -29,7 +30,7 @@ _REALS = (int, float, np.integer, np.floating)
 
 def _fail(owner: str | None, name: str, rule: str, value: Any) -> InputError:
     prefix = f"{owner}: " if owner else ""
-    return InputError(f"{prefix}{name} must be {rule}, got {value!r}")
+    return InputError(f"{prefix}`{name}` must be {rule}, got {value!r}")
 
 
 @dataclass(frozen=True)
@@ -93,7 +94,7 @@ def one_of(value: Any, name: str, choices: Iterable, owner: str | None = None) -
     choices = tuple(choices)
     if value not in choices:
         prefix = f"{owner}: " if owner else ""
-        raise InputError(f"{prefix}{name} {value!r}; valid: {', '.join(map(str, choices))}")
+        raise InputError(f"{prefix}`{name}` {value!r}; valid: {', '.join(map(str, choices))}")
     return value
 
 
