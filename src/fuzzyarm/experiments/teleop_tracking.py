@@ -1,0 +1,97 @@
+"""6-D tracking of a moving operator against IK substeps (issue #23, item 4).
+
+The operator is the scripted bird of the teleop study (3-s straight moves, 2-s rests, with its
+noise, rate, drops and latency) on a seeded distribution of *brisk 6-D moves*: waypoints are
+random reachable SM² poses near home (joint angles within ±``spread`` rad of the home pose on
+β = 0, inside the joint limits less the margin, condition number below 8), kept when the move
+to them is at least ``min_move`` in long, and the bird goes to each in a straight line in the
+task space — position and both angles at once. :func:`measure` runs each stream at a loop rate
+with N IK substeps per cycle (:class:`~fuzzyarm.teleop.substeps.SubstepSolver`) and judges the
+issue's figures: max error ≤ ``MAX_SHARE`` of the largest move, and ≤ ``REST_ERROR`` in at the
+end of every rest.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from functools import lru_cache
+
+import numpy as np
+
+MAX_SHARE = 0.10
+REST_ERROR = 0.05
+"""in: position error at the end of a 2-s rest."""
+
+
+@lru_cache(maxsize=1)
+def _sm2():
+    """(robot, task map, joint limits less the default margin) of the sm2."""
+    from fuzzyarm.kinematics import preset
+    from fuzzyarm.teleop import TaskMap
+    from fuzzyarm.teleop.safety import joint_limits
+
+    robot = preset("sm2")
+    return robot, TaskMap(robot), joint_limits(robot, 0.05)
+
+
+def brisk_moves(seed: int, count: int = 4, spread: float = 0.6, min_move: float = 10.0):
+    """``count`` 6-D moves (dx, dy, dz [in], dα, dγ [rad]) of one seeded operator stream."""
+    from fuzzyarm.teleop.safety import condition_number
+
+    robot, tm, (lo, hi) = _sm2()
+    rng = np.random.default_rng((seed, 23))
+    c = robot.linear[1][:-1]  # β row: keep β = 0
+    pose = tm.pose(robot.fk(robot.q_home))
+    moves = []
+    while len(moves) < count:
+        q = robot.q_home + rng.uniform(-spread, spread, robot.n)
+        q = q - c * (c @ q + robot.linear[1][-1]) / (c @ c)
+        if np.any(q < lo) or np.any(q > hi):
+            continue
+        x, J = robot.fk_jacobian(q)
+        if tm.clamp(x)[1] or condition_number(J, robot) >= 8.0:
+            continue
+        goal = tm.pose(x)
+        move = goal - pose
+        if np.linalg.norm(move[:3]) < min_move:
+            continue
+        moves.append(tuple(float(v) for v in move))
+        pose = goal
+    return tuple(moves)
+
+
+def run(moves, method: str = "fikm", rate: float = 40.0, substeps: int = 1,
+        arm: str = "kinematic") -> dict:
+    """One scripted session of ``moves`` on the sm2; the study's tracking figures."""
+    from fuzzyarm.experiments.teleop_study import script, tracking
+    from fuzzyarm.teleop import BirdConfig, SessionConfig, build_loop
+    from fuzzyarm.teleop.substeps import SubstepSolver
+
+    waypoints, windows, duration = script("sm2", moves)
+    config = SessionConfig(robot="sm2", method=method, rate=rate, arm=arm,
+                           scheme=3 if method == "fikm" else None,
+                           bird=replace(BirdConfig(), waypoints=waypoints))
+    loop = build_loop(config)
+    loop.solver = SubstepSolver(loop.solver, loop.robot, substeps)
+    log = loop.run(duration)
+    out = tracking(log, windows, arm)
+    out["compute_us_p99"] = log.summary()["compute_us_p99"]
+    out["meets"] = bool(out["max_error_share"] <= MAX_SHARE
+                        and out["worst_rest_error"] <= REST_ERROR)
+    return out
+
+
+def measure(streams: int = 10, rates=(40.0, 15.0), substeps=(1, 2, 4, 8),
+            method: str = "fikm") -> list[dict]:
+    """Rows (stream, rate, substeps, figures) over Example 1 and ``streams`` seeded streams."""
+    from fuzzyarm.experiments.teleop_study import SPATIAL_EXAMPLES
+
+    cases = [("example1", SPATIAL_EXAMPLES[1])]
+    cases += [(f"brisk{seed}", brisk_moves(seed)) for seed in range(streams)]
+    rows = []
+    for rate in rates:
+        for n in substeps:
+            for name, moves in cases:
+                rows.append({"stream": name, "rate": rate, "substeps": n, "method": method,
+                             **run(moves, method, rate, n)})
+    return rows
