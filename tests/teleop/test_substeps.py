@@ -46,12 +46,13 @@ def test_non_finite_substep_is_passed_on_and_counts_are_validated():
 def test_brisk_moves_are_seeded_and_long_enough():
     moves = brisk_moves(3)
     assert moves == brisk_moves(3) and moves != brisk_moves(4)
-    assert all(np.linalg.norm(m[:3]) >= 10.0 for m in moves)
+    assert all(10.0 <= np.linalg.norm(m[:3]) <= 30.0 for m in moves)
 
 
 @pytest.mark.slow
-def test_four_fikm_substeps_follow_example_1_at_40_hz():
+def test_fikm_substeps_follow_brisk_6d_moves_at_40_hz():
     one = run(SPATIAL_EXAMPLES[1], "fikm", 40.0, 1)
-    four = run(SPATIAL_EXAMPLES[1], "fikm", 40.0, 4)
     assert one["max_error_share"] > 0.25  # the 33 % lag with one step per cycle
-    assert four["max_error_share"] <= MAX_SHARE and four["worst_rest_error"] <= REST_ERROR
+    for moves in (SPATIAL_EXAMPLES[1], brisk_moves(0)):
+        eight = run(moves, "fikm", 40.0, 8)  # IK at 320 Hz
+        assert eight["max_error_share"] <= MAX_SHARE and eight["worst_rest_error"] <= REST_ERROR

@@ -4,7 +4,7 @@ The operator is the scripted bird of the teleop study (3-s straight moves, 2-s r
 noise, rate, drops and latency) on a seeded distribution of *brisk 6-D moves*: waypoints are
 random reachable SM² poses near home (joint angles within ±``spread`` rad of the home pose on
 β = 0, inside the joint limits less the margin, condition number below 8), kept when the move
-to them is at least ``min_move`` in long, and the bird goes to each in a straight line in the
+to them is ``min_move`` … ``max_move`` in long, and the bird goes to each in a straight line in the
 task space — position and both angles at once. :func:`measure` runs each stream at a loop rate
 with N IK substeps per cycle (:class:`~fuzzyarm.teleop.substeps.SubstepSolver`) and judges the
 issue's figures: max error ≤ ``MAX_SHARE`` of the largest move, and ≤ ``REST_ERROR`` in at the
@@ -34,8 +34,10 @@ def _sm2():
     return robot, TaskMap(robot), joint_limits(robot, 0.05)
 
 
-def brisk_moves(seed: int, count: int = 4, spread: float = 0.6, min_move: float = 10.0):
-    """``count`` 6-D moves (dx, dy, dz [in], dα, dγ [rad]) of one seeded operator stream."""
+def brisk_moves(seed: int, count: int = 4, spread: float = 0.6, min_move: float = 10.0,
+                max_move: float = 30.0):
+    """``count`` 6-D moves (dx, dy, dz [in], dα, dγ [rad]) of one seeded operator stream,
+    each ``min_move`` … ``max_move`` in long (3-s moves: 3–10 in/s on average)."""
     from fuzzyarm.teleop.safety import condition_number
 
     robot, tm, (lo, hi) = _sm2()
@@ -53,7 +55,7 @@ def brisk_moves(seed: int, count: int = 4, spread: float = 0.6, min_move: float 
             continue
         goal = tm.pose(x)
         move = goal - pose
-        if np.linalg.norm(move[:3]) < min_move:
+        if not min_move <= np.linalg.norm(move[:3]) <= max_move:
             continue
         moves.append(tuple(float(v) for v in move))
         pose = goal

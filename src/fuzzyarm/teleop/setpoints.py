@@ -18,6 +18,13 @@ turns the stream of setpoints into a trajectory sampled at its own rate (``rate`
   MoveIt Servo uses it); less delay than the FIR profile.
 - ``"auto"``: Ruckig where it is installed, else FIR.
 
+Measured on the study's Example 1 (sm2, FIKM with 4 IK substeps at 40 Hz, default limits),
+RMS tip acceleration resampled at 100 Hz: kinematic arm 345 in/s² unsmoothed, 53 with FIR,
+385 with Ruckig; MuJoCo arm 46, 36 and 66. Re-planned every sample towards the interpolated
+setpoint, Ruckig follows the per-cycle ramps within its limits — it bounds, but does not
+low-pass — while the FIR averages span two loop cycles; the FIR costs +2 % of the largest
+move in max error (50 ms delay).
+
 :class:`SmoothedArm` puts a profile in front of any :class:`~fuzzyarm.teleop.arms.Arm`: it
 takes the loop's setpoints, interpolates them linearly over one loop period (as the MuJoCo arm
 does), passes that reference through the profile and commands the inner arm at the
