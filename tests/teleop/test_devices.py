@@ -90,6 +90,20 @@ def test_unplugged_device_is_disconnected_and_at_rest():
     assert not states[5].connected and not states[5].axes.any() and not states[5].buttons
 
 
+def test_nothing_is_read_before_the_session_starts():
+    """The loop's warm-up polls its source before the clock starts: a recording must not
+    be drained then, and the session starts from rest."""
+    pad = Gamepad(RecordedTransport([(0.0, (gp.EV_KEY, 0x136, 1)),
+                                     (0.5, (gp.EV_ABS, gp.ABS_X, 32767))]))
+    assert pad.poll(0.0).seq == 0  # the warm-up
+    clock = SimulatedClock()
+    clock.start()
+    pad.start(clock)
+    assert pad.poll(0.0).buttons == {"lb"} and not pad.poll(0.0).axes.any()
+    clock.wait_until(0.5)
+    assert pad.poll(0.5).axes[0] == pytest.approx(1.0)
+
+
 def test_gamepad_default_mapping():
     pad = Gamepad(None)
     events = [(0.00, (gp.EV_ABS, gp.ABS_X, 32767)), (0.00, (gp.EV_ABS, gp.ABS_Y, -32768)),

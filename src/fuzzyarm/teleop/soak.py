@@ -42,7 +42,7 @@ class RssMonitor:
 
 
 def soak_summary(path: str | os.PathLike, rss: list[tuple[float, int]],
-                 warm_up: float = 10.0) -> dict:
+                 warm_up: float = 60.0) -> dict:
     """Figures of a soak whose Parquet log is at ``path``: cycles, missed deadlines, compute
     p50/p99/max [µs], RSS [MB] after ``warm_up`` s and its growth to the end (max − first),
     log size [MB]."""

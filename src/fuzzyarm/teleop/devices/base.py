@@ -53,7 +53,8 @@ class Transport(Protocol):
 
 class RecordedTransport:
     """Plays ``items`` [(t [s], raw input), …] back: an item is pending once the bound
-    clock's time reaches its t. ``start(clock)`` binds the clock (the device's start does);
+    clock's time reaches its t (none before). ``start(clock)`` binds the clock (the device's
+    start does);
     ``fail_at`` [s]: from then on ``read`` raises OSError (the device unplugged)."""
 
     def __init__(self, items: Sequence[tuple[float, object]], fail_at: float | None = None):
@@ -67,7 +68,9 @@ class RecordedTransport:
         self._clock, self._next = clock, 0
 
     def read(self):
-        now = self._clock.now() if self._clock is not None else math.inf
+        if self._clock is None:  # before the session starts nothing has happened yet
+            return None
+        now = self._clock.now()
         if self.fail_at is not None and now >= self.fail_at:
             raise OSError(19, "No such device")
         if self._next < len(self.items) and self.items[self._next][0] <= now:
@@ -102,14 +105,19 @@ class Device:
 
     def __init__(self, transport) -> None:
         self.transport = transport
+        self.period = 0.05
+        """Nominal input period [s] (the loop's watchdog timeout is three of them)."""
+        self._reset()
+
+    def _reset(self) -> None:
         self._axes = np.zeros(6)
         self._buttons: frozenset = frozenset()
         self._t, self._seq, self._rejected = -math.inf, 0, 0
         self._connected = True
-        self.period = 0.05
-        """Nominal input period [s] (the loop's watchdog timeout is three of them)."""
 
     def start(self, clock) -> None:
+        """The session starts: at rest, nothing held (what a warm-up read is forgotten)."""
+        self._reset()
         start = getattr(self.transport, "start", None)
         if start is not None:
             start(clock)

@@ -88,9 +88,12 @@ class Gamepad(Device):
         self.ranges = dict(DEFAULT_RANGES)
         self.ranges.update(getattr(transport, "ranges", None) or {})
         self.ranges.update(ranges or {})
-        self._values = {code: 0.0 for code in self.ranges}  # normalised control values
-        self._held: set[str] = set()
         self.period = 0.05  # sticks held still send nothing: no staleness from silence
+
+    def _reset(self) -> None:
+        super()._reset()
+        self._values: dict[int, float] = {}  # normalised control values
+        self._held: set[str] = set()
 
     def _normalise(self, code: int, value: int) -> float:
         lo, hi = self.ranges.get(code, (-1, 1))

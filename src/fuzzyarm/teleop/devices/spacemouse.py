@@ -61,6 +61,9 @@ class SpaceMouse(Device):
             raise InputError(f"spacemouse: full scale must be > 0 counts, got {full_scale!r}")
         self.full_scale = float(full_scale)
         self.period = 0.016  # about 60 reports/s while deflected
+
+    def _reset(self) -> None:
+        super()._reset()
         self._raw = np.zeros(6)  # counts, device frame
 
     def _decode(self, raw) -> bool | None:
