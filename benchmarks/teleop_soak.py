@@ -1,7 +1,8 @@
 """Soak benchmark (issue #23, item 5): a long real-time session at 1 kHz with a streamed log.
 
-Figures: cycles, missed deadlines, compute p50/p99/max [µs], resident memory after the
-warm-up and its growth to the end (target: flat within 5 MB), and the Parquet log's size.
+Figures: cycles, missed deadlines, compute p50/p99/max [µs], resident memory after the first
+minute (by then the recorder's few chunks and the writer's buffers are in place) and its
+growth to the end (target: flat within 5 MB), and the Parquet log's size.
 The session's rows stream to disk through :class:`~fuzzyarm.teleop.recording.StreamingRecorder`
 (memory stays flat however long it runs). Run:
 ``python benchmarks/teleop_soak.py [--minutes 10] [--rate 1000] [--log soak.parquet]``.

@@ -193,6 +193,10 @@ class OperatorSource:
         lin, ang = config.speed
         self._gain = self._scale * enabled * np.array([lin] * 3 + [ang] * 3)
         self._stale = 3.0 * self.period if config.stale is None else config.stale
+        self._reset()
+
+    def _reset(self) -> None:
+        """The state of a new session: the first anchor, nothing accepted yet."""
         self.counters = {"glitches": 0, "reacquired": 0, "anchors": 0}
         self.state = "lost"
         self._target = self.origin.copy()
@@ -210,6 +214,8 @@ class OperatorSource:
 
     # ---- the input-source interface -------------------------------------------------------
     def start(self, clock) -> None:
+        """A new session (what a warm-up read changed is forgotten)."""
+        self._reset()
         self.input.start(clock)
 
     def latest(self, now: float) -> Sample | None:
