@@ -8,6 +8,8 @@ Lengths are in the robot's unit (inches for the report's robots), angles in radi
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numba import njit
 
@@ -77,16 +79,50 @@ def _compose(A, B, out):
 
 
 @njit(cache=True)
+def log_rotation(T, out):
+    """Rotation vector [rad] (angle in [0, π]) of the rotation block of T, into out (3,).
+
+    Near θ = π the axis comes from the symmetric part (as ``rotations.log_map``)."""
+    vx = T[2, 1] - T[1, 2]
+    vy = T[0, 2] - T[2, 0]
+    vz = T[1, 0] - T[0, 1]
+    c = (T[0, 0] + T[1, 1] + T[2, 2] - 1.0) / 2.0
+    theta = math.atan2(0.5 * math.sqrt(vx * vx + vy * vy + vz * vz), c)  # acos loses digits
+    c = min(1.0, max(-1.0, c))
+    if theta > math.pi - 1e-3:
+        k = 0
+        best = -1.0
+        for i in range(3):
+            d = (T[i, i] - c) / (1.0 - c)
+            if d > best:
+                best, k = d, i
+        uk = math.sqrt(max(best, 0.0))
+        for i in range(3):
+            out[i] = uk if i == k else (T[k, i] + T[i, k]) / (2.0 * (1.0 - c) * uk)
+        dot = out[0] * vx + out[1] * vy + out[2] * vz
+        sign = -theta if dot < 0.0 else theta
+        for i in range(3):
+            out[i] *= sign
+        return
+    f = 0.5 + theta * theta / 12.0 if theta < 1e-6 else theta / (2.0 * math.sin(theta))
+    out[0] = f * vx
+    out[1] = f * vy
+    out[2] = f * vz
+
+
+@njit(cache=True)
 def chain_fk_jac(frames, axes, cartesian, linear, q, x_out, J_out):
     """Serial revolute chain: task vector and task Jacobian.
 
     The chain is ``T = F_0 · R_1(q_1) · F_1 · … · R_n(q_n) · F_n`` with fixed frames
     ``frames`` (n+1, 4, 4) and unit joint axes ``axes`` (n, 3) in the local frames.
-    The task vector is the TCP position components listed in ``cartesian`` (int array, e.g.
-    [0, 1, 2]) followed by ``linear`` rows (k, n+1): ``x = linear[:, :n] · q + linear[:, n]``
-    (the report's orientation coordinates α, β, γ of SPEC §6.4). Position rows of J are the
-    geometric ``z_j × (p_TCP − o_j)``; linear rows are their constant coefficients.
-    Writes ``x_out`` (len(cartesian) + k,) and ``J_out`` (same, n).
+    The task vector is one row per code in ``cartesian`` (int array): 0, 1, 2 the TCP
+    position components x, y, z (robot length unit), 3, 4, 5 the components of the TCP
+    rotation vector [rad] (``log_rotation``; the 6-D pose task) — followed by ``linear``
+    rows (k, n+1): ``x = linear[:, :n] · q + linear[:, n]`` (the report's orientation
+    coordinates α, β, γ of SPEC §6.4). Position rows of J are the geometric
+    ``z_j × (p_TCP − o_j)``, rotation rows the angular rows ``z_j``, linear rows their
+    constant coefficients. Writes ``x_out`` (len(cartesian) + k,) and ``J_out`` (same, n).
     """
     n = q.shape[0]
     T = frames[0].copy()
@@ -101,8 +137,14 @@ def chain_fk_jac(frames, axes, cartesian, linear, q, x_out, J_out):
         _compose(tmp, frames[j + 1], T)
     p = T[:3, 3]
     npos = cartesian.shape[0]
+    rot = np.zeros(3)
     for r in range(npos):
-        x_out[r] = p[cartesian[r]]
+        if cartesian[r] >= 3:
+            log_rotation(T, rot)
+            break
+    for r in range(npos):
+        c = cartesian[r]
+        x_out[r] = p[c] if c < 3 else rot[c - 3]
     for j in range(n):
         dx = p[0] - origins[j, 0]
         dy = p[1] - origins[j, 1]
@@ -112,7 +154,10 @@ def chain_fk_jac(frames, axes, cartesian, linear, q, x_out, J_out):
         v2 = zs[j, 0] * dy - zs[j, 1] * dx
         for r in range(npos):
             c = cartesian[r]
-            J_out[r, j] = v0 if c == 0 else (v1 if c == 1 else v2)
+            if c >= 3:
+                J_out[r, j] = zs[j, c - 3]
+            else:
+                J_out[r, j] = v0 if c == 0 else (v1 if c == 1 else v2)
     for r in range(linear.shape[0]):
         acc = linear[r, n]
         for j in range(n):

@@ -2,9 +2,12 @@
 
 Every robot is a chain ``T(q) = F_0 · R_1(q_1) · F_1 · … · R_n(q_n) · F_n`` of fixed frames
 ``F_i`` and joint rotations ``R_j`` about unit axes. DH tables (standard or modified), planar
-link lists and URDF files all compile to this form. The task vector ``x`` is a choice of TCP
-position components (inches for the report's robots) followed by optional *linear* rows
-``c · q + c_0`` (the report's orientation coordinates α, β, γ, radians; SPEC §6.4).
+link lists, chain files and URDF files all compile to this form. The task vector ``x`` is a
+choice of TCP position components (the robot's length unit: inches for the report's robots,
+metres for the arm presets), then, for the 6-D pose task, the TCP rotation vector [rad]
+(``kinematics.rotations``), then optional *linear* rows ``c · q + c_0`` (the report's
+orientation coordinates α, β, γ, radians; SPEC §6.4). Task errors go through
+``Robot.task_error``: a difference, except on rotation rows (the rotation vector of R_t·Rᵀ).
 """
 
 from __future__ import annotations
@@ -17,6 +20,7 @@ from numpy.typing import ArrayLike
 
 from fuzzyarm.infra.errors import DefinitionError, InputError
 from fuzzyarm.kinematics import kernels
+from fuzzyarm.kinematics.rotations import exp_map, log_map, rotation_error, unwrap
 
 DH_COLUMNS = ("theta_offset", "d", "a", "alpha")
 
@@ -53,6 +57,17 @@ def _rotation_batch(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
     return out
 
 
+@dataclass(frozen=True)
+class Inertial:
+    """Mass properties of one moving link, in that link's frame (the frame after its joint's
+    rotation): ``mass`` [kg], centre of mass ``com`` (3,) [m], ``inertia`` (3, 3) [kg·m²]
+    about the centre of mass, axes parallel to the link frame."""
+
+    mass: float
+    com: tuple[float, float, float]
+    inertia: tuple[tuple[float, float, float], ...]
+
+
 @dataclass(frozen=True, eq=False)
 class Robot:
     """A serial revolute manipulator with a task vector of dimension ``m``.
@@ -62,7 +77,10 @@ class Robot:
     extra task rows, ``q_min``/``q_max``/``q_home`` [rad] (±inf when unlimited), ``l_max``
     (longest link, used to normalise; inches for the presets), ``dh`` (n, 4) table with
     columns ``DH_COLUMNS`` and its ``convention`` when built from DH (None otherwise),
-    ``planar`` (True when the closed-form planar (x, y) kernel applies).
+    ``planar`` (True when the closed-form planar (x, y) kernel applies), ``rotation`` (True
+    for the 6-D pose task: three rotation-vector rows [rad] after the position rows),
+    ``unit`` (the length unit's name, e.g. "in" or "m"), ``inertials`` (one ``Inertial`` per
+    joint's child link, or None), ``joint_names`` and ``tip`` (the tip frame's name) when known.
     """
 
     name: str
@@ -77,6 +95,11 @@ class Robot:
     dh: np.ndarray | None = None
     convention: str | None = None
     planar: bool = False
+    rotation: bool = False
+    unit: str = "in"
+    inertials: tuple[Inertial, ...] | None = None
+    joint_names: tuple[str, ...] | None = None
+    tip: str | None = None
     _kernel_args: tuple = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -92,13 +115,18 @@ class Robot:
             raise DefinitionError(f"robot {self.name!r}: q_min > q_max for some joint")
         if not np.all(np.isfinite(self.q_home)):
             raise DefinitionError(f"robot {self.name!r}: q_home must be finite")
+        for label, items in (("inertials", self.inertials), ("joint_names", self.joint_names)):
+            if items is not None and len(items) != n:
+                raise DefinitionError(f"robot {self.name!r}: {label} needs {n} entries")
+        if self.rotation and self.planar:
+            raise DefinitionError(f"robot {self.name!r}: the planar kernel has no rotation rows")
         for arr in (self.frames, self.axes, self.linear, self.q_min, self.q_max, self.q_home):
             arr.setflags(write=False)
         if self.planar:
             args = (np.ascontiguousarray(self.dh[:, 2]), np.ascontiguousarray(self.dh[:, 0]))
         else:
-            args = (self.frames, self.axes, np.asarray(self.cartesian, dtype=np.int64),
-                    self.linear)
+            codes = self.cartesian + ((3, 4, 5) if self.rotation else ())
+            args = (self.frames, self.axes, np.asarray(codes, dtype=np.int64), self.linear)
         object.__setattr__(self, "_kernel_args", args)
 
     # ---- sizes ---------------------------------------------------------------------------
@@ -109,13 +137,19 @@ class Robot:
 
     @property
     def m(self) -> int:
-        """Task dimension: position rows then linear (orientation) rows."""
-        return len(self.cartesian) + self.linear.shape[0]
+        """Task dimension: position rows, rotation rows (pose task), then linear rows."""
+        return len(self.cartesian) + 3 * self.rotation + self.linear.shape[0]
 
     @property
     def position_rows(self) -> tuple[int, ...]:
         """Indices of the task rows that are positions (robot length unit)."""
         return tuple(range(len(self.cartesian)))
+
+    @property
+    def rotation_rows(self) -> tuple[int, ...]:
+        """Indices of the rotation-vector rows [rad] (empty unless the pose task)."""
+        k = len(self.cartesian)
+        return tuple(range(k, k + 3)) if self.rotation else ()
 
     @property
     def reach(self) -> float:
@@ -136,6 +170,18 @@ class Robot:
             raise InputError(f"robot {self.name!r}: q must end in {self.n} joint angles, got "
                              f"shape {q.shape}")
         return q
+
+    def link_frames(self, q: ArrayLike) -> np.ndarray:
+        """Frames (..., n+2, 4, 4) for drawing the arm: the base (F_0 applied), each link's
+        frame after its joint's rotation, and the tip."""
+        q = self._q(q)
+        T = np.broadcast_to(self.frames[0], (*q.shape[:-1], 4, 4))
+        out = [np.broadcast_to(np.eye(4), T.shape)]
+        for j in range(self.n):
+            T = T @ _rotation_batch(self.axes[j], q[..., j])
+            out.append(T)
+            T = T @ self.frames[j + 1]
+        return np.stack([*out, T], axis=-3)
 
     def _frames_along(self, q: np.ndarray):
         """Joint frames before each rotation (n, ..., 4, 4) and the TCP pose (..., 4, 4)."""
@@ -171,18 +217,56 @@ class Robot:
         q = self._q(q)
         if q.ndim == 1:  # one configuration: the numba kernel is ~100× cheaper
             return self.fk_jacobian(q)[0]
-        p = self.pose(q)[..., :3, 3][..., list(self.cartesian)]
-        lin = q @ self.linear[:, :-1].T + self.linear[:, -1]
-        return np.concatenate([p, lin], axis=-1)
+        T = self.pose(q)
+        parts = [T[..., :3, 3][..., list(self.cartesian)]]
+        if self.rotation:
+            parts.append(log_map(T[..., :3, :3]))
+        parts.append(q @ self.linear[:, :-1].T + self.linear[:, -1])
+        return np.concatenate(parts, axis=-1)
 
     def jacobian(self, q: ArrayLike) -> np.ndarray:
         """Analytic task Jacobian (..., m, n)."""
         q = self._q(q)
         if q.ndim == 1:
             return self.fk_jacobian(q)[1]
-        Jv = self.geometric_jacobian(q)[..., list(self.cartesian), :]
+        Jg = self.geometric_jacobian(q)
+        rows = list(self.cartesian) + ([3, 4, 5] if self.rotation else [])
         lin = np.broadcast_to(self.linear[:, :-1], (*q.shape[:-1], *self.linear[:, :-1].shape))
-        return np.concatenate([Jv, lin], axis=-2)
+        return np.concatenate([Jg[..., rows, :], lin], axis=-2)
+
+    # ---- task-space arithmetic -----------------------------------------------------------
+    def task_error(self, target: ArrayLike, x: ArrayLike) -> np.ndarray:
+        """Task error (..., m) from task vector x to ``target``: the difference, except on the
+        rotation rows, where it is the rotation vector [rad] of R_target·Rᵀ (base frame)."""
+        target, x = np.asarray(target, dtype=float), np.asarray(x, dtype=float)
+        e = target - x
+        if self.rotation:
+            rows = list(self.rotation_rows)
+            e[..., rows] = rotation_error(exp_map(target[..., rows]), exp_map(x[..., rows]))
+        return e
+
+    def task_from_pose(self, position: ArrayLike, rotation: ArrayLike | None = None,
+                       near: ArrayLike | None = None) -> np.ndarray:
+        """Task vector (m,) of a TCP pose: ``position`` (3,) in the robot's unit in the base
+        frame, ``rotation`` (3, 3) (needed for the pose task). The rotation vector is the
+        representative closest to ``near``'s (a task vector), so a path between them stays
+        short. Robots with linear (joint-defined) rows have no task vector for a pose."""
+        if self.linear.shape[0]:
+            raise InputError(f"robot {self.name!r}: its task has joint-defined rows, so a pose "
+                             "does not fix its task vector")
+        p = np.asarray(position, dtype=float).reshape(-1)
+        if p.shape != (3,) or not np.all(np.isfinite(p)):
+            raise InputError(f"robot {self.name!r}: a position needs 3 finite numbers, got "
+                             f"{p.tolist()}")
+        x = list(p[list(self.cartesian)])
+        if self.rotation:
+            if rotation is None:
+                raise InputError(f"robot {self.name!r}: the pose task needs an orientation")
+            r = log_map(np.asarray(rotation, dtype=float))
+            if near is not None:
+                r = unwrap(r, np.asarray(near, dtype=float)[list(self.rotation_rows)])
+            x += list(r)
+        return np.array(x)
 
     # ---- fast single-configuration path --------------------------------------------------
     @property
@@ -280,13 +364,14 @@ def _dh_table(table, name: str) -> np.ndarray:
 
 def from_dh(table: Sequence, convention: str = "standard", *, name: str = "dh-arm",
             cartesian: Sequence[int] = (0, 1, 2), linear=None, base=None, tool=None,
-            q_min=None, q_max=None, q_home=None, l_max: float | None = None) -> Robot:
+            q_min=None, q_max=None, q_home=None, l_max: float | None = None,
+            rotation: bool = False, unit: str = "in") -> Robot:
     """Serial revolute chain from a DH table (rows θ_off, d, a, α; lengths in the robot unit).
 
     standard: ``T_i = Rz(θ_i + θ_off)·Tz(d)·Tx(a)·Rx(α)``; modified (Craig):
     ``T_i = Rx(α)·Tx(a)·Rz(θ_i + θ_off)·Tz(d)``. ``cartesian`` picks the TCP position
     components used as task rows, ``linear`` (k, n+1) appends rows ``c·q + c_0``;
-    ``base``/``tool`` are optional 4×4 transforms.
+    ``base``/``tool`` are optional 4×4 transforms; ``rotation``/``unit`` as ``chain``.
     """
     if convention not in ("standard", "modified"):
         raise DefinitionError(f"robot {name!r}: DH convention must be 'standard' or 'modified', "
@@ -304,15 +389,20 @@ def from_dh(table: Sequence, convention: str = "standard", *, name: str = "dh-ar
         frames[n] = frames[n] @ np.asarray(tool, float)
     axes = np.tile([0.0, 0.0, 1.0], (n, 1))
     robot = chain(frames, axes, name=name, cartesian=cartesian, linear=linear, q_min=q_min,
-                  q_max=q_max, q_home=q_home, l_max=l_max)
+                  q_max=q_max, q_home=q_home, l_max=l_max, rotation=rotation, unit=unit)
     dh.setflags(write=False)
     return replace(robot, dh=dh, convention=convention)
 
 
 def chain(frames: ArrayLike, axes: ArrayLike, *, name: str = "chain",
           cartesian: Sequence[int] = (0, 1, 2), linear=None, q_min=None, q_max=None,
-          q_home=None, l_max: float | None = None) -> Robot:
-    """Robot from fixed frames (n+1, 4, 4) and joint axes (n, 3) (normalised here)."""
+          q_home=None, l_max: float | None = None, rotation: bool = False, unit: str = "in",
+          inertials: Sequence[Inertial] | None = None,
+          joint_names: Sequence[str] | None = None, tip: str | None = None) -> Robot:
+    """Robot from fixed frames (n+1, 4, 4) and joint axes (n, 3) (normalised here).
+
+    ``rotation=True`` gives the 6-D pose task (position rows, then the TCP rotation vector);
+    ``unit`` names the length unit; ``inertials`` (n) the links' mass properties."""
     frames = np.array(frames, dtype=float)
     axes = np.array(axes, dtype=float).reshape(-1, 3)
     n = axes.shape[0]
@@ -340,4 +430,7 @@ def chain(frames: ArrayLike, axes: ArrayLike, *, name: str = "chain",
         raise DefinitionError(f"robot {name!r}: l_max must be positive")
     lo, hi, home = _limits(n, q_min, q_max, q_home, name)
     return Robot(name=name, frames=frames, axes=axes / norms[:, None], cartesian=cartesian,
-                 linear=lin, q_min=lo, q_max=hi, q_home=home, l_max=float(l_max))
+                 linear=lin, q_min=lo, q_max=hi, q_home=home, l_max=float(l_max),
+                 rotation=bool(rotation), unit=str(unit),
+                 inertials=None if inertials is None else tuple(inertials),
+                 joint_names=None if joint_names is None else tuple(joint_names), tip=tip)
