@@ -1,9 +1,12 @@
-"""Robot description files: YAML/JSON (planar or DH) and URDF (via the optional yourdfpy).
+"""Robot description files: YAML/JSON (planar, DH or chain) and URDF (via the optional yourdfpy).
+
+``type: chain`` files (URDF-style joint origins, pose task, tips, inertias) are read by
+``kinematics.chainfile``; the arm presets (panda, iiwa14, gen3) are such files.
 
 YAML/JSON keys::
 
     name: my-arm
-    type: planar                 # or: dh
+    type: planar                 # or: dh, chain (see kinematics.chainfile)
     lengths: [40, 40]            # planar: link lengths (robot unit, e.g. inches)
     offsets: [0, 0]              # planar, optional: joint offsets [rad]
     row_order: xy                # planar, optional: xy (default) or yx (report's EQ 3-47)
@@ -24,6 +27,7 @@ import numpy as np
 
 from fuzzyarm.infra.errors import DefinitionError, InputError, ParseError
 from fuzzyarm.infra.optional import require
+from fuzzyarm.kinematics.chainfile import chain_from_mapping
 from fuzzyarm.kinematics.robot import Robot, chain, from_dh, planar
 
 _COMMON = {"name", "type", "q_min", "q_max", "q_home", "l_max"}
@@ -61,15 +65,20 @@ def _check_types(data: dict, source: str) -> None:
             raise DefinitionError(f"{source}: key {key!r} must be {kind}, got {value!r}")
 
 
-def robot_from_mapping(data: Any, source: str = "<mapping>") -> Robot:
+def robot_from_mapping(data: Any, source: str = "<mapping>", tip: str | None = None) -> Robot:
     """Build a ``Robot`` from a parsed description (see the module docstring); errors name
-    ``source`` and the offending key."""
+    ``source`` and the offending key. ``tip`` chooses a chain file's tip frame."""
     if not isinstance(data, dict):
         raise DefinitionError(f"{source}: a robot description must be a mapping of keys")
+    if data.get("type") == "chain":
+        return chain_from_mapping(data, source, tip)
+    if tip is not None:
+        raise InputError(f"{source}: a tip can be chosen for chain and URDF robots only")
     _check_types(data, source)
     kind = data.get("type", "dh" if "dh" in data else "planar")
     if kind not in _KEYS:
-        raise DefinitionError(f"{source}: type must be 'planar' or 'dh', got {kind!r}")
+        raise DefinitionError(f"{source}: type must be 'planar', 'dh' or 'chain', got "
+                              f"{kind!r}")
     unknown = set(data) - _KEYS[kind]
     if unknown:
         raise DefinitionError(f"{source}: unknown key(s) {sorted(unknown)} for type {kind!r}; "
@@ -95,6 +104,7 @@ def load_robot(path: str | Path, tip: str | None = None) -> Robot:
 
     For URDF, the chain runs from the root link to ``tip`` (default: the only leaf link);
     revolute and continuous joints become the robot's joints, fixed joints are folded in.
+    For a ``type: chain`` file, ``tip`` names one of its ``tips``.
     """
     path = Path(path)
     if not path.is_file():
@@ -121,7 +131,7 @@ def load_robot(path: str | Path, tip: str | None = None) -> Robot:
     except ValueError as exc:  # e.g. an integer beyond Python's 4300-digit limit
         reason = "an integer with too many digits" if "digits" in str(exc) else str(exc)
         raise ParseError(f"cannot read a value: {reason}", str(path), 1, 1) from None
-    return robot_from_mapping(data, str(path))
+    return robot_from_mapping(data, str(path), tip)
 
 
 def _parse(text: str, suffix: str, path: Path) -> Any:

@@ -6,11 +6,17 @@
   4–7 as one effective link l̃4 = 16.548 in at the offset θ̃4 = θ4 − δ, δ = 0.19645 rad.
 - ``sm2``: the PROPOSED 7-DOF standard-DH model of SPEC §6.6, task [x, y, z, α, β, γ] with
   α = 3π/2 − (θ2+θ3+θ4+θ6), β = θ1 + θ5, γ = θ7 (SPEC §6.4).
+
+Real arms, in metres and radians, with the 6-D pose task (position + rotation vector) and
+the tip at the flange: ``panda`` (Franka Emika Panda), ``iiwa14`` (KUKA LBR iiwa 14 R820),
+``gen3`` (Kinova Gen3 7-DOF). Their model files ship in ``data/arms`` and cite the source of
+every number; ``arm(name, tip)`` picks another of a file's tip frames.
 """
 
 from __future__ import annotations
 
 import math
+from functools import partial
 
 import numpy as np
 
@@ -85,13 +91,37 @@ def _sm2_planar3() -> Robot:
                   name="sm2-planar3", q_home=(0.6, -1.4, 0.5), l_max=SM2_L2)
 
 
+ARMS = ("panda", "iiwa14", "gen3")
+"""The real arms shipped as model files (``data/arms/NAME.yaml``)."""
+_ARM_CACHE: dict[tuple[str, str | None], Robot] = {}
+
+
+def arm(name: str, tip: str | None = None) -> Robot:
+    """A shipped arm (``ARMS``) with its default tip, or the tip frame named ``tip`` (the
+    file's ``tips``: e.g. panda ``hand_tcp``, iiwa14 ``link7``, gen3 ``bracelet``)."""
+    if name not in ARMS:
+        raise InputError(f"unknown arm {name!r}; valid: {', '.join(ARMS)}")
+    key = (name, tip)
+    if key not in _ARM_CACHE:  # Robot is immutable: one parse per process
+        from fuzzyarm.infra.shipped import DATA
+        from fuzzyarm.kinematics.description import load_robot
+
+        _ARM_CACHE[key] = load_robot(DATA / "arms" / f"{name}.yaml", tip)
+    return _ARM_CACHE[key]
+
+
 PRESETS = {"planar2": _planar2, "planar3": _planar3, "sm2-planar3": _sm2_planar3,
-           "sm2": sm2_arm}
+           "sm2": sm2_arm, **{name: partial(arm, name) for name in ARMS}}
 """Preset name → constructor."""
 
 
-def preset(name: str) -> Robot:
-    """One of the report's robots by name (see ``PRESETS``)."""
+def preset(name: str, tip: str | None = None) -> Robot:
+    """One of the presets by name (see ``PRESETS``); ``tip`` applies to the arms only."""
+    if tip is not None:
+        if name not in ARMS:
+            raise InputError(f"robot {name!r}: a tip can be chosen for the arms "
+                             f"({', '.join(ARMS)}) and URDF files only")
+        return arm(name, tip)
     try:
         return PRESETS[name]()
     except KeyError:

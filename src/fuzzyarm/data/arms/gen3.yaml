@@ -10,7 +10,8 @@
 #   0, pi, ..., pi after a base flip alpha_0 = pi): the guide rounds the lengths to 0.1 mm and
 #   leaves out the URDF's 0.175 mm wrist offsets, so the two agree to about 1 mm.
 # - Joint limits: Kinova Gen3 user guide, joints 2, 4, 6: +-128.9, +-147.8, +-120.3 degrees;
-#   joints 1, 3, 5, 7 turn without limit.
+#   joints 1, 3, 5, 7 turn without limit (the URDF's wider +-2.41, +-2.66, +-2.23 rad are
+#   not used).
 # - Home pose: Kinova's factory "Home" position (0, 15, 180, 230 = -130, 0, 55, 90 degrees).
 # - Tips: end_effector = the URDF's EndEffector_Link (the tool flange, 0.061525 m past the
 #   bracelet frame, z out of the flange); bracelet = the Bracelet_Link frame.
@@ -45,3 +46,5 @@ tips:
   bracelet: {xyz: [0, 0, 0]}
 tip: end_effector
 q_home: [0, 15deg, 180deg, -130deg, 0, 55deg, 90deg]
+# normalisation length: the upper arm, joint 2 to joint 4 (2 x 0.21038)
+l_max: 0.42076

@@ -40,3 +40,5 @@ tips:
   link7: {xyz: [0, 0, 0]}
 tip: flange
 q_home: [0, 30deg, 0, -60deg, 0, 90deg, 0]
+# normalisation length: the upper arm, joint 2 to joint 4 (KUKA's d3; the URDF splits it)
+l_max: 0.42
