@@ -131,7 +131,7 @@ def test_unknown_tip_and_arm():
         arm("panda", "nope")
     with pytest.raises(InputError, match="unknown arm"):
         arm("ur5")
-    with pytest.raises(InputError, match="tip can be chosen"):
+    with pytest.raises(InputError, match="URDF robots only"):
         preset("planar2", tip="x")
 
 

@@ -16,25 +16,49 @@ DEMOS = {
     "planar3": {"target": (55.0, 30.0), "trajectory": "linear-profile"},
     "sm2-planar3": {"target": (50.0, 20.0), "trajectory": "linear-profile"},
     "sm2": {"target": (55.0, 25.0, 15.0), "trajectory": "linear-profile"},
+    "panda": {"target": (0.45, 0.2, 0.4), "trajectory": "linear-profile"},
+    "iiwa14": {"target": (0.5, 0.3, 0.4), "trajectory": "linear-profile"},
+    "gen3": {"target": (0.4, 0.25, 0.3), "trajectory": "linear-profile"},
 }
 """Default demo per preset: fills whatever --q0/--via/--target omit; its trajectory kind
 applies only when neither --target nor --via is given (else linear-profile, or ellipse3 with
 --via). The planar2 demo is the report's Example 3 (SPEC §5.6.4); q0 defaults to q_home."""
 
 
+def add_robot_options(parser: argparse.ArgumentParser, default: str | None) -> None:
+    """--robot NAME|FILE and --tip (shared by the ik commands)."""
+    parser.add_argument("--robot", default=default, required=default is None,
+                        metavar="NAME|FILE",
+                        help="preset (planar2, planar3, sm2-planar3, sm2, panda, iiwa14, gen3) "
+                             "or a YAML/JSON/URDF file" + (f" (default: {default})" if default
+                                                           else ""))
+    parser.add_argument("--tip", metavar="NAME",
+                        help="the tip frame: a URDF link (default: the only leaf) or one of an "
+                             "arm's tips (panda: flange, hand_tcp; iiwa14: flange, link7; "
+                             "gen3: end_effector, bracelet; default: the flange)")
+
+
+def add_orientation_options(parser: argparse.ArgumentParser, position: str) -> None:
+    """--quat / --rpy: the orientation that goes with a position option (pose task)."""
+    parser.add_argument("--quat", metavar="W,X,Y,Z",
+                        help=f"orientation of {position} as a quaternion (normalised here; "
+                             "robots with the pose task)")
+    parser.add_argument("--rpy", metavar="R,P,Y",
+                        help=f"orientation of {position} as roll, pitch, yaw [rad], "
+                             "R = Rz(yaw)·Ry(pitch)·Rx(roll)")
+
+
 def register(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--robot", default="planar2", metavar="NAME|FILE",
-                        help="preset (planar2, planar3, sm2-planar3, sm2) or a YAML/JSON/URDF "
-                             "file (default: planar2)")
-    parser.add_argument("--tip", metavar="LINK",
-                        help="URDF robots: the end link of the chain (default: the only leaf)")
+    add_robot_options(parser, "planar2")
     parser.add_argument("--q0", metavar="Q1,Q2,...",
                         help="initial joint angles [rad] (default: the robot's home pose)")
     parser.add_argument("--via", metavar="X,Y[,...]",
                         help="intermediate position for --trajectory ellipse3 [in]")
     parser.add_argument("--target", metavar="X,Y[,...]",
-                        help="final task position [in, rad]; with --interp joint: final joint "
-                             "angles [rad]. sm2 accepts 3 values (orientation held) or 6")
+                        help="final task position [robot unit, rad]; with --interp joint: "
+                             "final joint angles [rad]. sm2 and the arms accept 3 values "
+                             "(orientation held, or set by --quat/--rpy) or 6")
+    add_orientation_options(parser, "--target")
     parser.add_argument("--target-q", metavar="Q1,Q2,...",
                         help="final position as joint angles [rad] (instead of --target); "
                              "the Cartesian path then ends at f(q)")
@@ -100,26 +124,43 @@ def _scalar(text: str) -> object:
 
 
 def _robot(spec: str, tip: str | None = None):
+    """A preset by name (the arms take ``tip``) or a robot file (URDF and chain files take
+    ``tip``)."""
     from pathlib import Path
 
     from fuzzyarm.infra.errors import InputError
     from fuzzyarm.kinematics import PRESETS, load_robot, preset
 
-    if spec in PRESETS and tip is None:
-        return preset(spec)
-    if Path(spec).suffix.lower() == ".urdf":
-        return load_robot(spec, tip)
-    if tip is not None:
-        raise InputError("--tip applies to URDF robots only")
+    if spec in PRESETS:
+        return preset(spec, tip)
     if Path(spec).suffix:
-        return load_robot(spec)
+        return load_robot(spec, tip)
     raise InputError(f"--robot: {spec!r} is neither a preset ({', '.join(PRESETS)}) nor a "
                      "robot file (.yaml, .yml, .json, .urdf)")
 
 
-def _task_target(robot, values, start, name):
+def pose_rotation(quat: str | None, rpy: str | None):
+    """Rotation matrix (3, 3) of --quat W,X,Y,Z or --rpy ROLL,PITCH,YAW [rad] (None if
+    neither is given)."""
+    from fuzzyarm.cli._util import parse_vector
+    from fuzzyarm.infra.errors import InputError
+    from fuzzyarm.kinematics.rotations import matrix_from_quaternion, matrix_from_rpy
+
+    if quat and rpy:
+        raise InputError("give the orientation either as --quat or as --rpy")
+    if quat:
+        return matrix_from_quaternion(parse_vector(quat, "quat"))
+    if rpy:
+        values = parse_vector(rpy, "rpy")
+        if len(values) != 3:
+            raise InputError(f"--rpy: expected 3 angles ROLL,PITCH,YAW [rad], got {len(values)}")
+        return matrix_from_rpy(values)
+    return None
+
+
+def _task_target(robot, values, start, name, rotation=None):
     """Full task vector from --target/--via values: m numbers, or the position rows only
-    (other rows held at the start value)."""
+    (other rows held at the start value, or for the pose task set by ``rotation`` (3, 3))."""
     import numpy as np
 
     from fuzzyarm.infra.errors import InputError
@@ -130,6 +171,15 @@ def _task_target(robot, values, start, name):
         raise InputError(f"--{name}: values must lie within ±{limit:g} (1000 × the reach of "
                          f"robot {robot.name!r}), got {values.tolist()}")
     rows = list(robot.position_rows)
+    if rotation is not None:
+        if not robot.rotation:
+            raise InputError(f"--quat/--rpy: robot {robot.name!r} has no pose task (its task "
+                             "rows: position" + (" and joint-defined angles)" if robot.m > len(
+                                 rows) else ")"))
+        if values.size != len(rows):
+            raise InputError(f"--{name}: with --quat/--rpy give the {len(rows)} position "
+                             f"values, got {values.size}")
+        return robot.task_from_pose(values, rotation, near=start)
     if values.size == robot.m:
         return values
     if values.size == len(rows):
@@ -187,7 +237,10 @@ def build_trajectory(robot, args, demo: dict):
     else:  # a file robot without a demo: go where the joints are 0.25 rad further (reachable)
         q_goal = np.clip(q0 + 0.25, robot.q_min, robot.q_max)
         target = robot.fk(q_goal)[list(robot.position_rows)]
-    xf = _task_target(robot, target, start, "target")
+    rotation = pose_rotation(args.quat, args.rpy)
+    if rotation is not None and not args.target:
+        raise InputError("--quat/--rpy give the orientation of --target: give --target too")
+    xf = _task_target(robot, target, start, "target", rotation)
     if kind == "linear":
         return linear(start, xf, args.t_set), q0, kind
     if kind == "linear-profile":

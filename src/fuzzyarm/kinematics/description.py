@@ -73,7 +73,7 @@ def robot_from_mapping(data: Any, source: str = "<mapping>", tip: str | None = N
     if data.get("type") == "chain":
         return chain_from_mapping(data, source, tip)
     if tip is not None:
-        raise InputError(f"{source}: a tip can be chosen for chain and URDF robots only")
+        raise InputError(f"{source}: a tip applies to URDF robots only, and chain files")
     _check_types(data, source)
     kind = data.get("type", "dh" if "dh" in data else "planar")
     if kind not in _KEYS:

@@ -119,8 +119,8 @@ def preset(name: str, tip: str | None = None) -> Robot:
     """One of the presets by name (see ``PRESETS``); ``tip`` applies to the arms only."""
     if tip is not None:
         if name not in ARMS:
-            raise InputError(f"robot {name!r}: a tip can be chosen for the arms "
-                             f"({', '.join(ARMS)}) and URDF files only")
+            raise InputError(f"robot {name!r}: --tip applies to URDF robots only, chain "
+                             f"files and the arms ({', '.join(ARMS)})")
         return arm(name, tip)
     try:
         return PRESETS[name]()

@@ -12,6 +12,8 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import ArrayLike
 
+from fuzzyarm.kinematics.rotations import exp_map, rotation_error
+
 OSCILLATION_WINDOW = 10
 """Cycles in which ≥ ``OSCILLATION_REVERSALS`` tip reversals mean oscillation ('*')."""
 OSCILLATION_REVERSALS = 4
@@ -104,10 +106,12 @@ def oscillation_flag(t: np.ndarray, x_ref: np.ndarray, x: np.ndarray, rows: Sequ
 
 def tracking_metrics(t: ArrayLike, x_ref: ArrayLike, x: ArrayLike, position_rows: Sequence[int],
                      t_set: float, tol: float = 0.01, l_max: float = 1.0,
-                     n_flags: ArrayLike | None = None) -> dict:
+                     n_flags: ArrayLike | None = None,
+                     rotation_rows: Sequence[int] = ()) -> dict:
     """Metrics dict: max_error, integral_error (Σ‖e_k‖·T, k ≥ 1), final_error, settling_time,
     max_path_deviation, max_time_lag, oscillation, reversals, plus orientation errors [rad]
-    when the task has non-position rows."""
+    when the task has non-position rows: the largest row difference, and on ``rotation_rows``
+    (a rotation vector) the angle between the reference and the actual rotation."""
     t, x_ref, x = np.asarray(t, float), np.asarray(x_ref, float), np.asarray(x, float)
     err = error_norm(x_ref, x, position_rows)
     dt = np.diff(t)
@@ -124,9 +128,14 @@ def tracking_metrics(t: ArrayLike, x_ref: ArrayLike, x: ArrayLike, position_rows
         "oscillation": flag,
         "reversals": count,
     }
-    other = [i for i in range(x.shape[1]) if i not in set(position_rows)]
-    if other:
-        ori = np.abs(x_ref[:, other] - x[:, other]).max(axis=1)
+    rot = list(rotation_rows)
+    other = [i for i in range(x.shape[1]) if i not in set(position_rows) | set(rot)]
+    parts = [np.abs(x_ref[:, other] - x[:, other])] if other else []
+    if rot:
+        angle = np.linalg.norm(rotation_error(exp_map(x_ref[:, rot]), exp_map(x[:, rot])), axis=1)
+        parts.append(angle[:, None])
+    if parts:
+        ori = np.concatenate(parts, axis=1).max(axis=1)
         out["max_orientation_error"] = float(ori.max())
         out["final_orientation_error"] = float(ori[-1])
     return out

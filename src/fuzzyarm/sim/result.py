@@ -67,7 +67,8 @@ class SimResult:
         out = tracking_metrics(self.t, self.x_ref, self.x, self.position_rows,
                                float(self.config.get("t_set", self.t[-1])), tol,
                                float(self.config.get("l_max", 1.0)),
-                               self.diagnostics.get("n_flags"))
+                               self.diagnostics.get("n_flags"),
+                               self.config.get("rotation_rows", ()))
         steps = self.diagnostics.get("step_us")
         out["status"] = self.status
         out["step_us"] = float(np.median(steps)) if steps is not None and len(steps) else None

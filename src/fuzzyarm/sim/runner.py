@@ -4,7 +4,8 @@ Mode 2 (default): a controller at ``rate`` f_c [Hz] runs N = t_end·f_c cycles; 
 executes the commanded increments ideally (θ_{k+1} = θ_k + dθ_k) and keeps servoing to the
 target after t_set. Mode 1: the path is divided into ``steps`` equal time steps over t_set.
 Closed loop by default, dx_k = x_ref(t_{k+1}) − f(θ_k); ``closed_loop=False`` feeds the
-open-loop path increments dx_k = x_ref(t_{k+1}) − x_ref(t_k) instead.
+open-loop path increments dx_k = x_ref(t_{k+1}) − x_ref(t_k) instead. On the rotation rows of
+a pose task the "difference" is the rotation error (``Robot.task_error``).
 """
 
 from __future__ import annotations
@@ -85,7 +86,10 @@ def simulate(robot: Robot, solver: IKSolver, trajectory: Callable[[np.ndarray], 
     for k in range(N):
         x = robot.fk_jacobian(q)[0]
         xs[k], qs[k] = x, q
-        dx = x_ref[k + 1] - (x if closed_loop else x_ref[k])
+        if robot.rotation:  # rotation rows: the rotation vector of R_ref·Rᵀ, not a difference
+            dx = robot.task_error(x_ref[k + 1], x if closed_loop else x_ref[k])
+        else:
+            dx = x_ref[k + 1] - (x if closed_loop else x_ref[k])
         q_in = q.copy()  # the solver may keep or modify its argument
         start = time.perf_counter_ns()
         dq = np.asarray(solver.step(q_in, dx), dtype=float)
@@ -122,6 +126,8 @@ def simulate(robot: Robot, solver: IKSolver, trajectory: Callable[[np.ndarray], 
               "t_set": float(t_set), "t_end": float(t[-1]), "mode": int(mode), "steps": N,
               "position_rows": list(robot.position_rows), "l_max": robot.l_max,
               "trajectory": type(trajectory).__name__, "closed_loop": bool(closed_loop)}
+    if robot.rotation:
+        config["rotation_rows"] = list(robot.rotation_rows)
     return SimResult(t=t, x_ref=x_ref, x=xs, q=qs, dx=dxs, dq=dqs, diagnostics=diagnostics,
                      status=status, robot_name=robot.name,
                      method=str(getattr(solver, "name", type(solver).__name__)), config=config)
