@@ -170,8 +170,13 @@ def _svd_solve(method, J, e, params, npos, dq, diag):
 
 
 @njit(cache=True)
-def _weighted_solve(method, q, dx, w, params, npos, J, dq, diag):
-    """Weighted solve on a freshly evaluated J (overwritten by W·J); returns a status code."""
+def _weighted_solve(method, q, dx, w, params, ns, npos, J, dq, diag):
+    """Weighted solve on a freshly evaluated J (overwritten by W·J); returns a status code.
+
+    ``ns`` (2, n): the secondary objective's centres c and gains s; its joint motion
+    z_j = −s_j·(q_j − c_j) goes through the null space as dq = J#(e − J·z) + z, which is
+    J#·e + (I − J#·J)·z for the linear solvers (pinv, DLS). All s = 0 leaves dq = J#·e.
+    """
     m, n = J.shape
     e = np.empty(m)
     for i in range(m):
@@ -183,6 +188,18 @@ def _weighted_solve(method, q, dx, w, params, npos, J, dq, diag):
     for j in range(n):
         if not np.isfinite(q[j]):
             return BAD_INPUT
+    z = np.zeros(n)
+    secondary = False
+    for j in range(n):
+        if ns[1, j] != 0.0:
+            z[j] = -ns[1, j] * (q[j] - ns[0, j])
+            secondary = True
+    if secondary:
+        for i in range(m):
+            acc = 0.0
+            for j in range(n):
+                acc += J[i, j] * z[j]
+            e[i] -= acc
     if method == DLS:
         dls_solve(J, e, params[0] * params[0], dq)
         diag[0] = params[0]
@@ -190,6 +207,9 @@ def _weighted_solve(method, q, dx, w, params, npos, J, dq, diag):
         _transpose_solve(J, e, params[0], dq, diag)
     else:
         _svd_solve(method, J, e, params, npos, dq, diag)
+    if secondary:
+        for j in range(n):
+            dq[j] += z[j]
     for j in range(n):
         if not np.isfinite(dq[j]):
             return BAD_OUTPUT
@@ -197,18 +217,18 @@ def _weighted_solve(method, q, dx, w, params, npos, J, dq, diag):
 
 
 @njit(cache=True)
-def ik_cycle_planar(lengths, offsets, method, q, dx, w, params, npos, x, J, dq, diag):
+def ik_cycle_planar(lengths, offsets, method, q, dx, w, params, ns, npos, x, J, dq, diag):
     """One fused planar FK + Jacobian + IK solve (robot args as ``planar_fk_jac``)."""
     planar_fk_jac(lengths, offsets, q, x, J)
-    return _weighted_solve(method, q, dx, w, params, npos, J, dq, diag)
+    return _weighted_solve(method, q, dx, w, params, ns, npos, J, dq, diag)
 
 
 @njit(cache=True)
-def ik_cycle_chain(frames, axes, cartesian, linear, method, q, dx, w, params, npos, x, J, dq,
-                   diag):
+def ik_cycle_chain(frames, axes, cartesian, linear, method, q, dx, w, params, ns, npos, x, J,
+                   dq, diag):
     """One fused serial-chain FK + Jacobian + IK solve (robot args as ``chain_fk_jac``)."""
     chain_fk_jac(frames, axes, cartesian, linear, q, x, J)
-    return _weighted_solve(method, q, dx, w, params, npos, J, dq, diag)
+    return _weighted_solve(method, q, dx, w, params, ns, npos, J, dq, diag)
 
 
 def _positive(value, label: str, method: str, allow_zero: bool = False) -> float:
@@ -237,6 +257,7 @@ class _JacobianSolver:
         self._w[list(robot.position_rows)] = 1.0
         self._npos = len(robot.position_rows)
         self._params = np.zeros(2)
+        self._ns = np.zeros((2, robot.n))  # secondary objective: none (see _NullSpace)
         self._cycle = ik_cycle_planar if robot.planar else ik_cycle_chain
         self._args = robot.kernel_args()
         self._x, self._J = np.empty(robot.m), np.empty((robot.m, robot.n))
@@ -256,8 +277,8 @@ class _JacobianSolver:
             raise InputError(f"IK method {self.name!r}: q must have shape ({n},) and "
                              f"dx ({self.robot.m},), got {q.shape} and {dx.shape}")
         dq = np.empty(n)
-        code = self._cycle(*self._args, self._method, q, dx, self._w, self._params, self._npos,
-                           self._x, self._J, dq, self._diag)
+        code = self._cycle(*self._args, self._method, q, dx, self._w, self._params, self._ns,
+                           self._npos, self._x, self._J, dq, self._diag)
         if code != OK:
             flag = "nonfinite_input" if code == BAD_INPUT else "nonfinite_output"
             self.diagnostics = {flag: 1.0}
@@ -267,47 +288,96 @@ class _JacobianSolver:
         return dq
 
 
-class PseudoInverse(_JacobianSolver):
-    """dq = J⁺ dx (Moore–Penrose, EQ 3-7 without null-space term); singular values below
-    ``rcond·σ_max`` are dropped, which keeps dq finite but large near singularities."""
+NULLSPACE = ("none", "limits", "posture")
+"""Secondary objectives of the linear solvers (EQ 3-7's null-space term), each the negative
+gradient of a cost H(q) [rad per cycle]: ``limits`` H = ½·Σ_j ((q_j − c_j)/(r_j/2))² over the
+joints with finite limits (c_j mid-range, r_j the range; Liégeois 1977), ``posture``
+H = ½·‖q − q_ref‖² (q_ref = ``posture``, default the home pose)."""
+
+
+def _nullspace(robot: Robot, kind: str, gain, posture, method: str) -> np.ndarray:
+    """(2, n) centres and gains of the secondary objective ``kind`` (see ``NULLSPACE``)."""
+    if kind not in NULLSPACE:
+        raise InputError(f"IK method {method!r}: option nullspace must be one of "
+                         f"{', '.join(NULLSPACE)}, got {kind!r}")
+    gain = _positive(gain, "nullspace_gain", method, allow_zero=True)
+    ns = np.zeros((2, robot.n))
+    if kind == "limits":
+        finite = np.isfinite(robot.q_min) & np.isfinite(robot.q_max)
+        span = np.where(finite, robot.q_max - robot.q_min, 1.0)
+        ns[0] = np.where(finite, (robot.q_min + robot.q_max) / 2, 0.0)
+        ns[1] = np.where(finite, gain * 4.0 / span**2, 0.0)
+    elif kind == "posture":
+        ref = robot.q_home if posture is None else np.asarray(posture, dtype=float).reshape(-1)
+        if ref.shape != (robot.n,) or not np.all(np.isfinite(ref)):
+            raise InputError(f"IK method {method!r}: option posture needs {robot.n} finite "
+                             "joint angles [rad]")
+        ns[0], ns[1] = ref, gain
+    elif posture is not None:
+        raise InputError(f"IK method {method!r}: option posture needs nullspace=posture")
+    return ns
+
+
+class _NullSpaceSolver(_JacobianSolver):
+    """A linear solver with an optional null-space secondary objective (``NULLSPACE``):
+    ``nullspace`` = none | limits | posture, ``nullspace_gain`` k [1/cycle] (default 0.05),
+    ``posture`` (n,) [rad]. The task is not disturbed to first order: dq = J#·e + (I − J#·J)·z
+    with z = −k·∇H."""
+
+    def _secondary(self, nullspace: str, nullspace_gain: float, posture) -> None:
+        self.nullspace = nullspace
+        self._ns = _nullspace(self.robot, nullspace, nullspace_gain, posture, self.name)
+
+
+class PseudoInverse(_NullSpaceSolver):
+    """dq = J⁺ dx + (I − J⁺J)·z (Moore–Penrose, EQ 3-7; z the optional secondary objective);
+    singular values below ``rcond·σ_max`` are dropped, which keeps dq finite but large near
+    singularities."""
 
     name = "pinv"
     _method = PINV
     _diagnostic_names = ("sigma_min", "condition")
 
-    def __init__(self, robot: Robot, rcond: float = 1e-6, orientation_scale: float | None = None):
+    def __init__(self, robot: Robot, rcond: float = 1e-6, orientation_scale: float | None = None,
+                 nullspace: str = "none", nullspace_gain: float = 0.05, posture=None):
         super().__init__(robot, orientation_scale)
         self.rcond = _positive(rcond, "rcond", self.name)
         self._params[0] = self.rcond
+        self._secondary(nullspace, nullspace_gain, posture)
 
 
-class DampedLeastSquares(_JacobianSolver):
-    """dq = Jᵀ (J Jᵀ + λ² I)⁻¹ dx with a fixed damping λ [in] (default 0.02·l_max)."""
+class DampedLeastSquares(_NullSpaceSolver):
+    """dq = Jᵀ (J Jᵀ + λ² I)⁻¹ (dx − J·z) + z with a fixed damping λ [robot unit] (default
+    0.02·l_max) and the optional secondary objective z."""
 
     name = "dls"
     _method = DLS
     _diagnostic_names = ("damping",)
 
     def __init__(self, robot: Robot, damping: float | None = None,
-                 orientation_scale: float | None = None):
+                 orientation_scale: float | None = None, nullspace: str = "none",
+                 nullspace_gain: float = 0.05, posture=None):
         super().__init__(robot, orientation_scale)
         lam = 0.02 * robot.l_max if damping is None else damping
         self.damping = _positive(lam, "damping", self.name, allow_zero=True)
         self._params[0] = self.damping
+        self._secondary(nullspace, nullspace_gain, posture)
 
 
-class AdaptiveDampedLeastSquares(_JacobianSolver):
+class AdaptiveDampedLeastSquares(_NullSpaceSolver):
     """DLS whose damping grows near singularities: λ² = (1 − (σ_min/ε)²)·λ_max² when
-    σ_min < ε, else 0 (Nakamura–Hanafusa / Maciejewski style). ε and λ_max in inches
-    (defaults 0.1·l_max each)."""
+    σ_min < ε, else 0 (Nakamura–Hanafusa / Maciejewski style). ε and λ_max in the robot's
+    unit (defaults 0.1·l_max each); the optional secondary objective as DLS."""
 
     name = "dls-adaptive"
     _method = ADAPTIVE
     _diagnostic_names = ("damping", "sigma_min", "condition")
 
     def __init__(self, robot: Robot, epsilon: float | None = None, max_damping: float | None = None,
-                 orientation_scale: float | None = None):
+                 orientation_scale: float | None = None, nullspace: str = "none",
+                 nullspace_gain: float = 0.05, posture=None):
         super().__init__(robot, orientation_scale)
+        self._secondary(nullspace, nullspace_gain, posture)
         self.epsilon = _positive(0.1 * robot.l_max if epsilon is None else epsilon,
                                  "epsilon", self.name)
         self.max_damping = _positive(0.1 * robot.l_max if max_damping is None else max_damping,

@@ -73,6 +73,8 @@ class SimResult:
         out["status"] = self.status
         out["step_us"] = float(np.median(steps)) if steps is not None and len(steps) else None
         out["cycles"] = self.cycles
+        if "limit_clamps" in self.config:  # runs saved before the count have none
+            out["limit_clamps"] = int(self.config["limit_clamps"])
         return out
 
     # ---- persistence ---------------------------------------------------------------------

@@ -60,7 +60,8 @@ def simulate(robot: Robot, solver: IKSolver, trajectory: Callable[[np.ndarray], 
 
     ``t_set`` [s] defaults to the trajectory's; ``rate`` [Hz] and ``t_end`` [s] apply to
     mode 2, ``steps`` to mode 1. Never raises for workspace, limit or NaN trouble: the run
-    stops at a non-finite dq (status "nan"), clips at joint limits ("joint-limit"), and
+    stops at a non-finite dq (status "nan"), clips at joint limits ("joint-limit"; the
+    cycles clipped are counted in ``config["limit_clamps"]``), and
     reports targets beyond reach ("unreachable") in ``SimResult.status``.
     """
     q = np.array(q0, dtype=float).reshape(-1)
@@ -82,6 +83,7 @@ def simulate(robot: Robot, solver: IKSolver, trajectory: Callable[[np.ndarray], 
     diags: list[dict] = []
     solver.reset(q.copy())
     status_nan = limit_hit = False
+    clamps = 0
     done = N
     for k in range(N):
         x = robot.fk_jacobian(q)[0]
@@ -105,6 +107,7 @@ def simulate(robot: Robot, solver: IKSolver, trajectory: Callable[[np.ndarray], 
         q_next = q + dq
         if not robot.within_limits(q_next):
             limit_hit = True
+            clamps += 1
             q_next = np.clip(q_next, robot.q_min, robot.q_max)
         q = q_next
     if status_nan:  # keep the cycles up to the bad command; last state = the pose it saw
@@ -125,7 +128,8 @@ def simulate(robot: Robot, solver: IKSolver, trajectory: Callable[[np.ndarray], 
     config = {"rate": N / t_set if mode == 1 else float(rate),
               "t_set": float(t_set), "t_end": float(t[-1]), "mode": int(mode), "steps": N,
               "position_rows": list(robot.position_rows), "l_max": robot.l_max,
-              "trajectory": type(trajectory).__name__, "closed_loop": bool(closed_loop)}
+              "trajectory": type(trajectory).__name__, "closed_loop": bool(closed_loop),
+              "limit_clamps": clamps}
     if robot.rotation:
         config["rotation_rows"] = list(robot.rotation_rows)
     return SimResult(t=t, x_ref=x_ref, x=xs, q=qs, dx=dxs, dq=dqs, diagnostics=diagnostics,
