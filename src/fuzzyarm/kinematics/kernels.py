@@ -164,3 +164,22 @@ def chain_fk_jac(frames, axes, cartesian, linear, q, x_out, J_out):
             acc += linear[r, j] * q[j]
             J_out[npos + r, j] = linear[r, j]
         x_out[npos + r] = acc
+
+
+@njit(cache=True)
+def chain_pose_error(frames, axes, q, target, out):
+    """Pose error of a serial chain (args as ``chain_fk_jac``) at q toward the 4×4 ``target``:
+    ``out`` (6,) = [p_target − p (robot unit), rotation vector of R_target·Rᵀ (rad, base
+    frame)], the 6-D task error of ``Robot.task_error``."""
+    n = q.shape[0]
+    T = frames[0].copy()
+    tmp = np.empty((4, 4))
+    for j in range(n):
+        _rotate_about(T, axes[j], q[j], tmp)
+        _compose(tmp, frames[j + 1], T)
+    M = np.zeros((4, 4))
+    for i in range(3):
+        out[i] = target[i, 3] - T[i, 3]
+        for j in range(3):
+            M[i, j] = target[i, 0] * T[j, 0] + target[i, 1] * T[j, 1] + target[i, 2] * T[j, 2]
+    log_rotation(M, out[3:])
