@@ -82,3 +82,10 @@ def test_every_solver_tracks_a_pose_path_on_the_panda(method):
     assert metrics["status"] in ("ok", "joint-limit")
     tol = 5e-3 if method in ("fikm", "transpose") else 1e-6
     assert metrics["final_error"] < tol and metrics["final_orientation_error"] < 5 * tol
+
+
+def test_sweep_fikm_runs_on_an_arm(tmp_path, capsys):
+    assert main(["sweep", "fikm", "--robot", "iiwa14", "--trajectories", "2", "--method",
+                 "dls", "--executor", "serial", "--out", str(tmp_path), "--no-progress"]) == 0
+    out = capsys.readouterr().out
+    assert "2 rows" in out and " m\n" in out

@@ -12,7 +12,8 @@ HELP = "run IK methods on N seeded random trajectories (serial, local processes 
 
 def register(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--robot", default="planar3",
-                        choices=("planar2", "planar3", "sm2-planar3", "sm2"),
+                        choices=("planar2", "planar3", "sm2-planar3", "sm2", "panda",
+                                 "iiwa14", "gen3"),
                         help="robot preset (default planar3)")
     parser.add_argument("--trajectories", type=int, default=100, metavar="N",
                         help="random feasible trajectories (default 100; a third 3-point)")
@@ -69,6 +70,9 @@ def run(args: argparse.Namespace) -> int:
                        resume=args.resume, progress=not args.no_progress,
                        desc=f"sweep fikm ({executor.kind})")
     rows = result["rows"]
+    from fuzzyarm.kinematics import preset
+
+    unit = preset(spec.robot).unit
     figure = fikm_distributions(rows, out / "errors.png",
                                 f"{spec.robot}: {spec.trajectories} random trajectories at "
                                 f"{spec.rate:g} Hz")
@@ -79,7 +83,7 @@ def run(args: argparse.Namespace) -> int:
         status = Counter(r["status"] for r in mine)
         done = [r["max_error"] for r in mine if r["status"] != "error"]
         median = sorted(done)[len(done) // 2] if done else float("nan")
-        print(f"  {method:<10} {dict(status)}; median max error {median:.3g} in")
+        print(f"  {method:<10} {dict(status)}; median max error {median:.3g} {unit}")
     for r in result["errors"][:5]:
         print(f"  error in {r['task']}: {r['error']}")
     return 0

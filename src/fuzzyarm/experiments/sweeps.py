@@ -148,10 +148,16 @@ def random_trajectory(robot, rng: np.random.Generator, three_point: bool, t_set:
                 return q
         return robot.q_home.copy()
 
+    min_move = 0.0254 if robot.unit == "m" else 1.0  # 1 in, in the robot's unit
     for _ in range(100):
         q0, qv, qg = configuration(), configuration(), configuration()
         start, via, goal = robot.fk(q0), robot.fk(qv), robot.fk(qg)
-        if np.linalg.norm(goal[rows] - start[rows]) < 1.0:
+        if robot.rotation:  # the goal's rotation vector nearest the start's: a short turn
+            from fuzzyarm.kinematics.rotations import unwrap
+
+            rot = list(robot.rotation_rows)
+            goal[rot] = unwrap(goal[rot], start[rot])
+        if np.linalg.norm(goal[rows] - start[rows]) < min_move:
             continue
         try:
             reference = (ellipse3(start, via[rows], goal, t_set, position_rows=robot.position_rows)
