@@ -29,6 +29,9 @@ def register(parser: argparse.ArgumentParser) -> None:
                         help="wall-time limit per solve [ms] (default 5)")
     parser.add_argument("--iterations", type=int, default=500, metavar="K",
                         help="iteration budget of the iteration view (default 500)")
+    parser.add_argument("--clock", choices=("wall", "cpu"), default="wall",
+                        help="time view clock: wall time (the protocol's, default) or this "
+                             "thread's CPU time (leaves out time given to other processes)")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")
 
@@ -54,7 +57,8 @@ def run(args: argparse.Namespace) -> int:
     robot = _robot(args.robot, args.tip)
     methods = tuple(m.strip() for m in args.method.split(",") if m.strip())
     spec = BenchSpec(poses=args.poses, seed=args.seed, methods=methods, tol=args.tol,
-                     time_limit=args.time_limit * 1e-3, iterations=args.iterations)
+                     time_limit=args.time_limit * 1e-3, iterations=args.iterations,
+                     clock=args.clock)
     bar = None
     if not args.no_progress and not args.json and sys.stderr.isatty():
         from tqdm import tqdm
@@ -70,7 +74,8 @@ def run(args: argparse.Namespace) -> int:
         return 0
     print(f"{robot.name}: {spec.poses} random poses (seed {spec.seed}), success = position ≤ "
           f"{spec.tol:g} {robot.unit} and rotation ≤ {spec.tol:g} rad within "
-          f"{args.time_limit:g} ms (iteration view: within {spec.iterations} iterations)")
+          f"{args.time_limit:g} ms {spec.clock} time (iteration view: within "
+          f"{spec.iterations} iterations)")
     print(f"  {'method':<16} {'from home: rate':>15} {'median':>6} {'p99':>6} {'mean ms':>7} | "
           f"{'random start':>15} | {'iteration view':>13}")
     for name in methods:

@@ -6,7 +6,9 @@ e the full 6-D pose error (position, rotation vector of R_target·Rᵀ), from th
 as a second column, from a random start. A solve succeeds when ‖position error‖ ≤ ``tol``
 (robot unit) and the rotation angle ≤ ``tol`` [rad]; the time view counts solves that succeed
 within ``time_limit`` [s] wall time, the iteration view those within ``iterations`` cycles.
-Times include the solver's reset and every error evaluation (one numba call per iteration).
+Times include the solver's reset and every error evaluation; the project's solvers run their
+own numba cycle inside a numba loop (the clock is read every few iterations), any other
+solver through ``step``.
 """
 
 from __future__ import annotations
@@ -19,14 +21,21 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from fuzzyarm.fuzzy.kernels import interp2
+from fuzzyarm.ik.baselines import _JacobianSolver, ik_cycle_chain
+from fuzzyarm.ik.fikm import FIKM, _step_chain
+from fuzzyarm.ik.oscillation import push_sign_flag
 from fuzzyarm.ik.registry import make_solver
 from fuzzyarm.infra.errors import InputError
+from fuzzyarm.infra.jitcache import guard_module
 from fuzzyarm.kinematics import Robot
 from fuzzyarm.kinematics.kernels import chain_pose_error
 
 TRAC_IK_ANCHORS = {"panda": (0.9970, 0.38), "iiwa14": (0.9984, 0.31)}
 """TRAC-IK's published solve rate and mean time [ms] on these arms (its paper's protocol)."""
 STARTS = ("home", "random")
+CLOCKS = {"wall": time.perf_counter, "cpu": time.thread_time}
+"""Clocks of the time view: wall time (the protocol's) or this thread's CPU time."""
 
 
 @dataclass(frozen=True)
@@ -44,7 +53,8 @@ class Attempt:
 class BenchSpec:
     """What to run: ``poses`` targets of seed ``seed``, ``methods`` (registry names, each
     optionally ``name:key=value;key=value``; a ``+rr`` suffix adds random restarts),
-    tolerance ``tol``, ``time_limit`` [s], ``iterations`` budget."""
+    tolerance ``tol``, ``time_limit`` [s], ``iterations`` budget, ``clock`` "wall" (the
+    protocol's) or "cpu" (this thread's CPU time: robust on a loaded machine)."""
 
     poses: int = 100
     seed: int = 0
@@ -53,6 +63,7 @@ class BenchSpec:
     tol: float = 1e-5
     time_limit: float = 5e-3
     iterations: int = 500
+    clock: str = "wall"
 
 
 def _sample(robot: Robot, rng: np.random.Generator, count: int) -> np.ndarray:
@@ -94,41 +105,109 @@ def _advance(frames, axes, q, dq, lo, hi, target, tol, e):
     return code
 
 
+STALLED = 8
+"""Return code of a fused chunk whose error stopped falling (restart due)."""
+
+
+@njit(cache=True)
+def _after_step(frames, axes, q, dq, lo, hi, target, tol, e, patience, st):
+    """Apply dq, evaluate the error and the stall count; st = [best |e|², since, clamps]."""
+    code = _advance(frames, axes, q, dq, lo, hi, target, tol, e)
+    if code & CLAMPED:
+        st[2] += 1.0
+    if code & (CONVERGED | NONFINITE) or patience <= 0:
+        return code & (CONVERGED | NONFINITE)
+    size = e[0] * e[0] + e[1] * e[1] + e[2] * e[2] + e[3] * e[3] + e[4] * e[4] + e[5] * e[5]
+    if size < st[0] * (1.0 - 2e-3):
+        st[0] = size
+        st[1] = 0.0
+    else:
+        st[1] += 1.0
+    return STALLED if st[1] >= patience else 0
+
+
+@njit(cache=True)
+def _chunk_jacobian(frames, axes, cartesian, linear, method, w, params, ns, npos, x, J, dq,
+                    diag, q, lo, hi, target, tol, e, count, patience, st):
+    """Up to ``count`` iterations of a Jacobian baseline (``ik_cycle_chain``); returns
+    (iterations, code)."""
+    for k in range(count):
+        if ik_cycle_chain(frames, axes, cartesian, linear, method, q, e, w, params, ns, npos, x,
+                          J, dq, diag) != 0:
+            return k + 1, NONFINITE
+        code = _after_step(frames, axes, q, dq, lo, hi, target, tol, e, patience, st)
+        if code:
+            return k + 1, code
+    return count, 0
+
+
+@njit(cache=True)
+def _chunk_fikm(frames, axes, cartesian, linear, fbuf, ibuf, J, C, ori_coef, dtable, rtable,
+                dq, q, lo, hi, target, tol, e, count, patience, st):
+    """Up to ``count`` FIKM cycles (``fikm._step_chain``); returns (iterations, code)."""
+    for k in range(count):
+        _step_chain(frames, axes, cartesian, linear, q, e, dq, fbuf, ibuf, J, C, ori_coef,
+                    dtable, rtable)
+        code = _after_step(frames, axes, q, dq, lo, hi, target, tol, e, patience, st)
+        if code:
+            return k + 1, code
+    return count, 0
+
+
+def _fused(solver, robot: Robot):
+    """``run(q, e, target, count, patience, st) -> (iterations, code)`` running the solver's
+    own numba cycle in a numba loop, or None when the solver has none (then each iteration
+    goes through ``solver.step``)."""
+    lo, hi, dq = robot.q_min, robot.q_max, np.empty(robot.n)
+    if isinstance(solver, _JacobianSolver) and solver._cycle is ik_cycle_chain:
+        head = (*solver._args, solver._method, solver._w, solver._params, solver._ns,
+                solver._npos, solver._x, solver._J, dq, solver._diag)
+        return lambda q, e, target, tol, count, patience, st: _chunk_jacobian(
+            *head, q, lo, hi, target, tol, e, count, patience, st)
+    if isinstance(solver, FIKM) and solver._stepper is _step_chain:
+        head = (*solver._kargs, *solver._post, dq)
+        return lambda q, e, target, tol, count, patience, st: _chunk_fikm(
+            *head, q, lo, hi, target, tol, e, count, patience, st)
+    return None
+
+
 def solve(robot: Robot, solver, target: np.ndarray, q0: np.ndarray, tol: float,
           time_limit: float, iterations: int, restart_rng: np.random.Generator | None = None,
-          patience: int = 20) -> Attempt:
+          patience: int = 20, chunk: int = 8, clock=time.perf_counter) -> Attempt:
     """Iterate ``solver`` from q0 toward the 4×4 ``target`` until the pose error is within
     ``tol`` or both caps (``time_limit`` [s] and ``iterations``) are spent. With
-    ``restart_rng``, a run whose error has not fallen by 0.1 % in ``patience`` iterations
-    starts again from a random configuration (TRAC-IK's KDL-RR idea)."""
+    ``restart_rng``, a run whose squared error has not fallen by 0.2 % in ``patience``
+    iterations starts again from a random configuration (TRAC-IK's KDL-RR idea). ``clock``
+    (wall time by default; ``time.thread_time`` leaves out time the OS gave to other
+    processes) is read every ``chunk`` iterations."""
     frames, axes, lo, hi = robot.frames, robot.axes, robot.q_min, robot.q_max
     e = np.empty(6)
-    none = np.empty(0)
-    clamps = it = since = 0
-    best = math.inf
-    start = time.perf_counter()
+    fused = _fused(solver, robot)
+    wait = patience if restart_rng is not None else 0
+    st = np.array([math.inf, 0.0, 0.0])
+    it = 0
+    start = clock()
     solver.reset(q0)
-    q = q0.copy()
-    code = _advance(frames, axes, q, none, lo, hi, target, tol, e)
-    while not code & CONVERGED:
-        elapsed = time.perf_counter() - start
-        if (elapsed > time_limit and it >= iterations) or code & NONFINITE:
-            return Attempt(False, elapsed, it, clamps)
-        code = _advance(frames, axes, q, solver.step(q, e), lo, hi, target, tol, e)
-        clamps += code & CLAMPED != 0
-        it += 1
-        if restart_rng is not None:
-            size = float(np.dot(e, e))
-            if size < best * (1 - 2e-3):
-                best, since = size, 0
-            else:
-                since += 1
-            if since >= patience:
-                q = _sample(robot, restart_rng, 1)[0]
-                solver.reset(q)
-                best, since = math.inf, 0
-                code = _advance(frames, axes, q, none, lo, hi, target, tol, e)
-    return Attempt(True, time.perf_counter() - start, it, clamps)
+    q = np.array(q0, dtype=float)
+    code = _advance(frames, axes, q, np.empty(0), lo, hi, target, tol, e) & (CONVERGED
+                                                                          | NONFINITE)
+    while not code & (CONVERGED | NONFINITE):
+        if it >= iterations and clock() - start > time_limit:
+            break
+        if fused is not None:
+            done, code = fused(q, e, target, tol, chunk, wait, st)
+        else:
+            done = 1
+            code = _after_step(frames, axes, q, np.asarray(solver.step(q, e), dtype=float), lo,
+                               hi, target, tol, e, wait, st)
+        it += done
+        if code == STALLED:
+            q[:] = _sample(robot, restart_rng, 1)[0]
+            solver.reset(q)
+            st[:2] = (math.inf, 0.0)
+            code = _advance(frames, axes, q, np.empty(0), lo, hi, target, tol, e) & (
+                CONVERGED | NONFINITE)
+    return Attempt(bool(code & CONVERGED), clock() - start, it, int(st[2]))
 
 
 def _method(text: str) -> tuple[str, dict, bool]:
@@ -174,6 +253,10 @@ def run_bench(robot: Robot, spec: BenchSpec, progress=None) -> dict:
     if not (isinstance(spec.iterations, int) and spec.iterations >= 1):
         raise InputError(f"ik bench: --iterations must be a positive integer, got "
                          f"{spec.iterations}")
+    if spec.clock not in CLOCKS:
+        raise InputError(f"ik bench: clock must be one of {', '.join(CLOCKS)}, got "
+                         f"{spec.clock!r}")
+    clock = CLOCKS[spec.clock]
     methods = [_method(text) for text in spec.methods]
     if not methods:
         raise InputError("ik bench: name at least one method")
@@ -181,7 +264,7 @@ def run_bench(robot: Robot, spec: BenchSpec, progress=None) -> dict:
                for text, (name, opts, rr) in zip(spec.methods, methods, strict=True)}
     _, poses, random_q = targets(robot, spec.poses, spec.seed)
     out: dict = {"robot": robot.name, "unit": robot.unit, "poses": spec.poses, "seed": spec.seed,
-                 "tol": spec.tol, "time_limit_ms": spec.time_limit * 1e3,
+                 "tol": spec.tol, "time_limit_ms": spec.time_limit * 1e3, "clock": spec.clock,
                  "iterations": spec.iterations, "methods": {}, "random_start": {}}
     for text, (solver, rr) in solvers.items():
         solve(robot, solver, poses[0], robot.q_home.copy(), spec.tol, 0.0, 2)  # compile
@@ -191,7 +274,7 @@ def run_bench(robot: Robot, spec: BenchSpec, progress=None) -> dict:
                 q0 = robot.q_home.copy() if start == "home" else random_q[k].copy()
                 rng = np.random.default_rng([spec.seed, k, 1]) if rr else None
                 attempts.append(solve(robot, solver, poses[k], q0, spec.tol, spec.time_limit,
-                                      spec.iterations, rng))
+                                      spec.iterations, rng, clock=clock))
                 if progress is not None:
                     progress()
             out[key][text] = summarise(attempts, spec.time_limit, spec.iterations)
@@ -199,3 +282,7 @@ def run_bench(robot: Robot, spec: BenchSpec, progress=None) -> dict:
     if anchor is not None:
         out["trac_ik"] = {"solve_rate": anchor[0], "mean_ms": anchor[1]}
     return out
+
+
+# the cached kernels above inline these other modules' njit code (see fuzzyarm.infra.jitcache)
+guard_module(__name__, [chain_pose_error, ik_cycle_chain, _step_chain, interp2, push_sign_flag])
