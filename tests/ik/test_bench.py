@@ -67,3 +67,23 @@ def test_restarts_solve_every_pose_in_the_iteration_view():
 def test_bench_bad_input(capsys, argv, message):
     assert main(["ik", "bench", *argv]) == 2
     assert message in capsys.readouterr().err
+
+
+def test_urdf_of_the_model_loads_back_with_the_same_kinematics(tmp_path):
+    pytest.importorskip("yourdfpy")
+    from fuzzyarm.ik.peers import urdf_text
+    from fuzzyarm.kinematics import load_robot
+
+    robot = preset("gen3")
+    path = tmp_path / "gen3.urdf"
+    path.write_text(urdf_text(robot))
+    back = load_robot(path, tip="tip")
+    q = robot.q_home + 0.4
+    np.testing.assert_allclose(back.pose(q), robot.pose(q), atol=1e-12)
+
+
+def test_ikpy_peer_when_installed():
+    pytest.importorskip("ikpy")
+    doc = run_bench(preset("iiwa14"), BenchSpec(poses=2, seed=0, methods=("dls", "ikpy")))
+    assert set(doc["methods"]) == {"dls", "ikpy"} and doc["best"] == "dls"
+    assert doc["time_ratios"]["dls"] == 1.0

@@ -20,8 +20,8 @@ def register(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--method", default=",".join(BenchSpec.methods), metavar="M[,M...]",
                         help="methods, comma-separated; a +rr suffix adds random restarts, "
                              "options follow a colon, separated by ';' "
-                             "(e.g. 'dls+rr:damping=0.001'); default: "
-                             + ",".join(BenchSpec.methods))
+                             "(e.g. 'dls+rr:damping=0.001'); peers where installed: ikpy; "
+                             "default: " + ",".join(BenchSpec.methods))
     parser.add_argument("--tol", type=float, default=1e-5,
                         help="success: position error ≤ TOL (robot unit) and rotation angle "
                              "≤ TOL rad (default 1e-5)")
@@ -80,6 +80,10 @@ def run(args: argparse.Namespace) -> int:
           f"{'random start':>15} | {'iteration view':>13}")
     for name in methods:
         print(_row(name, doc["methods"][name], doc["random_start"][name]))
+    if doc.get("best"):
+        ratios = ", ".join(f"{m} {r:.3g}×" for m, r in doc["time_ratios"].items()
+                           if m != doc["best"])
+        print(f"  mean time over {doc['best']}'s (same run): {ratios}")
     trac = doc.get("trac_ik")
     if trac:
         print(f"  TRAC-IK (published, other hardware): {100 * trac['solve_rate']:.2f} % at "

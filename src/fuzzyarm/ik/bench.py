@@ -25,6 +25,7 @@ from fuzzyarm.fuzzy.kernels import interp2
 from fuzzyarm.ik.baselines import _JacobianSolver, ik_cycle_chain
 from fuzzyarm.ik.fikm import FIKM, _step_chain
 from fuzzyarm.ik.oscillation import push_sign_flag
+from fuzzyarm.ik.peers import PEERS, make_peer
 from fuzzyarm.ik.registry import make_solver
 from fuzzyarm.infra.errors import InputError
 from fuzzyarm.infra.jitcache import guard_module
@@ -224,14 +225,16 @@ def _method(text: str) -> tuple[str, dict, bool]:
 
 def summarise(attempts: Sequence[Attempt], time_limit: float, iterations: int) -> dict:
     """solve_rate (time view), median/p99/mean ms over all attempts (a failure counts at the
-    time it gave up, capped at the limit), the iteration view and clamp counts."""
+    time it gave up, capped at the limit; ``mean_ms_uncapped`` not capped, for one-call
+    peers), the iteration view and clamp counts."""
     secs = np.array([a.seconds for a in attempts])
     ok_time = np.array([a.converged and a.seconds <= time_limit for a in attempts])
     ok_iter = np.array([a.converged and a.iterations <= iterations for a in attempts])
     capped = np.where(ok_time, secs, np.minimum(secs, time_limit)) * 1e3
-    its = [a.iterations for a in attempts if a.converged and a.iterations <= iterations]
+    its = [a.iterations for a in attempts if a.converged and 0 < a.iterations <= iterations]
     return {"solve_rate": float(ok_time.mean()), "median_ms": float(np.median(capped)),
             "p99_ms": float(np.percentile(capped, 99)), "mean_ms": float(capped.mean()),
+            "mean_ms_uncapped": float(secs.mean() * 1e3),
             "solved_median_ms": float(np.median(secs[ok_time]) * 1e3) if ok_time.any()
             else None,
             "solve_rate_iterations": float(ok_iter.mean()),
@@ -241,7 +244,9 @@ def summarise(attempts: Sequence[Attempt], time_limit: float, iterations: int) -
 
 def run_bench(robot: Robot, spec: BenchSpec, progress=None) -> dict:
     """The benchmark document: per method and start, ``summarise``'s fields; ``methods``
-    holds the home-start column (the protocol's), ``random_start`` the second."""
+    holds the home-start column (the protocol's), ``random_start`` the second; ``best`` the
+    project's method with the highest solve rate, ``time_ratios`` every method's mean time
+    over the best's (peers such as ikpy included, ``peers.PEERS``)."""
     if not robot.rotation or robot.m != 6 or robot.planar:
         raise InputError(f"ik bench: robot {robot.name!r} has no 6-D pose task (the arms "
                          "panda, iiwa14, gen3, or a chain file with task: pose)")
@@ -260,24 +265,38 @@ def run_bench(robot: Robot, spec: BenchSpec, progress=None) -> dict:
     methods = [_method(text) for text in spec.methods]
     if not methods:
         raise InputError("ik bench: name at least one method")
-    solvers = {text: (make_solver(name, robot, **opts), rr)
+    solvers = {text: (make_peer(name, robot, spec.tol) if name in PEERS
+                      else make_solver(name, robot, **opts), rr)
                for text, (name, opts, rr) in zip(spec.methods, methods, strict=True)}
     _, poses, random_q = targets(robot, spec.poses, spec.seed)
     out: dict = {"robot": robot.name, "unit": robot.unit, "poses": spec.poses, "seed": spec.seed,
                  "tol": spec.tol, "time_limit_ms": spec.time_limit * 1e3, "clock": spec.clock,
                  "iterations": spec.iterations, "methods": {}, "random_start": {}}
     for text, (solver, rr) in solvers.items():
-        solve(robot, solver, poses[0], robot.q_home.copy(), spec.tol, 0.0, 2)  # compile
+        peer = hasattr(solver, "attempt")
+        if not peer:
+            solve(robot, solver, poses[0], robot.q_home.copy(), spec.tol, 0.0, 2)  # compile
         for start, key in zip(STARTS, ("methods", "random_start"), strict=True):
             attempts = []
             for k in range(spec.poses):
                 q0 = robot.q_home.copy() if start == "home" else random_q[k].copy()
-                rng = np.random.default_rng([spec.seed, k, 1]) if rr else None
-                attempts.append(solve(robot, solver, poses[k], q0, spec.tol, spec.time_limit,
-                                      spec.iterations, rng, clock=clock))
+                if peer:  # one call; the iteration view = solved without the time limit
+                    ok, seconds, _ = solver.attempt(poses[k], q0)
+                    attempts.append(Attempt(ok, seconds, 0, 0))
+                else:
+                    rng = np.random.default_rng([spec.seed, k, 1]) if rr else None
+                    attempts.append(solve(robot, solver, poses[k], q0, spec.tol,
+                                          spec.time_limit, spec.iterations, rng, clock=clock))
                 if progress is not None:
                     progress()
             out[key][text] = summarise(attempts, spec.time_limit, spec.iterations)
+    home = out["methods"]
+    best = max((m for m in home if m.partition(":")[0].removesuffix("+rr") not in PEERS),
+               key=lambda m: (home[m]["solve_rate"], -home[m]["mean_ms"]), default=None)
+    if best is not None:  # mean time per solve relative to the best of the project's methods
+        out["best"] = best
+        out["time_ratios"] = {m: row["mean_ms_uncapped"] / home[best]["mean_ms_uncapped"]
+                              for m, row in home.items()}
     anchor = TRAC_IK_ANCHORS.get(robot.name)
     if anchor is not None:
         out["trac_ik"] = {"solve_rate": anchor[0], "mean_ms": anchor[1]}
