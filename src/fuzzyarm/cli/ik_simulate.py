@@ -318,13 +318,20 @@ def run(args: argparse.Namespace) -> int:
         print(dumps_json(summary))
         return 0
     settle = metrics["settling_time"]
+    unit = robot.unit if robot is not None else config.get("unit", "in")
+    f = ".4f" if unit == "in" else ".3e"  # inches to 0.1 mil; metres to 4 digits
     print(f"{head['robot']} / {head['method']} / {head['trajectory']} ({head['interp']}) at "
           f"{summary['rate']:g} Hz, {metrics['cycles']} cycles: status {metrics['status']}")
-    print(f"  max error      {metrics['max_error']:.4f} in")
-    print(f"  integral error {metrics['integral_error']:.4f} in·s")
-    print(f"  final error    {metrics['final_error']:.4g} in")
+    print(f"  max error      {metrics['max_error']:{f}} {unit}")
+    print(f"  integral error {metrics['integral_error']:{f}} {unit}·s")
+    print(f"  final error    {metrics['final_error']:.4g} {unit}")
     print(f"  settling time  {'never' if settle is None else f'{settle:.3f} s after t_set'}")
-    print(f"  path deviation {metrics['max_path_deviation']:.4f} in, time lag "
+    print(f"  path deviation {metrics['max_path_deviation']:{f}} {unit}, time lag "
           f"{metrics['max_time_lag']:.3f} s, oscillation {metrics['oscillation'] or 'none'}")
+    if "rotation_rows" in config:  # the pose task (the report's robots print as before)
+        print(f"  orientation    max {metrics['max_orientation_error']:.3e} rad, final "
+              f"{metrics['final_orientation_error']:.3e} rad")
+    if metrics.get("limit_clamps"):
+        print(f"  joint limits   clamped in {metrics['limit_clamps']} cycles")
     print(f"  solver step    {metrics['step_us']:.1f} µs (median)")
     return 0

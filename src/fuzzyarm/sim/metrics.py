@@ -14,6 +14,9 @@ from numpy.typing import ArrayLike
 
 from fuzzyarm.kinematics.rotations import exp_map, rotation_error
 
+INCH = {"in": 1.0, "m": 0.0254, "mm": 25.4}
+"""One inch in each length unit: tolerances written for the report's inch robots scale by it."""
+
 OSCILLATION_WINDOW = 10
 """Cycles in which ≥ ``OSCILLATION_REVERSALS`` tip reversals mean oscillation ('*')."""
 OSCILLATION_REVERSALS = 4

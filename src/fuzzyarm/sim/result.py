@@ -19,7 +19,7 @@ import numpy as np
 
 from fuzzyarm.infra.errors import FuzzyarmError, InputError, ParseError
 from fuzzyarm.infra.files import atomic_write, dumps_json
-from fuzzyarm.sim.metrics import tracking_metrics
+from fuzzyarm.sim.metrics import INCH, tracking_metrics
 
 STATUSES = ("ok", "unreachable", "joint-limit", "nan")
 _ARRAYS = ("t", "x_ref", "x", "q", "dx", "dq")
@@ -58,12 +58,15 @@ class SimResult:
         rows = list(self.position_rows)
         return self.x_ref[:, rows] - self.x[:, rows]
 
-    def metrics(self, tol: float = 0.01) -> dict:
+    def metrics(self, tol: float | None = None) -> dict:
         """max_error [in], integral_error [in·s], final_error [in], settling_time [s after
-        t_set, None if never within ``tol`` in], path deviation / time lag, oscillation flag,
-        status and step_us (median solver step time [µs])."""
+        t_set, None if never within ``tol``; default 0.01 in, in the robot's unit], path
+        deviation / time lag, oscillation flag, status and step_us (median solver step time
+        [µs]); lengths in the robot's unit."""
         if len(self.t) < 2:
             raise InputError("simulation result has no cycles to evaluate")
+        if tol is None:  # 0.01 in, in the run's unit
+            tol = 0.01 * INCH.get(self.config.get("unit", "in"), 1.0)
         out = tracking_metrics(self.t, self.x_ref, self.x, self.position_rows,
                                float(self.config.get("t_set", self.t[-1])), tol,
                                float(self.config.get("l_max", 1.0)),

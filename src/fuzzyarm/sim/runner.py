@@ -19,6 +19,7 @@ from numpy.typing import ArrayLike
 from fuzzyarm.ik.base import IKSolver
 from fuzzyarm.infra.errors import InputError
 from fuzzyarm.kinematics import Robot
+from fuzzyarm.sim.metrics import INCH
 from fuzzyarm.sim.result import SimResult
 
 STUCK_RATIO = 0.05
@@ -121,7 +122,7 @@ def simulate(robot: Robot, solver: IKSolver, trajectory: Callable[[np.ndarray], 
 
     if status_nan:
         status = "nan"
-    elif _unreachable(robot, x_ref, xs, qs[-1]):
+    elif _unreachable(robot, x_ref, xs, qs[-1], 1e-2 * INCH.get(robot.unit, 1.0)):
         status = "unreachable"
     else:
         status = "joint-limit" if limit_hit else "ok"
@@ -132,6 +133,8 @@ def simulate(robot: Robot, solver: IKSolver, trajectory: Callable[[np.ndarray], 
               "limit_clamps": clamps}
     if robot.rotation:
         config["rotation_rows"] = list(robot.rotation_rows)
+    if robot.unit != "in":  # the report's robots keep their saved configs as they were
+        config["unit"] = robot.unit
     return SimResult(t=t, x_ref=x_ref, x=xs, q=qs, dx=dxs, dq=dqs, diagnostics=diagnostics,
                      status=status, robot_name=robot.name,
                      method=str(getattr(solver, "name", type(solver).__name__)), config=config)
