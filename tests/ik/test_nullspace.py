@@ -70,3 +70,22 @@ def test_limit_clamps_are_counted():
     assert metrics["status"] in ("joint-limit", "unreachable")
     assert metrics["limit_clamps"] > 0
     assert np.all(result.q <= robot.q_max + 1e-12) and np.all(result.q >= robot.q_min - 1e-12)
+
+
+@pytest.mark.parametrize("method", ["pinv", "dls", "dls-adaptive"])
+def test_limits_option_keeps_every_step_inside(method):
+    """The clamping loop: a joint stops at its limit, the others take the task."""
+    robot = preset("panda")
+    rng = np.random.default_rng(5)
+    solver = make_solver(method, robot, limits=True)
+    for _ in range(50):
+        q = np.clip(robot.q_home + rng.uniform(-1.5, 1.5, 7), robot.q_min, robot.q_max)
+        dx = rng.normal(scale=[0.1, 0.1, 0.1, 0.5, 0.5, 0.5])
+        dq = solver.step(q, dx)
+        assert robot.within_limits(q + dq)
+    q = robot.q_home.copy()
+    q[3] = robot.q_max[3]  # joint 4 at its limit: a step that needs it goes round it
+    J = robot.jacobian(q)
+    dx = J[:, 3] * 0.01
+    dq = solver.step(q, dx)
+    assert dq[3] == 0.0 and np.linalg.norm(J @ dq - dx) < 0.6 * np.linalg.norm(dx)

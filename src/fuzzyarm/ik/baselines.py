@@ -170,12 +170,26 @@ def _svd_solve(method, J, e, params, npos, dq, diag):
 
 
 @njit(cache=True)
+def _solve_once(method, J, e, params, npos, dq, diag):
+    if method == DLS:
+        dls_solve(J, e, params[0] * params[0], dq)
+        diag[0] = params[0]
+    elif method == TRANSPOSE:
+        _transpose_solve(J, e, params[0], dq, diag)
+    else:
+        _svd_solve(method, J, e, params, npos, dq, diag)
+
+
+@njit(cache=True)
 def _weighted_solve(method, q, dx, w, params, ns, npos, J, dq, diag):
     """Weighted solve on a freshly evaluated J (overwritten by W·J); returns a status code.
 
-    ``ns`` (2, n): the secondary objective's centres c and gains s; its joint motion
-    z_j = −s_j·(q_j − c_j) goes through the null space as dq = J#(e − J·z) + z, which is
-    J#·e + (I − J#·J)·z for the linear solvers (pinv, DLS). All s = 0 leaves dq = J#·e.
+    ``ns`` (4, n): the secondary objective's centres c and gains s, then the limits lo, hi
+    the step respects (±inf: none). The objective's joint motion z_j = −s_j·(q_j − c_j) goes
+    through the null space as dq = J#(e − J·z) + z, which is J#·e + (I − J#·J)·z for the
+    linear solvers (pinv, DLS); all s = 0 leaves dq = J#·e. A joint whose step would cross a
+    limit is stopped at it, its column's share of the task taken off e and its column
+    zeroed, and the rest solved again (at most n passes; the clamping loop).
     """
     m, n = J.shape
     e = np.empty(m)
@@ -189,28 +203,36 @@ def _weighted_solve(method, q, dx, w, params, ns, npos, J, dq, diag):
         if not np.isfinite(q[j]):
             return BAD_INPUT
     z = np.zeros(n)
-    secondary = False
     for j in range(n):
         if ns[1, j] != 0.0:
             z[j] = -ns[1, j] * (q[j] - ns[0, j])
-            secondary = True
-    if secondary:
-        for i in range(m):
-            acc = 0.0
-            for j in range(n):
-                acc += J[i, j] * z[j]
-            e[i] -= acc
-    if method == DLS:
-        dls_solve(J, e, params[0] * params[0], dq)
-        diag[0] = params[0]
-    elif method == TRANSPOSE:
-        _transpose_solve(J, e, params[0], dq, diag)
-    else:
-        _svd_solve(method, J, e, params, npos, dq, diag)
-    if secondary:
+    for i in range(m):
+        acc = 0.0
         for j in range(n):
-            dq[j] += z[j]
+            acc += J[i, j] * z[j]
+        e[i] -= acc
+    _solve_once(method, J, e, params, npos, dq, diag)
+    fixed = np.zeros(n, dtype=np.bool_)
+    for _ in range(n):
+        changed = False
+        for j in range(n):
+            step = dq[j] + z[j]
+            if fixed[j] or ns[2, j] <= q[j] + step <= ns[3, j]:
+                continue
+            upper = q[j] + step > ns[3, j]
+            stop = (ns[3, j] if upper else ns[2, j]) - q[j]
+            while not ns[2, j] <= q[j] + stop <= ns[3, j]:  # q + (limit − q) may round out
+                stop = np.nextafter(stop, -np.inf if upper else np.inf)
+            for i in range(m):  # the joint's share: its stop instead of its objective motion
+                e[i] += J[i, j] * (z[j] - stop)
+                J[i, j] = 0.0
+            z[j] = stop
+            fixed[j] = changed = True
+        if not changed:
+            break
+        _solve_once(method, J, e, params, npos, dq, diag)
     for j in range(n):
+        dq[j] = z[j] if fixed[j] else dq[j] + z[j]
         if not np.isfinite(dq[j]):
             return BAD_OUTPUT
     return OK
@@ -257,7 +279,8 @@ class _JacobianSolver:
         self._w[list(robot.position_rows)] = 1.0
         self._npos = len(robot.position_rows)
         self._params = np.zeros(2)
-        self._ns = np.zeros((2, robot.n))  # secondary objective: none (see _NullSpace)
+        self._ns = np.zeros((4, robot.n))  # no secondary objective, no limits (_weighted_solve)
+        self._ns[2], self._ns[3] = -np.inf, np.inf
         self._cycle = ik_cycle_planar if robot.planar else ik_cycle_chain
         self._args = robot.kernel_args()
         self._x, self._J = np.empty(robot.m), np.empty((robot.m, robot.n))
@@ -295,13 +318,19 @@ joints with finite limits (c_j mid-range, r_j the range; Liégeois 1977), ``post
 H = ½·‖q − q_ref‖² (q_ref = ``posture``, default the home pose)."""
 
 
-def _nullspace(robot: Robot, kind: str, gain, posture, method: str) -> np.ndarray:
-    """(2, n) centres and gains of the secondary objective ``kind`` (see ``NULLSPACE``)."""
+def _nullspace(robot: Robot, kind: str, gain, posture, method: str,
+               limits: bool = False) -> np.ndarray:
+    """(4, n) centres and gains of the secondary objective ``kind`` (see ``NULLSPACE``), then
+    the limits each step keeps (the robot's with ``limits``, else ±inf)."""
     if kind not in NULLSPACE:
         raise InputError(f"IK method {method!r}: option nullspace must be one of "
                          f"{', '.join(NULLSPACE)}, got {kind!r}")
     gain = _positive(gain, "nullspace_gain", method, allow_zero=True)
-    ns = np.zeros((2, robot.n))
+    if not isinstance(limits, (bool, np.bool_)):
+        raise InputError(f"IK method {method!r}: option limits must be true or false, got "
+                         f"{limits!r}")
+    ns = np.zeros((4, robot.n))
+    ns[2], ns[3] = (robot.q_min, robot.q_max) if limits else (-np.inf, np.inf)
     if kind == "limits":
         finite = np.isfinite(robot.q_min) & np.isfinite(robot.q_max)
         span = np.where(finite, robot.q_max - robot.q_min, 1.0)
@@ -322,11 +351,14 @@ class _NullSpaceSolver(_JacobianSolver):
     """A linear solver with an optional null-space secondary objective (``NULLSPACE``):
     ``nullspace`` = none | limits | posture, ``nullspace_gain`` k [1/cycle] (default 0.05),
     ``posture`` (n,) [rad]. The task is not disturbed to first order: dq = J#·e + (I − J#·J)·z
-    with z = −k·∇H."""
+    with z = −k·∇H. ``limits=True`` keeps every step inside the joint limits by the
+    clamping loop (a joint that would cross stops at its limit and the others take its share
+    of the task)."""
 
-    def _secondary(self, nullspace: str, nullspace_gain: float, posture) -> None:
-        self.nullspace = nullspace
-        self._ns = _nullspace(self.robot, nullspace, nullspace_gain, posture, self.name)
+    def _secondary(self, nullspace: str, nullspace_gain: float, posture, limits) -> None:
+        self.nullspace, self.limits = nullspace, bool(limits)
+        self._ns = _nullspace(self.robot, nullspace, nullspace_gain, posture, self.name,
+                              limits)
 
 
 class PseudoInverse(_NullSpaceSolver):
@@ -339,11 +371,12 @@ class PseudoInverse(_NullSpaceSolver):
     _diagnostic_names = ("sigma_min", "condition")
 
     def __init__(self, robot: Robot, rcond: float = 1e-6, orientation_scale: float | None = None,
-                 nullspace: str = "none", nullspace_gain: float = 0.05, posture=None):
+                 nullspace: str = "none", nullspace_gain: float = 0.05, posture=None,
+                 limits: bool = False):
         super().__init__(robot, orientation_scale)
         self.rcond = _positive(rcond, "rcond", self.name)
         self._params[0] = self.rcond
-        self._secondary(nullspace, nullspace_gain, posture)
+        self._secondary(nullspace, nullspace_gain, posture, limits)
 
 
 class DampedLeastSquares(_NullSpaceSolver):
@@ -356,12 +389,13 @@ class DampedLeastSquares(_NullSpaceSolver):
 
     def __init__(self, robot: Robot, damping: float | None = None,
                  orientation_scale: float | None = None, nullspace: str = "none",
-                 nullspace_gain: float = 0.05, posture=None):
+                 nullspace_gain: float = 0.05, posture=None,
+                 limits: bool = False):
         super().__init__(robot, orientation_scale)
         lam = 0.02 * robot.l_max if damping is None else damping
         self.damping = _positive(lam, "damping", self.name, allow_zero=True)
         self._params[0] = self.damping
-        self._secondary(nullspace, nullspace_gain, posture)
+        self._secondary(nullspace, nullspace_gain, posture, limits)
 
 
 class AdaptiveDampedLeastSquares(_NullSpaceSolver):
@@ -375,9 +409,10 @@ class AdaptiveDampedLeastSquares(_NullSpaceSolver):
 
     def __init__(self, robot: Robot, epsilon: float | None = None, max_damping: float | None = None,
                  orientation_scale: float | None = None, nullspace: str = "none",
-                 nullspace_gain: float = 0.05, posture=None):
+                 nullspace_gain: float = 0.05, posture=None,
+                 limits: bool = False):
         super().__init__(robot, orientation_scale)
-        self._secondary(nullspace, nullspace_gain, posture)
+        self._secondary(nullspace, nullspace_gain, posture, limits)
         self.epsilon = _positive(0.1 * robot.l_max if epsilon is None else epsilon,
                                  "epsilon", self.name)
         self.max_damping = _positive(0.1 * robot.l_max if max_damping is None else max_damping,

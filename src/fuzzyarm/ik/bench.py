@@ -60,7 +60,8 @@ class BenchSpec:
     poses: int = 100
     seed: int = 0
     methods: Sequence[str] = ("pinv", "dls", "dls-adaptive", "sdls", "transpose", "fikm",
-                              "pinv+rr", "dls+rr", "sdls+rr", "fikm+rr")
+                              "pinv+rr", "dls+rr", "sdls+rr", "fikm+rr",
+                              "dls+rr:limits=true")
     tol: float = 1e-5
     time_limit: float = 5e-3
     iterations: int = 500
