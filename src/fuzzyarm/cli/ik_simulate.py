@@ -94,33 +94,10 @@ def register(parser: argparse.ArgumentParser) -> None:
 
 
 def parse_option(text: str) -> tuple[str, object]:
-    """``"damping=0.5"`` → ("damping", 0.5); values become int, float or bool when possible,
-    and comma lists a tuple (``"error_breakpoints=0.002,0.01,0.05"``)."""
-    from fuzzyarm.infra.errors import InputError
+    """``"damping=0.5"`` → ("damping", 0.5) (see ``fuzzyarm.ik.registry.parse_option``)."""
+    from fuzzyarm.ik.registry import parse_option as parse
 
-    key, sep, value = text.partition("=")
-    key = key.strip().replace("-", "_")
-    if not sep or not key.isidentifier():
-        raise InputError(f"--option: expected KEY=VALUE, got {text!r}")
-    if "," in value:
-        return key, tuple(_scalar(part) for part in value.split(",") if part.strip())
-    return key, _scalar(value)
-
-
-def _scalar(text: str) -> object:
-    """One option value: bool words, int, float, else the stripped string."""
-    value = text.strip()
-    lowered = value.lower()
-    if lowered in ("true", "yes", "on"):
-        return True
-    if lowered in ("false", "no", "off"):
-        return False
-    for kind in (int, float):
-        try:
-            return kind(value)
-        except ValueError:
-            pass
-    return value
+    return parse(text)
 
 
 def _robot(spec: str, tip: str | None = None):

@@ -26,7 +26,7 @@ from fuzzyarm.ik.baselines import _JacobianSolver, ik_cycle_chain
 from fuzzyarm.ik.fikm import FIKM, _step_chain
 from fuzzyarm.ik.oscillation import push_sign_flag
 from fuzzyarm.ik.peers import PEERS, make_peer
-from fuzzyarm.ik.registry import make_solver
+from fuzzyarm.ik.registry import make_solver, parse_option
 from fuzzyarm.infra.errors import InputError
 from fuzzyarm.infra.jitcache import guard_module
 from fuzzyarm.kinematics import Robot
@@ -215,8 +215,6 @@ def solve(robot: Robot, solver, target: np.ndarray, q0: np.ndarray, tol: float,
 def _method(text: str) -> tuple[str, dict, bool]:
     """``"dls+rr:damping=0.01;nullspace=limits"`` → ("dls", {...}, True): registry name,
     options, random restarts (``+rr``)."""
-    from fuzzyarm.cli.ik_simulate import parse_option
-
     name, _, rest = text.partition(":")
     name = name.strip()
     restarts = name.endswith("+rr")

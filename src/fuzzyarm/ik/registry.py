@@ -59,3 +59,31 @@ def make_solver(method: str, robot: Robot, **options: Any) -> IKSolver:
             raise InputError(f"IK method {method!r}: unknown option(s) {unknown}; valid: "
                              f"{', '.join(valid) or '(none)'}")
     return cls(robot, **options)
+
+
+def parse_option(text: str) -> tuple[str, object]:
+    """``"damping=0.5"`` → ("damping", 0.5); values become int, float or bool when possible,
+    and comma lists a tuple (``"error_breakpoints=0.002,0.01,0.05"``)."""
+    key, sep, value = text.partition("=")
+    key = key.strip().replace("-", "_")
+    if not sep or not key.isidentifier():
+        raise InputError(f"--option: expected KEY=VALUE, got {text!r}")
+    if "," in value:
+        return key, tuple(_scalar(part) for part in value.split(",") if part.strip())
+    return key, _scalar(value)
+
+
+def _scalar(text: str) -> object:
+    """One option value: bool words, int, float, else the stripped string."""
+    value = text.strip()
+    lowered = value.lower()
+    if lowered in ("true", "yes", "on"):
+        return True
+    if lowered in ("false", "no", "off"):
+        return False
+    for kind in (int, float):
+        try:
+            return kind(value)
+        except ValueError:
+            pass
+    return value
