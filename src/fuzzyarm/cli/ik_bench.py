@@ -26,7 +26,7 @@ def register(parser: argparse.ArgumentParser) -> None:
                         help="success: position error ≤ TOL (robot unit) and rotation angle "
                              "≤ TOL rad (default 1e-5)")
     parser.add_argument("--time-limit", type=float, default=5.0, metavar="MS",
-                        help="wall-time limit per solve [ms] (default 5)")
+                        help="time limit per solve [ms], on the --clock (default 5)")
     parser.add_argument("--iterations", type=int, default=500, metavar="K",
                         help="iteration budget of the iteration view (default 500)")
     parser.add_argument("--clock", choices=("wall", "cpu"), default="wall",
