@@ -42,11 +42,12 @@ def per_call_us(fn, number: int, repeat: int = 5) -> float:
 
 
 @njit(cache=True)
-def repeat_cycle(frames, axes, cartesian, linear, q, dx, w, params, npos, x, J, dq, diag, count):
+def repeat_cycle(frames, axes, cartesian, linear, q, dx, w, params, ns, npos, x, J, dq, diag,
+                 count):
     """``count`` fused DLS cycles inside numba: the cost without Python's call overhead."""
     for _ in range(count):
-        ik_cycle_chain(frames, axes, cartesian, linear, DLS, q, dx, w, params, npos, x, J, dq,
-                       diag)
+        ik_cycle_chain(frames, axes, cartesian, linear, DLS, q, dx, w, params, ns, npos, x, J,
+                       dq, diag)
 
 
 def numpy_dh_fk_jac(dh: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -128,6 +129,8 @@ def bench_robot(name: str, robot: Robot, number: int) -> dict:
     w, diag = np.ones(robot.m), np.zeros(3)
     lam2 = DAMPING**2 * robot.l_max**2
     params, npos = np.array([math.sqrt(lam2), 0.0]), len(robot.position_rows)
+    ns = np.zeros((4, robot.n))  # no null-space objective, no limits in the solve
+    ns[2], ns[3] = -np.inf, np.inf
     kernel = robot.kernel
     solver = make_solver("dls", robot, damping=math.sqrt(lam2), orientation_scale=1.0)
 
@@ -135,7 +138,7 @@ def bench_robot(name: str, robot: Robot, number: int) -> dict:
     x_ref, J_ref = numpy_task_fk_jac(robot, q)
     kernel(*args, q, x, J)
     assert np.allclose(x, x_ref) and np.allclose(J, J_ref)
-    ik_cycle_chain(*args, DLS, q, dx, w, params, npos, x, J, dq, diag)
+    ik_cycle_chain(*args, DLS, q, dx, w, params, ns, npos, x, J, dq, diag)
     assert np.allclose(dq, numpy_dls_cycle(robot, q, dx, math.sqrt(lam2)))
 
     times = {
@@ -153,9 +156,9 @@ def bench_robot(name: str, robot: Robot, number: int) -> dict:
             np.asarray(J_peer)[:3], robot.geometric_jacobian(q)[:3]), label
         times[label] = per_call_us(lambda fn=fn: fn(q), number // 10)
     times["fused numba FK+J+DLS cycle"] = per_call_us(
-        lambda: ik_cycle_chain(*args, DLS, q, dx, w, params, npos, x, J, dq, diag), number)
+        lambda: ik_cycle_chain(*args, DLS, q, dx, w, params, ns, npos, x, J, dq, diag), number)
     times["fused FK+J+DLS, looped inside numba"] = per_call_us(
-        lambda: repeat_cycle(*args, q, dx, w, params, npos, x, J, dq, diag, 1000), 5) / 1000
+        lambda: repeat_cycle(*args, q, dx, w, params, ns, npos, x, J, dq, diag, 1000), 5) / 1000
     times["DampedLeastSquares.step (Python API)"] = per_call_us(lambda: solver.step(q, dx),
                                                                 number)
     times["textbook NumPy FK+J+DLS (np.linalg.solve)"] = per_call_us(
