@@ -14,7 +14,9 @@ Schemes of the report (§5.6.1) are presets: 1 = amplification, 2 = + oscillatio
 keyword parameter (see ``FIKMConfig``). Spatial robots (m = 6, SPEC §6.4): orientation rows of
 the coefficient matrix are K·J (K = ``orientation_scale``, default l_max) or the given
 ``orientation_coefficients`` (the SM² priorities c_α2,3,4,6 = −10, −20, −30, −100 by default
-for the "sm2" preset), and orientation displacements (rad) are multiplied by K.
+for the "sm2" preset), and orientation displacements (rad) are multiplied by K. The 6-D pose
+task of any serial arm (rotation-vector rows, geometric angular Jacobian rows; e.g. the
+"panda", "iiwa14" and "gen3" presets) takes the same K·J rows.
 
 The whole cycle after the Jacobian runs in one numba kernel on the compiled controllers' tables.
 """

@@ -1,4 +1,5 @@
-"""Robot models: planar n-link and DH/URDF serial chains, FK and Jacobians (inches, radians).
+"""Robot models: planar n-link, DH, chain-file and URDF serial chains, FK and Jacobians (the
+robot's length unit: inches for the report's robots, metres for the arms; radians).
 
 ``preset("planar2" | "planar3" | "sm2-planar3" | "sm2" | "panda" | "iiwa14" | "gen3")``,
 ``arm(name, tip)``, ``planar(lengths)``,
