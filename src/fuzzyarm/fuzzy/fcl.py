@@ -33,16 +33,26 @@ policy: the reader uses the defaults.
 from __future__ import annotations
 
 import math
-import re
 from dataclasses import dataclass
 
-from fuzzyarm.fuzzy.catalogue import build, mf_from_points, parameters, spelling, spellings
-from fuzzyarm.fuzzy.catalogue import number_text as _num
-from fuzzyarm.fuzzy.conditions import MAX_DEPTH, And, Is, Not, Or, atoms
+from fuzzyarm.fuzzy.catalogue import build, mf_from_points, spellings
+from fuzzyarm.fuzzy.conditions import And, Is, Not, Or
 from fuzzyarm.fuzzy.controller import Controller
+from fuzzyarm.fuzzy.fcl_syntax import (
+    ACCU,
+    ACT,
+    AND,
+    DE_MORGAN,
+    METHOD_ALIASES,
+    METHODS,
+    NESTING,
+    OR,
+    Token,
+    tokenize,
+)
+from fuzzyarm.fuzzy.fcl_write import dumps_fcl
 from fuzzyarm.fuzzy.membership import (
     Bell,
-    Binary,
     Constant,
     Gaussian,
     LeftShoulder,
@@ -56,76 +66,6 @@ from fuzzyarm.fuzzy.model import InputVariable, OutputVariable, Rule, RuleBlock,
 from fuzzyarm.infra.errors import DefinitionError, ParseError
 
 __all__ = ["dumps_fcl", "loads_fcl"]
-
-# FCL keyword ↔ engine name
-_METHODS = {"COGS": "wa", "COG": "cog", "COA": "bisector", "MM": "mom", "LM": "som", "RM": "lom"}
-_METHOD_ALIASES = {"BIS": "bisector", "MOM": "mom", "SOM": "som", "LOM": "lom"}  # fuzzylite
-_AND = {"PROD": "prod", "MIN": "min"}
-_OR = {"MAX": "max", "ASUM": "probor", "BSUM": "bsum"}
-_ACT = {"PROD": "prod", "MIN": "min"}
-_ACCU = {"MAX": "max", "SUM": "sum", "BSUM": "bsum", "NSUM": "nsum"}
-_NESTING = MAX_DEPTH  # NOTs and "(" around any part of a condition
-_DE_MORGAN = {"min": "max", "prod": "probor", "max": "min", "probor": "prod", "bsum": None}
-
-
-# ----------------------------------------------------------------------------- lexer
-
-
-@dataclass(frozen=True)
-class Token:
-    """One lexical token: ``kind`` is "name", "number", "sym" or "eof"; 1-based position."""
-
-    kind: str
-    text: str
-    line: int
-    column: int
-
-    def describe(self) -> str:
-        return "end of file" if self.kind == "eof" else repr(self.text)
-
-
-_TOKEN = re.compile(
-    r"""
-    (?P<space>\s+)
-  | (?P<comment>\(\*.*?\*\)|/\*.*?\*/|//[^\n]*)
-  | (?P<open_comment>\(\*|/\*)
-  | (?P<sym>:=|\.\.|[:;,()|])
-  | (?P<number>[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?)
-  | (?P<name>[A-Za-z_][A-Za-z0-9_]*)
-  | (?P<other>\S)
-    """,
-    re.VERBOSE | re.DOTALL,
-)
-
-
-def tokenize(text: str, file: str = "<string>") -> list[Token]:
-    """Split FCL ``text`` into tokens (comments and white space dropped).
-
-    Every character is white space (any Unicode space, U+2028 and U+3000 included), part of a
-    token, or a one-character "sym" token the parser reports with its position. Lines are
-    counted by ``\\n``.
-    """
-    tokens: list[Token] = []
-    pos, line, line_start = 0, 1, 0
-    while pos < len(text):
-        m = _TOKEN.match(text, pos)
-        column = pos - line_start + 1
-        kind = m.lastgroup
-        if kind == "open_comment":
-            raise ParseError("unterminated comment", file, line, column)
-        if kind == "number" and text[m.end() - 1] == "." and text.startswith("..", m.end() - 1):
-            m = re.compile(r"[+-]?[0-9]+").match(text, pos)  # "0..1": the dots are a range
-        if kind != "space" and kind != "comment":  # "other": reported by the parser in context
-            tokens.append(Token("sym" if kind == "other" else kind, m.group(), line, column))
-        chunk = m.group()
-        newlines = chunk.count("\n")
-        if newlines:
-            line += newlines
-            line_start = pos + chunk.rindex("\n") + 1
-        pos = m.end()
-    tokens.append(Token("eof", "", line, pos - line_start + 1))
-    return tokens
-
 
 # ----------------------------------------------------------------------------- shapes
 
@@ -311,7 +251,7 @@ class _Parser:
             elif output and self.at("METHOD"):
                 self.next()
                 self.sym(":", "after METHOD")
-                var.method = self.choice({**_METHODS, **_METHOD_ALIASES}, "defuzzification METHOD")
+                var.method = self.choice({**METHODS, **METHOD_ALIASES}, "defuzzification METHOD")
                 self.sym(";", "after METHOD")
             elif output and self.at("DEFAULT"):
                 self.next()
@@ -331,7 +271,7 @@ class _Parser:
             elif output and self.at("ACCU"):  # fuzzylite writes ACCU here
                 self.next()
                 self.sym(":", "after ACCU")
-                var.accumulation = self.choice(_ACCU, "accumulation (ACCU)")
+                var.accumulation = self.choice(ACCU, "accumulation (ACCU)")
                 self.sym(";", "after ACCU")
             else:
                 allowed = "TERM, RANGE, METHOD, DEFAULT, ACCU" if output else "TERM, RANGE"
@@ -395,7 +335,7 @@ class _Parser:
             if key in ("AND", "OR", "ACT", "ACCU") and self.peek(1).text == ":":
                 self.next()
                 self.next()
-                table = {"AND": _AND, "OR": _OR, "ACT": _ACT, "ACCU": _ACCU}[key]
+                table = {"AND": AND, "OR": OR, "ACT": ACT, "ACCU": ACCU}[key]
                 label = {"ACT": "activation (ACT)", "ACCU": "accumulation (ACCU)"}.get(key, key)
                 if key in ("AND", "OR") and self.at("NONE"):  # fuzzylite: operator unused
                     self.next()
@@ -451,8 +391,8 @@ class _Parser:
 
     def unary(self, depth: int = 0):
         if self.at("NOT") or self.peek().text == "(":
-            if depth >= _NESTING:
-                raise self.error(f"condition nested deeper than {_NESTING} NOTs and parentheses")
+            if depth >= NESTING:
+                raise self.error(f"condition nested deeper than {NESTING} NOTs and parentheses")
             if self.next().text != "(":
                 return ("not", self.unary(depth + 1))
             inner = self.condition(depth + 1)
@@ -552,9 +492,9 @@ class _Parser:
     def _block(self, name, ops, rules, accumulation) -> RuleBlock:
         and_op, or_op = ops.get("AND"), ops.get("OR")
         if and_op is None and or_op is not None:
-            and_op = _DE_MORGAN[or_op] or "min"
+            and_op = DE_MORGAN[or_op] or "min"
         if or_op is None:
-            or_op = _DE_MORGAN[and_op or "min"]
+            or_op = DE_MORGAN[and_op or "min"]
         return RuleBlock(
             name,
             tuple(rules),
@@ -625,154 +565,3 @@ def loads_fcl(text: str, file: str = "<string>") -> Controller:
     definitions the engine rejects.
     """
     return _Parser(text, file).parse()
-
-
-# ----------------------------------------------------------------------------- writer
-
-
-def _mf_text(mf) -> str:
-    """FCL for term ``mf``: a point list if piecewise linear, a number if a singleton, else
-    its name in the term catalogue with its parameters."""
-    if getattr(mf, "piecewise_linear", False):
-        return " ".join(f"({_num(x)}, {_num(y)})" for x, y in mf.points())
-    if isinstance(mf, Singleton):
-        return _num(mf.value)
-    if isinstance(mf, Binary):  # a finite direction point: FCL numbers have no infinity
-        # the next float on that side: start ± 1 is start itself beyond 2**53
-        side = math.inf if mf.direction > mf.start else -math.inf
-        point = math.nextafter(mf.start, side)
-        if math.isinf(point):
-            raise DefinitionError(f"FCL cannot write a Binary step at {mf.start} (write it to FLL)")
-        mf = Binary(mf.start, point)
-    shape = spelling("fcl", mf)
-    if shape is None:
-        raise DefinitionError(f"FCL has no term type for {type(mf).__name__} (write it to FLL)")
-    return " ".join([shape.name, *map(_num, parameters(shape, mf))])
-
-
-def _expr_text(expr, parent: str = "") -> str:
-    """Rule condition text; keywords in lower case, which fuzzylite requires and FCL allows."""
-    if isinstance(expr, Is) and expr.hedges:
-        raise DefinitionError(f"FCL has no hedges: '{expr}' (write it to FLL)")
-    if isinstance(expr, Not) and isinstance(expr.arg, Is) and expr.arg.hedges:
-        raise DefinitionError(f"FCL has no hedges: '{expr.arg}' (write it to FLL)")
-    if isinstance(expr, Is):
-        return f"{expr.variable} is {expr.term}"
-    if isinstance(expr, Not):
-        if isinstance(expr.arg, Is):
-            return f"{expr.arg.variable} is not {expr.arg.term}"
-        if isinstance(expr.arg, Not):  # NOT binds tightest: no parentheses, no extra nesting
-            return f"not {_expr_text(expr.arg)}"
-        return f"not ({_expr_text(expr.arg)})"
-    op = "and" if isinstance(expr, And) else "or"
-    text = f" {op} ".join(_expr_text(a, op) for a in expr.args)
-    return f"({text})" if parent else text
-
-
-_IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
-_RESERVED = set(  # FCL keywords
-    "IF THEN IS NOT AND OR WITH RULE TERM RANGE METHOD DEFAULT ACCU ACT NC END_VAR END_FUZZIFY"
-    " END_DEFUZZIFY END_RULEBLOCK END_FUNCTION_BLOCK VAR_INPUT VAR_OUTPUT FUZZIFY DEFUZZIFY"
-    " RULEBLOCK".split()
-)
-
-
-def _check_identifiers(ctl: Controller) -> None:
-    for kind, name in ctl.names():
-        if not _IDENTIFIER.match(name) or name.upper() in _RESERVED:
-            raise DefinitionError(
-                f"{kind} name {name!r} cannot be written to FCL: names must be identifiers "
-                "(letters, digits, '_'; not starting with a digit) and not FCL keywords"
-            )
-
-
-def _key(table: dict[str, str], value: str) -> str:
-    return next(k for k, v in table.items() if v == value)
-
-
-def _check_fcl(ctl: Controller) -> None:
-    """``DefinitionError`` naming the first feature of ``ctl`` that FCL cannot hold."""
-    outputs = set(ctl.output_names)
-    for block in ctl.blocks:
-        if block.rule_activation.method != "general":
-            raise DefinitionError(
-                f"rule block {block.name!r}: FCL has no rule activation "
-                f"{block.rule_activation.method!r} (write it to FLL)"
-            )
-        tables = {"and_op": _AND, "or_op": _OR, "activation": _ACT, "accumulation": _ACCU}
-        for attr, value in block.operators.items():
-            if value not in tables[attr].values():
-                raise DefinitionError(
-                    f"rule block {block.name!r}: FCL has no {attr} {value!r} "
-                    f"(valid: {', '.join(tables[attr].values())}; write it to FLL)"
-                )
-        for rule in block.rules:
-            if any(rule.conclusion_hedges):
-                raise DefinitionError(
-                    f"FCL has no hedges: conclusion of '{rule}' (write it to FLL)"
-                )
-            read = [a.variable for a in atoms(rule.antecedent) if a.variable in outputs]
-            if read:
-                raise DefinitionError(
-                    f"rule '{rule}' reads output {read[0]!r}: FCL rules read inputs only "
-                    "(write it to FLL)"
-                )
-    for var in ctl.outputs:
-        if var.defuzzifier not in (*_METHODS.values(), "tsk"):
-            raise DefinitionError(
-                f"output {var.name!r}: FCL has no defuzzifier {var.defuzzifier!r} (write it to FLL)"
-            )
-        if var.lock_range:
-            raise DefinitionError(
-                f"output {var.name!r}: FCL cannot hold lock_range (write it to FLL)"
-            )
-
-
-def dumps_fcl(ctl: Controller) -> str:
-    """Write ``ctl`` as FCL text (one FUNCTION_BLOCK) that ``loads_fcl`` reads back equal.
-
-    One statement per line (as line-based readers such as fuzzylite's need), ``ACCU`` in the
-    rule block as the standard has it. ``DefinitionError`` if a name is not an FCL identifier.
-    """
-    _check_identifiers(ctl)
-    _check_fcl(ctl)
-    out = [f"FUNCTION_BLOCK {ctl.name}", ""]
-    for section, variables in (("VAR_INPUT", ctl.inputs), ("VAR_OUTPUT", ctl.outputs)):
-        out.append(section)
-        out += [f"    {v.name} : REAL;" for v in variables]
-        out += ["END_VAR", ""]
-    for var in ctl.inputs:
-        out.append(f"FUZZIFY {var.name}")
-        out.append(f"    RANGE := ({_num(var.range[0])} .. {_num(var.range[1])});")
-        out += [f"    TERM {t.name} := {_mf_text(t.mf)};" for t in var.terms]
-        out += ["END_FUZZIFY", ""]
-    for var in ctl.outputs:
-        out.append(f"DEFUZZIFY {var.name}")
-        out.append(f"    RANGE := ({_num(var.range[0])} .. {_num(var.range[1])});")
-        for t in var.terms:  # a Constant outside TSK is FCL's singleton (a number)
-            crisp = var.defuzzifier != "tsk" and isinstance(t.mf, Constant)
-            mf = Singleton(t.mf.value) if crisp else t.mf
-            out.append(f"    TERM {t.name} := {_mf_text(mf)};")
-        method = "wa" if var.defuzzifier == "tsk" else var.defuzzifier
-        out.append(f"    METHOD : {_key(_METHODS, method)};")
-        if not var.lock_previous:
-            default = _num(var.default)
-        else:
-            default = "NC" if math.isnan(var.default) else f"{_num(var.default)} | NC"
-        out.append(f"    DEFAULT := {default};")
-        out += ["END_DEFUZZIFY", ""]
-    for block in ctl.blocks:
-        out.append(f"RULEBLOCK {block.name}")
-        out.append(f"    AND : {_key(_AND, block.and_op)};")
-        out.append(f"    OR : {_key(_OR, block.or_op)};")
-        out.append(f"    ACT : {_key(_ACT, block.activation)};")
-        out.append(f"    ACCU : {_key(_ACCU, block.accumulation)};")
-        for i, rule in enumerate(block.rules, start=1):
-            then = ", ".join(f"{v} is {t}" for v, t in rule.consequents)
-            text = f"    RULE {i} : if {_expr_text(rule.antecedent)} then {then}"
-            if rule.weight != 1.0:
-                text += f" with {_num(rule.weight)}"
-            out.append(text + ";")
-        out += ["END_RULEBLOCK", ""]
-    out.append("END_FUNCTION_BLOCK")
-    return "\n".join(out) + "\n"
