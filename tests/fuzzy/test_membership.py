@@ -150,8 +150,10 @@ def test_variable_validation_names_variable():
             [Term("A", Singleton(0.5)), Term("B", Triangle(0, 0.5, 1))],
             defuzzifier="cog",
         )
-    with pytest.raises(DefinitionError, match="term name"):
-        Term("two words", Triangle(0, 1, 2))
+    for bad in (" lead", "trail ", "tab\tname", "line\nbreak", ""):
+        with pytest.raises(DefinitionError, match="term name"):
+            Term(bad, Triangle(0, 1, 2))
+    assert Term("two words", Triangle(0, 1, 2)).name == "two words"  # MATLAB names have blanks
 
 
 def test_partition_input_sums_to_one_and_names_bad_terms():

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -418,7 +418,10 @@ def compile_controller(
 
     ``resolution``: points per input of the lookup grid (breakpoints are added to it);
     ``check_points``: random (and as many cell-centre) points used to measure ``max_error``.
+    The tables are built without ``diagnostics`` (no warning per node).
     """
+    if ctl.diagnostics != "none":
+        ctl = replace(ctl, diagnostics="none")
     if not isinstance(resolution, int) or not 2 <= resolution <= MAX_NODES:
         raise DefinitionError(
             f"resolution must be an integer from 2 to {MAX_NODES}, got {_short(resolution)}"

@@ -30,14 +30,18 @@ from fuzzyarm.infra.errors import DefinitionError
 __all__ = ["Controller"]
 
 OUT_OF_RANGE = ("clamp", "raise", "extend")
+DIAGNOSTICS = ("none", "warning")
 
 
 @dataclass(frozen=True)
 class Controller:
     """A fuzzy logic controller: inputs, outputs and rule blocks.
 
-    ``out_of_range``: ``"clamp"`` (inputs are clamped to their range) or ``"raise"``
-    (``InputError``). NaN/inf inputs always raise ``InputError``.
+    ``out_of_range``: ``"clamp"`` (inputs are clamped to their range), ``"raise"``
+    (``InputError``) or ``"extend"`` (evaluated as they are). NaN/inf inputs always raise
+    ``InputError``. ``diagnostics``: ``"warning"`` issues an ``EvaluationWarning`` when an input
+    leaves its range or no rule fires for an output (its default is used), as MATLAB's
+    ``evalfis`` does; ``"none"`` (the default) is silent.
     """
 
     name: str
@@ -45,6 +49,7 @@ class Controller:
     outputs: tuple[OutputVariable, ...]
     blocks: tuple[RuleBlock, ...]
     out_of_range: str = "clamp"
+    diagnostics: str = "none"
     _plan: Any = field(default=None, init=False, repr=False, compare=False)
 
     def __post_init__(self):
@@ -68,6 +73,10 @@ class Controller:
         if self.out_of_range not in OUT_OF_RANGE:
             raise DefinitionError(
                 f"out_of_range must be one of {', '.join(OUT_OF_RANGE)}, got {self.out_of_range!r}"
+            )
+        if self.diagnostics not in DIAGNOSTICS:
+            raise DefinitionError(
+                f"diagnostics must be one of {', '.join(DIAGNOSTICS)}, got {self.diagnostics!r}"
             )
         self._check_rules()
 

@@ -2,7 +2,8 @@
 
 :func:`term_centroid` (the crisp value of a fuzzy term in a weighted average),
 :func:`maximum_of_points` (mean/smallest/largest of maximum over point-mass terms) and
-:func:`set_value` (centroid or bisector of sampled output sets, trapezoidal rule).
+:func:`set_value` (centroid or bisector of sampled output sets, trapezoidal rule) and
+:func:`sampled_value` (every defuzzifier on the samples alone: MATLAB's and fuzzylite's rule).
 """
 
 from __future__ import annotations
@@ -15,6 +16,9 @@ from fuzzyarm.fuzzy.membership import Constant, MembershipFunction, Singleton
 from fuzzyarm.infra.errors import DefinitionError
 
 __all__ = ["term_centroid"]
+
+#: relative tolerance of a tie at the maximum of a trapezoid-integrated set (rounding only)
+TIE = 1e-12
 
 
 def term_centroid(mf: MembershipFunction, lo: float, hi: float, resolution: int = 1001) -> float:
@@ -57,9 +61,10 @@ def maximum_of_points(
 ) -> np.ndarray:
     """Mean (``"mom"``), smallest (``"som"``) or largest (``"lom"``) of maximum over
     point-mass terms: ``degrees`` (terms × points) at term ``values``; a term within
-    ``tolerance`` of the highest degree counts as maximal. NaN where no term fires."""
+    ``tolerance`` × the highest degree of it counts as maximal (relative, so that tiny
+    strengths still have one maximum). NaN where no term fires."""
     top = degrees.max(axis=0)
-    hit = (degrees >= top - tolerance) & (top > 0)
+    hit = (degrees >= top - tolerance * top) & (top > 0)
     vals = values[:, None]
     if kind == "som":
         u = np.where(hit, vals, np.inf).min(axis=0)
@@ -90,3 +95,26 @@ def set_value(kind: str, z: np.ndarray, s: np.ndarray) -> np.ndarray:
     lo, hi = cum[rows, k - 1], cum[rows, k]
     frac = (half - lo) / np.where(hi > lo, hi - lo, 1.0)
     return np.where(fired, z[k - 1] + frac * dz[k - 1], np.nan)
+
+
+def sampled_value(kind: str, z: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """Defuzzified value of output sets ``s`` (N, Z) known only at their samples ``z`` (Z,),
+    as MATLAB's ``defuzz`` (on its ``NumSamplePoints``) and fuzzylite (on cell midpoints)
+    compute it: centroid Σ z μ / Σ μ, bisector the first sample where the running sum of μ
+    reaches half of Σ μ, mean/smallest/largest of the samples of exactly the largest degree.
+    NaN where Σ μ = 0."""
+    total = s.sum(axis=1)
+    fired = total > 0
+    if kind == "cog":
+        u = (s * z).sum(axis=1) / np.where(fired, total, 1.0)
+    elif kind == "bisector":
+        u = z[np.argmax(np.cumsum(s, axis=1) >= 0.5 * total[:, None], axis=1)]
+    else:
+        hit = s == s.max(axis=1, keepdims=True)
+        if kind == "som":
+            u = z[np.argmax(hit, axis=1)]
+        elif kind == "lom":
+            u = z[len(z) - 1 - np.argmax(hit[:, ::-1], axis=1)]
+        else:
+            u = (hit * z).sum(axis=1) / hit.sum(axis=1)
+    return np.where(fired, u, np.nan)

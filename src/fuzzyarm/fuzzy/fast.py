@@ -15,7 +15,9 @@ Semantics (FCL, IEC 61131-7):
   value, or the centroid of a fuzzy term;
 * ``cog``/``bisector``/``mom``/``som``/``lom``: the rule outputs (scaled by ``prod`` or clipped
   by ``min`` activation) are accumulated into one fuzzy set sampled on ``resolution`` points of
-  the output range; all-singleton outputs are treated as point masses (cog = weighted average).
+  the output range (trapezoidal rule, or the samples alone for ``integration="points"``); a
+  maximum is one within a relative 1e-12 of the largest degree (exact under ``"points"``);
+  all-singleton outputs are treated as point masses (cog = weighted average).
 
 When no rule fires (Σ A = 0, or an empty accumulated set) the output's ``default`` is returned.
 """
@@ -28,7 +30,13 @@ import numpy as np
 
 from fuzzyarm.fuzzy.bounds import check_spans
 from fuzzyarm.fuzzy.conditions import And, Is, Not, Or, has_not, literals
-from fuzzyarm.fuzzy.defuzzify import maximum_of_points, set_value, term_centroid
+from fuzzyarm.fuzzy.defuzzify import (
+    TIE,
+    maximum_of_points,
+    sampled_value,
+    set_value,
+    term_centroid,
+)
 from fuzzyarm.fuzzy.membership import Constant, Linear, Singleton
 from fuzzyarm.infra.errors import DefinitionError
 
@@ -220,7 +228,7 @@ class _Output:
 
     def _weighted(self, a: np.ndarray, x: list[np.ndarray]) -> np.ndarray:
         if self.kind in ("mom", "som", "lom"):
-            u = maximum_of_points(self.kind, a, self.values, tolerance=1e-12)
+            u = maximum_of_points(self.kind, a, self.values, tolerance=TIE)
             return np.where(np.isnan(u), self.default, u)
         if a.shape[1] == 1 and not self.linear:  # cheap scalar path
             total = float(np.add.reduce(a[:, 0]))
@@ -253,9 +261,12 @@ class _Output:
 
     def _set_defuzz(self, s: np.ndarray) -> np.ndarray:
         z = self.z
+        if self.var.integration == "points":
+            u = sampled_value(self.kind, z, s)
+            return np.where(np.isnan(u), self.default, u)
         if self.kind in ("mom", "som", "lom"):
             top = s.max(axis=1, keepdims=True)
-            hit = (s >= top - 1e-12) & (top > 0)
+            hit = (s >= top - TIE * top) & (top > 0)
             if self.kind == "som":
                 u = z[np.argmax(hit, axis=1)]
             elif self.kind == "lom":

@@ -24,7 +24,8 @@ Semantics, for N points at once:
   formula value, the term's inverse at A_t (``tsukamoto``) or its centroid (``wa``);
 * integrating defuzzifiers build the output set ⊕_records (A ⊗ μ_t(z)) — ⊗ the block's
   activation t-norm, ⊕ the accumulation s-norm — on ``resolution`` points (``midpoint``: cell
-  midpoints and Σ z μ / Σ μ, as fuzzylite; ``trapezoid``: ends included, trapezoidal rule);
+  midpoints, ``points``: ends included, both defuzzified on the samples alone as fuzzylite and
+  MATLAB do; ``trapezoid``: ends included, trapezoidal rule); maxima are exact ties;
 * a result that is not a number (no rule fired, or 0/0) is replaced by the previous point's
   value when ``lock_previous`` is set, then by ``default`` unless that is NaN; ``lock_range``
   clips to the output range.
@@ -33,14 +34,13 @@ Semantics, for N points at once:
 from __future__ import annotations
 
 import operator
-import warnings
 from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
 
 from fuzzyarm.fuzzy.conditions import And, Is, Not, atoms
-from fuzzyarm.fuzzy.defuzzify import maximum_of_points, set_value, term_centroid
+from fuzzyarm.fuzzy.defuzzify import maximum_of_points, sampled_value, set_value, term_centroid
 from fuzzyarm.fuzzy.formula import Function
 from fuzzyarm.fuzzy.membership import Constant, Linear, Singleton
 from fuzzyarm.fuzzy.norms import HEDGES, SNORMS, TNORMS
@@ -298,20 +298,8 @@ class GeneralPlan:
         if acc == "nsum":
             y = y / np.maximum(1.0, y.max(axis=1, keepdims=True))
         kind = var.defuzzifier
-        if kind in ("mom", "som", "lom"):
-            top = (y > 0) & (y == y.max(axis=1, keepdims=True))
-            hit = np.where(top, z, np.nan)
-            f = {"mom": np.nanmean, "som": np.nanmin, "lom": np.nanmax}[kind]
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore", RuntimeWarning)
-                return f(hit, axis=1)
-        if var.integration == "midpoint":
-            if kind == "cog":
-                return (y * z).sum(axis=1) / y.sum(axis=1)
-            cum = np.cumsum(y, axis=1)
-            total = cum[:, -1:]
-            k = np.argmax(cum >= 0.5 * total, axis=1)
-            return np.where(total[:, 0] > 0, z[k], np.nan)
+        if var.integration != "trapezoid" or kind in ("mom", "som", "lom"):
+            return sampled_value(kind, z, y)
         return set_value(kind, z, y)
 
     @staticmethod

@@ -26,6 +26,7 @@ __all__ = [
     "Arc",
     "Bell",
     "Binary",
+    "Complement",
     "Concave",
     "Constant",
     "Cosine",
@@ -657,6 +658,21 @@ class SigmoidProduct(MembershipFunction):
 
     def degrees(self, x: np.ndarray) -> np.ndarray:
         return _sigmoid(x, self.left, self.rising) * _sigmoid(x, self.right, self.falling)
+
+
+@dataclass(frozen=True)
+class Complement(MembershipFunction):
+    """1 − ``base``(x): the complement of another term's set (MATLAB's NOT in a consequent,
+    a negative output index in a ``.fis`` rule)."""
+
+    base: MembershipFunction
+
+    def __post_init__(self):
+        if not isinstance(self.base, MembershipFunction) or isinstance(self.base, Singleton):
+            raise DefinitionError(f"a complement needs a fuzzy set, got {self.base!r}")
+
+    def degrees(self, x: np.ndarray) -> np.ndarray:
+        return 1.0 - self.base.degrees(x)
 
 
 @dataclass(frozen=True)

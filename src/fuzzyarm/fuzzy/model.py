@@ -80,7 +80,7 @@ OPERATORS = {
 }
 DEFUZZIFIERS = ("wa", "cog", "bisector", "mom", "som", "lom", "tsk", "tsukamoto", "ws")
 WEIGHTED = ("wa", "tsk", "tsukamoto", "ws")
-INTEGRATIONS = ("trapezoid", "midpoint")
+INTEGRATIONS = ("trapezoid", "midpoint", "points")
 RULE_ACTIVATIONS = ("general", "first", "last", "highest", "lowest", "proportional", "threshold")
 COMPARISONS = ("<", "<=", "==", "!=", ">=", ">")
 MAX_RESOLUTION = 100_000  # points of an output's integration grid (memory: points × inputs)
@@ -103,8 +103,17 @@ def named(variable: str, term: str | None = None) -> Iterator[None]:
 
 
 def check_name(kind: str, name: Any) -> str:
-    if not isinstance(name, str) or not name.strip() or any(ch.isspace() for ch in name):
-        raise DefinitionError(f"{kind} name must be a non-empty word, got {name!r}")
+    """``name`` if it is a non-empty text without white space other than inner blanks (MATLAB
+    names such as ``'input 1'``); ``DefinitionError`` otherwise."""
+    if (
+        not isinstance(name, str)
+        or not name.strip()
+        or name != name.strip()
+        or any(ch.isspace() and ch != " " for ch in name)
+    ):
+        raise DefinitionError(
+            f"{kind} name must be a non-empty word (inner blanks allowed), got {name!r}"
+        )
     return name
 
 
@@ -209,7 +218,11 @@ class OutputVariable:
     ``resolution``: number of points on ``range`` used by the integrating defuzzifiers
     (3 … ``MAX_RESOLUTION``);
     ``integration``: ``"trapezoid"`` (the trapezoidal rule on ``resolution`` points including
-    the ends, the default) or ``"midpoint"`` (``resolution`` cell midpoints, fuzzylite's rule).
+    the ends, the default), ``"midpoint"`` (``resolution`` cell midpoints, fuzzylite's rule) or
+    ``"points"`` (Σ z μ / Σ μ over ``resolution`` points including the ends, and the maximum
+    taken exactly among them: MATLAB's ``NumSamplePoints``, 101 in its ``evalfis``); under
+    ``"points"`` singletons may sit beside fuzzy sets (a singleton counts where it falls on a
+    sample point, as MATLAB's zero-width ``trimf``).
     ``lock_previous``: along an array of points, a point where no rule fires takes the
     previous point's value (fuzzylite's ``lock-previous``; before ``default`` applies). An
     infinite value (a Tsukamoto inverse at degree 0 or 1) counts as no value, like NaN.
@@ -278,7 +291,7 @@ class OutputVariable:
                 )
         if self.defuzzifier in ("cog", "bisector", "mom", "som", "lom"):
             point = [isinstance(t.mf, crisp) for t in self.terms]
-            if any(point) and not all(point):
+            if any(point) and not all(point) and self.integration != "points":
                 raise DefinitionError(
                     f"defuzzifier {self.defuzzifier!r} cannot mix singletons with fuzzy sets"
                 )

@@ -51,3 +51,17 @@ class ParseError(FuzzyarmError, ValueError):
     def __init__(self, message: str, file: str = "<string>", line: int = 0, column: int = 0):
         self.file, self.line, self.column, self.reason = file, line, column, message
         super().__init__(f"{file}:{line}:{column}: {message}")
+
+
+class FuzzyarmWarning(UserWarning):
+    """Base class of the project's warnings (something was done on the user's behalf)."""
+
+
+class FileWarning(FuzzyarmWarning):
+    """A file was read with a repair the format's own tools make too (a repeated term kept
+    last, a duplicate name made unique …); the message names the file, line and column."""
+
+
+class EvaluationWarning(FuzzyarmWarning):
+    """An evaluation diagnostic (``Controller.diagnostics="warning"``, MATLAB's ``evalfis``
+    messages): an input outside its range, or no rule fired for an output."""
