@@ -23,7 +23,7 @@ from fuzzyarm.fuzzy import (
     SShape,
     ZShape,
     fcl,
-    fis,
+    fis_terms,
     fll,
 )  # fmt: skip
 from fuzzyarm.fuzzy import membership as m
@@ -137,4 +137,4 @@ def test_reorderings_follow_each_format():
 def test_the_readers_use_the_catalogue():
     assert fcl._SHAPES == spellings("fcl", str.upper)
     assert fll._TERMS == spellings("fll")
-    assert fis._MATLAB == spellings("fis")
+    assert fis_terms.NAMES == spellings("fis")

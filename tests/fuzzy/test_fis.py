@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -194,8 +195,12 @@ def test_windows_line_endings(tmp_path):
 
 def test_fuzzylite_fis_export_reads_like_its_fcl_export():
     # fuzzylite writes extra keys (Enabled, Lock*), Default=nan and indices like "1.000"
-    fis, fcl = load(DATA / "dimmer_fuzzylite.fis"), load(DATA / "dimmer_fuzzylite.fcl")
+    text = (DATA / "dimmer_fuzzylite.fis").read_text()
+    fis, fcl = loads_fis(text, semantics="fuzzylite"), load(DATA / "dimmer_fuzzylite.fcl")
     assert fis.inputs == fcl.inputs and fis.rules == fcl.rules
     assert np.isnan(fis.outputs[0].default)
+    # fuzzylite integrates by midpoints, which FCL does not store
+    out = fcl.outputs[0]
+    fcl = replace(fcl, outputs=(replace(out, integration="midpoint", resolution=1000),))
     x = {"ambient": np.linspace(0, 1, 41)}
     np.testing.assert_allclose(fis.evaluate(x)["power"], fcl.evaluate(x)["power"], atol=1e-12)

@@ -4,6 +4,8 @@ fuzzylite's smooth terms."""
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -74,6 +76,10 @@ def test_fis_with_every_matlab_function_round_trips_and_converts():
     ctl = loads_fis(fis_text())
     assert repr(loads_fis(dumps_fis(ctl))) == repr(ctl)
     back = loads_fcl(dumps_fcl(ctl))  # FCL holds them too (fuzzylite's names)
+    # FCL stores no sampling: the .fis file's (MATLAB's 101 points) restored
+    out = [replace(v, resolution=o.resolution, integration=o.integration)
+           for v, o in zip(back.outputs, ctl.outputs, strict=True)]
+    back = replace(back, outputs=tuple(out), out_of_range=ctl.out_of_range)
     x = {"x": np.linspace(0, 10, 41), "unused": 0.5}
     np.testing.assert_allclose(back.evaluate(x)["y"], ctl.evaluate(x)["y"], rtol=1e-12)
 

@@ -187,20 +187,21 @@ def _controller(input_term):
 
 
 @pytest.mark.parametrize(
-    "term, message",
+    "term, written",
     [
-        (Singleton(0.5), "a singleton input term has no .fis equivalent"),
-        (Rectangle(0.5, 0.5), "Rectangle becomes trapmf \\[0.5 0.5 0.5 0.5\\]"),
-        (PiecewiseLinear(((0.0, 1.0), (0.0, 0.0))), "not valid there"),
+        (Singleton(0.5), "'trimf',[0.5 0.5 0.5]"),
+        (Rectangle(0.5, 0.5), "'trapmf',[0.5 0.5 0.5 0.5]"),
+        (PiecewiseLinear(((0.0, 1.0), (0.0, 0.0))), "'trapmf',[0 0 0 0]"),  # 1 only at 0
     ],
 )
-def test_convert_refuses_what_fis_cannot_hold(term, message):
+def test_point_sets_convert_to_fis_as_zero_width_shapes(term, written):
+    """MATLAB evaluates a zero-width trimf/trapmf as 1 at exactly that x: a singleton."""
     ctl = _controller(term)
-    with pytest.raises(DefinitionError, match=message):
-        dumps_fis(ctl)
-    back = loads_fcl(dumps_fcl(ctl))  # FCL holds it: it reads back with the same degrees
+    text = dumps_fis(ctl)
+    assert f"MF1='a':{written}" in text
     xs = np.linspace(0.0, 1.0, 11)
-    np.testing.assert_array_equal(back.evaluate({"x": xs})["y"], ctl.evaluate({"x": xs})["y"])
+    for back in (loads_fis(text), loads_fcl(dumps_fcl(ctl))):
+        np.testing.assert_array_equal(back.evaluate({"x": xs})["y"], ctl.evaluate({"x": xs})["y"])
 
 
 def test_fis_refuses_names_with_quotes():

@@ -252,7 +252,7 @@ def test_the_unmodified_fis_text_is_valid():
         ),
         (
             "MF1='a':'trimf',[0 0 1]",
-            "MF1='a':'gaussmf',[-1 0]",
+            "MF1='a':'gaussmf',[0 0]",
             13,
             5,
             "variable 'x', term 'a' (gaussmf): gaussian sigma must be > 0",

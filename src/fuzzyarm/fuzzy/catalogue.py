@@ -3,7 +3,9 @@
 One table, read by the FCL, FLL and FIS readers and writers alike. A row gives a kind (its
 class: the canonical name; its dataclass fields: the canonical parameter order) and, for each
 format, the names it goes by: ``"A | B"`` lists several (a reader accepts each, a writer uses
-the first), ``""`` means the format has no name for the kind (its reader and writer handle it,
+the first), ``"~A"`` is a name only read (a dialect's: fuzzylite's ``rampmf``, ``cosinemf`` …
+in ``.fis`` files, which MATLAB does not read, so the writer never uses them), ``""`` means
+the format has no name for the kind (its reader and writer handle it,
 if at all, by a rule of their own: FCL writes piecewise-linear terms as point lists, FLL
 singletons as ``Constant`` terms, FIS shoulders and rectangles as ``trapmf``). A name takes
 the parameters in the canonical order unless ``_ORDERS`` gives its own (fuzzylite's ``Bell c
@@ -41,27 +43,27 @@ _VARIADIC = (m.Linear, m.PiecewiseLinear)
 _TABLE = (
     (m.Triangle,           "TRIAN | Triangle",  "Triangle",          "trimf"),
     (m.Trapezoid,          "TRAPE | Trapezoid", "Trapezoid",         "trapmf"),
-    (m.Rectangle,          "Rectangle",         "Rectangle",         ""),
+    (m.Rectangle,          "Rectangle",         "Rectangle",         "~rectmf"),
     (m.Gaussian,           "GAUSS | Gaussian",  "Gaussian",          "gaussmf"),
     (m.GaussianProduct,    "GaussianProduct",   "GaussianProduct",   "gauss2mf"),
     (m.Bell,               "GBELL | Bell",      "Bell",              "gbellmf"),
     (m.Sigmoid,            "SIGM | Sigmoid",    "Sigmoid",           "sigmf"),
     (m.SigmoidDifference,  "SigmoidDifference", "SigmoidDifference", "dsigmf"),
     (m.SigmoidProduct,     "SigmoidProduct",    "SigmoidProduct",    "psigmf"),
-    (m.Ramp,               "",                  "Ramp",              "linsmf | linzmf"),
+    (m.Ramp,               "",                  "Ramp",              "linsmf | linzmf | ~rampmf"),
     (m.SShape,             "SShape",            "SShape",            "smf"),
     (m.ZShape,             "ZShape",            "ZShape",            "zmf"),
     (m.PiShape,            "PiShape",           "PiShape",           "pimf"),
-    (m.Cosine,             "Cosine",            "Cosine",            ""),
-    (m.Spike,              "Spike",             "Spike",             ""),
-    (m.Concave,            "Concave",           "Concave",           ""),
+    (m.Cosine,             "Cosine",            "Cosine",            "~cosinemf"),
+    (m.Spike,              "Spike",             "Spike",             "~spikemf"),
+    (m.Concave,            "Concave",           "Concave",           "~concavemf"),
     (m.Arc,                "Arc",               "Arc",               ""),
     (m.SemiEllipse,        "SemiEllipse",       "SemiEllipse",       ""),
-    (m.Binary,             "Binary",            "Binary",            ""),
+    (m.Binary,             "Binary",            "Binary",            "~binarymf"),
     (m.Constant,           "Constant",          "Constant",          ""),
     (m.Singleton,          "Singleton",         "",                  "constant"),
     (m.Linear,             "Linear",            "Linear",            "linear"),
-    (m.PiecewiseLinear,    "Discrete",          "Discrete",          ""),
+    (m.PiecewiseLinear,    "Discrete",          "Discrete",          "~discretemf"),
 )  # fmt: skip
 
 # parameter orders of the names that take them in another order than the kind's fields
@@ -84,6 +86,7 @@ class Spelling:
     name: str
     kind: type
     order: tuple[str, ...]
+    read_only: bool = False  # a dialect's name: read, never written
 
     @property
     def arity(self) -> int | None:
@@ -108,11 +111,12 @@ class Kind:
 
 def _spellings(cls: type, fields: tuple[str, ...], text: str) -> tuple[Spelling, ...]:
     out = []
-    for name in filter(None, (p.strip() for p in text.split("|"))):
+    for word in filter(None, (p.strip() for p in text.split("|"))):
+        name = word.lstrip("~")
         names = tuple(_ORDERS.get(name, "").split()) or fields
         if sorted(names) != sorted(fields):
             raise ValueError(f"{name}: parameters {names} are not those of {cls.__name__}")
-        out.append(Spelling(name, cls, names))
+        out.append(Spelling(name, cls, names, read_only=word.startswith("~")))
     return tuple(out)
 
 
@@ -130,7 +134,8 @@ def spelling(fmt: str, mf) -> Spelling | None:
     """The spelling format ``fmt`` writes term ``mf`` by (None if the format has no name for
     its kind, or the catalogue does not list the kind, e.g. a formula)."""
     kind = KINDS.get(type(mf))
-    return kind.spelled[fmt][0] if kind and kind.spelled[fmt] else None
+    written = [s for s in kind.spelled[fmt] if not s.read_only] if kind else []
+    return written[0] if written else None
 
 
 def spellings(fmt: str, key=str) -> dict[str, Spelling]:

@@ -1,32 +1,43 @@
-"""Read and write MATLAB Fuzzy Logic Toolbox ``.fis`` files.
+"""Read MATLAB Fuzzy Logic Toolbox ``.fis`` files (and fuzzylite's dialect of them).
 
-``loads_fis(text, file=...)`` parses the classic text format (``[System]``, ``[Input1]`` …,
-``[Output1]`` …, ``[Rules]``) into a :class:`Controller`; ``dumps_fis(ctl)`` writes it back.
+``loads_fis(text, file=..., semantics="matlab")`` parses the classic text format
+(``[System]``, ``[Input1]`` …, ``[Output1]`` …, ``[Rules]``) into a :class:`Controller`;
+``dumps_fis(ctl)`` (:mod:`fuzzyarm.fuzzy.fis_write`) writes it back.
 
-Mapping (MATLAB → engine):
+Mapping (``.fis`` → engine):
 
-* Mamdani systems: ``AndMethod`` min/prod, ``OrMethod`` max/probor, ``ImpMethod`` min/prod,
-  ``AggMethod`` max/sum, ``DefuzzMethod`` centroid/bisector/mom/som/lom.
-* Sugeno systems (``DefuzzMethod='wtaver'``): outputs with only ``constant`` terms become
-  singleton outputs with the weighted average (``"wa"``, FCL COGS, summed over rules — exactly
-  MATLAB's per-rule weighted average); outputs with ``linear`` terms become ``"tsk"``.
-* Membership functions, with MATLAB's parameter orders: ``trimf [a b c]``, ``trapmf [a b c
-  d]``, ``gaussmf [sigma c]``, ``gauss2mf [sigma1 c1 sigma2 c2]`` (``GaussianProduct``),
-  ``gbellmf [a b c]``, ``sigmf [a c]``, ``dsigmf``/``psigmf [a1 c1 a2 c2]``
-  (``SigmoidDifference``/``SigmoidProduct``), ``pimf [a b c d]``, ``smf``/``zmf [a b]``
-  (``SShape``/``ZShape``), ``linsmf [a b]`` (``Ramp(a, b)``), ``linzmf [a b]`` (``Ramp(b,
-  a)``), and ``constant``/``linear`` for Sugeno outputs; fuzzylite terms MATLAB has no name for
-  (Cosine, Spike, Concave, Arc, SemiEllipse, Binary, formulas) are refused. A ``trapmf``
-  whose flat top starts at (or before) the range's lower end is read as a left shoulder (and
-  symmetrically a right shoulder): identical on the range, which is all the controller ever
-  sees (inputs are clamped to, or rejected outside, their range).
+* ``Type``: ``mamdani`` (fuzzy-set outputs; ``AndMethod`` ``OrMethod`` ``ImpMethod``
+  ``AggMethod`` min/prod, max/probor, min/prod, max/sum/probor, ``DefuzzMethod``
+  centroid/bisector/mom/som/lom), ``sugeno`` (``constant``/``linear`` outputs, ``wtaver``: the
+  weighted average over rules, or ``wtsum``: the weighted sum), and fuzzylite's ``hybrid``
+  (each output by its terms: Sugeno ones weighted, the others by ``DefuzzMethod``) and
+  ``tsukamoto`` (monotonic output terms, each rule's value the term's inverse at its strength).
+  fuzzylite's norm names (``einstein_product``, ``bounded_sum`` …) are read too; an empty
+  method (``''``) takes MATLAB's default.
+* Membership functions by MATLAB's names and parameter orders, as MATLAB evaluates them, and
+  fuzzylite's extensions (:mod:`fuzzyarm.fuzzy.fis_terms`).
 * Rules ``1 -2 0, 3 (0.5) : 1``: one term index per input (negative = NOT, 0 = not used),
-  then one per output, the weight, and the connective (1 = AND, 2 = OR).
+  then one per output, the weight, and the connective (1 = AND, 2 = OR). A negative output
+  index is MATLAB's NOT in a consequent: the complement of that term's set (a
+  :class:`~fuzzyarm.fuzzy.membership.Complement` term named ``not <term>``; under
+  ``semantics="fuzzylite"`` fuzzylite's hedge ``not`` on the conclusion instead). A fraction
+  of an index is fuzzylite's hedge (.01 seldom, .05 somewhat, .2 very, .3 extremely, .4 very
+  very, .99 any). ``# RuleBlock name`` comments (fuzzylite's) start rule blocks.
+* Names are kept as written (blanks and non-ASCII letters included). As MATLAB rules refer to
+  terms and variables by index, a repeated membership-function name, or an output named like
+  an input, is made unique by a suffix (``_2``, ``_3`` …) with a ``FileWarning``.
 
-What happens when no rule fires: MATLAB returns the middle of the output range; that is the
-default unless the output section has a ``Default=`` line (as fuzzylite writes, and as
-``dumps_fis`` writes when the default is not the middle of the range). The format has no place
-for rule-block names, the integration resolution or the out-of-range policy (defaults used).
+``semantics`` — how the controller evaluates:
+
+* ``"matlab"`` (the default), MATLAB's ``evalfis``: Mamdani outputs sampled at 101 points
+  (``NumSamplePoints``) and defuzzified on the samples, inputs out of their range evaluated as
+  given, and an ``EvaluationWarning`` when an input is out of range or no rule fires (then the
+  output is the middle of its range, or the file's ``Default=``);
+* ``"fuzzylite"``, as fuzzylite's own FIS importer reads the file: centroids over 1000 cell
+  midpoints, inputs as given, no warnings, NaN when no rule fires (unless ``Default=``), and
+  NOT in a consequent as fuzzylite's hedge.
+
+The format has no place for the integration resolution or the out-of-range policy.
 """
 
 from __future__ import annotations
@@ -35,39 +46,38 @@ import math
 import re
 from dataclasses import dataclass
 
-import numpy as np
-
-from fuzzyarm.fuzzy.catalogue import build, mf_from_points, parameters, spelling, spellings
-from fuzzyarm.fuzzy.catalogue import number_text as _num
 from fuzzyarm.fuzzy.conditions import And, Is, Not, Or
 from fuzzyarm.fuzzy.controller import Controller
-from fuzzyarm.fuzzy.membership import (
-    Constant,
-    LeftShoulder,
-    Linear,
-    MembershipFunction,
-    PiecewiseLinear,
-    Ramp,
-    Rectangle,
-    RightShoulder,
-    Singleton,
+from fuzzyarm.fuzzy.fis_terms import (
+    AGG,
+    AND,
+    CRISP,
+    IMP,
+    MAMDANI_DEFUZZ,
+    OR,
+    SUGENO_DEFUZZ,
+    read_term,
 )
+from fuzzyarm.fuzzy.fis_write import dumps_fis
+from fuzzyarm.fuzzy.formula import Function
+from fuzzyarm.fuzzy.membership import Complement, Constant, Linear, MembershipFunction, Singleton
 from fuzzyarm.fuzzy.model import InputVariable, OutputVariable, Rule, RuleBlock, Term
-from fuzzyarm.infra.errors import DefinitionError, ParseError
+from fuzzyarm.infra.errors import DefinitionError, FileWarning, ParseError, warn
 
 __all__ = ["dumps_fis", "loads_fis"]
 
-_AND = {"min": "min", "prod": "prod"}
-_OR = {"max": "max", "probor": "probor"}
-_IMP = {"min": "min", "prod": "prod"}
-_AGG = {"max": "max", "sum": "sum"}
-_MAMDANI_DEFUZZ = {
-    "centroid": "cog",
-    "bisector": "bisector",
-    "mom": "mom",
-    "som": "som",
-    "lom": "lom",
-}
+SEMANTICS = ("matlab", "fuzzylite")
+MATLAB_SAMPLES = 101  # evalfis's default NumSamplePoints
+FUZZYLITE_RESOLUTION = 1000  # fuzzylite's integral defuzzifiers
+_TYPES = ("mamdani", "sugeno", "hybrid", "tsukamoto")
+_HEDGES = {
+    1: ("seldom",),
+    5: ("somewhat",),
+    20: ("very",),
+    30: ("extremely",),
+    40: ("very", "very"),
+    99: ("any",),
+}  # fmt: skip  (hundredths of an index)
 
 
 @dataclass(frozen=True)
@@ -79,26 +89,50 @@ class _Item:
 
 
 _SECTION = re.compile(r"\[\s*([A-Za-z]+)(\d*)\s*\]\s*$")
-_MF = re.compile(r"\s*'(?P<name>[^']*)'\s*:\s*'(?P<type>[^']*)'\s*,\s*\[(?P<params>[^\]]*)\]\s*$")
+_MF = re.compile(
+    r"\s*'(?P<name>[^']*)'\s*:\s*'(?P<type>[^',]*)'?\s*,\s*\[(?P<params>.*)\]\s*$"
+)  # fuzzylite writes 'binarymf,[…] without the closing quote
 _RULE = re.compile(r"^(?P<body>[^(:]*)\((?P<weight>[^)]*)\)\s*:\s*(?P<conn>\S+)\s*$")
+_BLOCK = re.compile(r"#\s*RuleBlock\s*(?P<name>.*?)\s*$")
+
+
+@dataclass
+class _Output:
+    """What a rule needs of an output: its name, terms, Sugeno or not, complements made."""
+
+    name: str
+    terms: list
+    sugeno: bool
+    complements: dict  # term index -> name of its complement term
 
 
 class _Reader:
-    def __init__(self, text: str, file: str):
-        self.file = file
+    def __init__(self, text: str, file: str, semantics: str):
+        if semantics not in SEMANTICS:
+            raise DefinitionError(
+                f"`semantics` must be one of {', '.join(SEMANTICS)}, got {semantics!r}"
+            )
+        self.file, self.semantics = file, semantics
         self.sections: list[tuple[str, int, int, dict[str, _Item]]] = []  # kind, index, line
-        self.rules: list[tuple[str, int]] = []
+        self.rules: list[tuple[str, int, str]] = []  # text, line, block name
+        self.names: set[str] = set()  # variable names so far
         self._split(text)
 
     def error(self, message: str, line: int, column: int = 1) -> ParseError:
         return ParseError(message, self.file, line, column)
 
+    def warn(self, message: str, line: int, column: int = 1) -> None:
+        warn(f"{self.file}:{line}:{column}: {message}", FileWarning)
+
     def _split(self, text: str) -> None:
         current: dict[str, _Item] | None = None
-        in_rules = False
+        in_rules, block = False, "rules"
         for number, raw in enumerate(text.splitlines(), start=1):
             line = raw.strip()
             indent = len(raw) - len(raw.lstrip()) + 1
+            if in_rules and _BLOCK.match(line):
+                block = _BLOCK.match(line).group("name") or f"block{number}"
+                continue
             if not line or line.startswith(("%", "#")):
                 continue
             m = _SECTION.match(line)
@@ -118,7 +152,7 @@ class _Reader:
             if current is None:
                 raise self.error(f"expected a section header like [System], got {line!r}", number)
             if in_rules:
-                self.rules.append((raw, number))
+                self.rules.append((raw, number, block))
                 continue
             if "=" not in line:
                 raise self.error(f"expected 'Key=value', got {line!r}", number, indent)
@@ -136,7 +170,7 @@ class _Reader:
 
     def string(self, item: _Item) -> str:
         v = item.value
-        if len(v) >= 2 and v[0] == v[-1] == "'":
+        if len(v) >= 2 and v[0] == v[-1] and v[0] in "'\"":
             return v[1:-1]
         raise self.error(
             f"{item.key}: expected a quoted string like 'text', got {v}", item.line, item.column
@@ -160,7 +194,7 @@ class _Reader:
         return values
 
     def choice(self, items, key: str, table: dict[str, str], default: str) -> str:
-        if key not in items:
+        if key not in items or not self.string(items[key]).strip():
             return default
         value = self.string(items[key])
         if value.lower() not in table:
@@ -177,29 +211,27 @@ class _Reader:
         if not systems:
             raise self.error("missing [System] section", 1)
         _, _, sline, system = systems[0]
-        name = self.string(self.get(system, "Name", "[System]", sline))
+        name = self.string(self.get(system, "Name", "[System]", sline)).strip() or "fis"
         kind_item = self.get(system, "Type", "[System]", sline)
         kind = self.string(kind_item).lower()
-        if kind not in ("mamdani", "sugeno"):
+        if kind not in _TYPES:
             raise self.error(
-                f"unsupported Type {kind!r} (supported: mamdani, sugeno)",
+                f"unsupported Type {kind!r} (supported: {', '.join(_TYPES)})",
                 kind_item.line,
                 kind_item.column,
             )
-        and_op = self.choice(system, "AndMethod", _AND, "min")
-        or_op = self.choice(system, "OrMethod", _OR, "max")
-        activation = self.choice(system, "ImpMethod", _IMP, "min")
-        if kind == "mamdani":
-            accumulation = self.choice(system, "AggMethod", _AGG, "max")
-            defuzz = self.choice(system, "DefuzzMethod", _MAMDANI_DEFUZZ, "cog")
-        else:  # Sugeno output = Σ w z / Σ w over rules, whatever AggMethod says
-            accumulation = "sum"
-            self.choice(system, "DefuzzMethod", {"wtaver": "wa"}, "wa")
+        ops = {
+            "and_op": self.choice(system, "AndMethod", AND, "min"),
+            "or_op": self.choice(system, "OrMethod", OR, "max"),
+            "activation": self.choice(system, "ImpMethod", IMP, "min"),
+        }
+        aggregation = self.choice(system, "AggMethod", AGG, "max")
+        table = {**MAMDANI_DEFUZZ, **SUGENO_DEFUZZ} if kind == "hybrid" else (
+            MAMDANI_DEFUZZ if kind == "mamdani" else SUGENO_DEFUZZ
+        )  # fmt: skip
+        defuzz = self.choice(system, "DefuzzMethod", table, "cog" if kind == "mamdani" else "wa")
         inputs = [self.variable(s, kind, None) for s in self._numbered("Input")]
-        outputs = [
-            self.variable(s, kind, defuzz if kind == "mamdani" else None)
-            for s in self._numbered("Output")
-        ]
+        outputs = [self.variable(s, kind, defuzz) for s in self._numbered("Output")]
         for key, found in (("NumInputs", inputs), ("NumOutputs", outputs)):
             if key in system and self.integer(system[key]) != len(found):
                 item = system[key]
@@ -208,15 +240,29 @@ class _Reader:
                     item.line,
                     item.column,
                 )
-        rules = [self.rule(text, line, inputs, outputs) for text, line in self.rules]
-        if "NumRules" in system and self.integer(system["NumRules"]) != len(rules):
+        if "NumRules" in system and self.integer(system["NumRules"]) != len(self.rules):
             item = system["NumRules"]
             raise self.error(
-                f"NumRules={item.value} but [Rules] has {len(rules)} rules", item.line, item.column
+                f"NumRules={item.value} but [Rules] has {len(self.rules)} rules",
+                item.line,
+                item.column,
             )
-        block = RuleBlock("rules", tuple(rules), and_op, or_op, activation, accumulation)
+        outs = [_Output(v.name, list(v.terms), v.defuzzifier in _WEIGHTED, {}) for v in outputs]
+        rules = [(self.rule(text, line, inputs, outs), block) for text, line, block in self.rules]
+        outputs = [
+            _with_terms(var, out.terms) for var, out in zip(outputs, outs, strict=True)
+        ]  # the complements made for NOT consequents
+        blocks = _blocks(rules, ops, {o.name: "sum" if o.sugeno else aggregation for o in outs})
+        matlab = self.semantics == "matlab"
         try:
-            ctl = Controller(name, tuple(inputs), tuple(outputs), (block,))
+            ctl = Controller(
+                name,
+                tuple(inputs),
+                tuple(outputs),
+                blocks,
+                out_of_range="extend",
+                diagnostics="warning" if matlab else "none",
+            )
             ctl.plan()  # what only evaluation would find (overflowing sums, centroids) is found now
         except DefinitionError as exc:
             raise self.error(str(exc), sline) from None
@@ -231,10 +277,23 @@ class _Reader:
                 )
         return found
 
+    def _unique(self, name: str, taken: set[str], what: str, line: int, column: int) -> str:
+        """``name``, or with the first free suffix ``_2``, ``_3`` … (and a warning)."""
+        if name not in taken:
+            return name
+        k = 2
+        while f"{name}_{k}" in taken:
+            k += 1
+        self.warn(f"{what} {name!r} is used twice; this one is read as '{name}_{k}'", line, column)
+        return f"{name}_{k}"
+
     def variable(self, section, kind: str, defuzz: str | None):
         skind, index, sline, items = section
         where = f"[{skind}{index}]"
-        name = self.string(self.get(items, "Name", where, sline))
+        name_item = self.get(items, "Name", where, sline)
+        name = self.string(name_item).strip()
+        name = self._unique(name, self.names, "variable name", name_item.line, name_item.column)
+        self.names.add(name)
         rng_item = self.get(items, "Range", where, sline)
         text = rng_item.value
         if not (text.startswith("[") and text.endswith("]")):
@@ -242,14 +301,24 @@ class _Reader:
                 f"{where} Range: expected [lo hi], got {text}", rng_item.line, rng_item.column
             )
         rng = self.vector(text[1:-1], f"{where} Range", rng_item.line, rng_item.column)
-        if len(rng) != 2 or not rng[0] < rng[1]:
+        point_ok = skind == "Output" and kind in ("sugeno", "hybrid")  # fuzzylite's TSK outputs
+        if len(rng) != 2 or not (rng[0] < rng[1] or (point_ok and rng[0] == rng[1])):
             raise self.error(
                 f"{where} Range: expected [lo hi] with lo < hi, got {text}",
                 rng_item.line,
                 rng_item.column,
             )
+        terms = self.terms(items, where, sline, name, tuple(rng), skind == "Output", kind)
+        try:
+            if skind == "Input":
+                return InputVariable(name, tuple(rng), tuple(terms))
+            return self.output(items, where, name, tuple(rng), terms, kind, defuzz)
+        except DefinitionError as exc:
+            raise self.error(str(exc), sline) from None
+
+    def terms(self, items, where, sline, var: str, rng, output: bool, kind: str) -> list[Term]:
         count = self.integer(self.get(items, "NumMFs", where, sline))
-        terms, types = [], set()
+        terms: list[Term] = []
         for i in range(1, count + 1):
             item = self.get(items, f"MF{i}", where, sline)
             m = _MF.match(item.value)
@@ -259,49 +328,71 @@ class _Reader:
                     item.line,
                     item.column,
                 )
-            mf_type = m.group("type").lower()
-            params = self.vector(m.group("params"), f"{where} MF{i}", item.line, item.column)
+            mf_type, tname = m.group("type").strip().lower(), m.group("name").strip()
+            if mf_type == "function":
+                params = m.group("params")
+            else:
+                params = self.vector(m.group("params"), f"{where} MF{i}", item.line, item.column)
             try:
-                mf = _mf(mf_type, params, tuple(rng), output=skind == "Output", kind=kind)
-                terms.append(Term(m.group("name"), mf))
+                if output and kind == "sugeno" and mf_type not in CRISP:
+                    raise DefinitionError("Sugeno outputs need constant or linear terms")
+                if mf_type in CRISP[:2] and not (output and kind != "mamdani"):
+                    raise DefinitionError(f"{mf_type} terms are only valid for Sugeno outputs")
+                mf = read_term(mf_type, params, rng)
+                taken = {t.name for t in terms}
+                unique = self._unique(tname, taken, f"{var!r}: term", item.line, item.column)
+                terms.append(Term(unique, mf))
             except DefinitionError as exc:
                 raise self.error(
-                    f"variable {name!r}, term {m.group('name')!r} ({mf_type}): {exc}",
-                    item.line,
-                    item.column,
+                    f"variable {var!r}, term {tname!r} ({mf_type}): {exc}", item.line, item.column
                 ) from None
-            types.add(mf_type)
         extra = sorted(
             k for k in items if k.startswith("MF") and k[2:].isdigit() and int(k[2:]) > count
         )
         if extra:
             item = items[extra[0]]
             raise self.error(f"{where}: {extra[0]} is beyond NumMFs={count}", item.line)
-        try:
-            if skind == "Input":
-                return InputVariable(name, tuple(rng), tuple(terms))
-            default = (rng[0] + rng[1]) / 2.0
-            if "Default" in items:
-                item = items["Default"]
-                try:
-                    default = float(item.value)
-                except ValueError:
-                    raise self.error(
-                        f"{where} Default: expected a number, got {item.value!r}",
-                        item.line,
-                        item.column,
-                    ) from None
-            if defuzz is None and "linear" in types:  # first-order TSK: constants stay TSK
-                defuzz = "tsk"
+        return terms
+
+    def output(self, items, where, name, rng, terms, kind, defuzz) -> OutputVariable:
+        crisp = bool(terms) and all(isinstance(t.mf, Singleton | Linear | Function) for t in terms)
+        if kind == "tsukamoto":
+            method = "tsukamoto"
+        elif kind == "sugeno" or (kind == "hybrid" and crisp):
+            method = defuzz if defuzz in SUGENO_DEFUZZ.values() else "wa"
+            if method == "wa" and any(isinstance(t.mf, Linear | Function) for t in terms):
+                method = "tsk"
+            if method in ("tsk", "ws"):  # TSK constants
                 terms = [
                     Term(t.name, Constant(t.mf.value)) if isinstance(t.mf, Singleton) else t
                     for t in terms
                 ]
-            return OutputVariable(name, tuple(rng), tuple(terms), defuzz or "wa", default)
-        except DefinitionError as exc:
-            raise self.error(str(exc), sline) from None
+        else:
+            method = defuzz if defuzz in MAMDANI_DEFUZZ.values() else "cog"
+        default = (rng[0] + rng[1]) / 2.0 if self.semantics == "matlab" else math.nan
+        if "Default" in items:
+            item = items["Default"]
+            try:
+                default = float(item.value)
+            except ValueError:
+                raise self.error(
+                    f"{where} Default: expected a number, got {item.value!r}",
+                    item.line,
+                    item.column,
+                ) from None
+        sampled = method in MAMDANI_DEFUZZ.values()
+        matlab = self.semantics == "matlab"
+        return OutputVariable(
+            name,
+            rng,
+            tuple(terms),
+            method,
+            default,
+            resolution=(MATLAB_SAMPLES if matlab else FUZZYLITE_RESOLUTION) if sampled else 1001,
+            integration=("points" if matlab else "midpoint") if sampled else "trapezoid",
+        )
 
-    def rule(self, raw: str, line: int, inputs, outputs) -> Rule:
+    def rule(self, raw: str, line: int, inputs, outputs: list[_Output]) -> Rule:
         column = len(raw) - len(raw.lstrip()) + 1
         m = _RULE.match(raw.strip())
         if m is None:
@@ -326,16 +417,21 @@ class _Reader:
         literals = []
         for var, index in zip(inputs, ante, strict=True):
             if index != 0:
-                atom = Is(var.name, self._term(var, index, line, column))
+                term, hedges = self._term(var.name, var.terms, index, line, column)
+                atom = Is(var.name, term, hedges)
                 literals.append(Not(atom) if index < 0 else atom)
         if not literals:
             raise self.error("rule uses no input (all antecedent indices are 0)", line, column)
-        consequents = []
-        for var, index in zip(outputs, cons, strict=True):
-            if index < 0:
-                raise self.error("negated consequents are not supported", line, column)
-            if index > 0:
-                consequents.append((var.name, self._term(var, index, line, column)))
+        consequents, conclusion_hedges = [], []
+        for out, index in zip(outputs, cons, strict=True):
+            if index != 0:
+                term, hedges = self._term(out.name, out.terms, index, line, column)
+                if term is None:
+                    raise self.error(f"a rule cannot conclude {out.name!r} IS any", line, column)
+                if index < 0:
+                    term, hedges = self._negated(out, term, hedges, line, column)
+                consequents.append((out.name, term))
+                conclusion_hedges.append(hedges)
         if not consequents:
             raise self.error("rule concludes no output (all output indices are 0)", line, column)
         connective = m.group("conn")
@@ -353,274 +449,93 @@ class _Reader:
         else:
             antecedent = And(*literals) if connective == "1" else Or(*literals)
         try:
-            return Rule(antecedent, tuple(consequents), weight[0])
+            return Rule(antecedent, tuple(consequents), weight[0], tuple(conclusion_hedges))
         except DefinitionError as exc:
             raise self.error(str(exc), line, column) from None
 
-    def _term(self, var, index: float, line: int, column: int) -> str:
+    def _term(self, var: str, terms, index: float, line: int, column: int):
+        """(term name or None, hedges) of index ``index`` of a variable with ``terms``."""
         k = int(abs(index))
-        if k != abs(index) or not 1 <= k <= len(var.terms):
+        hundredths = round((abs(index) - k) * 100)
+        if hundredths not in (0, *_HEDGES) or abs(abs(index) - k - hundredths / 100) > 1e-9:
             raise self.error(
-                f"term index {index:g} of {var.name!r} is not in 1..{len(var.terms)}",
+                f"term index {index:g} of {var!r} is not a whole number (nor a fuzzylite "
+                f"hedge: .01 .05 .2 .3 .4 .99)",
                 line,
                 column,
             )
-        return var.terms[k - 1].name
-
-
-_MATLAB = spellings("fis")  # MATLAB's names (see the term catalogue)
-
-
-def _mf(mf_type: str, p: list[float], rng: tuple[float, float], output: bool, kind: str):
-    lo, hi = rng
-    shape = _MATLAB.get(mf_type)
-    if shape is not None and shape.arity is not None and len(p) != shape.arity:
-        raise DefinitionError(f"{mf_type} takes {shape.arity} parameters, got {len(p)}")
-    if mf_type in ("constant", "linear"):
-        if not output or kind != "sugeno":
-            raise DefinitionError(f"{mf_type} terms are only valid for Sugeno outputs")
-        if not p:
-            raise DefinitionError("linear takes the input coefficients and a constant")
-    elif output and kind == "sugeno":
-        raise DefinitionError("Sugeno outputs need constant or linear terms")
-    if shape is None:
-        raise DefinitionError(
-            f"unsupported membership function type (supported: {', '.join(_MATLAB)})"
-        )
-    if mf_type == "trapmf":
-        a, b, c, d = p
-        if a == b and c == d and b < c:
-            return Rectangle(b, c)
-        if a == b <= lo and c < d:
-            return LeftShoulder(c, d)
-        if c == d >= hi and a < b:
-            return RightShoulder(a, b)
-    return build(shape, p)
-
-
-def loads_fis(text: str, file: str = "<string>") -> Controller:
-    """Parse MATLAB ``.fis`` text into a :class:`Controller` (``ParseError`` with line/column)."""
-    return _Reader(text, file).read()
-
-
-# ----------------------------------------------------------------------------- writer
-
-
-def _vec(values) -> str:
-    return "[" + " ".join(_num(v) for v in values) + "]"
-
-
-def _mf_fis(var, term, kind: str) -> tuple[str, list[float]]:
-    """The .fis type and parameters of ``term``, checked to read back to the same degrees on
-    the variable's range (``DefinitionError`` if the format cannot hold the term)."""
-    output = isinstance(var, OutputVariable)
-    if not output and isinstance(term.mf, Singleton):
-        raise DefinitionError(
-            f"variable {var.name!r}, term {term.name!r}: a singleton input term has no .fis "
-            "equivalent"
-        )
-    mf_type, params = _mf_params(var, term)
-    where = f"variable {var.name!r}, term {term.name!r}"
-    try:
-        back = _mf(mf_type, params, var.range, output, kind)
-    except DefinitionError as exc:
-        raise DefinitionError(
-            f"{where}: {type(term.mf).__name__} becomes {mf_type} {_vec(params)} in .fis, which "
-            f"is not valid there ({exc})"
-        ) from None
-    if isinstance(term.mf, MembershipFunction) and isinstance(back, MembershipFunction):
-        lo, hi = var.range
-        xs = np.linspace(lo, hi, 257)
-        if term.mf.piecewise_linear:
-            xs = np.concatenate([xs, [x for x, _ in term.mf.points() if lo <= x <= hi]])
-        if not np.allclose(term.mf.degrees(xs), back.degrees(xs), rtol=0.0, atol=1e-12):
-            raise DefinitionError(
-                f"{where}: {type(term.mf).__name__} has no .fis equivalent on the range "
-                f"[{_num(lo)}, {_num(hi)}] ({mf_type} {_vec(params)} differs)"
+        hedges = _HEDGES.get(hundredths, ())
+        if k == 0 and hedges == ("any",):
+            return None, hedges
+        if not 1 <= k <= len(terms):
+            raise self.error(
+                f"term index {index:g} of {var!r} is not in 1..{len(terms)}", line, column
             )
-    return mf_type, params
+        return terms[k - 1].name, hedges
+
+    def _negated(self, out: _Output, term: str, hedges, line: int, column: int):
+        """A NOT consequent: fuzzylite's hedge, or MATLAB's complement of the term's set."""
+        if self.semantics == "fuzzylite":
+            return term, ("not", *hedges)
+        k = next(i for i, t in enumerate(out.terms) if t.name == term)
+        mf = out.terms[k].mf
+        if out.sugeno or not isinstance(mf, MembershipFunction) or isinstance(mf, Singleton):
+            raise self.error(
+                f"NOT of {out.name!r} term {term!r} needs a fuzzy set (a Mamdani output)",
+                line,
+                column,
+            )
+        if k not in out.complements:
+            taken = {t.name for t in out.terms}
+            name = self._unique(f"not {term}", taken, f"{out.name!r}: term", line, column)
+            out.complements[k] = name
+            out.terms.append(Term(name, Complement(mf)))
+        return out.complements[k], hedges
 
 
-def _mf_params(var, term) -> tuple[str, list[float]]:
-    mf, (lo, hi) = term.mf, var.range
-    if isinstance(mf, PiecewiseLinear):
-        mf = mf_from_points(mf.points())
-    if isinstance(mf, Constant):
-        mf = Singleton(mf.value)
-    if isinstance(mf, Rectangle):
-        return "trapmf", [mf.a, mf.a, mf.b, mf.b]
-    if isinstance(mf, LeftShoulder):
-        x0 = min(lo, mf.a)
-        return "trapmf", [x0, x0, mf.a, mf.b]
-    if isinstance(mf, RightShoulder):
-        x1 = max(hi, mf.b)
-        return "trapmf", [mf.a, mf.b, x1, x1]
-    shape = _MATLAB["linzmf"] if isinstance(mf, Ramp) and mf.start > mf.end else spelling("fis", mf)
-    if shape is None:
-        raise DefinitionError(
-            f"variable {var.name!r}, term {term.name!r}: {type(mf).__name__} has no .fis "
-            f"equivalent (MATLAB has {', '.join(_MATLAB)}; write it to FLL)"
-        )
-    return shape.name, parameters(shape, mf)
+_WEIGHTED = ("wa", "tsk", "ws", "tsukamoto")
 
 
-def _system_kind(ctl: Controller) -> str:
-    methods = {v.defuzzifier for v in ctl.outputs}
-    if methods <= {"wa", "tsk"}:
-        for var in ctl.outputs:
-            for t in var.terms:
-                if not isinstance(t.mf, Singleton | Constant | Linear):
-                    raise DefinitionError(
-                        f"output {var.name!r}, term {t.name!r}: a weighted average of fuzzy "
-                        "sets has no .fis equivalent (Sugeno outputs need constants)"
-                    )
-        return "sugeno"
-    for var in ctl.outputs:
-        for t in var.terms:
-            if isinstance(t.mf, Singleton | Constant | Linear):
-                raise DefinitionError(
-                    f"output {var.name!r}, term {t.name!r}: Mamdani .fis outputs need fuzzy "
-                    f"sets, not singletons (defuzzifier {var.defuzzifier!r})"
+def _with_terms(var: OutputVariable, terms: list[Term]) -> OutputVariable:
+    if len(terms) == len(var.terms):
+        return var
+    return OutputVariable(
+        var.name, var.range, tuple(terms), var.defuzzifier, var.default, var.resolution,
+        var.integration,
+    )  # fmt: skip
+
+
+def _blocks(rules, ops: dict[str, str], accumulation: dict[str, str]) -> tuple[RuleBlock, ...]:
+    """Rule blocks in file order, one per ``# RuleBlock`` name and accumulation (a rule
+    concluding outputs that accumulate differently is split, one part per block)."""
+    groups: dict[tuple[str, str], list[Rule]] = {}
+    for rule, block in rules:
+        parts: dict[str, list[int]] = {}
+        for i, (var, _) in enumerate(rule.consequents):
+            parts.setdefault(accumulation[var], []).append(i)
+        for acc, idx in parts.items():
+            part = rule
+            if len(idx) < len(rule.consequents):
+                part = Rule(
+                    rule.antecedent,
+                    tuple(rule.consequents[i] for i in idx),
+                    rule.weight,
+                    tuple(rule.conclusion_hedges[i] for i in idx),
                 )
-    if len(methods) > 1:
-        raise DefinitionError(
-            f"outputs use different defuzzifiers ({', '.join(sorted(methods))}); "
-            "a .fis file has one DefuzzMethod"
-        )
-    return "mamdani"
+            groups.setdefault((block, acc), []).append(part)
+    if not groups:
+        return (RuleBlock("rules", (), accumulation=next(iter(accumulation.values()), "max"),
+                          **ops),)  # fmt: skip
+    names: set[str] = set()
+    out = []
+    for (block, acc), block_rules in groups.items():
+        name = block if block not in names else f"{block}_{acc}"
+        names.add(name)
+        out.append(RuleBlock(name, tuple(block_rules), accumulation=acc, **ops))
+    return tuple(out)
 
 
-def _check_sugeno_accumulation(block: RuleBlock) -> None:
-    """MATLAB Sugeno systems sum over rules; other accumulations agree only if no output term
-    is concluded by two rules (then each term's degree is that one rule's degree)."""
-    if block.accumulation == "sum":
-        return
-    seen = set()
-    for rule in block.rules:
-        for pair in rule.consequents:
-            if pair in seen:
-                raise DefinitionError(
-                    f"rule block {block.name!r}: accumulation {block.accumulation!r} with "
-                    f"term {pair[1]!r} of {pair[0]!r} concluded by several rules has no .fis "
-                    "equivalent (MATLAB Sugeno systems sum over rules; use accumulation 'sum')"
-                )
-            seen.add(pair)
-
-
-def _literal(expr, index: dict) -> tuple[str, int]:
-    negated = isinstance(expr, Not)
-    atom = expr.arg if negated else expr
-    if not isinstance(atom, Is) or atom.hedges:
-        raise DefinitionError("only 'v IS t' and 'v IS NOT t' conditions fit a .fis rule")
-    if atom.variable not in index:
-        raise DefinitionError(f"a .fis rule cannot read output {atom.variable!r} (chained)")
-    terms = index[atom.variable]
-    k = terms.index(atom.term) + 1
-    return atom.variable, -k if negated else k
-
-
-def _rule_line(rule: Rule, ctl: Controller) -> str:
-    index = {v.name: v.term_names for v in ctl.inputs + ctl.outputs}
-    expr = rule.antecedent
-    connective = 2 if isinstance(expr, Or) else 1
-    try:
-        parts = expr.args if isinstance(expr, And | Or) else (expr,)
-        literals = [_literal(p, index) for p in parts]
-    except DefinitionError as exc:
-        raise DefinitionError(f"rule '{rule}': {exc} (one AND or OR list of them)") from None
-    ante = dict.fromkeys(ctl.input_names, 0)
-    for var, k in literals:
-        if ante[var]:
-            raise DefinitionError(f"rule '{rule}': {var!r} appears twice; a .fis rule allows once")
-        ante[var] = k
-    cons = dict.fromkeys(ctl.output_names, 0)
-    for var, term in rule.consequents:
-        if cons[var]:
-            raise DefinitionError(f"rule '{rule}': {var!r} is concluded twice")
-        cons[var] = index[var].index(term) + 1
-    left = " ".join(str(k) for k in ante.values())
-    right = " ".join(str(k) for k in cons.values())
-    return f"{left}, {right} ({_num(rule.weight)}) : {connective}"
-
-
-def _check_fis(ctl: Controller) -> None:
-    """``DefinitionError`` naming the first feature of ``ctl`` that a .fis file cannot hold
-    (besides those the writer checks as it goes)."""
-    for block in ctl.blocks:
-        if block.rule_activation.method != "general":
-            raise DefinitionError(
-                f"rule block {block.name!r}: a .fis file has no rule activation "
-                f"{block.rule_activation.method!r} (write it to FLL)"
-            )
-        if block.and_op not in _AND.values():
-            raise DefinitionError(f"AND operator {block.and_op!r} has no .fis equivalent")
-        if block.activation not in _IMP.values():
-            raise DefinitionError(
-                f"implication {block.activation!r} has no .fis equivalent (write it to FLL)"
-            )
-        for rule in block.rules:
-            if any(rule.conclusion_hedges):
-                raise DefinitionError(f"rule '{rule}': a .fis rule has no hedges in conclusions")
-    for var in ctl.outputs:
-        if var.defuzzifier not in (*_MAMDANI_DEFUZZ.values(), "wa", "tsk"):
-            raise DefinitionError(
-                f"output {var.name!r}: defuzzifier {var.defuzzifier!r} has no .fis equivalent"
-            )
-        if var.lock_previous or var.lock_range:
-            what = "lock_previous" if var.lock_previous else "lock_range"
-            raise DefinitionError(f"output {var.name!r}: a .fis file cannot hold {what}")
-        if var.range[0] == var.range[1]:
-            raise DefinitionError(
-                f"output {var.name!r}: a .fis Range needs lo < hi, got a point "
-                f"({var.range[0]}); write it to FCL or FLL"
-            )
-
-
-def dumps_fis(ctl: Controller) -> str:
-    """Write ``ctl`` as MATLAB ``.fis`` text; ``DefinitionError`` if the format cannot hold it."""
-    _check_fis(ctl)
-    variables = ctl.inputs + ctl.outputs
-    for item in (ctl, *variables, *(t for v in variables for t in v.terms)):
-        if "'" in item.name:
-            raise DefinitionError(f"name {item.name!r} cannot be written to .fis (quote in it)")
-    kind = _system_kind(ctl)
-    if len({(b.and_op, b.or_op, b.activation, b.accumulation) for b in ctl.blocks}) > 1:
-        raise DefinitionError("rule blocks with different operators do not fit one .fis file")
-    block = ctl.blocks[0] if ctl.blocks else RuleBlock("rules", ())
-    rules = ctl.rules
-    if block.or_op not in _OR.values():
-        raise DefinitionError(f"OR operator {block.or_op!r} has no .fis equivalent")
-    if kind == "sugeno":
-        _check_sugeno_accumulation(RuleBlock(block.name, rules, accumulation=block.accumulation))
-        agg, defuzz = "sum", "wtaver"
-    else:
-        if block.accumulation not in _AGG.values():
-            raise DefinitionError(f"accumulation {block.accumulation!r} has no .fis equivalent")
-        agg = block.accumulation
-        defuzz = next(k for k, v in _MAMDANI_DEFUZZ.items() if v == ctl.outputs[0].defuzzifier)
-    out = [
-        "[System]",
-        f"Name='{ctl.name}'",
-        f"Type='{kind}'",
-        "Version=2.0",
-        f"NumInputs={len(ctl.inputs)}",
-        f"NumOutputs={len(ctl.outputs)}",
-        f"NumRules={len(rules)}",
-        f"AndMethod='{block.and_op}'",
-        f"OrMethod='{block.or_op}'",
-        f"ImpMethod='{block.activation}'",
-        f"AggMethod='{agg}'",
-        f"DefuzzMethod='{defuzz}'",
-    ]
-    for label, variables in (("Input", ctl.inputs), ("Output", ctl.outputs)):
-        for i, var in enumerate(variables, start=1):
-            out += ["", f"[{label}{i}]", f"Name='{var.name}'", f"Range={_vec(var.range)}"]
-            out.append(f"NumMFs={len(var.terms)}")
-            for k, term in enumerate(var.terms, start=1):
-                mf_type, params = _mf_fis(var, term, kind)
-                out.append(f"MF{k}='{term.name}':'{mf_type}',{_vec(params)}")
-            if label == "Output" and var.default != (var.range[0] + var.range[1]) / 2.0:
-                out.append(f"Default={_num(var.default)}")
-    out += ["", "[Rules]"]
-    out += [_rule_line(rule, ctl) for rule in rules]
-    return "\n".join(out) + "\n"
+def loads_fis(text: str, file: str = "<string>", semantics: str = "matlab") -> Controller:
+    """Parse ``.fis`` text into a :class:`Controller` evaluating with ``semantics``
+    (``"matlab"`` or ``"fuzzylite"``, see the module); ``ParseError`` with line and column."""
+    return _Reader(text, file, semantics).read()

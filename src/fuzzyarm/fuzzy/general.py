@@ -76,8 +76,8 @@ def reason(ctl) -> str:
     for var in ctl.outputs:
         if var.defuzzifier in ("tsukamoto", "ws"):
             return f"output {var.name!r} uses defuzzifier {var.defuzzifier!r}"
-        if var.integration != "trapezoid":
-            return f"output {var.name!r} uses {var.integration} integration"
+        if var.integration == "midpoint":
+            return f"output {var.name!r} uses midpoint integration"
         if var.lock_previous or var.lock_range:
             return f"output {var.name!r} locks its previous value or its range"
         if any(isinstance(t.mf, Function) for t in var.terms):

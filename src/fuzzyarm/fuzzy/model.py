@@ -221,8 +221,8 @@ class OutputVariable:
     the ends, the default), ``"midpoint"`` (``resolution`` cell midpoints, fuzzylite's rule) or
     ``"points"`` (Σ z μ / Σ μ over ``resolution`` points including the ends, and the maximum
     taken exactly among them: MATLAB's ``NumSamplePoints``, 101 in its ``evalfis``); under
-    ``"points"`` singletons may sit beside fuzzy sets (a singleton counts where it falls on a
-    sample point, as MATLAB's zero-width ``trimf``).
+    ``"points"`` and ``"midpoint"`` singletons may sit beside fuzzy sets (a singleton counts
+    where it falls on a sample, as MATLAB's zero-width ``trimf``).
     ``lock_previous``: along an array of points, a point where no rule fires takes the
     previous point's value (fuzzylite's ``lock-previous``; before ``default`` applies). An
     infinite value (a Tsukamoto inverse at degree 0 or 1) counts as no value, like NaN.
@@ -291,7 +291,7 @@ class OutputVariable:
                 )
         if self.defuzzifier in ("cog", "bisector", "mom", "som", "lom"):
             point = [isinstance(t.mf, crisp) for t in self.terms]
-            if any(point) and not all(point) and self.integration != "points":
+            if any(point) and not all(point) and self.integration == "trapezoid":
                 raise DefinitionError(
                     f"defuzzifier {self.defuzzifier!r} cannot mix singletons with fuzzy sets"
                 )

@@ -13,7 +13,6 @@ puts the defaults in.
 from __future__ import annotations
 
 import math
-import warnings
 from collections.abc import Mapping
 from dataclasses import replace
 from typing import Any
@@ -24,7 +23,7 @@ from fuzzyarm.fuzzy.bounds import check_output
 from fuzzyarm.fuzzy.fast import FastPlan
 from fuzzyarm.fuzzy.general import GeneralPlan, reason
 from fuzzyarm.fuzzy.inputs import check_column, input_columns, plain_numbers, scalar_inputs
-from fuzzyarm.infra.errors import DefinitionError, EvaluationWarning
+from fuzzyarm.infra.errors import DefinitionError, EvaluationWarning, warn
 
 __all__ = ["Plan"]
 
@@ -80,11 +79,10 @@ class Plan:
         if out.any():
             what = "clamped to it" if self.clamp else "evaluated as given"
             where = f" (at {int(out.sum())} of {len(x)} points)" if len(x) > 1 else ""
-            warnings.warn(
+            warn(
                 f"input {name!r} expects a value in range [{lo:g}, {hi:g}], but has a value of "
                 f"{float(x[out][0]):g}{where}; {what}",
                 EvaluationWarning,
-                stacklevel=5,
             )
 
     def _defaults(self, out: dict[str, Any]) -> dict[str, Any]:
@@ -96,11 +94,10 @@ class Plan:
             if not missing.any() or math.isnan(var.default):
                 continue
             where = f" at {int(missing.sum())} of {y.size} points" if y.ndim else ""
-            warnings.warn(
+            warn(
                 f"no rules fired for output {var.name!r}{where}; defuzzified output value set to "
                 f"its default {var.default:g}",
                 EvaluationWarning,
-                stacklevel=4,
             )
             out[var.name] = np.where(missing, var.default, y) if y.ndim else var.default
         return out

@@ -8,7 +8,10 @@ with :meth:`FuzzyarmError.spelled`: the CLI prints such errors as one line namin
 
 from __future__ import annotations
 
+import os
 import re
+import sys
+import warnings
 from collections.abc import Callable
 
 _NAMED = re.compile(r"`([A-Za-z_][A-Za-z0-9_]*)`")
@@ -65,3 +68,15 @@ class FileWarning(FuzzyarmWarning):
 class EvaluationWarning(FuzzyarmWarning):
     """An evaluation diagnostic (``Controller.diagnostics="warning"``, MATLAB's ``evalfis``
     messages): an input outside its range, or no rule fired for an output."""
+
+
+_PACKAGE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))  # …/fuzzyarm
+
+
+def warn(message: str, category: type[Warning]) -> None:
+    """Issue warning ``message``, attributed to the first caller outside the package (the
+    user's line, whatever path through the package led here)."""
+    frame, level = sys._getframe(1), 1
+    while frame is not None and os.path.abspath(frame.f_code.co_filename).startswith(_PACKAGE):
+        frame, level = frame.f_back, level + 1
+    warnings.warn(message, category, stacklevel=level + 1)

@@ -1,0 +1,140 @@
+"""The ``.fis`` words shared by its reader and writer: the method names and the membership
+functions (by the term catalogue's ``fis`` names), read as MATLAB evaluates them.
+
+MATLAB accepts, and evaluates, parameters the engine's kinds refuse; :func:`read_term` gives
+the term that evaluates the same: a zero-width ``trimf [a a a]`` (or ``trapmf [a a a a]``) is
+1 at exactly ``a`` and 0 elsewhere (a ``Singleton``), a negative Gaussian width is its absolute
+value (``gaussmf``, ``gauss2mf``: only σ² enters), and a ``trapmf`` whose flat top reaches a
+range end is the shoulder it is on the range. fuzzylite's own names (``rampmf``, ``rectmf``,
+``cosinemf``, ``spikemf``, ``concavemf``, ``binarymf``, ``discretemf`` and ``function`` with a
+formula) are read; :func:`fis_spec` (the writer's) keeps to MATLAB's names.
+"""
+
+from __future__ import annotations
+
+from fuzzyarm.fuzzy.catalogue import build, mf_from_points, parameters, spelling, spellings
+from fuzzyarm.fuzzy.formula import Function
+from fuzzyarm.fuzzy.membership import (
+    Constant,
+    LeftShoulder,
+    PiecewiseLinear,
+    Ramp,
+    Rectangle,
+    RightShoulder,
+    Singleton,
+)
+from fuzzyarm.infra.errors import DefinitionError
+
+__all__ = [
+    "AGG",
+    "AND",
+    "CRISP",
+    "IMP",
+    "MAMDANI_DEFUZZ",
+    "MATLAB_METHODS",
+    "NAMES",
+    "OR",
+    "SUGENO_DEFUZZ",
+    "fis_spec",
+    "read_term",
+]
+
+#: .fis method name → engine name (MATLAB's first, then fuzzylite's FIS names)
+AND = {
+    "min": "min",
+    "prod": "prod",
+    "bounded_difference": "bdif",
+    "drastic_product": "drastic_prod",
+    "einstein_product": "einstein_prod",
+    "hamacher_product": "hamacher_prod",
+    "nilpotent_minimum": "nilpotent_min",
+}
+OR = {
+    "max": "max",
+    "probor": "probor",
+    "bounded_sum": "bsum",
+    "drastic_sum": "drastic_sum",
+    "einstein_sum": "einstein_sum",
+    "hamacher_sum": "hamacher_sum",
+    "nilpotent_maximum": "nilpotent_max",
+    "normalized_sum": "normalized_sum",
+    "sum": "sum",
+}
+IMP = AND
+AGG = OR
+MAMDANI_DEFUZZ = {
+    "centroid": "cog",
+    "bisector": "bisector",
+    "mom": "mom",
+    "som": "som",
+    "lom": "lom",
+}
+SUGENO_DEFUZZ = {"wtaver": "wa", "wtsum": "ws"}
+#: the methods MATLAB itself has (the writer writes no others)
+MATLAB_METHODS = ("min", "prod", "max", "probor", "sum")
+
+NAMES = spellings("fis")  # MATLAB's names, then fuzzylite's (see the term catalogue)
+CRISP = ("constant", "linear", "function")  # the Sugeno (TSK) consequents
+
+
+def read_term(mf_type: str, params: list[float] | str, rng: tuple[float, float]):
+    """The term ``mf_type`` with ``params`` names (a formula's text for ``function``), as
+    MATLAB evaluates it on the range ``rng``; ``DefinitionError`` if it defines none."""
+    if mf_type == "function":
+        return Function(params.strip())
+    shape = NAMES.get(mf_type)
+    if shape is None:
+        raise DefinitionError(
+            f"unsupported membership function type (supported: {', '.join([*NAMES, 'function'])})"
+        )
+    p = list(params)
+    if shape.arity is not None and len(p) != shape.arity:
+        raise DefinitionError(f"{mf_type} takes {shape.arity} parameters, got {len(p)}")
+    if mf_type in ("constant", "linear") and not p:
+        raise DefinitionError("linear takes the input coefficients and a constant")
+    if mf_type in ("trimf", "trapmf") and p[0] == p[-1] and p == sorted(p):
+        return Singleton(p[0])  # zero width: 1 at exactly that x, as MATLAB's formula gives
+    if mf_type in ("gaussmf", "gauss2mf"):
+        p = [abs(v) if i % 2 == 0 else v for i, v in enumerate(p)]  # the σ: only σ² matters
+    if mf_type == "trapmf":
+        a, b, c, d = p
+        lo, hi = rng
+        if a == b and c == d and b < c:
+            return Rectangle(b, c)
+        if a == b <= lo and c < d:
+            return LeftShoulder(c, d)
+        if c == d >= hi and a < b:
+            return RightShoulder(a, b)
+    return build(shape, p)
+
+
+def _written(mf):
+    """``mf`` as one of the kinds the writer spells (a point list as its named shape)."""
+    if isinstance(mf, PiecewiseLinear):
+        return mf_from_points(mf.points())
+    return Singleton(mf.value) if isinstance(mf, Constant) else mf
+
+
+def fis_spec(var, term, point_set: bool) -> tuple[str, list[float]]:
+    """The MATLAB type and parameters of ``term`` of variable ``var`` (``point_set``: an input
+    or a Mamdani output, where a singleton is a zero-width triangle, not a Sugeno constant);
+    ``DefinitionError`` if MATLAB has no name for it."""
+    mf, (lo, hi) = _written(term.mf), var.range
+    if isinstance(mf, Singleton) and point_set:
+        return "trimf", [mf.value] * 3
+    if isinstance(mf, Rectangle):
+        return "trapmf", [mf.a, mf.a, mf.b, mf.b]
+    if isinstance(mf, LeftShoulder):
+        x0 = min(lo, mf.a)
+        return "trapmf", [x0, x0, mf.a, mf.b]
+    if isinstance(mf, RightShoulder):
+        x1 = max(hi, mf.b)
+        return "trapmf", [mf.a, mf.b, x1, x1]
+    shape = NAMES["linzmf"] if isinstance(mf, Ramp) and mf.start > mf.end else spelling("fis", mf)
+    if shape is None:
+        matlab = ", ".join(n for n, s in NAMES.items() if not s.read_only)
+        raise DefinitionError(
+            f"variable {var.name!r}, term {term.name!r}: {type(mf).__name__} has no .fis "
+            f"equivalent (MATLAB has {matlab}; write it to FLL)"
+        )
+    return shape.name, parameters(shape, mf)
