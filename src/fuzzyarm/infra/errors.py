@@ -8,7 +8,10 @@ with :meth:`FuzzyarmError.spelled`: the CLI prints such errors as one line namin
 
 from __future__ import annotations
 
+import os
 import re
+import sys
+import warnings
 from collections.abc import Callable
 
 _NAMED = re.compile(r"`([A-Za-z_][A-Za-z0-9_]*)`")
@@ -51,3 +54,29 @@ class ParseError(FuzzyarmError, ValueError):
     def __init__(self, message: str, file: str = "<string>", line: int = 0, column: int = 0):
         self.file, self.line, self.column, self.reason = file, line, column, message
         super().__init__(f"{file}:{line}:{column}: {message}")
+
+
+class FuzzyarmWarning(UserWarning):
+    """Base class of the project's warnings (something was done on the user's behalf)."""
+
+
+class FileWarning(FuzzyarmWarning):
+    """A file was read with a repair the format's own tools make too (a repeated term kept
+    last, a duplicate name made unique …); the message names the file, line and column."""
+
+
+class EvaluationWarning(FuzzyarmWarning):
+    """An evaluation diagnostic (``Controller.diagnostics="warning"``, MATLAB's ``evalfis``
+    messages): an input outside its range, or no rule fired for an output."""
+
+
+_PACKAGE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))  # …/fuzzyarm
+
+
+def warn(message: str, category: type[Warning]) -> None:
+    """Issue warning ``message``, attributed to the first caller outside the package (the
+    user's line, whatever path through the package led here)."""
+    frame, level = sys._getframe(1), 1
+    while frame is not None and os.path.abspath(frame.f_code.co_filename).startswith(_PACKAGE):
+        frame, level = frame.f_back, level + 1
+    warnings.warn(message, category, stacklevel=level + 1)
