@@ -1,0 +1,115 @@
+"""The table an export writes: a compiled controller's grids and node values, C-named.
+
+Every export is a table (strategy ``"table"``): the exact multilinear interpolation when the
+engine compiles the controller exactly (``CompiledController.kind == "multilinear"``, error 0),
+else its lookup table at the chosen resolution, whose error against the interpreter is the
+one ``compile()`` *measured* (random points and cell centres, not proven). Direct rule
+evaluation in C is not generated.
+"""
+
+from __future__ import annotations
+
+import keyword
+import re
+from dataclasses import dataclass
+
+import numpy as np
+
+from fuzzyarm.infra.errors import DefinitionError, InputError
+
+_C_KEYWORDS = frozenset(
+    "auto break case char const continue default do double else enum extern float for goto "
+    "if inline int long register restrict return short signed sizeof static struct switch "
+    "typedef union unsigned void volatile while _Bool _Complex _Imaginary".split()
+)
+_IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+
+
+def c_name(text: str) -> str:
+    """``text`` as a C identifier fragment: other characters become ``_``."""
+    name = re.sub(r"[^A-Za-z0-9_]", "_", text)
+    return name if name and not name[0].isdigit() else f"v{name}"
+
+
+def check_name(name: str) -> str:
+    """A user-given export name: a C identifier that is no keyword (InputError otherwise)."""
+    if not _IDENT.match(name) or name in _C_KEYWORDS or keyword.iskeyword(name):
+        raise InputError(f"--name {name!r}: must be a C identifier (letters, digits, _), "
+                         "not starting with a digit, not a C keyword")
+    return name
+
+
+def _unique(names: list[str]) -> list[str]:
+    """C fragments of ``names`` made distinct also when upper-cased (macros)."""
+    out: list[str] = []
+    seen: set[str] = set()
+    for i, n in enumerate(names):
+        base = c_name(n)
+        cand = base if base.upper() not in seen else f"{base}_{i}"
+        seen.add(cand.upper())
+        out.append(cand)
+    return out
+
+
+@dataclass(frozen=True, eq=False)
+class ExportTable:
+    """What the C code holds: per input its ``grid`` and ``range``, per output its node table.
+
+    ``tables[k]`` has shape ``tuple(len(g) for g in grids)`` (input 0 slowest), NaN where no
+    rule fires and the default is NaN. ``table_error``: per output, the error of the table
+    against the interpreter (0 when exact, else the measured maximum, output units);
+    ``exact``: the multilinear path applied; ``reason``: why not.
+    """
+
+    controller: object
+    compiled: object
+    inputs: tuple[str, ...]
+    outputs: tuple[str, ...]
+    c_inputs: tuple[str, ...]
+    c_outputs: tuple[str, ...]
+    grids: tuple[np.ndarray, ...]
+    ranges: tuple[tuple[float, float], ...]
+    out_ranges: tuple[tuple[float, float], ...]
+    tables: tuple[np.ndarray, ...]
+    exact: bool
+    reason: str
+    resolution: int
+
+    @property
+    def table_error(self) -> dict[str, float]:
+        """Per output: 0 when exact, else the measured max error of the lookup table."""
+        err = 0.0 if self.exact else float(self.compiled.max_error)
+        return dict.fromkeys(self.outputs, err)
+
+    @property
+    def strides(self) -> tuple[int, ...]:
+        """Row-major element strides of the tables, per input."""
+        sizes = [len(g) for g in self.grids]
+        return tuple(int(np.prod(sizes[k + 1:], dtype=np.int64)) for k in range(len(sizes)))
+
+
+def export_table(controller, resolution: int = 201) -> ExportTable:
+    """Compile ``controller`` (``resolution``: lookup points per input) into an ExportTable."""
+    if not isinstance(resolution, int) or isinstance(resolution, bool) or resolution < 2:
+        raise InputError(f"--resolution must be an integer of at least 2, got {resolution!r}")
+    compiled = controller.compile(resolution=resolution)
+    grids = tuple(np.asarray(g, dtype=float) for g in compiled.grids)
+    if any(len(g) < 2 for g in grids):
+        raise DefinitionError(f"controller {controller.name!r}: every input needs a range "
+                              "with lo < hi to be exported")
+    return ExportTable(
+        controller=controller,
+        compiled=compiled,
+        inputs=tuple(controller.input_names),
+        outputs=tuple(controller.output_names),
+        c_inputs=tuple(_unique(list(controller.input_names))),
+        c_outputs=tuple(_unique(list(controller.output_names))),
+        grids=grids,
+        ranges=tuple(tuple(v.range) for v in controller.inputs),
+        out_ranges=tuple(tuple(v.range) for v in controller.outputs),
+        tables=tuple(np.asarray(compiled.tables[o], dtype=float)
+                     for o in controller.output_names),
+        exact=compiled.kind == "multilinear",
+        reason=compiled.reason,
+        resolution=resolution,
+    )
