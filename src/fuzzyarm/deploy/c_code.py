@@ -56,7 +56,8 @@ def describe(table: ExportTable, fixed: FixedTable | None = None) -> list[str]:
     ]
     for i, (name, (lo, hi)) in enumerate(zip(table.inputs, table.ranges, strict=True)):
         q = f"; raw = value * 2^{fixed.in_frac[i]}" if fixed else ""
-        lines.append(f"  {name} in [{lo:.17g}, {hi:.17g}], {len(table.grids[i])} grid points{q}")
+        size = len(table.grids[i])
+        lines.append(f"  {name} in [{float(lo)!r}, {float(hi)!r}], {size} grid points{q}")
     lines.append("Outputs, in call order:")
     for k, name in enumerate(table.outputs):
         var = ctl.variable(name)

@@ -18,14 +18,21 @@ The C code (see :mod:`fuzzyarm.deploy.c_code`) does, per evaluation:
    (0 ≤ ŵ ≤ 2^W) rounded to nearest, so it stays in range and adds at most LSB/2.
 
 **Bound.** Let f be the engine's table interpolant (exact path: the controller itself) and x a
-real input, x_c = clamp(x). The quantised input x̂ satisfies |x̂_i − x_c,i| ≤ h_i/2 (rounding is
-monotone, so an in-range x rounds inside [ĝ_0, ĝ_last] and an out-of-range one to its end).
+real input, x_c = clamp(x), converted to raw by rounding to nearest (the driver does). The
+quantised input x̂ satisfies |x̂_i − x_c,i| ≤ h_i/2 (rounding is monotone, so an in-range x
+rounds inside [ĝ_0, ĝ_last] and an out-of-range one clamps to its end, where φ below is exact).
 Interpolating T on the quantised grid ĝ equals f∘φ, φ the per-axis piecewise-linear map with
-φ(ĝ_j) = g_j, and |φ(y) − y| ≤ max_j |ĝ_j − g_j| ≤ h/2. f is Lipschitz along input i with
-L_i = the largest |edge slope| of the table along i (multilinear cells: partial derivatives are
-convex combinations of edge slopes), so
+φ(ĝ_j) = g_j, and |φ(y) − y| ≤ e_i := max_j |ĝ_j − g_j| ≤ h_i/2 (computed per input). Move
+from x_c to φ(x̂) one input at a time, each by at most r_i = h_i/2 + e_i. Along input i, with
+the other inputs fixed, f is a convex combination (weights from the other inputs) of the
+piecewise-linear interpolants of the table lines along i, so the change is at most
 
-    |f(φ(x̂)) − f(x_c)| ≤ Σ_i L_i·(h_i/2 + h_i/2) = Σ_i L_i·h_i                  (quantisation)
+    V_i = the largest total variation of any table line along i over a window of width r_i
+
+(≤ L_i·r_i, L_i the largest edge slope; smaller than that where a window reaches past a
+near-vertical edge of a discontinuous term):
+
+    |f(φ(x̂)) − f(x_c)| ≤ Σ_i V_i                                           (quantisation)
 
 The result is multilinear in the weights, and its derivative in w_i is a convex combination of
 table differences along i, at most D_i = max |T edge difference along i|:
@@ -35,9 +42,9 @@ table differences along i, at most D_i = max |T edge difference along i|:
 Table rounding moves every node by ≤ LSB/2 and a convex combination keeps that: ≤ LSB/2; the n
 reduction stages add ≤ n·LSB/2. The bound per output, in output units, is the sum
 
-    B = Σ_i L_i·h_i + Σ_i D_i·2^-(W+1) + (n + 1)·LSB/2
+    B = Σ_i V_i + Σ_i D_i·2^-(W+1) + (n + 1)·LSB/2
 
-(NaN nodes excluded from L_i, D_i). For a lookup table the table's measured error against the
+(NaN nodes excluded from V_i, D_i). For a lookup table the table's measured error against the
 interpreter is added (that part is measured, not proven). A point within one input step of a
 cell that touches a NaN node may be NaN in one form and not the other.
 """
@@ -72,18 +79,31 @@ def _quantise(values: np.ndarray, f: int) -> np.ndarray:
     return np.round(np.ldexp(values, f)).astype(np.int64)
 
 
-def _edge_stats(table: np.ndarray, grids, axis: int) -> tuple[float, float]:
-    """(max |slope|, max |difference|) of ``table`` along ``axis``, NaN edges skipped."""
+def _max_difference(table: np.ndarray, axis: int) -> float:
+    """D: the largest |difference| of neighbouring nodes along ``axis`` (NaN edges skipped)."""
     if table.shape[axis] < 2:
-        return 0.0, 0.0
-    diff = np.diff(table, axis=axis)
-    view = [1] * table.ndim
-    view[axis] = -1
-    slope = diff / np.diff(grids[axis]).reshape(view)
-    ok = np.isfinite(diff)
-    if not ok.any():
-        return 0.0, 0.0
-    return float(np.max(np.abs(slope[ok]))), float(np.max(np.abs(diff[ok])))
+        return 0.0
+    diff = np.abs(np.diff(table, axis=axis))
+    return float(np.max(diff[np.isfinite(diff)], initial=0.0))
+
+
+def _window_variation(table: np.ndarray, grid: np.ndarray, axis: int, width: float) -> float:
+    """V: the largest total variation of a table line along ``axis`` over any window of
+    ``width`` (input units) inside the grid; NaN edges count as flat."""
+    lines = np.moveaxis(table, axis, -1).reshape(-1, table.shape[axis])
+    steps = np.nan_to_num(np.abs(np.diff(lines, axis=1)), nan=0.0)
+    cum = np.concatenate([np.zeros((len(lines), 1)), np.cumsum(steps, axis=1)], axis=1)
+    # V(b) − V(a) over [a, a + width] is piecewise linear in a: its maximum has a or a + width
+    # on a grid point, so windows starting and ending at every node cover it
+    ends = np.concatenate([grid, np.minimum(grid + width, grid[-1])])
+    starts = np.concatenate([np.maximum(grid - width, grid[0]), grid])
+
+    def at(x: np.ndarray) -> np.ndarray:
+        k = np.clip(np.searchsorted(grid, x, side="right") - 1, 0, len(grid) - 2)
+        t = (x - grid[k]) / (grid[k + 1] - grid[k])
+        return cum[:, k] + (cum[:, k + 1] - cum[:, k]) * t
+
+    return float(np.max(at(ends) - at(starts), initial=0.0))
 
 
 @dataclass(frozen=True, eq=False)
@@ -128,7 +148,8 @@ def fixed_table(table: ExportTable, bits: int = 16) -> FixedTable:
         if np.any(np.diff(raw) <= 0):
             raise DefinitionError(
                 f"input {name!r}: two breakpoints fall on one {bits}-bit step "
-                f"({2.0**-f:.3g}); use more --bits (or a coarser --resolution)")
+                f"({2.0**-f:.3g}); use more --bits"
+                + ("" if table.exact else " (or a coarser --resolution)"))
         grids.append(raw)
     weight_bits = 30 if bits == 32 else bits - 2
     n = len(table.grids)
@@ -141,9 +162,10 @@ def fixed_table(table: ExportTable, bits: int = 16) -> FixedTable:
         tables.append(raw.astype(np.int64))
         lsb = 2.0**-f_o
         total = (n + 1) * lsb / 2
-        for axis, f_i in enumerate(in_frac):
-            slope, diff = _edge_stats(t, table.grids, axis)
-            total += slope * 2.0**-f_i + diff * 2.0 ** -(weight_bits + 1)
+        for axis, (f_i, g, g_raw) in enumerate(zip(in_frac, table.grids, grids, strict=True)):
+            reach = 2.0 ** -(f_i + 1) + float(np.max(np.abs(np.ldexp(g_raw, -f_i) - g)))
+            total += (_window_variation(t, g, axis, reach)
+                      + _max_difference(t, axis) * 2.0 ** -(weight_bits + 1))
         proven[name] = total
         bound[name] = total + table.table_error[name]
     return FixedTable(table, bits, in_frac, tuple(out_frac), tuple(grids), tuple(tables),

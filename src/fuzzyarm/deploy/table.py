@@ -9,7 +9,6 @@ evaluation in C is not generated.
 
 from __future__ import annotations
 
-import keyword
 import re
 from dataclasses import dataclass
 
@@ -33,7 +32,7 @@ def c_name(text: str) -> str:
 
 def check_name(name: str) -> str:
     """A user-given export name: a C identifier that is no keyword (InputError otherwise)."""
-    if not _IDENT.match(name) or name in _C_KEYWORDS or keyword.iskeyword(name):
+    if not _IDENT.match(name) or name in _C_KEYWORDS:
         raise InputError(f"--name {name!r}: must be a C identifier (letters, digits, _), "
                          "not starting with a digit, not a C keyword")
     return name
@@ -92,6 +91,9 @@ def export_table(controller, resolution: int = 201) -> ExportTable:
     """Compile ``controller`` (``resolution``: lookup points per input) into an ExportTable."""
     if not isinstance(resolution, int) or isinstance(resolution, bool) or resolution < 2:
         raise InputError(f"--resolution must be an integer of at least 2, got {resolution!r}")
+    if not controller.inputs or not controller.outputs:
+        raise DefinitionError(f"controller {controller.name!r}: needs at least one input and "
+                              "one output to be exported")
     compiled = controller.compile(resolution=resolution)
     grids = tuple(np.asarray(g, dtype=float) for g in compiled.grids)
     if any(len(g) < 2 for g in grids):

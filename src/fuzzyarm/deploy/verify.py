@@ -1,11 +1,12 @@
 """Compile an export with the system C compiler and compare it with the engine.
 
 Points: ``n`` seeded random inputs in the ranges, every grid point of each input (the other
-inputs random), every corner of the input box and points 10 % outside each range end
-(clamping). Reference: the interpreter at the clamped inputs (the C clamps). Pass criteria —
-floating exact: |C − engine| ≤ 1e-9 × output range; floating lookup: |C − compiled table| ≤
-1e-9 × range (the engine's error of the table is reported, measured); fixed: |C − engine| ≤
-the stated bound (+ 1e-9 × range) — for a lookup, the proven part against the compiled table.
+inputs random; fixed point: also ± 0.499 input step off each), every corner of the input box
+and points 10 % outside each range end (clamping). Reference: the interpreter at the clamped
+inputs (the C clamps). Pass criteria — floating exact: |C − engine| ≤ 1e-9 × output range;
+floating lookup: |C − compiled table| ≤ 1e-9 × range (the engine's error of the table is
+reported, measured); fixed: |C − engine| ≤ the stated bound (+ 1e-9 × range) — for a lookup,
+the proven part against the compiled table.
 """
 
 from __future__ import annotations
@@ -54,8 +55,10 @@ def run_rows(exe: Path, rows: np.ndarray) -> np.ndarray:
     return np.array([[float(v) for v in line.split()] for line in done.stdout.splitlines()])
 
 
-def check_points(table, n: int, seed: int = 0) -> np.ndarray:
-    """The verification inputs (points, inputs), see the module docstring."""
+def check_points(table, n: int, seed: int = 0, steps=None) -> np.ndarray:
+    """The verification inputs (points, inputs), see the module docstring; with ``steps``
+    (the fixed-point input steps) also every grid point ± 0.499 step, where input rounding
+    moves the most across a steep cell."""
     rng = np.random.default_rng(seed)
     lo = np.array([r[0] for r in table.ranges])
     hi = np.array([r[1] for r in table.ranges])
@@ -65,6 +68,10 @@ def check_points(table, n: int, seed: int = 0) -> np.ndarray:
         pts = rng.uniform(lo, hi, (len(g), dim))
         pts[:, d] = g
         blocks.append(pts)
+        for side in (() if steps is None else (-0.499, 0.499)):
+            near = rng.uniform(lo, hi, (len(g), dim))
+            near[:, d] = np.clip(g + side * steps[d], lo[d], hi[d])
+            blocks.append(near)
     corners = np.array(np.meshgrid(*[[a, b] for a, b in zip(lo, hi, strict=True)],
                                    indexing="ij")).reshape(dim, -1).T
     blocks.append(corners[:4096])
@@ -130,7 +137,7 @@ def verify(export: Export, n: int = 1000, seed: int = 0) -> Verification:
         raise InputError(f"--verify needs a number of points >= 0, got {n!r}")
     table, fixed = export.table, export.fixed
     ctl = table.controller
-    points = check_points(table, n, seed)
+    points = check_points(table, n, seed, fixed.steps if fixed else None)
     with tempfile.TemporaryDirectory(prefix="fuzzyarm-export-") as tmp:
         folder = Path(tmp)
         export.write(folder)
