@@ -70,10 +70,14 @@ def describe(table: ExportTable, fixed: FixedTable | None = None) -> list[str]:
                      "piecewise-linear terms, product/one-literal rules, singleton weighted "
                      "average); the table reproduces it to rounding.")
     else:
+        errors = ", ".join(f"{k} {v:.3g}" for k, v in table.table_error.items())
         lines.append(f"Strategy: table, lookup ({table.resolution} points per input plus "
                      f"breakpoints). Not exact because {table.reason}. Measured error against "
-                     f"the engine: {table.compiled.max_error:.3g} (largest of random points and "
-                     "cell centres; measured, not proven).")
+                     f"the engine: {errors} (largest over seeded random points and cell "
+                     "centres; measured, not proven).")
+    if any(np.isnan(t).any() for t in table.tables):
+        lines.append("No rule fires at some grid nodes: a point in a cell that touches one "
+                     "may give the no-rule value (NaN) where the engine still has a value.")
     if fixed:
         lines.append(f"Fixed point: {fixed.bits}-bit words, weights with {fixed.weight_bits} "
                      "fraction bits, integer arithmetic only. Bound on |this - engine| per "

@@ -2,13 +2,16 @@
 
 Every export is a table (strategy ``"table"``): the exact multilinear interpolation when the
 engine compiles the controller exactly (``CompiledController.kind == "multilinear"``, error 0),
-else its lookup table at the chosen resolution, whose error against the interpreter is the
-one ``compile()`` *measured* (random points and cell centres, not proven). Direct rule
+else its lookup table at the chosen resolution, whose error against the interpreter is
+*measured* per output (seeded random points and cell centres, not proven; :func:`lookup_error`).
+A table may be NaN in a cell that touches a node where no rule fires (NaN default), also where
+the interpreter still has a value: those points are not counted as errors. Direct rule
 evaluation in C is not generated.
 """
 
 from __future__ import annotations
 
+import math
 import re
 from dataclasses import dataclass
 
@@ -60,6 +63,7 @@ class ExportTable:
     ``exact``: the multilinear path applied; ``reason``: why not.
     """
 
+
     controller: object
     compiled: object
     inputs: tuple[str, ...]
@@ -73,12 +77,7 @@ class ExportTable:
     exact: bool
     reason: str
     resolution: int
-
-    @property
-    def table_error(self) -> dict[str, float]:
-        """Per output: 0 when exact, else the measured max error of the lookup table."""
-        err = 0.0 if self.exact else float(self.compiled.max_error)
-        return dict.fromkeys(self.outputs, err)
+    table_error: dict[str, float]
 
     @property
     def strides(self) -> tuple[int, ...]:
@@ -99,11 +98,13 @@ def export_table(controller, resolution: int = 201) -> ExportTable:
     if any(len(g) < 2 for g in grids):
         raise DefinitionError(f"controller {controller.name!r}: every input needs a range "
                               "with lo < hi to be exported")
+    exact = compiled.kind == "multilinear"
+    outputs = tuple(controller.output_names)
     return ExportTable(
         controller=controller,
         compiled=compiled,
         inputs=tuple(controller.input_names),
-        outputs=tuple(controller.output_names),
+        outputs=outputs,
         c_inputs=tuple(_unique(list(controller.input_names))),
         c_outputs=tuple(_unique(list(controller.output_names))),
         grids=grids,
@@ -111,7 +112,30 @@ def export_table(controller, resolution: int = 201) -> ExportTable:
         out_ranges=tuple(tuple(v.range) for v in controller.outputs),
         tables=tuple(np.asarray(compiled.tables[o], dtype=float)
                      for o in controller.output_names),
-        exact=compiled.kind == "multilinear",
+        exact=exact,
         reason=compiled.reason,
         resolution=resolution,
+        table_error=dict.fromkeys(outputs, 0.0) if exact else lookup_error(controller, compiled),
     )
+
+
+def lookup_error(controller, compiled, n: int = 20000, seed: int = 0) -> dict[str, float]:
+    """Per output: the largest |interpreter − table| over ``n`` seeded random points and the
+    centres of ``n`` random cells (output units). Points where the table is NaN (its cell
+    touches a no-rule node) are skipped; a NaN interpreter value against a finite table value
+    counts as an infinite error."""
+    rng = np.random.default_rng(seed)
+    cols = {}
+    for var, g in zip(controller.inputs, compiled.grids, strict=True):
+        centres = g[:-1] + 0.5 * np.diff(g)
+        cols[var.name] = np.concatenate([rng.uniform(*var.range, n), rng.choice(centres, n)])
+    ref, got = controller.evaluate(cols), compiled.evaluate(cols)
+    error = {}
+    for name in controller.output_names:
+        a, b = np.asarray(ref[name], dtype=float), np.asarray(got[name], dtype=float)
+        if np.any(np.isnan(a) & ~np.isnan(b)):
+            error[name] = math.inf
+            continue
+        both = ~np.isnan(a) & ~np.isnan(b)
+        error[name] = float(np.max(np.abs(a[both] - b[both]), initial=0.0))
+    return error

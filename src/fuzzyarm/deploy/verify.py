@@ -103,7 +103,9 @@ class Verification:
 
 
 def _near_nan_cell(table, values: np.ndarray, points: np.ndarray, steps) -> np.ndarray:
-    """Per point: a cell with a NaN node lies within one input step (fixed-point NaN edges)."""
+    """Per point: a cell with a NaN node lies within ``steps`` (per input; 0: a cell the point
+    lies in or on). Either form may be NaN there, the engine not (no-rule cells, see
+    :mod:`fuzzyarm.deploy.table`; the fixed form's cell may be one input step off)."""
     bad = np.isnan(values)
     for axis in range(values.ndim):  # a cell is NaN if any of its corners is
         if values.shape[axis] > 1:
@@ -156,8 +158,9 @@ def verify(export: Export, n: int = 1000, seed: int = 0) -> Verification:
         lo_o, hi_o = table.out_ranges[k]
         tol = _TOL * max(hi_o - lo_o, abs(lo_o), 1e-300)
         c = got[:, k]
-        allowed = (None if fixed is None
-                   else _near_nan_cell(table, table.tables[k], clamped, fixed.steps))
+        reach = fixed.steps if fixed else (0.0,) * len(table.grids)
+        allowed = (_near_nan_cell(table, table.tables[k], clamped, reach)  # documented
+                   if np.isnan(table.tables[k]).any() else None)
         error[name] = _error(c, a, allowed)
         if table.exact:
             passed[name] = error[name] <= bound[name] + tol
