@@ -22,7 +22,7 @@ from fuzzyarm.deploy.table import ExportTable
 _WIDTH = 96
 
 
-def _comment(lines: list[str]) -> str:
+def comment(lines: list[str]) -> str:
     body = []
     for line in lines:
         body.extend(textwrap.wrap(line, _WIDTH - 3, subsequent_indent="  ") or [""])
@@ -206,7 +206,7 @@ def float_source(table: ExportTable, name: str) -> tuple[str, str]:
     """(``NAME.h``, ``NAME.c``) of the floating-point (double) form."""
     sig = _signature(name, table, "double", "double")
     guard = f"{name.upper()}_H"
-    header = (_comment(describe(table)) + f"#ifndef {guard}\n#define {guard}\n\n"
+    header = (comment(describe(table)) + f"#ifndef {guard}\n#define {guard}\n\n"
               f"#define {name.upper()}_INPUTS {len(table.inputs)}\n"
               f"#define {name.upper()}_OUTPUTS {len(table.outputs)}\n\n"
               f"{sig};\n\n#endif\n")
@@ -251,7 +251,7 @@ def fixed_source(fixed: FixedTable, name: str) -> tuple[str, str]:
         macros.append(f"#define {up}_IN_{ci.upper()}_MAX ({int(g[-1])})")
     for co, f in zip(table.c_outputs, fixed.out_frac, strict=True):
         macros.append(f"#define {up}_OUT_{co.upper()}_FRAC_BITS ({f})")
-    header = (_comment(describe(table, fixed)) + f"#ifndef {guard}\n#define {guard}\n\n"
+    header = (comment(describe(table, fixed)) + f"#ifndef {guard}\n#define {guard}\n\n"
               "#include <stdint.h>\n\n"
               f"#define {up}_INPUTS {len(table.inputs)}\n"
               f"#define {up}_OUTPUTS {len(table.outputs)}\n" + "\n".join(macros)

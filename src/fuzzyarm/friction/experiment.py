@@ -264,17 +264,20 @@ def checked_hold(hold: float) -> float:
 
 
 def run_joint(plant: JointPlant, joint: int, config: ControllerConfig, direction: str,
-              duration: float, keep_log: bool = False, hold: float = T_END) -> dict:
+              duration: float, keep_log: bool = False, hold: float = T_END,
+              law=None) -> dict:
     """One joint (0-based) of one run on the joint plant: a :func:`joint_metrics` row plus
     joint (1-based), direction and duration; ``keep_log`` adds arrays t, e [rad], tau [N·m].
     ``hold`` [s]: the log's end (≥ 15 s; longer holds let slow hunting show). The error is the
-    sensed side's (``plant.sensor``)."""
+    sensed side's (``plant.sensor``). ``law``: another control law (see
+    :func:`~fuzzyarm.friction.plant.simulate_joint`)."""
     from fuzzyarm.friction.controllers import JointController
     from fuzzyarm.friction.plant import simulate_joint
 
     ref = reference(direction, duration, plant.control_rate, t_end=checked_hold(hold))
     log = simulate_joint(plant, joint, JointController(config), ref.q[:, joint],
-                         ref.v[:, joint], ref.a[:, joint], hyst0=initial_memory(ref, joint))
+                         ref.v[:, joint], ref.a[:, joint], hyst0=initial_memory(ref, joint),
+                         law=law)
     q = log["q_link"] if plant.sensed_index == 4 else log["q"]
     return metrics_row(ref, joint, q, log["tau"], keep_log, presliding(plant, joint))
 

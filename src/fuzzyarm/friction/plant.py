@@ -26,6 +26,7 @@ exact stops for the set-valued models).
 from __future__ import annotations
 
 import math
+import types
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -270,16 +271,28 @@ def _initial_state(plant: JointPlant, joint: int, q0: float, hyst0: float) -> np
     return np.array([q0, 0.0, 0.0, hyst0, ql, 0.0])
 
 
+def _loop_with(law):
+    """:func:`_closed_loop` calling ``law`` (an njit function with ``control_law``'s signature,
+    e.g. exported C through ctypes: :func:`fuzzyarm.deploy.law.numba_law`) in place of
+    ``control_law``: the same code with that one name rebound; compiled per law, not cached."""
+    loop = _closed_loop.py_func
+    rebound = types.FunctionType(loop.__code__, {**loop.__globals__, "control_law": law},
+                                 loop.__name__)
+    return njit(rebound)
+
+
 def simulate_joint(plant: JointPlant, joint: int, controller: JointController,
                    q_ref: np.ndarray, v_ref: np.ndarray, a_ref: np.ndarray,
-                   q0: float | None = None, hyst0: float = 0.0) -> dict[str, np.ndarray]:
+                   q0: float | None = None, hyst0: float = 0.0,
+                   law=None) -> dict[str, np.ndarray]:
     """Closed-loop run of joint ``joint`` (0-based) along a reference sampled at the control rate.
 
     q_ref [rad], v_ref [rad/s], a_ref [rad/s²]: arrays of equal length (one per control
     cycle); q0 initial position [rad] (default q_ref[0], at rest); hyst0 ∈ [−1, 1] initial
     GC direction memory (−1 after a motion in −q). Returns a dict of arrays named by
     :data:`LOG_FIELDS` (q/q_meas [rad], v [rad/s], torques [N·m]).
-    The controller is reset first and keeps its final state.
+    The controller is reset first and keeps its final state. ``law``: another control law in
+    place of the numba one (see :func:`_loop_with`); the controller still supplies its state.
     """
     q_ref, v_ref, a_ref = (np.ascontiguousarray(a, dtype=float) for a in (q_ref, v_ref, a_ref))
     if not (q_ref.shape == v_ref.shape == a_ref.shape) or q_ref.ndim != 1:
@@ -297,7 +310,8 @@ def simulate_joint(plant: JointPlant, joint: int, controller: JointController,
     rng = np.random.default_rng((plant.noise_seed, joint))
     noise = rng.normal(0.0, plant.encoder_noise * q_res, len(q_ref))
     st = _initial_state(plant, joint, float(q_ref[0] if q0 is None else q0), float(hyst0))
-    _closed_loop(model_code(params.model), params.as_array()[joint],
+    loop = _closed_loop if law is None else _loop_with(law)
+    loop(model_code(params.model), params.as_array()[joint],
                  fr.variation.as_array()[joint], fr.gravity.as_array()[joint],
                  plant.drive(joint), float(plant.peak_torque[joint]), q_res,
                  plant.velocity_filter, plant.payload, 1.0 / plant.physics_rate, plant.substeps,
