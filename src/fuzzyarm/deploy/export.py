@@ -64,17 +64,18 @@ class Export:
 
 
 def export_controller(controller, target: str = "c99", name: str | None = None,
-                      bits: int = 16, resolution: int = 201) -> Export:
+                      bits: int = 16, resolution: int = 201, lookup: bool = False) -> Export:
     """Generate the C files of ``controller`` for ``target`` (``TARGETS``).
 
     ``name``: C prefix and file stem (default: the controller's name as an identifier);
     ``bits``: word length of c99-fixed (8, 16 or 32); ``resolution``: lookup points per input
-    for a controller the engine cannot compile exactly.
+    for a controller the engine cannot compile exactly (or, with ``lookup``, for any: see
+    :func:`~fuzzyarm.deploy.table.export_table`).
     """
     if target not in TARGETS:
         raise InputError(f"--target {target!r}: valid targets are {', '.join(TARGETS)}")
     name = check_name(name) if name is not None else c_name(controller.name)
-    table = export_table(controller, resolution)
+    table = export_table(controller, resolution, lookup)
     return from_table(table, target, name, bits)
 
 

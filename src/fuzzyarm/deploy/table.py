@@ -86,19 +86,24 @@ class ExportTable:
         return tuple(int(np.prod(sizes[k + 1:], dtype=np.int64)) for k in range(len(sizes)))
 
 
-def export_table(controller, resolution: int = 201) -> ExportTable:
-    """Compile ``controller`` (``resolution``: lookup points per input) into an ExportTable."""
+def export_table(controller, resolution: int = 201, lookup: bool = False) -> ExportTable:
+    """Compile ``controller`` (``resolution``: lookup points per input) into an ExportTable;
+    ``lookup``: sample a lookup table even where the exact table applies (the uniform grid
+    plus the exact grid's breakpoints: measures what §6.5's "lot of memory" costs)."""
     if not isinstance(resolution, int) or isinstance(resolution, bool) or resolution < 2:
         raise InputError(f"--resolution must be an integer of at least 2, got {resolution!r}")
     if not controller.inputs or not controller.outputs:
         raise DefinitionError(f"controller {controller.name!r}: needs at least one input and "
                               "one output to be exported")
     compiled = controller.compile(resolution=resolution)
+    if lookup and compiled.kind == "multilinear":
+        compiled = _sampled(controller, compiled, resolution)
     grids = tuple(np.asarray(g, dtype=float) for g in compiled.grids)
     if any(len(g) < 2 for g in grids):
         raise DefinitionError(f"controller {controller.name!r}: every input needs a range "
                               "with lo < hi to be exported")
     exact = compiled.kind == "multilinear"
+    reason = compiled.reason or ("" if exact else "a lookup table was asked for")
     outputs = tuple(controller.output_names)
     return ExportTable(
         controller=controller,
@@ -113,10 +118,28 @@ def export_table(controller, resolution: int = 201) -> ExportTable:
         tables=tuple(np.asarray(compiled.tables[o], dtype=float)
                      for o in controller.output_names),
         exact=exact,
-        reason=compiled.reason,
+        reason=reason,
         resolution=resolution,
         table_error=dict.fromkeys(outputs, 0.0) if exact else lookup_error(controller, compiled),
     )
+
+
+def _sampled(controller, exact, resolution: int):
+    """A lookup CompiledController: the interpreter sampled on ``resolution`` uniform points
+    per input plus the exact table's breakpoints (so the result is still exact, but larger)."""
+    from fuzzyarm.fuzzy import CompiledController
+
+    grids = tuple(np.unique(np.concatenate([np.linspace(*v.range, resolution), g]))
+                  for v, g in zip(controller.inputs, exact.grids, strict=True))
+    mesh = np.meshgrid(*grids, indexing="ij")
+    out = controller.evaluate({n: m.reshape(-1) for n, m in
+                               zip(controller.input_names, mesh, strict=True)})
+    shape = tuple(len(g) for g in grids)
+    tables = {o: np.ascontiguousarray(np.asarray(out[o], dtype=float).reshape(shape))
+              for o in controller.output_names}
+    memory = sum(g.nbytes for g in grids) + sum(t.nbytes for t in tables.values())
+    return CompiledController(controller, "lookup", grids, tables, memory_bytes=memory,
+                              reason="a lookup table was asked for")
 
 
 def lookup_error(controller, compiled, n: int = 20000, seed: int = 0) -> dict[str, float]:
