@@ -148,7 +148,8 @@ def test_multi_output_order_and_names(cc, controller, tmp_path):
 def test_lookup_header_states_the_reason_and_measured_error(controller):
     export = export_controller(controller("smooth"), "c99", resolution=41)
     header = " ".join(export.files["smooth.h"].replace(" * ", " ").split())
-    assert "lookup (41 points per input" in header and "not continuous piecewise-linear" in header
+    assert "lookup (41 x 41 grid points, resolution 41)" in header
+    assert "not continuous piecewise-linear" in header
     assert "measured, not proven" in header
     assert export.max_error_bound["u"] == export.table.table_error["u"] > 0
     fixed = export_controller(controller("smooth"), "c99-fixed", resolution=41)
@@ -189,3 +190,12 @@ def test_write_reports_an_unwritable_folder(controller, tmp_path):
     (tmp_path / "file").write_text("")
     with pytest.raises(InputError, match="cannot write there"):
         export.write(tmp_path / "file" / "sub")
+
+
+def test_a_plain_lookup_table_can_be_asked_for(cc, controller):
+    # the report's §6.5 proposal: a uniform table, no breakpoints, so a measured error
+    export = export_controller(controller("fikm_element"), "c99", resolution=21, lookup=True)
+    assert not export.table.exact and "uniform lookup" in export.table.reason
+    assert [len(g) for g in export.table.grids] == [21, 21]
+    assert export.max_error_bound["dtheta"] > 0
+    assert verify(export, 200).ok

@@ -71,9 +71,10 @@ def describe(table: ExportTable, fixed: FixedTable | None = None) -> list[str]:
                      "average); the table reproduces it to rounding.")
     else:
         errors = ", ".join(f"{k} {v:.3g}" for k, v in table.table_error.items())
-        lines.append(f"Strategy: table, lookup ({table.resolution} points per input plus "
-                     f"breakpoints). Not exact because {table.reason}. Measured error against "
-                     f"the engine: {errors} (largest over seeded random points and cell "
+        sizes = " x ".join(str(len(g)) for g in table.grids)
+        lines.append(f"Strategy: table, lookup ({sizes} grid points, resolution "
+                     f"{table.resolution}). Not exact because {table.reason}. Measured error "
+                     f"against the engine: {errors} (largest over seeded random points and cell "
                      "centres; measured, not proven).")
     if any(np.isnan(t).any() for t in table.tables):
         lines.append("No rule fires at some grid nodes: a point in a cell that touches one "

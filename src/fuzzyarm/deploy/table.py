@@ -88,8 +88,9 @@ class ExportTable:
 
 def export_table(controller, resolution: int = 201, lookup: bool = False) -> ExportTable:
     """Compile ``controller`` (``resolution``: lookup points per input) into an ExportTable;
-    ``lookup``: sample a lookup table even where the exact table applies (the uniform grid
-    plus the exact grid's breakpoints: measures what §6.5's "lot of memory" costs)."""
+    ``lookup``: sample a plain lookup table (``resolution`` uniform points per input, no
+    breakpoints: the report's §6.5 proposal, with its measured error) also where the exact
+    table applies."""
     if not isinstance(resolution, int) or isinstance(resolution, bool) or resolution < 2:
         raise InputError(f"--resolution must be an integer of at least 2, got {resolution!r}")
     if not controller.inputs or not controller.outputs:
@@ -97,13 +98,13 @@ def export_table(controller, resolution: int = 201, lookup: bool = False) -> Exp
                               "one output to be exported")
     compiled = controller.compile(resolution=resolution)
     if lookup and compiled.kind == "multilinear":
-        compiled = _sampled(controller, compiled, resolution)
+        compiled = _sampled(controller, resolution)
     grids = tuple(np.asarray(g, dtype=float) for g in compiled.grids)
     if any(len(g) < 2 for g in grids):
         raise DefinitionError(f"controller {controller.name!r}: every input needs a range "
                               "with lo < hi to be exported")
     exact = compiled.kind == "multilinear"
-    reason = compiled.reason or ("" if exact else "a lookup table was asked for")
+    reason = compiled.reason
     outputs = tuple(controller.output_names)
     return ExportTable(
         controller=controller,
@@ -124,13 +125,12 @@ def export_table(controller, resolution: int = 201, lookup: bool = False) -> Exp
     )
 
 
-def _sampled(controller, exact, resolution: int):
+def _sampled(controller, resolution: int):
     """A lookup CompiledController: the interpreter sampled on ``resolution`` uniform points
-    per input plus the exact table's breakpoints (so the result is still exact, but larger)."""
+    per input (no breakpoints, so not exact)."""
     from fuzzyarm.fuzzy import CompiledController
 
-    grids = tuple(np.unique(np.concatenate([np.linspace(*v.range, resolution), g]))
-                  for v, g in zip(controller.inputs, exact.grids, strict=True))
+    grids = tuple(np.linspace(*v.range, resolution) for v in controller.inputs)
     mesh = np.meshgrid(*grids, indexing="ij")
     out = controller.evaluate({n: m.reshape(-1) for n, m in
                                zip(controller.input_names, mesh, strict=True)})
@@ -139,7 +139,7 @@ def _sampled(controller, exact, resolution: int):
               for o in controller.output_names}
     memory = sum(g.nbytes for g in grids) + sum(t.nbytes for t in tables.values())
     return CompiledController(controller, "lookup", grids, tables, memory_bytes=memory,
-                              reason="a lookup table was asked for")
+                              reason="a uniform lookup table was asked for")
 
 
 def lookup_error(controller, compiled, n: int = 20000, seed: int = 0) -> dict[str, float]:
