@@ -215,7 +215,7 @@ def _kernel_ns(kernel, cols, reps: int) -> float:
     loop = _loop1 if len(cols) == 1 else _loop2
     loop(kernel, *cols)  # compile
     best = np.inf
-    for _ in range(5):
+    for _ in range(25):  # best round: the least disturbed by other load
         t = time.perf_counter()
         for _ in range(reps):
             loop(kernel, *cols)
@@ -253,7 +253,7 @@ def speed(name: str, folder: Path, quick: bool) -> dict:
         sub, ["flc_rules.c"], _harness("flc_rules", "flc_rules.h", ranges, 1), reps)
     comp = ctl.compile()
     ns["engine: numba kernel in an njit loop"] = _kernel_ns(comp.kernel, cols,
-                                                            3 if quick else 20)
+                                                            1 if quick else 4)
     spec = spec_of(ctl)
     peaks = [np.array(spec["inputs"][n][1]) for n in spec["inputs"]]
     values = spec["table"]
@@ -267,7 +267,7 @@ def speed(name: str, folder: Path, quick: bool) -> dict:
         def hand_kernel(x0, x1):
             return hand_2d(p0, p1, values, x0, x1)
     ns["rules: hand-written numba in an njit loop"] = _kernel_ns(hand_kernel, cols,
-                                                                 3 if quick else 20)
+                                                                 1 if quick else 4)
     ns["engine: compiled, positional call from Python"] = per_call(comp, singles, budget) * 1e9
     dicts = [(dict(zip(ctl.input_names, x, strict=True)),) for x in singles]
     ns["engine: interpreter from Python"] = per_call(ctl.evaluate, dicts, budget) * 1e9
