@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import argparse
 
+from fuzzyarm.cli.friction_run import CONTROLLERS
+
 COMMAND = ("friction", "export")
 HELP = "export a tuned joint controller (PD/PID + FLC + feed-forward) as standalone C99"
-CONTROLLERS = ("pd", "pid", "fuzzy-e", "fuzzy-evd", "fuzzy-ev", "fuzzy-ee", "fuzzy-tune")
 
 
 def register(parser: argparse.ArgumentParser) -> None:

@@ -96,76 +96,60 @@ def _signature(name: str, table: ExportTable, in_type: str, out_type: str) -> st
     return f"void {name}_evaluate({', '.join(args)})"
 
 
-_FLOAT_BODY = """\
-/* Cell index of x (clamped to [g[0], g[n-1]]) and its fraction *t in [0, 1]. */
-static long fa_locate(const double *g, long n, double x, double *t)
-{
+_BODY = """\
+/* Cell index of x (clamped to [g[0], g[n-1]]) and its {what} *w in [0, {one}]. */
+static long fa_locate(const {val} *g, long n, {val} x, {wt} *w)
+{{
     long lo = 0, hi = n - 1;
-    if (x <= g[0]) {
-        *t = 0.0;
+    if (x <= g[0]) {{
+        *w = 0;
         return 0;
-    }
-    if (x >= g[n - 1]) {
-        *t = 1.0;
+    }}
+    if (x >= g[n - 1]) {{
+        *w = {one};
         return n - 2;
-    }
-    while (hi - lo > 1) {
+    }}
+    while (hi - lo > 1) {{
         long mid = (lo + hi) / 2;
         if (g[mid] <= x)
             lo = mid;
         else
             hi = mid;
-    }
-    *t = (x - g[lo]) / (g[lo + 1] - g[lo]);
-    return lo;
-}
-
-/* Multilinear interpolation of one table in the cell k with fractions t. */
-static double fa_interp(const double *tab, const long *k, const double *t)
-{
-    double v[FA_CORNERS];
+    }}
+{weight}    return lo;
+}}
+{lerp_fn}
+/* Multilinear interpolation of one table in the cell k with {what}s w. */
+static {val} fa_interp(const {val} *tab, const long *k, const {wt} *w)
+{{
+    {val} v[FA_CORNERS];
     int c, d;
-    for (c = 0; c < FA_CORNERS; ++c) {
+    for (c = 0; c < FA_CORNERS; ++c) {{
         long off = 0;
         for (d = 0; d < FA_INPUTS; ++d)
             off += (k[d] + ((c >> d) & 1)) * fa_stride[d];
         v[c] = tab[off];
-    }
-    for (d = FA_INPUTS - 1; d >= 0; --d) {
+{no_rule}    }}
+    for (d = FA_INPUTS - 1; d >= 0; --d) {{
         int half = 1 << d;
         for (c = 0; c < half; ++c)
-            v[c] = v[c] + (v[c + half] - v[c]) * t[d];
-    }
+            v[c] = {lerp};
+    }}
     return v[0];
-}
+}}
 """
 
-_FIXED_BODY = """\
-/* Cell index of x (clamped to [g[0], g[n-1]]) and its weight *w in [0, FA_ONE]. */
-static long fa_locate(const FA_RAW *g, long n, FA_RAW x, FA_WIDE *w)
-{
-    long lo = 0, hi = n - 1;
-    FA_WIDE den;
-    if (x <= g[0]) {
-        *w = 0;
-        return 0;
-    }
-    if (x >= g[n - 1]) {
-        *w = FA_ONE;
-        return n - 2;
-    }
-    while (hi - lo > 1) {
-        long mid = (lo + hi) / 2;
-        if (g[mid] <= x)
-            lo = mid;
-        else
-            hi = mid;
-    }
-    den = (FA_WIDE)g[lo + 1] - g[lo];
-    *w = (((FA_WIDE)x - g[lo]) * FA_ONE + den / 2) / den; /* rounded to nearest */
-    return lo;
-}
+_FLOAT_BODY = _BODY.format(
+    what="fraction", one="1.0", val="double", wt="double", lerp_fn="",
+    weight="    *w = (x - g[lo]) / (g[lo + 1] - g[lo]);\n", no_rule="",
+    lerp="v[c] + (v[c + half] - v[c]) * w[d]")
 
+_FIXED_BODY = _BODY.format(
+    what="weight", one="FA_ONE", val="FA_RAW", wt="FA_WIDE",
+    weight="    {\n        FA_WIDE den = (FA_WIDE)g[lo + 1] - g[lo];\n"
+           "        *w = (((FA_WIDE)x - g[lo]) * FA_ONE + den / 2) / den; /* to nearest */\n"
+           "    }\n",
+    lerp_fn="""
 /* a + (b - a) * w / FA_ONE rounded to nearest; stays between a and b. */
 static FA_RAW fa_lerp(FA_RAW a, FA_RAW b, FA_WIDE w)
 {
@@ -173,28 +157,9 @@ static FA_RAW fa_lerp(FA_RAW a, FA_RAW b, FA_WIDE w)
     FA_WIDE r = p >= 0 ? (p + FA_HALF) >> FA_W : -((-p + FA_HALF) >> FA_W);
     return (FA_RAW)(a + r);
 }
-
-/* Multilinear interpolation of one table in the cell k with weights w. */
-static FA_RAW fa_interp(const FA_RAW *tab, const long *k, const FA_WIDE *w)
-{
-    FA_RAW v[FA_CORNERS];
-    int c, d;
-    for (c = 0; c < FA_CORNERS; ++c) {
-        long off = 0;
-        for (d = 0; d < FA_INPUTS; ++d)
-            off += (k[d] + ((c >> d) & 1)) * fa_stride[d];
-        v[c] = tab[off];
-        if (v[c] == FA_NO_RULE)
-            return FA_NO_RULE;
-    }
-    for (d = FA_INPUTS - 1; d >= 0; --d) {
-        int half = 1 << d;
-        for (c = 0; c < half; ++c)
-            v[c] = fa_lerp(v[c], v[c + half], w[d]);
-    }
-    return v[0];
-}
-"""
+""",
+    no_rule="        if (v[c] == FA_NO_RULE)\n            return FA_NO_RULE;\n",
+    lerp="fa_lerp(v[c], v[c + half], w[d])")
 
 
 def _common_defs(table: ExportTable) -> str:
@@ -219,14 +184,14 @@ def float_source(table: ExportTable, name: str) -> tuple[str, str]:
         parts.append(_array("double", f"fa_table_{co}", t, _real))
     parts.append("\n" + _FLOAT_BODY + "\n" + sig + "\n{\n")
     n = len(table.inputs)
-    parts.append(f"    long k[{n}];\n    double t[{n}];\n")
+    parts.append(f"    long k[{n}];\n    double w[{n}];\n")
     nan_test = " || ".join(f"in_{c} != in_{c}" for c in table.c_inputs)
     parts.append(f"    if ({nan_test}) {{ /* NaN input */\n")
     parts.extend(f"        *out_{c} = NAN;\n" for c in table.c_outputs)
     parts.append("        return;\n    }\n")
     for d, (ci, g) in enumerate(zip(table.c_inputs, table.grids, strict=True)):
-        parts.append(f"    k[{d}] = fa_locate(fa_grid_{ci}, {len(g)}, in_{ci}, &t[{d}]);\n")
-    parts.extend(f"    *out_{c} = fa_interp(fa_table_{c}, k, t);\n" for c in table.c_outputs)
+        parts.append(f"    k[{d}] = fa_locate(fa_grid_{ci}, {len(g)}, in_{ci}, &w[{d}]);\n")
+    parts.extend(f"    *out_{c} = fa_interp(fa_table_{c}, k, w);\n" for c in table.c_outputs)
     parts.append("}\n")
     return header, "".join(parts)
 
