@@ -25,7 +25,6 @@ import argparse
 import ctypes
 import json
 import shutil
-import subprocess
 import sys
 import tempfile
 import warnings
@@ -35,7 +34,8 @@ import numpy as np
 from numba import njit
 
 from fuzzyarm.deploy import export_controller, verify
-from fuzzyarm.deploy.verify import build
+from fuzzyarm.deploy.measure import ARM, c_ns, harness, object_bytes, rules_source
+from fuzzyarm.deploy.verify import CFLAGS, build
 from fuzzyarm.experiments.flc_peers import PEERS, per_call, spec_of
 from fuzzyarm.fuzzy import load
 from fuzzyarm.infra import shipped
@@ -46,149 +46,6 @@ from flc_peers import hand_1d, hand_2d  # the hand-written numba kernels (a sibl
 
 SPEED = ("joint1_error_only", "fikm_element")
 REPORT = ("speed", "joint1_error_only", "fikm_element", "amplification")
-OPT = ("-std=c99", "-Wall", "-Wextra", "-pedantic", "-Werror", "-O2")
-ARM = ("-std=c99", "-mcpu=cortex-m4", "-mthumb", "-Os", "-ffunction-sections")
-
-# ------------------------------------------------------------------ C timing harness
-
-_HARNESS = """\
-#define _POSIX_C_SOURCE 199309L
-#include <stdio.h>
-#include <stdlib.h>
-#include <time.h>
-#include "{header}"
-#define M 4096
-static unsigned long long s = 88172645463325252ULL;
-static double uni(void)
-{{
-    s ^= s << 13;
-    s ^= s >> 7;
-    s ^= s << 17;
-    return (double)(s >> 11) / 9007199254740992.0;
-}}
-int main(int argc, char **argv)
-{{
-    long reps = argc > 1 ? atol(argv[1]) : 100, r;
-    int i, k;
-    double best = 1e300;
-{decls}    volatile double sink = 0.0;
-    for (i = 0; i < M; ++i) {{
-{fill}    }}
-    for (k = 0; k < 25; ++k) {{
-        struct timespec t0, t1;
-        double ns;
-        clock_gettime(CLOCK_MONOTONIC, &t0);
-        for (r = 0; r < reps; ++r)
-            for (i = 0; i < M; ++i) {{
-                {call};
-                sink += {sum};
-            }}
-        clock_gettime(CLOCK_MONOTONIC, &t1);
-        ns = ((t1.tv_sec - t0.tv_sec) * 1e9 + (t1.tv_nsec - t0.tv_nsec)) / ((double)reps * M);
-        if (ns < best)
-            best = ns;
-    }}
-    printf("%.4f\\n", best);
-    return 0;
-}}
-"""
-
-
-def _harness(func: str, header: str, ranges, n_out: int, raw: str | None = None,
-             limits=None) -> str:
-    """A timing main for ``func(in..., &out...)`` over 4096 seeded inputs (raw: fixed type)."""
-    ctype = raw or "double"
-    decls = "".join(f"    static {ctype} x{d}[M];\n" for d in range(len(ranges)))
-    decls += f"    {ctype} " + ", ".join(f"y{k}" for k in range(n_out)) + ";\n"
-    fill = ""
-    for d, (lo, hi) in enumerate(limits or ranges):
-        lo, hi = float(lo), float(hi)
-        fill += f"        x{d}[i] = ({ctype})({lo!r} + {hi - lo!r} * uni());\n"
-    args = ", ".join([f"x{d}[i]" for d in range(len(ranges))]
-                     + [f"&y{k}" for k in range(n_out)])
-    total = " + ".join(f"(double)y{k}" for k in range(n_out))
-    return _HARNESS.format(header=header, decls=decls, fill=fill, call=f"{func}({args})",
-                           sum=total)
-
-
-def _c_ns(folder: Path, sources: list[str], harness: str, reps: int) -> float:
-    (folder / "bench.c").write_text(harness)
-    exe = build(folder, [*sources, "bench.c"], "bench", OPT)
-    out = subprocess.run([str(exe), str(reps)], capture_output=True, text=True, check=True)
-    return float(out.stdout)
-
-
-def _object_bytes(folder: Path, source: str, cc: str = "cc", flags=OPT) -> int:
-    """text + data bytes of ``source`` compiled to an object file."""
-    obj = folder / (Path(source).stem + ".o")
-    subprocess.run([cc, *flags, "-c", source, "-o", obj.name], cwd=folder, check=True,
-                   capture_output=True)
-    size = "arm-none-eabi-size" if cc.startswith("arm-") else "size"
-    line = subprocess.run([size, obj.name], cwd=folder, capture_output=True, text=True,
-                          check=True).stdout.splitlines()[1].split()
-    return int(line[0]) + int(line[1])
-
-
-# ------------------------------------------------------------------ direct rule evaluation in C
-
-
-def rules_source(ctl, name: str) -> tuple[str, str]:
-    """(header, source) of direct rule evaluation in C for a report-form controller
-    (shoulder/triangle partitions, one product rule per term combination, singletons)."""
-    spec = spec_of(ctl)
-    names = list(spec["inputs"])
-    (_, _, values), rules = spec["output"], spec["rules"]
-    terms = {n: {t: i for i, t in enumerate(spec["inputs"][n][2])} for n in names}
-    sig = (f"void {name}_rules(" + ", ".join(f"double x{d}" for d in range(len(names)))
-           + ", double *out)")
-    src = [f'#include "{name}_rules.h"\n\n']
-    for d, n in enumerate(names):
-        peaks = ", ".join(repr(float(p)) for p in spec["inputs"][n][1])
-        src.append(f"static const double peaks{d}[] = {{{peaks}}};\n")
-    cells = ", ".join("{" + ", ".join(str(terms[v][t]) for v, t in ante) + "}"
-                      for ante, _ in rules)
-    src.append(f"static const unsigned char rule_term[{len(rules)}][{len(names)}] = "
-               f"{{{cells}}};\n")
-    src.append(f"static const double rule_value[{len(rules)}] = {{"
-               + ", ".join(repr(float(values[o])) for _, o in rules) + "};\n\n")
-    src.append("""\
-/* degrees of a shoulder-triangles-shoulder partition with peaks p at x */
-static void degrees(const double *p, int n, double x, double *mu)
-{
-    int k;
-    for (k = 0; k < n; ++k)
-        mu[k] = 0.0;
-    if (x <= p[0]) {
-        mu[0] = 1.0;
-        return;
-    }
-    if (x >= p[n - 1]) {
-        mu[n - 1] = 1.0;
-        return;
-    }
-    for (k = 0; k < n - 1; ++k)
-        if (x < p[k + 1]) {
-            double t = (x - p[k]) / (p[k + 1] - p[k]);
-            mu[k] = 1.0 - t;
-            mu[k + 1] = t;
-            return;
-        }
-}
-
-""")
-    body = [sig + "\n{\n"]
-    for d, n in enumerate(names):
-        body.append(f"    double mu{d}[{len(spec['inputs'][n][1])}];\n")
-    body.append("    double num = 0.0, den = 0.0;\n    int r;\n")
-    for d, n in enumerate(names):
-        body.append(f"    degrees(peaks{d}, {len(spec['inputs'][n][1])}, x{d}, mu{d});\n")
-    prod = " * ".join(f"mu{d}[rule_term[r][{d}]]" for d in range(len(names)))
-    body.append(f"    for (r = 0; r < {len(rules)}; ++r) {{\n        double a = {prod};\n"
-                "        num += a * rule_value[r];\n        den += a;\n    }\n"
-                "    *out = den > 0.0 ? num / den : 0.0;\n}\n")
-    header = f"#ifndef {name.upper()}_RULES_H\n#define {name.upper()}_RULES_H\n{sig};\n#endif\n"
-    return header, "".join(src + body)
-
 
 # ------------------------------------------------------------------ the three measurements
 
@@ -243,14 +100,14 @@ def speed(name: str, folder: Path, quick: bool) -> dict:
         limits = None
         if ex.fixed is not None:
             limits = [(int(g[0]), int(g[-1])) for g in ex.fixed.grids]
-        harness = _harness("flc_evaluate", "flc.h", ranges, len(ctl.outputs),
-                           f"int{bits}_t" if ex.fixed else None, limits)
-        ns[label] = _c_ns(sub, ["flc.c"], harness, reps)
+        main_c = harness("flc_evaluate", "flc.h", ranges, len(ctl.outputs),
+                         f"int{bits}_t" if ex.fixed else None, limits)
+        ns[label] = c_ns(sub, ["flc.c"], main_c, reps)
     header, source = rules_source(ctl, "flc")
     (sub / "flc_rules.h").write_text(header)
     (sub / "flc_rules.c").write_text(source)
-    ns["C direct rule evaluation"] = _c_ns(
-        sub, ["flc_rules.c"], _harness("flc_rules", "flc_rules.h", ranges, 1), reps)
+    ns["C direct rule evaluation"] = c_ns(
+        sub, ["flc_rules.c"], harness("flc_rules", "flc_rules.h", ranges, 1), reps)
     comp = ctl.compile()
     ns["engine: numba kernel in an njit loop"] = _kernel_ns(comp.kernel, cols,
                                                             1 if quick else 4)
@@ -272,7 +129,7 @@ def speed(name: str, folder: Path, quick: bool) -> dict:
     dicts = [(dict(zip(ctl.input_names, x, strict=True)),) for x in singles]
     ns["engine: interpreter from Python"] = per_call(ctl.evaluate, dicts, budget) * 1e9
     export_controller(ctl, "c99", name="flc").write(sub)
-    lib = build(sub, ["flc.c"], "libflc.so", (*OPT, "-fPIC", "-shared"))
+    lib = build(sub, ["flc.c"], "libflc.so", (*CFLAGS, "-fPIC", "-shared"))
     fn = ctypes.CDLL(str(lib)).flc_evaluate
     fn.restype = None
     fn.argtypes = [ctypes.c_double] * len(ranges) + [ctypes.POINTER(ctypes.c_double)]
@@ -309,10 +166,10 @@ def memory(name: str, folder: Path, resolutions, arm: str | None) -> list[dict]:
             ex.write(sub)
             row = {"controller": name, "variant": label, "target": target,
                    "nodes": int(np.prod([len(g) for g in ex.table.grids])),
-                   "bytes": _object_bytes(sub, "m.c"),
+                   "bytes": object_bytes(sub, "m.c"),
                    "error": max(ex.max_error_bound.values())}
             if arm:
-                row["cortex_m4_bytes"] = _object_bytes(sub, "m.c", arm, ARM)
+                row["cortex_m4_bytes"] = object_bytes(sub, "m.c", arm, ARM)
             rows.append(row)
     try:
         header, source = rules_source(ctl, "m")
@@ -321,9 +178,9 @@ def memory(name: str, folder: Path, resolutions, arm: str | None) -> list[dict]:
     (sub / "m_rules.h").write_text(header)
     (sub / "m_rules.c").write_text(source)
     row = {"controller": name, "variant": "direct rules", "target": "c99", "nodes": 0,
-           "bytes": _object_bytes(sub, "m_rules.c"), "error": 0.0}
+           "bytes": object_bytes(sub, "m_rules.c"), "error": 0.0}
     if arm:
-        row["cortex_m4_bytes"] = _object_bytes(sub, "m_rules.c", arm, ARM)
+        row["cortex_m4_bytes"] = object_bytes(sub, "m_rules.c", arm, ARM)
     rows.append(row)
     return rows
 

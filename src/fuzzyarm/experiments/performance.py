@@ -11,7 +11,10 @@ baseline timed in the same run (absolute times drift on shared machines):
 - one FIKM cycle on the 7-DOF SM² (scheme 3) against a damped-least-squares cycle, and the
   cycle rate against the report's 15 Hz;
 - the friction plant (5 kHz physics, 500 Hz servo, LuGre friction): simulated seconds per
-  wall-clock second.
+  wall-clock second;
+- the report's §6.5 proposal: the same two controllers exported as a C table
+  (:mod:`fuzzyarm.deploy`, ``cc -O2``) against direct rule evaluation written in C and
+  against fuzzyarm's compiled call from Python (left out without a C compiler ``cc``).
 
 ``run_all`` writes ``performance.csv`` and ``performance.md``; it judges no report claim.
 """
@@ -132,6 +135,35 @@ def friction_rows(quick: bool) -> list[dict]:
              "baseline_us": simulated * 1e6, "ratio": simulated / wall}]
 
 
+def c_export_rows(quick: bool) -> list[dict]:
+    """ns per call of the exported C table against direct rules in C and a Python call."""
+    import shutil
+
+    from fuzzyarm.deploy import export_controller
+    from fuzzyarm.deploy.measure import export_ns, rules_ns
+    from fuzzyarm.experiments.flc_peers import per_call
+    from fuzzyarm.fuzzy import load
+    from fuzzyarm.infra import shipped
+
+    if shutil.which("cc") is None:
+        return []
+    reps = 4 if quick else 40
+    rows = []
+    for label, file in CONTROLLERS:
+        ctl = load(shipped.DATA / "controllers" / file)
+        ours = export_ns(export_controller(ctl, "c99", name="fa"), reps) * 1e-3
+        rng = np.random.default_rng(0)
+        singles = [tuple(float(rng.uniform(*v.range)) for v in ctl.inputs) for _ in range(200)]
+        timed = {"direct rule evaluation in C (cc -O2)": rules_ns(ctl, reps) * 1e-3,
+                 "fuzzyarm compiled, Python call": per_call(
+                     ctl.compile(), singles, 0.05 if quick else 0.3, rounds=3,
+                     min_calls=1) * 1e6}
+        rows += [{"measure": f"FLC call in C, {label}", "ours": "exported C table (cc -O2)",
+                  "ours_us": ours, "baseline": name, "baseline_us": t, "ratio": t / ours}
+                 for name, t in timed.items()]
+    return rows
+
+
 def machine() -> dict:
     """The machine and the versions the results were computed with."""
     from importlib.metadata import PackageNotFoundError, version
@@ -172,7 +204,7 @@ def run_all(out_dir: str | os.PathLike, quick: bool = False, progress: bool = Tr
     from fuzzyarm.infra.tables import write_rows
 
     out = Path(out_dir)
-    rows = [*flc_rows(quick), *fikm_rows(quick), *friction_rows(quick)]
+    rows = [*flc_rows(quick), *fikm_rows(quick), *friction_rows(quick), *c_export_rows(quick)]
     info = {**machine(), "quick": quick}
     text = markdown(rows, info)
     files = [write_rows(rows, out / "performance.csv"),
