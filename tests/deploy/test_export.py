@@ -174,7 +174,7 @@ def test_user_mistakes_are_input_errors(controller):
     ctl = controller("joint1_error_only")
     with pytest.raises(InputError, match="--target"):
         export_controller(ctl, "c89")
-    for bad in ("1x", "int", "a-b", ""):
+    for bad in ("1x", "int", "a-b", "", "fa", "FA"):
         with pytest.raises(InputError, match="--name"):
             export_controller(ctl, "c99", name=bad)
     with pytest.raises(InputError, match="--bits"):

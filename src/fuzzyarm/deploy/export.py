@@ -14,7 +14,7 @@ from pathlib import Path
 from fuzzyarm.deploy.c_code import fixed_source, float_source
 from fuzzyarm.deploy.driver import driver_source
 from fuzzyarm.deploy.fixed import FixedTable, fixed_table
-from fuzzyarm.deploy.table import ExportTable, c_name, check_name, export_table
+from fuzzyarm.deploy.table import ExportTable, check_name, default_name, export_table
 from fuzzyarm.infra.errors import InputError
 
 TARGETS = ("c99", "c99-fixed")
@@ -74,7 +74,7 @@ def export_controller(controller, target: str = "c99", name: str | None = None,
     """
     if target not in TARGETS:
         raise InputError(f"--target {target!r}: valid targets are {', '.join(TARGETS)}")
-    name = check_name(name) if name is not None else c_name(controller.name)
+    name = check_name(name) if name is not None else default_name(controller.name)
     table = export_table(controller, resolution, lookup)
     return from_table(table, target, name, bits)
 

@@ -173,10 +173,10 @@ def export_ns(export: Export, reps: int = 40) -> float:
 
 def rules_ns(ctl, reps: int = 40) -> float:
     """ns per call of :func:`rules_source`'s direct rule evaluation of ``ctl`` (``-O2``)."""
-    header, source = rules_source(ctl, "fa")
+    header, source = rules_source(ctl, "bench")
     with tempfile.TemporaryDirectory(prefix="fuzzyarm-time-") as tmp:
         folder = Path(tmp)
-        (folder / "fa_rules.h").write_text(header)
-        (folder / "fa_rules.c").write_text(source)
-        main = harness("fa_rules", "fa_rules.h", [v.range for v in ctl.inputs], 1)
-        return c_ns(folder, ["fa_rules.c"], main, reps)
+        (folder / "bench_rules.h").write_text(header)
+        (folder / "bench_rules.c").write_text(source)
+        main = harness("bench_rules", "bench_rules.h", [v.range for v in ctl.inputs], 1)
+        return c_ns(folder, ["bench_rules.c"], main, reps)

@@ -33,12 +33,24 @@ def c_name(text: str) -> str:
     return name if name and not name[0].isdigit() else f"v{name}"
 
 
+RESERVED = "FA"
+"""Prefix of the generated code's own names (``FA_ONE``, ``fa_locate``…): no export name."""
+
+
 def check_name(name: str) -> str:
     """A user-given export name: a C identifier that is no keyword (InputError otherwise)."""
     if not _IDENT.match(name) or name in _C_KEYWORDS:
         raise InputError(f"--name {name!r}: must be a C identifier (letters, digits, _), "
                          "not starting with a digit, not a C keyword")
+    if name.upper() == RESERVED:
+        raise InputError(f"--name {name!r}: reserved for the generated code's own names")
     return name
+
+
+def default_name(controller_name: str) -> str:
+    """The export name of a controller: its name as a C identifier (never the reserved one)."""
+    name = c_name(controller_name)
+    return f"{name}_flc" if name.upper() == RESERVED else name
 
 
 def _unique(names: list[str]) -> list[str]:

@@ -151,7 +151,7 @@ def c_export_rows(quick: bool) -> list[dict]:
     rows = []
     for label, file in CONTROLLERS:
         ctl = load(shipped.DATA / "controllers" / file)
-        ours = export_ns(export_controller(ctl, "c99", name="fa"), reps) * 1e-3
+        ours = export_ns(export_controller(ctl, "c99", name="flc"), reps) * 1e-3
         rng = np.random.default_rng(0)
         singles = [tuple(float(rng.uniform(*v.range)) for v in ctl.inputs) for _ in range(200)]
         timed = {"direct rule evaluation in C (cc -O2)": rules_ns(ctl, reps) * 1e-3,
