@@ -155,15 +155,25 @@ def _sampled(controller, resolution: int):
 
 
 def lookup_error(controller, compiled, n: int = 20000, seed: int = 0) -> dict[str, float]:
-    """Per output: the largest |interpreter − table| over ``n`` seeded random points and the
-    centres of ``n`` random cells (output units). Points where the table is NaN (its cell
-    touches a no-rule node) are skipped; a NaN interpreter value against a finite table value
-    counts as an infinite error."""
+    """Per output: the largest |interpreter − table| (output units) over ``n`` seeded random
+    points, the centres of ``n`` random cells, and every grid node of each input ± 1e-6 of its
+    cells (the other inputs random, four times) — next to a jump of the controller, where a
+    table errs the most. Points where the table is NaN (its cell touches a no-rule node) are
+    skipped; a NaN interpreter value against a finite table value counts as infinite."""
     rng = np.random.default_rng(seed)
-    cols = {}
-    for var, g in zip(controller.inputs, compiled.grids, strict=True):
-        centres = g[:-1] + 0.5 * np.diff(g)
-        cols[var.name] = np.concatenate([rng.uniform(*var.range, n), rng.choice(centres, n)])
+    ranges = [v.range for v in controller.inputs]
+    blocks = [np.column_stack([rng.uniform(lo, hi, n) for lo, hi in ranges]),
+              np.column_stack([rng.choice(g[:-1] + 0.5 * np.diff(g), n)
+                               for g in compiled.grids])]
+    for axis, g in enumerate(compiled.grids):
+        gap = 1e-6 * np.diff(g)
+        for near in (g[1:] - gap, g[:-1] + gap):
+            for _ in range(4):
+                pts = np.column_stack([rng.uniform(lo, hi, len(near)) for lo, hi in ranges])
+                pts[:, axis] = near
+                blocks.append(pts)
+    points = np.concatenate(blocks)
+    cols = {name: points[:, i] for i, name in enumerate(controller.input_names)}
     ref, got = controller.evaluate(cols), compiled.evaluate(cols)
     error = {}
     for name in controller.output_names:
