@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -58,3 +59,15 @@ def test_bits_choices(tmp_path, capsys, bits):
     assert main(["flc", "export", "speed", "--target", "c99-fixed", "--bits", bits, "--out",
                  str(tmp_path), "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["bits"] == int(bits)
+
+
+@pytest.mark.parametrize("file", ["tipper_matlab.fis", "fan_jfuzzylogic.fcl"])
+def test_other_tools_controllers_export_as_lookups_within_their_bound(cc, tmp_path, capsys,
+                                                                      file):
+    path = Path(__file__).parents[1] / "fuzzy" / "data" / file
+    assert main(["flc", "export", str(path), "--target", "c99-fixed", "--out", str(tmp_path),
+                 "--resolution", "41", "--verify", "200", "--json"]) == 0
+    info = json.loads(capsys.readouterr().out)
+    assert info["exact"] is False
+    for name, bound in info["max_error_bound"].items():
+        assert info["verification"]["error"][name] <= bound  # the measured part holds here
