@@ -26,6 +26,7 @@ exact stops for the set-valued models).
 from __future__ import annotations
 
 import math
+import types
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -263,16 +264,28 @@ def _initial_state(plant: JointPlant, joint: int, q0: float, hyst0: float) -> np
     return np.array([q0, 0.0, 0.0, hyst0, ql, 0.0])
 
 
+def _loop_with(law):
+    """:func:`_closed_loop` calling ``law`` (an njit function with ``control_law``'s signature,
+    e.g. exported C through ctypes: :func:`fuzzyarm.deploy.law.numba_law`) in place of
+    ``control_law``: the same code with that one name rebound; compiled per law, not cached."""
+    loop = _closed_loop.py_func
+    rebound = types.FunctionType(loop.__code__, {**loop.__globals__, "control_law": law},
+                                 loop.__name__)
+    return njit(rebound)
+
+
 def simulate_joint(plant: JointPlant, joint: int, controller: JointController,
                    q_ref: np.ndarray, v_ref: np.ndarray, a_ref: np.ndarray,
-                   q0: float | None = None, hyst0: float = 0.0) -> dict[str, np.ndarray]:
+                   q0: float | None = None, hyst0: float = 0.0,
+                   law=None) -> dict[str, np.ndarray]:
     """Closed-loop run of joint ``joint`` (0-based) along a reference sampled at the control rate.
 
     q_ref [rad], v_ref [rad/s], a_ref [rad/s²]: arrays of equal length (one per control
     cycle); q0 initial position [rad] (default q_ref[0], at rest); hyst0 ∈ [−1, 1] initial
     GC direction memory (−1 after a motion in −q). Returns a dict of arrays named by
     :data:`LOG_FIELDS` (q/q_meas [rad], v [rad/s], torques [N·m]).
-    The controller is reset first and keeps its final state.
+    The controller is reset first and keeps its final state. ``law``: another control law in
+    place of the numba one (see :func:`_loop_with`); the controller still supplies its state.
     """
     q_ref, v_ref, a_ref = (np.ascontiguousarray(a, dtype=float) for a in (q_ref, v_ref, a_ref))
     if not (q_ref.shape == v_ref.shape == a_ref.shape) or q_ref.ndim != 1:
@@ -282,7 +295,8 @@ def simulate_joint(plant: JointPlant, joint: int, controller: JointController,
         raise InputError("simulate_joint: reference contains NaN/inf")
     if not 0 <= joint < plant.n:
         raise InputError(f"simulate_joint: joint index {joint} outside 0..{plant.n - 1}")
-    servo = JointServo(plant, joint, controller, float(q_ref[0] if q0 is None else q0), hyst0)
+    servo = JointServo(plant, joint, controller, float(q_ref[0] if q0 is None else q0), hyst0,
+                       law)
     log = servo.run(q_ref, v_ref, a_ref)
     return {name: log[:, i].copy() for i, name in enumerate(LOG_FIELDS)}
 
@@ -291,10 +305,11 @@ class JointServo:
     """Joint ``joint`` (0-based) of ``plant`` under ``controller``, run a block of control
     cycles at a time: a run in blocks is the run in one piece (same arithmetic, same encoder
     jitter stream). Starts at rest at q0 [rad] (GC direction memory hyst0 ∈ [−1, 1]) with the
-    controller reset; ``cycles`` counts the control cycles run."""
+    controller reset; ``cycles`` counts the control cycles run. ``law``: another control law in
+    place of the numba one (:func:`_loop_with`); the controller still supplies its state."""
 
     def __init__(self, plant: JointPlant, joint: int, controller: JointController, q0: float,
-                 hyst0: float = 0.0) -> None:
+                 hyst0: float = 0.0, law=None) -> None:
         fr = plant.friction
         params = fr.params.scaled(plant.friction_scale)
         q_res = 2 * np.pi / plant.encoder_counts
@@ -313,6 +328,7 @@ class JointServo:
         self.meas = np.zeros(2)
         """[measured angle [rad], its filtered velocity [rad/s]] of the last cycle."""
         self._pending = np.zeros(plant.delay_cycles + 1)
+        self._loop = _closed_loop if law is None else _loop_with(law)
         self.cycles = 0
 
     def run(self, q_ref: np.ndarray, v_ref: np.ndarray, a_ref: np.ndarray) -> np.ndarray:
@@ -321,9 +337,9 @@ class JointServo:
         noise = self._rng.normal(0.0, self._sigma, len(q_ref))
         log = np.zeros((len(q_ref), len(LOG_FIELDS)))
         c = self.controller
-        _closed_loop(*self._physics, q_ref, v_ref, a_ref, noise, self._delay, self._sensed,
-                     self.state, c.kind, c.params, c.grid0, c.grid1, c.table, c.state,
-                     self.cycles, self.meas, self._pending, log)
+        self._loop(*self._physics, q_ref, v_ref, a_ref, noise, self._delay, self._sensed,
+                   self.state, c.kind, c.params, c.grid0, c.grid1, c.table, c.state,
+                   self.cycles, self.meas, self._pending, log)
         self.cycles += len(q_ref)
         return log
 

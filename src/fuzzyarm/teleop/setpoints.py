@@ -25,7 +25,7 @@ setpoint, Ruckig follows the per-cycle ramps within its limits — it bounds, bu
 low-pass — while the FIR averages span two loop cycles; the FIR costs +2 % of the largest
 move in max error (50 ms delay).
 
-:class:`SmoothedArm` puts a profile in front of any :class:`~fuzzyarm.teleop.arms.Arm`: it
+:class:`SmoothedArm` puts a profile in front of any :class:`~fuzzyarm.plants.arms.Arm`: it
 takes the loop's setpoints, interpolates them linearly over one loop period (as the MuJoCo arm
 does), passes that reference through the profile and commands the inner arm at the
 profile's rate. The limits apply inside every sample, so nothing that reaches the arm
