@@ -200,16 +200,16 @@ def build_trajectory(robot, args, demo: dict):
     return traj, q0, kind
 
 
-def _simulate(args: argparse.Namespace):
-    """(result, robot, summary head) of a fresh simulation from the options."""
+def prepare(args: argparse.Namespace):
+    """(robot, solver, trajectory, q0 [rad], head) of a fresh simulation from the options
+    (the browser workbench passes the same attributes); ``simulate_options(args)`` gives the
+    runner's keyword arguments."""
     from fuzzyarm.ik import make_solver
+    from fuzzyarm.ik.params import with_params
     from fuzzyarm.infra.errors import InputError
-    from fuzzyarm.sim import simulate
 
     robot = _robot(args.robot, args.tip)
     trajectory, q0, kind = build_trajectory(robot, args, DEMOS.get(args.robot, {}))
-    from fuzzyarm.ik.params import with_params
-
     options = with_params(dict(parse_option(text) for text in args.option), args.params,
                           args.method)
     if args.scheme is not None:
@@ -219,12 +219,39 @@ def _simulate(args: argparse.Namespace):
     solver = make_solver(args.method, robot, **options)
     if args.steps is None and args.t_end < args.t_set:
         raise InputError(f"--t-end ({args.t_end} s) must not be before --t-set ({args.t_set} s)")
-    mode = 2 if args.steps is None else 1
-    result = simulate(robot, solver, trajectory, q0, rate=args.rate, t_set=args.t_set,
-                      t_end=args.t_end, mode=mode, steps=args.steps)
     head = {"robot": robot.name, "method": args.method, "trajectory": kind,
             "interp": args.interp}
+    return robot, solver, trajectory, q0, head
+
+
+def simulate_options(args: argparse.Namespace) -> dict:
+    """Keyword arguments of :func:`fuzzyarm.sim.simulate` from the options."""
+    return {"rate": args.rate, "t_set": args.t_set, "t_end": args.t_end,
+            "mode": 2 if args.steps is None else 1, "steps": args.steps,
+            "closed_loop": getattr(args, "closed_loop", True)}
+
+
+def _simulate(args: argparse.Namespace):
+    """(result, robot, summary head) of a fresh simulation from the options."""
+    from fuzzyarm.sim import simulate
+
+    robot, solver, trajectory, q0, head = prepare(args)
+    result = simulate(robot, solver, trajectory, q0, **simulate_options(args))
     return result, robot, head
+
+
+def summary(result, head: dict) -> dict:
+    """The ``--json`` object: ``head`` (robot, method, trajectory, interp), the run's mode,
+    rate [Hz], t_set and t_end [s], and its metrics."""
+    config = result.config
+    return {**head, "mode": config["mode"], "rate": config["rate"], "t_set": config["t_set"],
+            "t_end": config["t_end"], **result.metrics()}
+
+
+def loaded_head(result) -> dict:
+    """The summary head of a run read with ``--load``."""
+    return {"robot": result.robot_name, "method": result.method,
+            "trajectory": result.config.get("trajectory", "?"), "interp": "saved"}
 
 
 def _write_output(option: str, path: str, result, robot) -> None:
@@ -250,23 +277,19 @@ def run(args: argparse.Namespace) -> int:
         from fuzzyarm.sim import SimResult
 
         result, robot = SimResult.load(args.load), None
-        head = {"robot": result.robot_name, "method": result.method,
-                "trajectory": result.config.get("trajectory", "?"), "interp": "saved"}
+        head = loaded_head(result)
     else:
         result, robot, head = _simulate(args)
-    metrics = result.metrics()
+    metrics = summary(result, head)
     for option, path in (("save", args.save), ("plot", args.plot)):
         if path:
             _write_output(option, path, result, robot)
-    config = result.config
-    summary = {**head, "mode": config["mode"], "rate": config["rate"], "t_set": config["t_set"],
-               "t_end": config["t_end"], **metrics}
     if args.json:
-        print(dumps_json(summary))
+        print(dumps_json(metrics))
         return 0
     settle = metrics["settling_time"]
     print(f"{head['robot']} / {head['method']} / {head['trajectory']} ({head['interp']}) at "
-          f"{summary['rate']:g} Hz, {metrics['cycles']} cycles: status {metrics['status']}")
+          f"{metrics['rate']:g} Hz, {metrics['cycles']} cycles: status {metrics['status']}")
     print(f"  max error      {metrics['max_error']:.4f} in")
     print(f"  integral error {metrics['integral_error']:.4f} in·s")
     print(f"  final error    {metrics['final_error']:.4g} in")
