@@ -32,15 +32,7 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"--resolution must be at least 2, got {args.resolution}")
     ctl = load(controller_file(args.file))
     compiled = ctl.compile(resolution=args.resolution)
-    info = {
-        "controller": ctl.name,
-        "kind": compiled.kind,
-        "exact": compiled.kind == "multilinear",
-        "max_error": compiled.max_error,
-        "memory_bytes": compiled.memory_bytes,
-        "grid": {v.name: len(g) for v, g in zip(ctl.inputs, compiled.grids, strict=True)},
-        "reason": compiled.reason,
-    }
+    info = summary(ctl, compiled)
     if args.json:
         print(dumps_json(info))
         return 0
@@ -55,6 +47,21 @@ def run(args: argparse.Namespace) -> int:
     print(f"max error    {compiled.max_error:.3g} (measured against the interpreter)")
     print(f"memory       {compiled.memory_bytes} bytes")
     return 0
+
+
+def summary(ctl, compiled) -> dict:
+    """The ``--json`` object of a compiled controller: kind, exact, the measured max_error
+    (output units), memory_bytes, grid points per input and why the exact path did not
+    apply (also shown by the browser workbench)."""
+    return {
+        "controller": ctl.name,
+        "kind": compiled.kind,
+        "exact": compiled.kind == "multilinear",
+        "max_error": compiled.max_error,
+        "memory_bytes": compiled.memory_bytes,
+        "grid": {v.name: len(g) for v, g in zip(ctl.inputs, compiled.grids, strict=True)},
+        "reason": compiled.reason,
+    }
 
 
 def _count(items, word: str) -> str:

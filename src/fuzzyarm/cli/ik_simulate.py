@@ -200,15 +200,16 @@ def build_trajectory(robot, args, demo: dict):
     return traj, q0, kind
 
 
-def prepare(args: argparse.Namespace):
+def prepare(args: argparse.Namespace, robot=None):
     """(robot, solver, trajectory, q0 [rad], head) of a fresh simulation from the options
-    (the browser workbench passes the same attributes); ``simulate_options(args)`` gives the
-    runner's keyword arguments."""
+    (the browser workbench passes the same attributes, and a ``robot`` it built itself from
+    link lengths or an upload); ``simulate_options(args)`` gives the runner's keyword
+    arguments."""
     from fuzzyarm.ik import make_solver
     from fuzzyarm.ik.params import with_params
     from fuzzyarm.infra.errors import InputError
 
-    robot = _robot(args.robot, args.tip)
+    robot = _robot(args.robot, args.tip) if robot is None else robot
     trajectory, q0, kind = build_trajectory(robot, args, DEMOS.get(args.robot, {}))
     options = with_params(dict(parse_option(text) for text in args.option), args.params,
                           args.method)
