@@ -53,7 +53,11 @@ class Workbench:
         if not self.workdir.is_dir():
             raise InputError(f"--workdir {workdir}: not a folder")
         self.host = host
-        self.port = free_port(host) if not port else port
+        try:
+            self.port = free_port(host) if not port else port
+        except OSError as exc:
+            raise InputError(f"--host {host}: cannot listen there ({exc.strerror or exc})") \
+                from None
         try:
             self.server = viser.ViserServer(host=host, port=self.port, label="fuzzyarm",
                                             verbose=False)
@@ -91,11 +95,11 @@ class Workbench:
 def serve(host: str = "127.0.0.1", port: int | None = DEFAULT_PORT,
           workdir: str | Path = ".", stop: threading.Event | None = None) -> None:
     """Start the workbench, print its address and serve until Ctrl-C (or ``stop``)."""
+    bench = Workbench(host, port, workdir)
     if not loopback(host):
         print(f"fuzzyarm ui: warning: listening on {host}: anyone who can reach this address "
               "can run simulations, write into the work folder and drive the arm",
               file=sys.stderr, flush=True)
-    bench = Workbench(host, port, workdir)
     print(f"fuzzyarm ui: open {bench.url} (work folder {bench.workdir}; Ctrl-C to stop)",
           flush=True)
     stop = stop or threading.Event()

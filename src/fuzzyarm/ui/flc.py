@@ -128,12 +128,14 @@ def evaluate(ctl: Controller, inputs: dict[str, float]) -> Evaluation:
 def surface(ctl: Controller, x_name: str, y_name: str | None, output: str,
             held: dict[str, float], points: int = 41):
     """The output over a grid of input ``x_name`` (and ``y_name``; None: a curve), the other
-    inputs held at ``held``: (xs, ys, values (len(ys), len(xs))) or (xs, None, values)."""
+    inputs held at ``held`` (their range centre when missing): (xs, ys, values (len(ys),
+    len(xs))) or (xs, None, values)."""
     xv = ctl.variable(x_name)
     if output not in ctl.output_names:
         raise InputError(f"unknown output {output!r} (outputs: {', '.join(ctl.output_names)})")
     xs = np.linspace(*xv.range, 4 * points if y_name is None else points)
-    others = {n: float(held[n]) for n in ctl.input_names if n not in (x_name, y_name)}
+    others = {v.name: float(held.get(v.name, centre(v))) for v in ctl.inputs
+              if v.name not in (x_name, y_name)}
     if y_name is None:
         return xs, None, np.asarray(ctl.evaluate({**others, x_name: xs})[output], float)
     if y_name == x_name:

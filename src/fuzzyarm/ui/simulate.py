@@ -286,8 +286,8 @@ def error_norm(result: SimResult) -> np.ndarray:
 def q_reaching(robot: Robot, q: np.ndarray, point: np.ndarray, iterations: int = 300,
                tol: float = 1e-6) -> np.ndarray:
     """Joint angles [rad] near ``q`` whose tip is at ``point`` (the position rows [in]; other
-    task rows held), by the library's damped least squares; within the joint limits. The
-    closest reachable pose when ``point`` is beyond reach."""
+    task rows held), by the library's damped least squares within the joint limits; towards
+    the point as far as ``iterations`` steps go when it is beyond reach."""
     from fuzzyarm.ik import make_solver
 
     rows = list(robot.position_rows)
