@@ -178,16 +178,9 @@ class SimulatePage:
             self.now = gui.add_markdown("–")
             self.keep_ghost = gui.add_button("Keep as ghost")
             self.show_ghost = gui.add_checkbox("Show ghost", True)
-        import viser
-
-        self.plot = gui.add_uplot(
-            (np.zeros(2), np.zeros(2), np.full(2, np.nan)),
-            (viser.uplot.Series(label="t [s]"),
-             viser.uplot.Series(label="error [in]", stroke="red", width=2),
-             viser.uplot.Series(label="ghost [in]", stroke="gray", width=1)),
-            title="position error", aspect=1.8,
-            scales={"x": viser.uplot.Scale(time=False, auto=True),
-                    "y": viser.uplot.Scale(auto=True)})
+        self.plot_folder = gui.add_folder("Position error")
+        self.plot = None
+        self._plot_series = 0
         self.metrics = gui.add_markdown("")
         with gui.add_folder("Record and save", expand_by_default=False):
             self.every = gui.add_number("Keep every k-th cycle", 1, min=1, step=1)
@@ -445,14 +438,31 @@ class SimulatePage:
             self._draw()
 
     def _plot(self) -> None:
+        """The error plot of the run (and of the ghost, held at its last value after its
+        end), rebuilt when the number of curves changes (uPlot cannot draw a NaN curve)."""
+        import viser
+
         run, ghost = self.run, self.ghost
         t = run.result.t
-        error = sim.error_norm(run.result)
-        other = np.full(len(t), np.nan)
+        data = [t, sim.error_norm(run.result)]
+        series = [viser.uplot.Series(label="t [s]"),
+                  viser.uplot.Series(label="error [in]", stroke="red", width=2)]
         if ghost is not None:
-            other = np.interp(t, ghost.result.t, sim.error_norm(ghost.result),
-                              right=np.nan)
-        self.plot.data = (t, error, other)
+            ghost_error = sim.error_norm(ghost.result)
+            data.append(np.interp(t, ghost.result.t, ghost_error))
+            series.append(viser.uplot.Series(label=f"ghost: {ghost.label}", stroke="gray",
+                                             width=1.5))
+        if self.plot is not None and self._plot_series == len(series):
+            self.plot.data = tuple(data)
+            return
+        if self.plot is not None:
+            self.plot.remove()
+        with self.plot_folder:
+            self.plot = self.server.gui.add_uplot(
+                tuple(data), tuple(series), aspect=1.8,
+                scales={"x": viser.uplot.Scale(time=False, auto=True),
+                        "y": viser.uplot.Scale(auto=True)})
+        self._plot_series = len(series)
 
     def _metrics(self) -> None:
         columns = [("this run", self.run)] + ([("ghost", self.ghost)] if self.ghost else [])

@@ -19,6 +19,11 @@ _METHOD = {"FIKM scheme 3": ("fikm", 3), "FIKM scheme 2": ("fikm", 2),
            "FIKM scheme 1": ("fikm", 1), "DLS": ("dls", None), "pinv": ("pinv", None)}
 
 
+def _note(html: str) -> str:
+    """A line of the panel's text size."""
+    return f'<p style="font-size: 0.875em; margin: 0.25em 0.5em">{html}</p>'
+
+
 class TeleopMount:
     """Starts and stops one teleoperation page next to the workbench."""
 
@@ -79,7 +84,7 @@ class TeleopPanel:
         self.rate = gui.add_number("Loop rate [Hz]", 40.0, min=1.0, max=2000.0, step=1.0)
         self.start = gui.add_button("Start teleoperation", color="green")
         self.stop = gui.add_button("Stop", color="red", disabled=True)
-        self.link = gui.add_html("<p>not running</p>")
+        self.link = gui.add_html(_note("not running"))
         self.start.on_click(self._on_start)
         self.stop.on_click(self._on_stop)
 
@@ -89,13 +94,13 @@ class TeleopPanel:
         except (FuzzyarmError, TypeError, ValueError) as exc:
             notify(event.client, "Teleop", str(exc))
             return
-        self.link.content = (f'<p>running: <a href="{url}" target="_blank" rel="noopener">'
-                             f"{url}</a> (opens in a new tab)</p>")
+        self.link.content = _note(f'running: <a href="{url}" target="_blank" rel="noopener">'
+                                  f"{url}</a> (opens in a new tab)")
         self.start.disabled, self.stop.disabled = True, False
 
     def _on_stop(self, _event) -> None:
         self.mount.stop()
-        self.link.content = "<p>stopped</p>"
+        self.link.content = _note("stopped")
         self.start.disabled, self.stop.disabled = False, True
 
     def close(self) -> None:
