@@ -129,6 +129,21 @@ def test_simulate_run_and_scrub(bench):
     wait_for(lambda: abs(sim.playback.frame - last / 2) < 0.1 * last, LIMIT,
              lambda: f"a frame near the middle (at {sim.playback.frame})")
     tab.get_by_text(re.compile(rf"frame {sim.playback.frame} of {last}")).wait_for()
+
+    first = sim.run  # keep it as the ghost, run the FIKM, compare
+    tab.get_by_role("button", name="Keep as ghost").click()
+    wait_for(lambda: sim.ghost is first, LIMIT, "the ghost")
+    field(tab, "Method").click()
+    tab.get_by_role("option", name="fikm", exact=True).click()
+    wait_for(lambda: sim.method.value == "fikm", LIMIT, "the method choice")
+    tab.get_by_role("button", name="Run", exact=True).click()
+    wait_for(lambda: sim.run is not first and sim.run.summary["method"] == "fikm", LIMIT,
+             "the second run")
+    tab.get_by_text(re.compile(r"ghost: planar2 / dls")).first.wait_for()
+    thumb.focus()
+    for _ in range(200):
+        thumb.press("ArrowRight")
+    wait_for(lambda: sim.playback.frame >= 200, LIMIT, "the second run scrubbed")
     pixels = shot(tab, "simulate")
     blue = (pixels[..., 2] > 0.6) & (pixels[..., 0] < 0.45) & (pixels[..., 1] < 0.7)
     assert blue.mean() > 0.0005  # the arm's links

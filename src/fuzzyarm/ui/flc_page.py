@@ -12,7 +12,6 @@ and keeps the controller as it was.
 from __future__ import annotations
 
 import threading
-import traceback
 from pathlib import Path
 
 import numpy as np
@@ -20,7 +19,7 @@ import numpy as np
 from fuzzyarm.infra.errors import FuzzyarmError, InputError
 from fuzzyarm.ui import flc
 from fuzzyarm.ui.files import inside
-from fuzzyarm.ui.simulate_page import notify
+from fuzzyarm.ui.page import notify, read_upload
 
 NONE = "(none)"
 PALETTE = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2",
@@ -234,19 +233,13 @@ class FlcPage:
         self.set_controller(ctl, self.shipped.value)
 
     def _on_upload(self, event) -> None:
-        upload = event.target.value
-        try:
-            ctl = flc.load_upload(upload.name, upload.content)
-        except FuzzyarmError as exc:
-            notify(event.client, "Controller rejected", str(exc))
+        ctl = read_upload(event, flc.load_upload, "Controller")
+        if ctl is None:
             return
-        except Exception as exc:  # a reader bug must not take the page down
-            traceback.print_exc()
-            notify(event.client, "Controller rejected", f"{type(exc).__name__}: {exc}")
-            return
+        name = event.target.value.name
         self.shipped.value = NONE
-        self.set_controller(ctl, upload.name)
-        notify(event.client, "Controller loaded", f"{ctl.name} from {upload.name}", "green")
+        self.set_controller(ctl, name)
+        notify(event.client, "Controller loaded", f"{ctl.name} from {name}", "green")
 
     def _on_slider(self, event) -> None:
         self._evaluate()

@@ -11,6 +11,7 @@ notification and leaves the page as it was.
 
 from __future__ import annotations
 
+import math
 import threading
 import time
 import traceback
@@ -21,6 +22,7 @@ import numpy as np
 from fuzzyarm.infra.errors import FuzzyarmError, InputError
 from fuzzyarm.ui import simulate as sim
 from fuzzyarm.ui.files import inside, listed
+from fuzzyarm.ui.page import notify, read_upload
 
 SCALE = 0.0254
 """Scene units (metres) per inch."""
@@ -37,20 +39,17 @@ METRICS = (("status", "status", "{}"), ("cycles", "cycles", "{}"),
 """Metrics shown: summary key, label, format."""
 
 
-def notify(client, title: str, body: str, color: str = "red") -> None:
-    """A notification in the page of ``client`` (none without a client)."""
-    if client is not None:
-        client.add_notification(title, body, auto_close_seconds=6.0, color=color)
-
-
 def _quaternion_z_to(d: np.ndarray) -> tuple[float, float, float, float]:
-    """Unit quaternion (w, x, y, z) turning +z onto the direction ``d``."""
+    """Unit quaternion (w, x, y, z) of the shortest rotation taking +z onto ``d``: half the
+    angle between them about z × d."""
     d = d / np.linalg.norm(d)
-    w = 1.0 + d[2]
-    if w < 1e-9:
-        return (0.0, 1.0, 0.0, 0.0)
-    q = np.array([w, -d[1], d[0], 0.0])
-    return tuple(q / np.linalg.norm(q))
+    half = 0.5 * math.acos(float(np.clip(d[2], -1.0, 1.0)))
+    axis = np.array([-d[1], d[0], 0.0])
+    size = np.linalg.norm(axis)
+    if size < 1e-12:  # along ±z
+        return (1.0, 0.0, 0.0, 0.0) if d[2] > 0 else (0.0, 1.0, 0.0, 0.0)
+    x, y, z = math.sin(half) * axis / size
+    return (math.cos(half), float(x), float(y), float(z))
 
 
 class ArmDrawing:
@@ -254,11 +253,8 @@ class SimulatePage:
             notify(event.client, "Robot", str(exc))
 
     def _on_robot_file(self, event) -> None:
-        upload = event.target.value
-        try:
-            robot = sim.robot_from_upload(upload.name, upload.content)
-        except FuzzyarmError as exc:
-            notify(event.client, "Robot file rejected", str(exc))
+        robot = read_upload(event, sim.robot_from_upload, "Robot file")
+        if robot is None:
             return
         with self.lock:
             self.uploaded_robot = robot
@@ -623,13 +619,9 @@ class SimulatePage:
         self._loaded(run, event.client)
 
     def _on_run_file(self, event) -> None:
-        upload = event.target.value
-        try:
-            run = sim.load_run_upload(upload.name, upload.content)
-        except FuzzyarmError as exc:
-            notify(event.client, "Run file rejected", str(exc))
-            return
-        self._loaded(run, event.client)
+        run = read_upload(event, sim.load_run_upload, "Run file")
+        if run is not None:
+            self._loaded(run, event.client)
 
     def _loaded(self, run: sim.Run, client) -> None:
         self.show(run)

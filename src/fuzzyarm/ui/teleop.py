@@ -11,7 +11,7 @@ import threading
 import traceback
 
 from fuzzyarm.infra.errors import FuzzyarmError
-from fuzzyarm.ui.simulate_page import notify
+from fuzzyarm.ui.page import notify
 
 ROBOTS = ("sm2", "sm2-planar3", "planar2", "planar3")
 METHODS = ("FIKM scheme 3", "FIKM scheme 2", "FIKM scheme 1", "DLS", "pinv")
