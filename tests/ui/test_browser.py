@@ -27,6 +27,7 @@ from fuzzyarm.cli import main
 
 LIMIT = 180.0
 """Seconds any one thing may take in the page."""
+pytestmark = pytest.mark.xdist_group("ui_browser")  # one browser at a time: one GPU process
 
 
 def wait_for(predicate, timeout: float, what):
