@@ -1,4 +1,4 @@
-"""The shape of the package (issue 20), read from the source with ``ast``.
+"""The shape of the package, read from the source with ``ast``:
 
 - No import cycle between fuzzyarm modules. Every ``import`` statement counts, at module level
   or inside a function, except those under ``if TYPE_CHECKING:``. A package's ``__init__`` is a
