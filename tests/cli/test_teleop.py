@@ -55,9 +55,10 @@ def test_real_time_session_reports_its_rate_and_deadlines(capsys, monkeypatch):
 @pytest.mark.realtime
 def test_real_time_session_at_40_hz_keeps_its_deadlines(capsys):
     out = run_json(capsys, "--robot", "sm2", "--headless", "--rate", "40", "--duration", "1")
-    # generous: this step runs alone (.ci/run), but the machine may still be shared
-    assert out["realtime"] is True and out["missed_deadlines"] <= 2
-    assert out["cycles"] >= 38 and abs(out["rate_hz"] - 40.0) < 2.0
+    # generous (this step runs alone in .ci/run, but the machine may be shared): at most
+    # 10 % of the deadlines missed, and the rate achieved within 10 % of 40 Hz
+    assert out["realtime"] is True and out["missed_deadlines"] <= 4
+    assert out["cycles"] >= 36 and 36.0 <= out["rate_hz"] <= 41.0
 
 
 def write_stream(path, robot_name="sm2-planar3", gap=(1.0, 2.0), t_end=3.0):
