@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from fuzzyarm.fuzzy import dumps_fcl, dumps_fis, dumps_fll, loads_fll
+from fuzzyarm.fuzzy import dumps_fcl, dumps_fis, dumps_fll, loads_fcl, loads_fll
 from fuzzyarm.fuzzy.model import RuleActivation
 from fuzzyarm.infra.errors import DefinitionError, ParseError
 
@@ -149,8 +149,8 @@ def test_conclusion_hedges_carry_on_as_in_fuzzylite():
 
 
 def test_fcl_and_fis_refuse_what_they_cannot_hold():
-    with pytest.raises(DefinitionError, match="FCL has no hedges"):
-        dumps_fcl(loads_fll(HEDGED))
+    hedged = loads_fll(HEDGED)  # fuzzylite's FCL has hedges: they read back
+    assert loads_fcl(dumps_fcl(hedged)).rules == hedged.rules
     with pytest.raises(DefinitionError, match="rule activation 'first'"):
         dumps_fcl(controller("First 1 0"))
     with pytest.raises(DefinitionError, match="hedges"):

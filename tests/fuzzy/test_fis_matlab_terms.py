@@ -95,8 +95,9 @@ def test_fis_refuses_fuzzylite_terms_matlab_has_no_name_for():
         dumps_fis(ctl)
     assert "TERM c := Cosine 0.5 0.5;" in dumps_fcl(ctl)
     formula = loads_fll(text.replace("Cosine 0.5 0.5", "Function 1 - x"))
-    with pytest.raises(DefinitionError, match="FCL has no term type for Function"):
-        dumps_fcl(formula)
+    assert "TERM c := Function 1 - x;" in dumps_fcl(formula)  # fuzzylite's FCL dialect
+    with pytest.raises(DefinitionError, match=r"Function has no \.fis equivalent"):
+        dumps_fis(formula)
 
 
 FCL_TERMS = [

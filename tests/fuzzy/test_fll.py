@@ -173,6 +173,6 @@ def test_flc_convert_handles_fll(tmp_path, capsys):
     np.testing.assert_allclose(a.evaluate(x)["fan"], b.evaluate(x)["fan"], rtol=1e-12)
     assert main(["flc", "convert", str(src), str(tmp_path / "x.yaml")]) == 2
     assert "unknown controller file type" in capsys.readouterr().err
-    src.write_text(CHAINED)  # chained rules and hedges: FCL cannot hold them, and says so
-    assert main(["flc", "convert", str(src), str(fcl)]) == 2
-    assert "FCL rules read inputs only (write it to FLL)" in capsys.readouterr().err
+    src.write_text(CHAINED)  # chained rules and hedges: fuzzylite's FCL dialect holds them
+    assert main(["flc", "convert", str(src), str(fcl)]) == 0
+    assert load(fcl).rules == load(src).rules

@@ -77,15 +77,8 @@ def test_the_unmodified_text_is_valid():
             16,
             "variable 'y', term 'hi': gaussian sigma must be > 0",
         ),
-        (
-            "TERM b := (0, 0) (1, 1);",
-            "TERM a := (0, 0) (1, 1);",
-            11,
-            10,
-            "term 'a' of 'x' is defined twice",
-        ),
         ("METHOD : COGS;", "METHOD : FANCY;", 16, 14, "unsupported defuzzification METHOD 'FANCY'"),
-        ("AND : PROD;", "AND : BDIF;", 19, 11, "unsupported AND 'BDIF' (supported: PROD, MIN)"),
+        ("AND : PROD;", "AND : XPROD;", 19, 11, "unsupported AND 'XPROD' (supported: PROD, MIN"),
         (
             "RULE 1 : IF x IS a THEN",
             "RULE 1 : IF x IS c THEN",
@@ -98,7 +91,7 @@ def test_the_unmodified_text_is_valid():
             "RULE 1 : IF z IS a THEN",
             20,
             17,
-            "unknown input variable 'z' (inputs: x)",
+            "unknown variable 'z' (inputs: x; outputs: y)",
         ),
         ("THEN y IS lo;", "THEN y IS lo WITH 2;", 20, 37, "rule 1: rule 'IF x IS a THEN y IS lo"),
         (

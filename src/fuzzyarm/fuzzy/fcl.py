@@ -1,7 +1,7 @@
 """Read and write IEC 61131-7 Fuzzy Control Language (FCL).
 
 ``loads_fcl(text, file=...)`` parses one ``FUNCTION_BLOCK`` into a :class:`Controller`;
-``dumps_fcl(ctl)`` writes standard FCL that reads back into an equal controller.
+``dumps_fcl(ctl)`` (:mod:`fuzzyarm.fuzzy.fcl_write`) writes FCL that reads back equal.
 
 Reading accepts the standard syntax plus the dialects written by jFuzzyLogic and fuzzylite:
 keywords in any case; comments ``(* … *)``, ``/* … */`` and ``// …``; ``RANGE := (lo .. hi);``
@@ -11,23 +11,36 @@ point lists ``(x, y) (x, y) …`` (end values held beyond the first/last point),
 ``Ramp``, ``Rectangle``, ``GAUSS``/``Gaussian``, ``GBELL``/``Bell``, ``SIGM``/``Sigmoid``,
 ``Discrete``, ``Constant``, ``Linear``, and fuzzylite's ``SShape``, ``ZShape``, ``PiShape``,
 ``GaussianProduct``, ``SigmoidDifference``, ``SigmoidProduct``, ``Cosine``, ``Spike``,
-``Concave``, ``Arc``, ``SemiEllipse``, ``Binary`` with fuzzylite's parameter orders);
-``ACCU`` in the rule block or in ``DEFUZZIFY``; ``DEFAULT := NC`` or ``DEFAULT := x | NC``
-(hold the previous output: ``lock_previous``, with default NaN or x); a variable without
-terms (its ``RANGE`` needed); a point ``RANGE`` (lo = hi) for a Takagi–Sugeno output.
-In rule conditions ``NOT`` binds tightest, then ``AND``, then ``OR``.
+``Concave``, ``Arc``, ``SemiEllipse``, ``Binary`` with fuzzylite's parameter orders, and
+``Function <formula>``); ``ACCU`` in the rule block or in ``DEFUZZIFY``; ``DEFAULT := NC`` or
+``DEFAULT := x | NC`` (hold the previous output: ``lock_previous``, with default NaN or x); a
+variable without terms (its ``RANGE`` needed); a point ``RANGE`` (lo = hi) for a
+Takagi–Sugeno output. In rule conditions ``NOT`` binds tightest, then ``AND``, then ``OR``.
+
+fuzzylite's dialect, where it is unambiguous: its norm names (``AND``/``ACT``: ``BDIF DPROD
+EPROD HPROD NMIN``; ``OR``/``ACCU``: ``DSUM ESUM HSUM NMAX``, and ``SUM``; ``NSUM`` keeps the
+standard's meaning, the normalised sum), ``METHOD : COGSS`` (weighted sum), conditions that
+read another rule's output (chained controllers, evaluated in dependency order), hedges after
+``IS`` (``very somewhat seldom extremely not any``, in conditions and conclusions, with
+fuzzylite's meaning), and a term defined twice (the last definition kept, with a
+``FileWarning``). A block without ``ACCU`` sums over its rules for Takagi–Sugeno outputs
+(``Constant``/``Linear``/``Function`` terms). In a file fuzzylite exported — its rules end
+without ``;`` — a block without ``ACCU`` also sums for singleton outputs (fuzzylite's
+aggregation "none") and ``COGS`` over monotonic terms (ramps, sigmoids, S/Z shapes, concave)
+is fuzzylite's Tsukamoto; elsewhere they keep the standard's MAX and weighted average.
 
 Writing uses the standard constructs, one statement per line: point lists for piecewise-linear
 terms, numbers for singletons, ``ACCU`` in the rule block, rule keywords in lower case (FCL
 keywords are case-insensitive; fuzzylite needs lower case) and parentheses around every nested
 AND/OR (jFuzzyLogic gives AND and OR equal precedence). Gaussian, bell and sigmoid terms are
 written as jFuzzyLogic's ``GAUSS``/``GBELL``/``SIGM``, TSK consequents as fuzzylite's
-``Constant``/``Linear``, the other smooth terms by fuzzylite's names (``Binary`` with a finite
-direction point); formula terms, hedges, chained rules, rule activation methods, operators
-and defuzzifiers FCL has no keyword for, and ``lock_range`` outputs are refused (FLL holds
-them); ``lock_previous`` is written as ``DEFAULT := NC`` (``x | NC`` with a default x). FCL
-has no place for an output's integration ``resolution`` or the controller's ``out_of_range``
-policy: the reader uses the defaults.
+``Constant``/``Linear``/``Function``, the other smooth terms by fuzzylite's names (``Binary``
+with a finite direction point); hedges, chained rules and fuzzylite's norms in its dialect.
+Refused (FLL holds them): rule activation methods, the operators and defuzzifiers FCL has no
+keyword for (Tsukamoto: the standard's COGS would read back as a weighted average) and
+``lock_range`` outputs; ``lock_previous`` is written as ``DEFAULT := NC`` (``x | NC`` with a
+default x). FCL has no place for an output's integration ``resolution`` or the controller's
+``out_of_range`` policy: the reader uses the defaults.
 """
 
 from __future__ import annotations
@@ -43,6 +56,7 @@ from fuzzyarm.fuzzy.fcl_syntax import (
     ACT,
     AND,
     DE_MORGAN,
+    HEDGE_WORDS,
     METHOD_ALIASES,
     METHODS,
     NESTING,
@@ -51,6 +65,7 @@ from fuzzyarm.fuzzy.fcl_syntax import (
     tokenize,
 )
 from fuzzyarm.fuzzy.fcl_write import dumps_fcl
+from fuzzyarm.fuzzy.formula import Function
 from fuzzyarm.fuzzy.membership import (
     Bell,
     Constant,
@@ -58,12 +73,13 @@ from fuzzyarm.fuzzy.membership import (
     LeftShoulder,
     Linear,
     MembershipFunction,
+    Ramp,
     RightShoulder,
     Sigmoid,
     Singleton,
 )
 from fuzzyarm.fuzzy.model import InputVariable, OutputVariable, Rule, RuleBlock, Term, named
-from fuzzyarm.infra.errors import DefinitionError, ParseError
+from fuzzyarm.infra.errors import DefinitionError, FileWarning, ParseError, warn
 
 __all__ = ["dumps_fcl", "loads_fcl"]
 
@@ -98,8 +114,12 @@ class _Var:
 
 class _Parser:
     def __init__(self, text: str, file: str):
-        self.file = file
+        self.file, self.text = file, text
         self.tokens = tokenize(text, file)
+        self.line_starts = [0] + [i + 1 for i, ch in enumerate(text) if ch == "\n"]
+        #: the file is fuzzylite's export (its rules end without ';'): then an absent ACCU is
+        #: fuzzylite's "none" and COGS over monotonic terms is Tsukamoto
+        self.fuzzylite = False
         self.pos = 0
         self.vars: dict[str, _Var] = {}
         self.blocks: list[tuple[Token, dict[str, str], list]] = []
@@ -280,13 +300,20 @@ class _Parser:
 
     def term(self, var: _Var) -> tuple[Token, MembershipFunction]:
         tok = self.name("a term name after TERM")
-        if any(t.text == tok.text for t, _ in var.terms):
-            raise self.error(f"term {tok.text!r} of {var.name.text!r} is defined twice", tok)
+        if any(t.text == tok.text for t, _ in var.terms):  # fuzzylite's rules use the last one
+            warn(
+                f"{self.file}:{tok.line}:{tok.column}: term {tok.text!r} of {var.name.text!r} "
+                "is defined again; the last definition is kept",
+                FileWarning,
+            )
+            var.terms[:] = [(t, mf) for t, mf in var.terms if t.text != tok.text]
         self.sym(":=", "after TERM name")
         start = self.peek()
         try:
             with named(var.name.text, tok.text):
-                if start.text == "(":
+                if start.kind == "name" and start.text.upper() == "FUNCTION":
+                    mf = Function(self.formula())
+                elif start.text == "(":
                     points = []
                     while self.peek().text == "(":
                         self.next()
@@ -314,7 +341,7 @@ class _Parser:
                 elif start.kind == "name":
                     raise self.error(
                         f"unknown membership function {start.text!r} (supported: point list, "
-                        f"number, {', '.join(sorted([*_SHAPES, 'RAMP']))})",
+                        f"number, {', '.join(sorted([*_SHAPES, 'RAMP', 'FUNCTION']))})",
                         start,
                     )
                 else:
@@ -323,6 +350,20 @@ class _Parser:
             raise self.error(str(exc), start) from None
         self.sym(";", f"after the definition of term {tok.text!r}")
         return tok, mf
+
+    def formula(self) -> str:
+        """fuzzylite's ``Function <formula>``: the text up to the ``;`` (keyword consumed)."""
+        self.next()
+        start = self.peek()
+        while self.peek().kind != "eof" and self.peek().text != ";":
+            self.next()
+        end = self.peek()
+        if end.kind == "eof" or end is start:
+            raise self.expected("a formula and ';' after Function", end)
+        return self.text[self._offset(start) : self._offset(end)].strip()
+
+    def _offset(self, tok: Token) -> int:
+        return self.line_starts[tok.line - 1] + tok.column - 1
 
     def rule_block(self) -> None:
         self.next()
@@ -373,6 +414,8 @@ class _Parser:
         # fuzzylite omits the ';' after a rule
         if self.peek().text == ";" or not (self.at("RULE", "END_RULEBLOCK")):
             self.sym(";", f"at the end of rule {label.text}")
+        else:
+            self.fuzzylite = True
         return label, antecedent, consequents, weight, wtok
 
     def condition(self, depth: int = 0):
@@ -398,30 +441,57 @@ class _Parser:
             inner = self.condition(depth + 1)
             self.sym(")", "to close '('")
             return inner
-        var = self.name("an input variable name, NOT or '('")
+        var = self.name("a variable name, NOT or '('")
         self.keyword("IS", f"after {var.text!r}")
         negated = self.at("NOT")
         if negated:
             self.next()
-        term = self.name(f"a term name after '{var.text} IS'")
-        atom = ("is", var, term)
+        hedges, term = self.hedged(var)
+        atom = ("is", var, term, hedges)
         return ("not", atom) if negated else atom
+
+    def hedged(self, var: Token) -> tuple[tuple[str, ...], Token | None]:
+        """fuzzylite's hedges before a term (``very A``, ``any``), then the term (None after
+        ``any``). A hedge word is a term name unless a name follows it."""
+        hedges = []
+        declared = self.vars.get(var.text)
+        names = {t.text for t, _ in (declared.terms or ())} if declared else set()
+        while self.peek().kind == "name" and self.peek().text.lower() in HEDGE_WORDS:
+            word, after = self.peek(), self.peek(1)
+            if after.kind == "name" and not self._keyword(after):
+                hedges.append(self.next().text.lower())
+                continue
+            if word.text.lower() == "any" and word.text not in names:
+                self.next()
+                return (*hedges, "any"), None
+            break
+        return tuple(hedges), self.name(f"a term name after '{var.text} IS'")
+
+    @staticmethod
+    def _keyword(tok: Token) -> bool:
+        return tok.text.upper() in ("AND", "OR", "THEN", "WITH", "RULE", "END_RULEBLOCK")
 
     def conclusion(self):
         var = self.name("an output variable name")
         self.keyword("IS", f"after {var.text!r}")
-        term = self.name(f"a term name after '{var.text} IS'")
-        return var, term
+        hedges, term = self.hedged(var)
+        if term is None:
+            raise self.error(f"a rule cannot conclude '{var.text} IS any'", var)
+        return var, term, hedges
 
     # -- semantic checks and construction
-    def resolve(self, var_tok: Token, term_tok: Token, output: bool) -> None:
+    def resolve(self, var_tok: Token, term_tok: Token | None, output: bool) -> None:
+        """Check a rule's variable and term exist (``output``: a conclusion; a condition may
+        read an input or, chained as fuzzylite writes it, another rule's output)."""
         var = self.vars.get(var_tok.text)
-        kind = "output" if output else "input"
-        if var is None or var.output != output:
-            names = ", ".join(n for n, v in self.vars.items() if v.output == output)
-            raise self.error(
-                f"unknown {kind} variable {var_tok.text!r} ({kind}s: {names})", var_tok
-            )
+        if var is None or (output and not var.output):
+            outs = ", ".join(n for n, v in self.vars.items() if v.output)
+            ins = ", ".join(n for n, v in self.vars.items() if not v.output)
+            names = f"outputs: {outs}" if output else f"inputs: {ins}; outputs: {outs}"
+            what = "output variable" if output else "variable"
+            raise self.error(f"unknown {what} {var_tok.text!r} ({names})", var_tok)
+        if term_tok is None:
+            return
         if not any(t.text == term_tok.text for t, _ in var.terms or ()):
             terms = ", ".join(t.text for t, _ in var.terms or ())
             raise self.error(
@@ -432,8 +502,9 @@ class _Parser:
     def expr(self, node):
         kind = node[0]
         if kind == "is":
-            self.resolve(node[1], node[2], output=False)
-            return Is(node[1].text, node[2].text)
+            _, var, term, hedges = node
+            self.resolve(var, term, output=False)
+            return Is(var.text, term.text if term else None, hedges)
         if kind == "not":
             return Not(self.expr(node[1]))
         args = [self.expr(a) for a in node[1]]
@@ -452,19 +523,20 @@ class _Parser:
         for number, (name_tok, ops, raw_rules) in enumerate(self.blocks, start=1):
             rules = []
             for label, antecedent, consequents, weight, wtok in raw_rules:
-                for var_tok, term_tok in consequents:
+                for var_tok, term_tok, _ in consequents:
                     self.resolve(var_tok, term_tok, output=True)
                 try:
                     rules.append(
                         Rule(
                             self.expr(antecedent),
-                            tuple((v.text, t.text) for v, t in consequents),
+                            tuple((v.text, t.text) for v, t, _ in consequents),
                             weight,
+                            tuple(h for _, _, h in consequents),
                         )
                     )
                 except DefinitionError as exc:
                     raise self.error(f"rule {label.text}: {exc}", wtok or label) from None
-            accumulation = ops.get("ACCU") or self._output_accu(raw_rules, name_tok)
+            accumulation = ops.get("ACCU") or self._output_accu(raw_rules, name_tok, outputs)
             blocks.append(
                 self._block(
                     name_tok.text if name_tok else f"block{number}", ops, rules, accumulation
@@ -477,8 +549,11 @@ class _Parser:
             raise self.error(str(exc), self.tokens[0]) from None
         return ctl
 
-    def _output_accu(self, raw_rules, name_tok) -> str:
-        concluded = {v.text for _, _, consequents, _, _ in raw_rules for v, _ in consequents}
+    def _output_accu(self, raw_rules, name_tok, outputs) -> str:
+        """The accumulation of a block without ``ACCU``: what its outputs declare; else the
+        sum for Takagi–Sugeno outputs and for weighted outputs in fuzzylite's dialect (its
+        "none": every rule counts), MAX otherwise."""
+        concluded = {v.text for _, _, consequents, _, _ in raw_rules for v, _, _ in consequents}
         if not concluded:  # a block without rules: take what the outputs declare
             concluded = {n for n, v in self.vars.items() if v.output}
         found = {self.vars[n].accumulation for n in concluded} - {None}
@@ -487,14 +562,20 @@ class _Parser:
                 f"outputs of one rule block declare different ACCU ({', '.join(sorted(found))})",
                 name_tok or self.tokens[0],
             )
-        return found.pop() if found else "max"
+        if found:
+            return found.pop()
+        weighted = [o for o in outputs if o.name in concluded and o.defuzzifier in _WEIGHTED]
+        if weighted and len(weighted) == len(concluded):
+            tsk = all(o.defuzzifier != "wa" for o in weighted)
+            return "sum" if tsk or self.fuzzylite else "max"
+        return "max"
 
     def _block(self, name, ops, rules, accumulation) -> RuleBlock:
         and_op, or_op = ops.get("AND"), ops.get("OR")
         if and_op is None and or_op is not None:
-            and_op = DE_MORGAN[or_op] or "min"
+            and_op = DE_MORGAN.get(or_op, "min")
         if or_op is None:
-            or_op = DE_MORGAN[and_op or "min"]
+            or_op = DE_MORGAN.get(and_op or "min", "max")
         return RuleBlock(
             name,
             tuple(rules),
@@ -517,20 +598,41 @@ class _Parser:
         try:
             if not var.output:
                 return InputVariable(name, rng, tuple(terms))
-            tsk = any(isinstance(mf, Constant | Linear) for _, mf in var.terms)
+            tsk = any(isinstance(mf, Constant | Linear | Function) for _, mf in var.terms)
             method = var.method or "wa"
-            if tsk and method != "wa":
-                raise DefinitionError("Constant/Linear (TSK) terms need METHOD : COGS")
+            if tsk and method not in ("wa", "ws"):
+                raise DefinitionError("Constant/Linear/Function (TSK) terms need METHOD : COGS")
+            if method == "wa" and self.fuzzylite and _monotonic(terms):  # fuzzylite's COGS
+                method, terms = "tsukamoto", [Term(t.name, _as_ramp(t.mf)) for t in terms]
             return OutputVariable(
                 name,
                 rng,
                 tuple(terms),
-                defuzzifier="tsk" if tsk else method,
+                defuzzifier="tsk" if tsk and method == "wa" else method,
                 default=var.default,
                 lock_previous=var.lock_previous,
             )
         except DefinitionError as exc:
             raise self.error(str(exc), var.block) from None
+
+
+_WEIGHTED = ("wa", "tsk", "ws", "tsukamoto")
+
+
+def _monotonic(terms) -> bool:
+    """Every term is a monotonic fuzzy set (a shoulder counts: it is a ramp)."""
+    kinds = (LeftShoulder, RightShoulder)
+    return bool(terms) and all(
+        isinstance(t.mf, kinds) or (isinstance(t.mf, MembershipFunction) and t.mf.monotonic)
+        for t in terms
+    )
+
+
+def _as_ramp(mf):
+    """A shoulder as the ``Ramp`` it is (Tsukamoto needs its inverse), other terms as they are."""
+    if isinstance(mf, LeftShoulder):
+        return Ramp(mf.b, mf.a)
+    return Ramp(mf.a, mf.b) if isinstance(mf, RightShoulder) else mf
 
 
 def _span(mfs, xs_written) -> tuple[float, float]:
@@ -546,7 +648,7 @@ def _span(mfs, xs_written) -> tuple[float, float]:
         elif isinstance(mf, Sigmoid):
             width = 6.0 / abs(mf.slope) if mf.slope else 1.0
             xs = (mf.center - width, mf.center + width)
-        elif isinstance(mf, Linear):
+        elif isinstance(mf, Linear | Function):
             continue
         else:
             xs = tuple(x for x, _ in mf.points())

@@ -14,6 +14,7 @@ __all__ = [
     "ACT",
     "AND",
     "DE_MORGAN",
+    "HEDGE_WORDS",
     "METHODS",
     "METHOD_ALIASES",
     "NESTING",
@@ -22,15 +23,61 @@ __all__ = [
     "tokenize",
 ]
 
-# FCL keyword ↔ engine name
-METHODS = {"COGS": "wa", "COG": "cog", "COA": "bisector", "MM": "mom", "LM": "som", "RM": "lom"}
+# FCL keyword ↔ engine name (the standard's first, then fuzzylite's names for its norms)
+METHODS = {
+    "COGS": "wa",
+    "COG": "cog",
+    "COA": "bisector",
+    "MM": "mom",
+    "LM": "som",
+    "RM": "lom",
+    "COGSS": "ws",  # fuzzylite's weighted sum
+}
 METHOD_ALIASES = {"BIS": "bisector", "MOM": "mom", "SOM": "som", "LOM": "lom"}  # fuzzylite
-AND = {"PROD": "prod", "MIN": "min"}
-OR = {"MAX": "max", "ASUM": "probor", "BSUM": "bsum"}
-ACT = {"PROD": "prod", "MIN": "min"}
-ACCU = {"MAX": "max", "SUM": "sum", "BSUM": "bsum", "NSUM": "nsum"}
+AND = {
+    "PROD": "prod",
+    "MIN": "min",
+    "BDIF": "bdif",
+    "DPROD": "drastic_prod",
+    "EPROD": "einstein_prod",
+    "HPROD": "hamacher_prod",
+    "NMIN": "nilpotent_min",
+}
+_SNORMS = {
+    "MAX": "max",
+    "ASUM": "probor",
+    "BSUM": "bsum",
+    "DSUM": "drastic_sum",
+    "ESUM": "einstein_sum",
+    "HSUM": "hamacher_sum",
+    "NMAX": "nilpotent_max",
+}
+OR = {**_SNORMS, "SUM": "sum"}
+ACT = AND
+# NSUM is the standard's normalised sum (fuzzylite writes NSUM for its NormalizedSum, a bounded
+# sum: the standard's meaning is kept)
+ACCU = {"MAX": "max", "SUM": "sum", "BSUM": "bsum", "NSUM": "nsum", **_SNORMS}
 NESTING = MAX_DEPTH  # NOTs and "(" around any part of a condition
-DE_MORGAN = {"min": "max", "prod": "probor", "max": "min", "probor": "prod", "bsum": None}
+#: an operator left out is the other one's De Morgan partner (AND MIN when OR is BSUM)
+DE_MORGAN = {
+    "min": "max",
+    "prod": "probor",
+    "max": "min",
+    "probor": "prod",
+    "bsum": "min",
+    "drastic_prod": "drastic_sum",
+    "drastic_sum": "drastic_prod",
+    "einstein_prod": "einstein_sum",
+    "einstein_sum": "einstein_prod",
+    "hamacher_prod": "hamacher_sum",
+    "hamacher_sum": "hamacher_prod",
+    "nilpotent_min": "nilpotent_max",
+    "nilpotent_max": "nilpotent_min",
+    "bdif": "bsum",
+    "sum": "min",
+}
+#: fuzzylite's hedges, as they may appear after IS in its FCL rules
+HEDGE_WORDS = ("not", "very", "somewhat", "seldom", "extremely", "any")
 
 # ----------------------------------------------------------------------------- lexer
 

@@ -7,10 +7,12 @@ import re
 
 from fuzzyarm.fuzzy.catalogue import number_text as _num
 from fuzzyarm.fuzzy.catalogue import parameters, spelling
-from fuzzyarm.fuzzy.conditions import And, Is, Not, atoms
+from fuzzyarm.fuzzy.conditions import And, Is, Not
 from fuzzyarm.fuzzy.controller import Controller
 from fuzzyarm.fuzzy.fcl_syntax import ACCU, ACT, AND, METHODS, OR
+from fuzzyarm.fuzzy.formula import Function
 from fuzzyarm.fuzzy.membership import Binary, Constant, Singleton
+from fuzzyarm.fuzzy.model import refuse_fis_only
 from fuzzyarm.infra.errors import DefinitionError
 
 __all__ = ["dumps_fcl"]
@@ -30,23 +32,27 @@ def _mf_text(mf) -> str:
         if math.isinf(point):
             raise DefinitionError(f"FCL cannot write a Binary step at {mf.start} (write it to FLL)")
         mf = Binary(mf.start, point)
+    if isinstance(mf, Function):  # fuzzylite's dialect
+        return f"Function {mf.formula}"
     shape = spelling("fcl", mf)
     if shape is None:
         raise DefinitionError(f"FCL has no term type for {type(mf).__name__} (write it to FLL)")
     return " ".join([shape.name, *map(_num, parameters(shape, mf))])
 
 
+def _term_text(hedges, term: str | None) -> str:
+    """``[hedge …] term`` (fuzzylite's hedges; ``any`` alone stands for the term)."""
+    return " ".join([*hedges, *([term] if term is not None else [])])
+
+
 def _expr_text(expr, parent: str = "") -> str:
-    """Rule condition text; keywords in lower case, which fuzzylite requires and FCL allows."""
-    if isinstance(expr, Is) and expr.hedges:
-        raise DefinitionError(f"FCL has no hedges: '{expr}' (write it to FLL)")
-    if isinstance(expr, Not) and isinstance(expr.arg, Is) and expr.arg.hedges:
-        raise DefinitionError(f"FCL has no hedges: '{expr.arg}' (write it to FLL)")
+    """Rule condition text; keywords in lower case, which fuzzylite requires and FCL allows
+    (hedges and outputs read by a condition in fuzzylite's dialect)."""
     if isinstance(expr, Is):
-        return f"{expr.variable} is {expr.term}"
+        return f"{expr.variable} is {_term_text(expr.hedges, expr.term)}"
     if isinstance(expr, Not):
         if isinstance(expr.arg, Is):
-            return f"{expr.arg.variable} is not {expr.arg.term}"
+            return f"{expr.arg.variable} is not {_term_text(expr.arg.hedges, expr.arg.term)}"
         if isinstance(expr.arg, Not):  # NOT binds tightest: no parentheses, no extra nesting
             return f"not {_expr_text(expr.arg)}"
         return f"not ({_expr_text(expr.arg)})"
@@ -78,7 +84,8 @@ def _key(table: dict[str, str], value: str) -> str:
 
 def _check_fcl(ctl: Controller) -> None:
     """``DefinitionError`` naming the first feature of ``ctl`` that FCL cannot hold."""
-    outputs = set(ctl.output_names)
+    for var in ctl.inputs + ctl.outputs:
+        refuse_fis_only(var, "FCL")
     for block in ctl.blocks:
         if block.rule_activation.method != "general":
             raise DefinitionError(
@@ -91,17 +98,6 @@ def _check_fcl(ctl: Controller) -> None:
                 raise DefinitionError(
                     f"rule block {block.name!r}: FCL has no {attr} {value!r} "
                     f"(valid: {', '.join(tables[attr].values())}; write it to FLL)"
-                )
-        for rule in block.rules:
-            if any(rule.conclusion_hedges):
-                raise DefinitionError(
-                    f"FCL has no hedges: conclusion of '{rule}' (write it to FLL)"
-                )
-            read = [a.variable for a in atoms(rule.antecedent) if a.variable in outputs]
-            if read:
-                raise DefinitionError(
-                    f"rule '{rule}' reads output {read[0]!r}: FCL rules read inputs only "
-                    "(write it to FLL)"
                 )
     for var in ctl.outputs:
         if var.defuzzifier not in (*METHODS.values(), "tsk"):
@@ -136,7 +132,7 @@ def dumps_fcl(ctl: Controller) -> str:
         out.append(f"DEFUZZIFY {var.name}")
         out.append(f"    RANGE := ({_num(var.range[0])} .. {_num(var.range[1])});")
         for t in var.terms:  # a Constant outside TSK is FCL's singleton (a number)
-            crisp = var.defuzzifier != "tsk" and isinstance(t.mf, Constant)
+            crisp = var.defuzzifier not in ("tsk", "ws") and isinstance(t.mf, Constant)
             mf = Singleton(t.mf.value) if crisp else t.mf
             out.append(f"    TERM {t.name} := {_mf_text(mf)};")
         method = "wa" if var.defuzzifier == "tsk" else var.defuzzifier
@@ -154,7 +150,10 @@ def dumps_fcl(ctl: Controller) -> str:
         out.append(f"    ACT : {_key(ACT, block.activation)};")
         out.append(f"    ACCU : {_key(ACCU, block.accumulation)};")
         for i, rule in enumerate(block.rules, start=1):
-            then = ", ".join(f"{v} is {t}" for v, t in rule.consequents)
+            then = ", ".join(
+                f"{v} is {_term_text(h, t)}"
+                for (v, t), h in zip(rule.consequents, rule.conclusion_hedges, strict=True)
+            )
             text = f"    RULE {i} : if {_expr_text(rule.antecedent)} then {then}"
             if rule.weight != 1.0:
                 text += f" with {_num(rule.weight)}"

@@ -29,7 +29,8 @@ Mapping (FLL → fuzzyarm):
   [rules], ``Proportional``, ``Threshold`` [comparison threshold] (a
   :class:`~fuzzyarm.fuzzy.model.RuleActivation`).
 
-A repeated term name keeps its last definition (the one fuzzylite's rules use).
+A repeated term name keeps its last definition (the one fuzzylite's rules use; a
+``FileWarning`` says so).
 ``enabled: false``, ``description`` text and rule-block names are not kept (descriptions are
 dropped, disabled parts refused). Writing a ``wa`` output with fuzzy terms is refused (FLL's
 weighted average uses no centroids); singleton outputs are written as ``Constant`` terms, and
@@ -61,9 +62,10 @@ from fuzzyarm.fuzzy.model import (
     RuleBlock,
     Term,
     named,
+    refuse_fis_only,
 )
 from fuzzyarm.fuzzy.norms import HEDGES
-from fuzzyarm.infra.errors import DefinitionError, ParseError
+from fuzzyarm.infra.errors import DefinitionError, FileWarning, ParseError, warn
 
 __all__ = ["dumps_fll", "loads_fll"]
 
@@ -279,7 +281,13 @@ class _Reader:
             rest = line.value[words[1].end() :]
             offset = line.value_col + words[1].end()
             # fuzzylite resolves a repeated name to its last term: earlier ones are unused
-            terms = [t for t in terms if t.name != tname]
+            if any(t.name == tname for t in terms):
+                warn(
+                    f"{self.file}:{line.number}:{line.value_col}: term {tname!r} of "
+                    f"{spec['name']!r} is defined again; the last definition is kept",
+                    FileWarning,
+                )
+                terms = [t for t in terms if t.name != tname]
             with named(spec["name"], tname):
                 try:
                     mf = self.term(line, kind, rest, offset, n_inputs)
@@ -709,6 +717,8 @@ def _check_names(ctl: Controller) -> None:
 def dumps_fll(ctl: Controller) -> str:
     """FLL text for ``ctl`` (``DefinitionError`` if FLL cannot express it; see the module)."""
     _check_names(ctl)
+    for var in ctl.inputs + ctl.outputs:
+        refuse_fis_only(var, "FLL")
     snorm = {v: k for k, v in SNORM_NAMES.items()}
     tnorm = {v: k for k, v in TNORM_NAMES.items()}
     aggregation: dict[str, str] = {}

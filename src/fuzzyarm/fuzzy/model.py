@@ -35,6 +35,7 @@ from typing import Any
 from fuzzyarm.fuzzy.conditions import MAX_DEPTH, And, Expr, Is, Not, Or, depth
 from fuzzyarm.fuzzy.formula import Function
 from fuzzyarm.fuzzy.membership import (
+    Complement,
     Constant,
     LeftShoulder,
     Linear,
@@ -306,6 +307,30 @@ class OutputVariable:
     def term_names(self) -> tuple[str, ...]:
         """The term names, in definition order."""
         return tuple(t.name for t in self.terms)
+
+    @property
+    def mixes_points(self) -> bool:
+        """True if singletons sit beside fuzzy sets (sampled integration only: what a
+        ``.fis`` file's zero-width triangles read as; FCL and FLL cannot hold it)."""
+        crisp = [isinstance(t.mf, Singleton | Constant) for t in self.terms]
+        return any(crisp) and not all(crisp) and self.defuzzifier not in WEIGHTED
+
+
+def refuse_fis_only(var, fmt: str) -> None:
+    """``DefinitionError`` if variable ``var`` holds what only a ``.fis`` file holds (for
+    writers of format ``fmt``): singletons beside fuzzy sets (zero-width triangles) or the
+    complement of a term (a NOT consequent)."""
+    for t in var.terms:
+        if isinstance(t.mf, Complement):
+            raise DefinitionError(
+                f"variable {var.name!r}, term {t.name!r}: {fmt} has no complement of a term "
+                "(a .fis rule's NOT consequent; write it to .fis)"
+            )
+    if isinstance(var, OutputVariable) and var.mixes_points:
+        raise DefinitionError(
+            f"output {var.name!r}: {fmt} cannot hold singletons beside fuzzy sets (a .fis "
+            "file's zero-width triangles, sampled as MATLAB does; write it to .fis)"
+        )
 
 
 def _term(var, name: str) -> Term:
