@@ -142,9 +142,9 @@ def test_simulate_run_and_scrub(bench):
              "the second run")
     tab.get_by_text(re.compile(r"ghost: planar2 / dls")).first.wait_for()
     thumb.focus()
-    for _ in range(200):
-        thumb.press("ArrowRight")
-    wait_for(lambda: sim.playback.frame >= 200, LIMIT, "the second run scrubbed")
+    thumb.press("End")
+    wait_for(lambda: sim.playback.frame == sim.playback.frames - 1, LIMIT,
+             "the second run scrubbed to its end")
     pixels = shot(tab, "simulate")
     blue = (pixels[..., 2] > 0.6) & (pixels[..., 0] < 0.45) & (pixels[..., 1] < 0.7)
     assert blue.mean() > 0.0005  # the arm's links
@@ -206,6 +206,7 @@ def test_flc_slider_edit_save_and_a_malformed_upload(bench, tmp_path):
 
 
 def test_teleop_part_starts_the_teleoperation_page(bench):
+    """(Its own test, tests/teleop/test_browser.py, screenshots that page.)"""
     page, tab, browser = bench
     tab.get_by_role("tab", name="Teleop").click()
     tab.get_by_role("button", name="Start teleoperation").click()
@@ -220,8 +221,7 @@ def test_teleop_part_starts_the_teleoperation_page(bench):
     other.set_default_timeout(LIMIT * 1000)
     other.goto(mount.page.url)
     wait_for(lambda: mount.page.server.get_clients(), LIMIT, "the teleop page to connect")
-    other.get_by_role("button", name="E-STOP").wait_for()
-    shot(other, "teleop_page")
+    other.get_by_role("button", name="E-STOP").wait_for()  # its own panel, unchanged
     other.close()
     tab.goto(page.url)  # back: the workbench kept its state
     tab.get_by_role("tab", name="Teleop").click()
