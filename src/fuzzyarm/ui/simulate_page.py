@@ -376,8 +376,13 @@ class SimulatePage:
         self._worker.start()
 
     def _work(self, form: sim.SimForm, total: int, client) -> None:
-        def progress(k: int) -> None:
-            self.progress.value = min(100.0, 100.0 * k / total)
+        shown = [0]
+
+        def progress(k: int) -> None:  # one message per percent, however long the run
+            percent = min(100, 100 * k // total)
+            if percent != shown[0]:
+                shown[0] = percent
+                self.progress.value = float(percent)
 
         try:
             result = sim.run(form, self.uploaded_robot, progress, self._cancel)
