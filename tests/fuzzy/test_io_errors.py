@@ -278,7 +278,6 @@ def test_the_unmodified_fis_text_is_valid():
         ("2, 2 (1) : 1", "2, 2 (1) : 3", 25, 12, "expected connective 1 (AND) or 2 (OR)"),
         ("2, 2 (1) : 1", "2 2 2 (1) : 1", 25, 1, "expected 1 input and 1 output indices"),
         ("2, 2 (1) : 1", "2, 2 : 1", 25, 1, "expected a rule like '1 2, 3 (1) : 1'"),
-        ("2, 2 (1) : 1", "0, 2 (1) : 1", 25, 1, "rule uses no input"),
         ("NumRules=2", "NumRules=3", 6, 10, "NumRules=3 but [Rules] has 2 rules"),
         ("[Output1]", "[Output2]", 16, 1, "expected section [Output1], got [Output2]"),
         ("[Rules]", "[Rulez]", 23, 1, "unknown section [Rulez]"),

@@ -23,10 +23,11 @@ import re
 import signal
 import sys
 import threading
+import warnings
 from collections.abc import Sequence
 
 from fuzzyarm import __version__
-from fuzzyarm.infra.errors import FuzzyarmError
+from fuzzyarm.infra.errors import FuzzyarmError, FuzzyarmWarning
 
 
 def _command_modules():
@@ -130,7 +131,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     main_thread = threading.current_thread() is threading.main_thread()
     previous = signal.signal(signal.SIGTERM, _terminated) if main_thread else None
     try:  # a kill unwinds like Ctrl-C, so whole result folders are restored
-        code = int(run(args) or 0)
+        with warnings.catch_warnings():
+            warnings.showwarning = _show_warning(warnings.showwarning)
+            code = int(run(args) or 0)
         from fuzzyarm.infra.files import stopping
 
         if stopping():
@@ -153,6 +156,18 @@ def main(argv: Sequence[str] | None = None) -> int:
     finally:
         if main_thread:
             signal.signal(signal.SIGTERM, previous)
+
+
+def _show_warning(show):
+    """The project's warnings as one line ``fuzzyarm: warning: …`` (others as ``show`` does)."""
+
+    def shown(message, category, filename, lineno, file=None, line=None):
+        if issubclass(category, FuzzyarmWarning):
+            print(f"fuzzyarm: warning: {_one_line(str(message))}", file=sys.stderr)
+        else:
+            show(message, category, filename, lineno, file, line)
+
+    return shown
 
 
 def _one_line(message: str) -> str:

@@ -56,11 +56,25 @@ def out_folder(path: str):
     return folder
 
 
-def add_controller_file(parser) -> None:
-    """The positional FILE: a controller file or a shipped controller's name."""
-    parser.add_argument("file", metavar="FILE",
-                        help="controller file (.fcl or .fis), or a shipped controller's name "
-                             "(fuzzyarm flc examples)")
+def add_controller_file(parser, name: str = "file", metavar: str = "FILE") -> None:
+    """The positional controller file (a file or a shipped controller's name) and how to read
+    it: --semantics for a .fis file, --encoding."""
+    parser.add_argument(name, metavar=metavar,
+                        help="controller file (.fcl, .fis or .fll), or a shipped controller's "
+                             "name (fuzzyarm flc examples)")
+    parser.add_argument("--semantics", choices=("matlab", "fuzzylite"), default=None,
+                        help="how a .fis file evaluates: as MATLAB's evalfis (the default: 101 "
+                             "output samples, warnings) or as fuzzylite reads it")
+    parser.add_argument("--encoding", default=None, metavar="NAME",
+                        help="the file's text encoding (default: UTF-8, else Windows-1252)")
+
+
+def load_controller(path: str, args):
+    """The controller file ``path`` read with the --semantics and --encoding of ``args``."""
+    from fuzzyarm.fuzzy import load
+    from fuzzyarm.infra.shipped import controller_file
+
+    return load(controller_file(path), semantics=args.semantics, encoding=args.encoding)
 
 
 def add_params(parser, where: str) -> None:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from fuzzyarm.cli._util import add_controller_file
+from fuzzyarm.cli._util import add_controller_file, load_controller
 
 COMMAND = ("flc", "compile")
 HELP = "compile a controller to an interpolating evaluator; print its kind, max error, memory"
@@ -19,14 +19,12 @@ def register(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from fuzzyarm.fuzzy import load
     from fuzzyarm.infra.errors import InputError
     from fuzzyarm.infra.files import dumps_json
-    from fuzzyarm.infra.shipped import controller_file
 
     if args.resolution < 2:
         raise InputError(f"--resolution must be at least 2, got {args.resolution}")
-    ctl = load(controller_file(args.file))
+    ctl = load_controller(args.file, args)
     compiled = ctl.compile(resolution=args.resolution)
     info = {
         "controller": ctl.name,

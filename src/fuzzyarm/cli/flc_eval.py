@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from fuzzyarm.cli._util import add_controller_file
+from fuzzyarm.cli._util import add_controller_file, load_controller
 
 COMMAND = ("flc", "eval")
 HELP = "evaluate a controller file (.fcl/.fis) for given inputs or for every row of a CSV file"
@@ -98,16 +98,14 @@ def read_csv(path: str, names: tuple[str, ...]) -> dict:
 
 
 def run(args: argparse.Namespace) -> int:
-    from fuzzyarm.fuzzy import load
     from fuzzyarm.infra.errors import InputError
     from fuzzyarm.infra.files import atomic_write, dumps_json
-    from fuzzyarm.infra.shipped import controller_file
 
     if args.out and not args.csv:
         raise InputError("--out needs --csv (it names the batch output file)")
     if args.csv and (args.input or args.json):
         raise InputError("--csv evaluates a batch: use it without --input and --json")
-    ctl = load(controller_file(args.file))
+    ctl = load_controller(args.file, args)
     if args.csv:
         columns = read_csv(args.csv, ctl.input_names)
         outputs = ctl.evaluate(columns) if len(next(iter(columns.values()))) else {}

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from fuzzyarm.cli._util import add_controller_file
+from fuzzyarm.cli._util import add_controller_file, load_controller
 
 COMMAND = ("flc", "plot")
 HELP = "plot the membership functions (OUT) and the control surface (OUT_surface) of a controller"
@@ -22,11 +22,9 @@ def register(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from fuzzyarm.fuzzy import load
     from fuzzyarm.fuzzy.plot import plot_memberships, plot_surface
-    from fuzzyarm.infra.shipped import controller_file
 
-    ctl = load(controller_file(args.file))
+    ctl = load_controller(args.file, args)
     out = Path(args.out)
     surface = out.with_name(f"{out.stem}_surface{out.suffix}")
     plot_surface(ctl, surface, output=args.output)  # validates --output before writing

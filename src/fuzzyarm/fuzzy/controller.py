@@ -70,14 +70,11 @@ class Controller:
         dup = sorted({n for n in names if names.count(n) > 1})
         if dup:
             raise DefinitionError(f"controller {self.name!r}: duplicate variable {dup[0]!r}")
-        if self.out_of_range not in OUT_OF_RANGE:
-            raise DefinitionError(
-                f"out_of_range must be one of {', '.join(OUT_OF_RANGE)}, got {self.out_of_range!r}"
-            )
-        if self.diagnostics not in DIAGNOSTICS:
-            raise DefinitionError(
-                f"diagnostics must be one of {', '.join(DIAGNOSTICS)}, got {self.diagnostics!r}"
-            )
+        for attr, valid in (("out_of_range", OUT_OF_RANGE), ("diagnostics", DIAGNOSTICS)):
+            if getattr(self, attr) not in valid:
+                raise DefinitionError(
+                    f"{attr} must be one of {', '.join(valid)}, got {getattr(self, attr)!r}"
+                )
         self._check_rules()
 
     def _check_rules(self) -> None:

@@ -150,14 +150,8 @@ def dumps_fcl(ctl: Controller) -> str:
         out.append(f"    ACT : {_key(ACT, block.activation)};")
         out.append(f"    ACCU : {_key(ACCU, block.accumulation)};")
         for i, rule in enumerate(block.rules, start=1):
-            then = ", ".join(
-                f"{v} is {_term_text(h, t)}"
-                for (v, t), h in zip(rule.consequents, rule.conclusion_hedges, strict=True)
-            )
-            text = f"    RULE {i} : if {_expr_text(rule.antecedent)} then {then}"
-            if rule.weight != 1.0:
-                text += f" with {_num(rule.weight)}"
-            out.append(text + ";")
+            text = rule.text(_expr_text(rule.antecedent), ", ", lower=True, number=_num)
+            out.append(f"    RULE {i} : {text};")
         out += ["END_RULEBLOCK", ""]
     out.append("END_FUNCTION_BLOCK")
     return "\n".join(out) + "\n"

@@ -22,7 +22,10 @@ Mapping (``.fis`` → engine):
   :class:`~fuzzyarm.fuzzy.membership.Complement` term named ``not <term>``; under
   ``semantics="fuzzylite"`` fuzzylite's hedge ``not`` on the conclusion instead). A fraction
   of an index is fuzzylite's hedge (.01 seldom, .05 somewhat, .2 very, .3 extremely, .4 very
-  very, .99 any). ``# RuleBlock name`` comments (fuzzylite's) start rule blocks.
+  very, .99 any). ``# RuleBlock name`` comments (fuzzylite's) start rule blocks. A rule whose
+  input indices are all 0 fires always (AND) or never (OR), as in MATLAB (with a
+  ``FileWarning``); under ``semantics="fuzzylite"`` it is refused (fuzzylite's export of a
+  chained rule, which has lost the output it reads).
 * Names are kept as written (blanks and non-ASCII letters included). As MATLAB rules refer to
   terms and variables by index, a repeated membership-function name, or an output named like
   an input, is made unique by a suffix (``_2``, ``_3`` …) with a ``FileWarning``.
@@ -421,7 +424,7 @@ class _Reader:
                 atom = Is(var.name, term, hedges)
                 literals.append(Not(atom) if index < 0 else atom)
         if not literals:
-            raise self.error("rule uses no input (all antecedent indices are 0)", line, column)
+            literals = [self._no_input(inputs[0].name, m.group("conn"), line, column)]
         consequents, conclusion_hedges = [], []
         for out, index in zip(outputs, cons, strict=True):
             if index != 0:
@@ -452,6 +455,27 @@ class _Reader:
             return Rule(antecedent, tuple(consequents), weight[0], tuple(conclusion_hedges))
         except DefinitionError as exc:
             raise self.error(str(exc), line, column) from None
+
+    def _no_input(self, first: str, connective: str, line: int, column: int):
+        """A rule whose antecedent indices are all 0: in MATLAB every input is "don't care",
+        1 under AND and 0 under OR, so the rule always (AND) or never (OR) fires. fuzzylite
+        writes a chained rule (one reading an output) so, losing what it reads: refused."""
+        if self.semantics == "fuzzylite":
+            raise self.error(
+                "rule uses no input (all antecedent indices are 0): fuzzylite writes a chained "
+                "rule so, without the output it reads; read its .fll or .fcl export instead",
+                line,
+                column,
+            )
+        always = connective != "2"
+        self.warn(
+            "rule uses no input (all antecedent indices are 0): as in MATLAB it "
+            + ("always fires (AND of don't-cares is 1)" if always else "never fires (OR of 0s)"),
+            line,
+            column,
+        )
+        anything = Is(first, None, ("any",))
+        return anything if always else Not(anything)
 
     def _term(self, var: str, terms, index: float, line: int, column: int):
         """(term name or None, hedges) of index ``index`` of a variable with ``terms``."""

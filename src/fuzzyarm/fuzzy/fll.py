@@ -776,12 +776,6 @@ def dumps_fll(ctl: Controller) -> str:
             f"  activation: {_activation_text(block.rule_activation)}",
         ]
         for rule in block.rules:
-            then = " and ".join(
-                f"{v} is {' '.join((*h, t))}"
-                for (v, t), h in zip(rule.consequents, rule.conclusion_hedges, strict=True)
-            )
-            text = f"if {_expr_text(rule.antecedent)} then {then}"
-            if rule.weight != 1.0:
-                text += f" with {_num(rule.weight)}"
+            text = rule.text(_expr_text(rule.antecedent), " and ", lower=True, number=_num)
             lines.append(f"  rule: {text}")
     return "\n".join(lines) + "\n"

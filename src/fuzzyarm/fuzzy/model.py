@@ -388,12 +388,23 @@ class Rule:
         object.__setattr__(self, "weight", w)
 
     def __str__(self) -> str:
-        then = " AND ".join(
-            f"{v} IS {' '.join((*h, t))}"
+        return self.text(str(self.antecedent), " AND ")
+
+    def text(self, condition: str, joiner: str, lower: bool = False, number=None) -> str:
+        """The rule as text: ``IF condition THEN v IS [hedge …] t`` (the conclusions joined by
+        ``joiner``) ``WITH weight`` unless the weight is 1; keywords in lower case if
+        ``lower``, the weight written by ``number`` (default ``:g``). For the file writers."""
+        if_, then_, is_, with_ = (
+            ("if", "then", "is", "with") if lower else ("IF", "THEN", "IS", "WITH")
+        )
+        then = joiner.join(
+            f"{v} {is_} {' '.join((*h, t))}"
             for (v, t), h in zip(self.consequents, self.conclusion_hedges, strict=True)
         )
-        text = f"IF {self.antecedent} THEN {then}"
-        return text if self.weight == 1.0 else f"{text} WITH {self.weight:g}"
+        text = f"{if_} {condition} {then_} {then}"
+        if self.weight == 1.0:
+            return text
+        return f"{text} {with_} {number(self.weight) if number else format(self.weight, 'g')}"
 
 
 @dataclass(frozen=True)
