@@ -115,6 +115,12 @@ def _restore(back, ctl):
 
 def _bad_rows(ctl, head: list[str], rows: np.ndarray) -> tuple[int, float]:
     """(rows off, largest relative error) of ``ctl`` against an ``.fld`` table."""
+    bad, worst = rows_off(ctl, head, rows)
+    return int(bad.sum()), worst
+
+
+def rows_off(ctl, head: list[str], rows: np.ndarray) -> tuple[np.ndarray, float]:
+    """(which rows are off, largest relative error) of ``ctl`` against an ``.fld`` table."""
     n_in = len(ctl.inputs)
     got = ctl.evaluate({v: rows[:, i] for i, v in enumerate(head[:n_in])})
     bad = np.zeros(len(rows), dtype=bool)
@@ -130,7 +136,7 @@ def _bad_rows(ctl, head: list[str], rows: np.ndarray) -> tuple[int, float]:
         err = np.where(np.isnan(err), np.inf, err)
         bad |= err > RTOL
         worst = max(worst, float(err.max(initial=0.0)))
-    return int(bad.sum()), worst
+    return bad, worst
 
 
 def _export_reproduces(back, ctl, head, rows) -> bool:

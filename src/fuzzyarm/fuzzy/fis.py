@@ -26,6 +26,8 @@ Mapping (``.fis`` → engine):
   input indices are all 0 fires always (AND) or never (OR), as in MATLAB (with a
   ``FileWarning``); under ``semantics="fuzzylite"`` it is refused (fuzzylite's export of a
   chained rule, which has lost the output it reads).
+* fuzzylite's ``LockPrevious=1`` and ``LockRange=1`` of an output (its FIS importer reads
+  them; ``Enabled`` and other keys are ignored).
 * Names are kept as written (blanks and non-ASCII letters included). As MATLAB rules refer to
   terms and variables by index, a repeated membership-function name, or an output named like
   an input, is made unique by a suffix (``_2``, ``_3`` …) with a ``FileWarning``.
@@ -393,7 +395,18 @@ class _Reader:
             default,
             resolution=(MATLAB_SAMPLES if matlab else FUZZYLITE_RESOLUTION) if sampled else 1001,
             integration=("points" if matlab else "midpoint") if sampled else "trapezoid",
+            lock_previous=self.flag(items, "LockPrevious"),
+            lock_range=self.flag(items, "LockRange"),
         )
+
+    def flag(self, items, key: str) -> bool:
+        """fuzzylite's ``LockPrevious=1`` / ``LockRange=1`` (0 or absent: False)."""
+        if key not in items:
+            return False
+        item = items[key]
+        if item.value not in ("0", "1"):
+            raise self.error(f"{key}: expected 0 or 1, got {item.value!r}", item.line, item.column)
+        return item.value == "1"
 
     def rule(self, raw: str, line: int, inputs, outputs: list[_Output]) -> Rule:
         column = len(raw) - len(raw.lstrip()) + 1
