@@ -88,7 +88,7 @@ def examples(wheel: Path) -> list[tuple[str, str, str]]:
     return out
 
 
-def _table(fld: str) -> tuple[list[str], np.ndarray]:
+def fld_table(fld: str) -> tuple[list[str], np.ndarray]:
     lines = [ln for ln in fld.splitlines() if ln.strip()]
     return lines[0].split(), np.array([[float(v) for v in ln.split()] for ln in lines[1:]])
 
@@ -101,7 +101,7 @@ def _reads_back(dump, load, ctl):
         return None, f"{type(exc).__name__}: {exc}"
 
 
-def _restore(back, ctl):
+def restore(back, ctl):
     """``back`` with what neither FCL nor FIS stores taken from ``ctl``: each output's
     resolution and integration rule, and the out-of-range policy."""
     original = {v.name: v for v in ctl.outputs}
@@ -143,7 +143,7 @@ def _export_reproduces(back, ctl, head, rows) -> bool:
     if back is None:
         return False
     try:
-        return _bad_rows(_restore(back, ctl), head, rows)[0] == 0
+        return _bad_rows(restore(back, ctl), head, rows)[0] == 0
     except Exception:  # an export that cannot evaluate does not reproduce
         return False
 
@@ -156,7 +156,7 @@ def check(name: str, fll: str, fld: str) -> Result:
         return Result(name, False, error=str(exc))
     fcl_ctl, fcl = _reads_back(dumps_fcl, loads_fcl, ctl)
     fis_ctl, fis = _reads_back(dumps_fis, loads_fis, ctl)
-    head, rows = _table(fld)
+    head, rows = fld_table(fld)
     try:
         bad, worst = _bad_rows(ctl, head, rows)
     except Exception as exc:

@@ -38,7 +38,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import numpy as np
 
 from fuzzyarm.fuzzy import loads_fcl, loads_fis, loads_fll
-from fuzzylite_conformance import _restore, _table, rows_off
+from fuzzylite_conformance import fld_table, restore, rows_off
 
 URL = "https://github.com/fuzzylite/fuzzylite"
 COMMIT = "13b3122f5c353c0389ed4e66041d548c44ec9df6"  # 2025-03-01
@@ -110,7 +110,7 @@ def check(repo: Repo, name: str) -> list[Outcome]:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # a repeated term (juggler) warns
         ref = loads_fll(repo.text(name, "fll"), file=f"{name}.fll")
-    head, rows = _table(repo.text(name, "fld"))
+    head, rows = fld_table(repo.text(name, "fld"))
     out = []
     readers = {
         "fcl": lambda text, file: loads_fcl(text, file=file),
@@ -120,7 +120,7 @@ def check(repo: Repo, name: str) -> list[Outcome]:
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
-                ctl = _restore(read(repo.text(name, fmt), f"{name}.{fmt}"), ref)
+                ctl = restore(read(repo.text(name, fmt), f"{name}.{fmt}"), ref)
                 off = rows_off(ctl, head, rows)[0]
                 same = off & ~rows_off(ctl, head, _as_table(ref, head, rows))[0]
         except Exception as exc:  # report any failure as the reason
