@@ -88,7 +88,7 @@ def examples(wheel: Path) -> list[tuple[str, str, str]]:
     return out
 
 
-def _table(fld: str) -> tuple[list[str], np.ndarray]:
+def fld_table(fld: str) -> tuple[list[str], np.ndarray]:
     lines = [ln for ln in fld.splitlines() if ln.strip()]
     return lines[0].split(), np.array([[float(v) for v in ln.split()] for ln in lines[1:]])
 
@@ -101,7 +101,7 @@ def _reads_back(dump, load, ctl):
         return None, f"{type(exc).__name__}: {exc}"
 
 
-def _restore(back, ctl):
+def restore(back, ctl):
     """``back`` with what neither FCL nor FIS stores taken from ``ctl``: each output's
     resolution and integration rule, and the out-of-range policy."""
     original = {v.name: v for v in ctl.outputs}
@@ -115,6 +115,12 @@ def _restore(back, ctl):
 
 def _bad_rows(ctl, head: list[str], rows: np.ndarray) -> tuple[int, float]:
     """(rows off, largest relative error) of ``ctl`` against an ``.fld`` table."""
+    bad, worst = rows_off(ctl, head, rows)
+    return int(bad.sum()), worst
+
+
+def rows_off(ctl, head: list[str], rows: np.ndarray) -> tuple[np.ndarray, float]:
+    """(which rows are off, largest relative error) of ``ctl`` against an ``.fld`` table."""
     n_in = len(ctl.inputs)
     got = ctl.evaluate({v: rows[:, i] for i, v in enumerate(head[:n_in])})
     bad = np.zeros(len(rows), dtype=bool)
@@ -130,14 +136,14 @@ def _bad_rows(ctl, head: list[str], rows: np.ndarray) -> tuple[int, float]:
         err = np.where(np.isnan(err), np.inf, err)
         bad |= err > RTOL
         worst = max(worst, float(err.max(initial=0.0)))
-    return int(bad.sum()), worst
+    return bad, worst
 
 
 def _export_reproduces(back, ctl, head, rows) -> bool:
     if back is None:
         return False
     try:
-        return _bad_rows(_restore(back, ctl), head, rows)[0] == 0
+        return _bad_rows(restore(back, ctl), head, rows)[0] == 0
     except Exception:  # an export that cannot evaluate does not reproduce
         return False
 
@@ -150,7 +156,7 @@ def check(name: str, fll: str, fld: str) -> Result:
         return Result(name, False, error=str(exc))
     fcl_ctl, fcl = _reads_back(dumps_fcl, loads_fcl, ctl)
     fis_ctl, fis = _reads_back(dumps_fis, loads_fis, ctl)
-    head, rows = _table(fld)
+    head, rows = fld_table(fld)
     try:
         bad, worst = _bad_rows(ctl, head, rows)
     except Exception as exc:
