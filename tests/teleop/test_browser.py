@@ -5,9 +5,6 @@ the target typed into the page's fields reaches the loop and the arm's tip moves
 E-STOP holds the arm; closing the last client trips the watchdog. ``.ci/run`` sets
 FUZZYARM_BROWSER_TESTS=1 so that a missing browser fails there instead of skipping.
 Set FUZZYARM_SCREENSHOTS=DIR to keep the screenshot (the README's picture).
-
-The session runs on the wall clock and the page answers in wall-clock time, so the test is
-marked ``realtime``: not in the default run, ``.ci/run`` runs it in its serial real-time step.
 """
 
 from __future__ import annotations
@@ -21,8 +18,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-pytestmark = pytest.mark.realtime
 
 REQUIRED = os.environ.get("FUZZYARM_BROWSER_TESTS") == "1"
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
