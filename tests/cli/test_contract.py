@@ -15,9 +15,8 @@ BIG = "9" * 5000
 UNWRITABLE = "{file}/out"  # below a regular file: no one can create it, root included
 
 # (command words, arguments); placeholders: {missing} {folder} {binary} {latin1} {empty}
-# {file} (a text file) {single} (an FCL controller with a singleton
-# input term) {csv} (a good flc eval batch) and the robot files {latin1_yaml} {ctrl} {deep}
-# {digits} {deep_json} {digits_json}
+# {file} (a text file) {csv} (a good flc eval batch) and the robot files {latin1_yaml} {ctrl}
+# {deep} {digits} {deep_json} {digits_json}
 CASES = [
     ("flc eval", "{missing}.fcl --input e=0"),
     ("flc eval", "{folder}/c.fcl --input e=0"),
@@ -41,7 +40,6 @@ CASES = [
     ("flc compile", "joint1_error_only --resolution -1"),
     ("flc compile", "joint1_error_only --resolution 1e3"),
     ("flc compile", "{folder}/x.fis"),
-    ("flc convert", "{single} {folder}/b.fis"),
     ("flc convert", "joint1_error_only {folder}"),
     ("flc convert", "joint1_error_only " + UNWRITABLE + ".fis"),
     ("flc convert", "joint1_error_only {folder}/b.txt"),
@@ -219,6 +217,20 @@ def files(tmp_path_factory):
 
 def _argv(command: str, args: str, files: dict[str, str]) -> list[str]:
     return command.split() + [part.format(**files) for part in args.split()]
+
+
+def test_a_singleton_input_term_converts_to_fis_as_a_zero_width_triangle(files, tmp_path):
+    """MATLAB reads ``trimf [a a a]`` (1 at a, 0 elsewhere), so FCL's singleton input term has
+    an exact FIS form: the conversion succeeds and the FIS file evaluates as the FCL one."""
+    from fuzzyarm.fuzzy import load
+
+    target = tmp_path / "single.fis"
+    code, err = _run(["flc", "convert", str(files["single"]), str(target)])
+    assert code == 0, err
+    assert "'ZE':'trimf',[0 0 0]" in target.read_text()
+    original, converted = load(files["single"]), load(target)
+    for e in (-0.004, -0.0001, 0.0, 0.0001, 0.003):
+        assert converted.evaluate({"e": e}) == pytest.approx(original.evaluate({"e": e}))
 
 
 def _run(argv: list[str]) -> tuple[int, str]:
