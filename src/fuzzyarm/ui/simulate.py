@@ -90,9 +90,11 @@ def robot_of(form: SimForm, uploaded: Robot | None) -> Robot:
 
 
 def namespace(form: SimForm, robot: Robot) -> argparse.Namespace:
-    """The ``ik simulate`` options of the form (``robot`` names the preset demo, if any)."""
+    """The ``ik simulate`` options of the form (``robot`` names the preset demo, if any); the
+    options the form does not show keep the command's defaults."""
     fikm = form.method == "fikm"
-    return argparse.Namespace(
+    args = _command_defaults()
+    vars(args).update(
         robot=form.robot if form.robot in PRESETS else robot.name, tip=None,
         q0=form.q0.strip() or None, via=form.via.strip() or None,
         target=form.target.strip() or None, target_q=form.target_q.strip() or None,
@@ -102,6 +104,14 @@ def namespace(form: SimForm, robot: Robot) -> argparse.Namespace:
         params=form.params if fikm else None, rate=float(form.rate),
         t_set=float(form.t_set), t_end=float(form.t_end), steps=None,
         closed_loop=bool(form.closed_loop))
+    return args
+
+
+def _command_defaults() -> argparse.Namespace:
+    """Every ``ik simulate`` option at its default, read from the command's own parser."""
+    parser = argparse.ArgumentParser(add_help=False)
+    ik_simulate.register(parser)
+    return parser.parse_args([])
 
 
 @dataclass
