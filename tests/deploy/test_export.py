@@ -172,14 +172,14 @@ def test_awkward_names_become_distinct_identifiers(cc):
 
 def test_user_mistakes_are_input_errors(controller):
     ctl = controller("joint1_error_only")
-    with pytest.raises(InputError, match="--target"):
+    with pytest.raises(InputError, match="`target`"):
         export_controller(ctl, "c89")
     for bad in ("1x", "int", "a-b", "", "fa", "FA"):
-        with pytest.raises(InputError, match="--name"):
+        with pytest.raises(InputError, match="`name`"):
             export_controller(ctl, "c99", name=bad)
-    with pytest.raises(InputError, match="--bits"):
+    with pytest.raises(InputError, match="`bits`"):
         export_controller(ctl, "c99-fixed", bits=12)
-    with pytest.raises(InputError, match="--resolution"):
+    with pytest.raises(InputError, match="`resolution`"):
         export_controller(ctl, "c99", resolution=1)
     with pytest.raises(DefinitionError, match="one 8-bit step"):
         export_controller(ctl, "c99-fixed", bits=8)  # breakpoints 0.0025 and 0 collide

@@ -77,9 +77,9 @@ def test_cli_writes_the_files_and_json(cc, tmp_path, capsys):
 
 
 def test_bad_arguments_are_input_errors():
-    with pytest.raises(InputError, match="--joint"):
+    with pytest.raises(InputError, match="`joint`"):
         export_law("fuzzy-e", joint=0)
-    with pytest.raises(InputError, match="--controller"):
+    with pytest.raises(InputError, match="`controller`"):
         export_law("fuzzy-x")
-    with pytest.raises(InputError, match="--name"):
+    with pytest.raises(InputError, match="`name`"):
         export_law("pd", name="a b")

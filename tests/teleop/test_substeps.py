@@ -2,8 +2,8 @@
 
 import numpy as np
 import pytest
-from fuzzyarm.experiments.teleop_study import SPATIAL_EXAMPLES
 
+from fuzzyarm.experiments.teleop.data import SPATIAL_EXAMPLES
 from fuzzyarm.experiments.teleop_tracking import MAX_SHARE, REST_ERROR, brisk_moves, run
 from fuzzyarm.ik import make_solver
 from fuzzyarm.infra.errors import InputError

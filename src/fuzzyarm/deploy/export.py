@@ -52,7 +52,7 @@ class Export:
             for file, text in self.files.items():
                 paths.append(atomic_write(folder / file, text))
         except OSError as exc:
-            raise InputError(f"--out {folder}: cannot write there "
+            raise InputError(f"`out` {folder}: cannot write there "
                              f"({exc.strerror or exc})") from None
         return paths
 
@@ -73,7 +73,7 @@ def export_controller(controller, target: str = "c99", name: str | None = None,
     :func:`~fuzzyarm.deploy.table.export_table`).
     """
     if target not in TARGETS:
-        raise InputError(f"--target {target!r}: valid targets are {', '.join(TARGETS)}")
+        raise InputError(f"`target` {target!r}: valid targets are {', '.join(TARGETS)}")
     name = check_name(name) if name is not None else default_name(controller.name)
     table = export_table(controller, resolution, lookup)
     return from_table(table, target, name, bits)

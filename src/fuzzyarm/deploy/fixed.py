@@ -140,7 +140,7 @@ class FixedTable:
 def fixed_table(table: ExportTable, bits: int = 16) -> FixedTable:
     """Quantise ``table`` to ``bits``-bit Q-formats and derive the bound (module docstring)."""
     if bits not in BITS:
-        raise InputError(f"--bits must be one of {', '.join(map(str, BITS))}, got {bits!r}")
+        raise InputError(f"`bits` must be one of {', '.join(map(str, BITS))}, got {bits!r}")
     in_frac = tuple(_frac_bits(max(abs(lo), abs(hi)), bits) for lo, hi in table.ranges)
     grids = []
     for name, g, f in zip(table.inputs, table.grids, in_frac, strict=True):
@@ -148,8 +148,8 @@ def fixed_table(table: ExportTable, bits: int = 16) -> FixedTable:
         if np.any(np.diff(raw) <= 0):
             raise DefinitionError(
                 f"input {name!r}: two breakpoints fall on one {bits}-bit step "
-                f"({2.0**-f:.3g}); use more --bits"
-                + ("" if table.exact else " (or a coarser --resolution)"))
+                f"({2.0**-f:.3g}); use more `bits`"
+                + ("" if table.exact else " (or a coarser `resolution`)"))
         grids.append(raw)
     weight_bits = 30 if bits == 32 else bits - 2
     n = len(table.grids)

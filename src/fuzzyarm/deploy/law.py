@@ -65,7 +65,7 @@ class LawExport:
             folder.mkdir(parents=True, exist_ok=True)
             return [atomic_write(folder / f, text) for f, text in self.files.items()]
         except OSError as exc:
-            raise InputError(f"--out {folder}: cannot write there "
+            raise InputError(f"`out` {folder}: cannot write there "
                              f"({exc.strerror or exc})") from None
 
     def summary(self, paths: list[Path] | None = None) -> dict:
@@ -92,9 +92,9 @@ def export_law(controller: str, joint: int = 1, name: str | None = None,
     from fuzzyarm.plants.gains import tuned_configs
 
     if controller not in CONTROLLERS:
-        raise InputError(f"--controller {controller!r}: valid: {', '.join(CONTROLLERS)}")
+        raise InputError(f"`controller` {controller!r}: valid: {', '.join(CONTROLLERS)}")
     if joint not in (1, 2, 3):
-        raise InputError(f"--joint must be 1, 2 or 3, got {joint!r}")
+        raise InputError(f"`joint` must be 1, 2 or 3, got {joint!r}")
     name = check_name(name) if name is not None else f"{controller.replace('-', '_')}_j{joint}"
     config = tuned_configs(controller, tuned=tuned)[joint - 1]
     kind = KIND[config.name]
@@ -275,7 +275,7 @@ def compare_steps(law: CompiledLaw, n: int = 1000, seed: int = 0) -> dict:
     from fuzzyarm.friction.controllers import JointController
 
     if not isinstance(n, int) or n < 1:
-        raise InputError(f"--verify needs a number of cycles >= 1, got {n!r}")
+        raise InputError(f"`verify` needs a number of cycles >= 1, got {n!r}")
     rng = np.random.default_rng(seed)
     ref = JointController(law.export.config)
     v_max = law.export.config.v_max

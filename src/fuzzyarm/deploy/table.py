@@ -40,10 +40,10 @@ RESERVED = "FA"
 def check_name(name: str) -> str:
     """A user-given export name: a C identifier that is no keyword (InputError otherwise)."""
     if not _IDENT.match(name) or name in _C_KEYWORDS:
-        raise InputError(f"--name {name!r}: must be a C identifier (letters, digits, _), "
+        raise InputError(f"`name` {name!r}: must be a C identifier (letters, digits, _), "
                          "not starting with a digit, not a C keyword")
     if name.upper() == RESERVED:
-        raise InputError(f"--name {name!r}: reserved for the generated code's own names")
+        raise InputError(f"`name` {name!r}: reserved for the generated code's own names")
     return name
 
 
@@ -104,7 +104,7 @@ def export_table(controller, resolution: int = 201, lookup: bool = False) -> Exp
     breakpoints: the report's §6.5 proposal, with its measured error) also where the exact
     table applies."""
     if not isinstance(resolution, int) or isinstance(resolution, bool) or resolution < 2:
-        raise InputError(f"--resolution must be an integer of at least 2, got {resolution!r}")
+        raise InputError(f"`resolution` must be an integer of at least 2, got {resolution!r}")
     if not controller.inputs or not controller.outputs:
         raise DefinitionError(f"controller {controller.name!r}: needs at least one input and "
                               "one output to be exported")

@@ -30,7 +30,7 @@ def compiler() -> str:
     """Path of the system C compiler ``cc`` (InputError if there is none)."""
     path = shutil.which("cc")
     if path is None:
-        raise InputError("--verify needs a C compiler: no `cc` on PATH "
+        raise InputError("`verify` needs a C compiler: no `cc` on PATH "
                          "(install one, e.g. apt-get install gcc)")
     return path
 
@@ -136,7 +136,7 @@ def verify(export: Export, n: int = 1000, seed: int = 0) -> Verification:
     """Compile ``export`` (``cc -std=c99 -Wall -Wextra -pedantic -Werror``) and compare it with
     the engine at the points of :func:`check_points` (``n`` random)."""
     if not isinstance(n, int) or n < 0:
-        raise InputError(f"--verify needs a number of points >= 0, got {n!r}")
+        raise InputError(f"`verify` needs a number of points >= 0, got {n!r}")
     table, fixed = export.table, export.fixed
     ctl = table.controller
     points = check_points(table, n, seed, fixed.steps if fixed else None)

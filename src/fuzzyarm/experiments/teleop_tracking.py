@@ -65,7 +65,7 @@ def brisk_moves(seed: int, count: int = 4, spread: float = 0.6, min_move: float 
 def run(moves, method: str = "fikm", rate: float = 40.0, substeps: int = 1,
         arm: str = "kinematic") -> dict:
     """One scripted session of ``moves`` on the sm2; the study's tracking figures."""
-    from fuzzyarm.experiments.teleop_study import script, tracking
+    from fuzzyarm.experiments.teleop.runs import script, tracking
     from fuzzyarm.teleop import BirdConfig, SessionConfig, build_loop
     from fuzzyarm.teleop.substeps import SubstepSolver
 
@@ -86,7 +86,7 @@ def run(moves, method: str = "fikm", rate: float = 40.0, substeps: int = 1,
 def measure(streams: int = 10, rates=(40.0, 15.0), substeps=(1, 2, 4, 8),
             method: str = "fikm") -> list[dict]:
     """Rows (stream, rate, substeps, figures) over Example 1 and ``streams`` seeded streams."""
-    from fuzzyarm.experiments.teleop_study import SPATIAL_EXAMPLES
+    from fuzzyarm.experiments.teleop.data import SPATIAL_EXAMPLES
 
     cases = [("example1", SPATIAL_EXAMPLES[1])]
     cases += [(f"brisk{seed}", brisk_moves(seed)) for seed in range(streams)]

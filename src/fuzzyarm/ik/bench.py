@@ -250,12 +250,12 @@ def run_bench(robot: Robot, spec: BenchSpec, progress=None) -> dict:
         raise InputError(f"ik bench: robot {robot.name!r} has no 6-D pose task (the arms "
                          "panda, iiwa14, gen3, or a chain file with task: pose)")
     if not (isinstance(spec.poses, int) and 1 <= spec.poses <= 100_000):
-        raise InputError(f"ik bench: --poses must be an integer in 1 … 100000, got {spec.poses}")
+        raise InputError(f"ik bench: `poses` must be an integer in 1 … 100000, got {spec.poses}")
     for label, value in (("tol", spec.tol), ("time limit", spec.time_limit)):
         if not (math.isfinite(value) and value > 0):
             raise InputError(f"ik bench: {label} must be positive, got {value}")
     if not (isinstance(spec.iterations, int) and spec.iterations >= 1):
-        raise InputError(f"ik bench: --iterations must be a positive integer, got "
+        raise InputError(f"ik bench: `iterations` must be a positive integer, got "
                          f"{spec.iterations}")
     if spec.clock not in CLOCKS:
         raise InputError(f"ik bench: clock must be one of {', '.join(CLOCKS)}, got "

@@ -67,7 +67,7 @@ def parse_option(text: str) -> tuple[str, object]:
     key, sep, value = text.partition("=")
     key = key.strip().replace("-", "_")
     if not sep or not key.isidentifier():
-        raise InputError(f"--option: expected KEY=VALUE, got {text!r}")
+        raise InputError(f"`option`: expected KEY=VALUE, got {text!r}")
     if "," in value:
         return key, tuple(_scalar(part) for part in value.split(",") if part.strip())
     return key, _scalar(value)

@@ -119,7 +119,7 @@ def preset(name: str, tip: str | None = None) -> Robot:
     """One of the presets by name (see ``PRESETS``); ``tip`` applies to the arms only."""
     if tip is not None:
         if name not in ARMS:
-            raise InputError(f"robot {name!r}: --tip applies to URDF robots only, chain "
+            raise InputError(f"robot {name!r}: `tip` applies to URDF robots only, chain "
                              f"files and the arms ({', '.join(ARMS)})")
         return arm(name, tip)
     try:

@@ -129,7 +129,7 @@ class StreamingRecorder:
         try:
             self._writer = pq.ParquetWriter(self._partial, schema)
         except OSError as exc:
-            raise InputError(f"--log {self.path}: cannot write ({exc})") from None
+            raise InputError(f"`log` {self.path}: cannot write ({exc})") from None
         self._queue: queue.Queue = queue.Queue()
         self._error: BaseException | None = None
         self._thread = threading.Thread(target=self._write, name="teleop-log", daemon=True)

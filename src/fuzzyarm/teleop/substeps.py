@@ -23,7 +23,7 @@ def substeps_for(rate: float, ik_rate: float) -> int:
     """Substeps per cycle for IK steps at ``ik_rate`` [Hz] or faster in a ``rate`` [Hz] loop
     (at least 1)."""
     if not (math.isfinite(ik_rate) and ik_rate > 0):
-        raise InputError(f"--ik-rate must be > 0 Hz, got {ik_rate!r}")
+        raise InputError(f"`ik_rate` must be > 0 Hz, got {ik_rate!r}")
     return max(1, math.ceil(ik_rate / rate - 1e-9))
 
 
@@ -32,7 +32,7 @@ class SubstepSolver:
 
     def __init__(self, solver, robot, substeps: int) -> None:
         if not (isinstance(substeps, int) and 1 <= substeps <= MAX_SUBSTEPS):
-            raise InputError(f"--ik-substeps must be a whole number 1 … {MAX_SUBSTEPS}, got "
+            raise InputError(f"`ik_substeps` must be a whole number 1 … {MAX_SUBSTEPS}, got "
                              f"{substeps!r}")
         self.solver, self.robot, self.substeps = solver, robot, substeps
         self.name = getattr(solver, "name", "solver")

@@ -48,15 +48,15 @@ class Workbench:
         from fuzzyarm.ui.teleop import TeleopPanel
 
         if port is not None and not (isinstance(port, int) and 0 <= port < 65536):
-            raise InputError(f"--port must be 0 … 65535, got {port!r}")
+            raise InputError(f"`port` must be 0 … 65535, got {port!r}")
         self.workdir = Path(workdir).resolve()
         if not self.workdir.is_dir():
-            raise InputError(f"--workdir {workdir}: not a folder")
+            raise InputError(f"`workdir` {workdir}: not a folder")
         self.host = host
         try:
             self.port = free_port(host) if not port else port
         except OSError as exc:
-            raise InputError(f"--host {host}: cannot listen there ({exc.strerror or exc})") \
+            raise InputError(f"`host` {host}: cannot listen there ({exc.strerror or exc})") \
                 from None
         try:
             self.server = viser.ViserServer(host=host, port=self.port, label="fuzzyarm",

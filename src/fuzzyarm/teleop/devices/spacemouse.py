@@ -103,7 +103,7 @@ class HidTransport:
         :class:`InputError` when there is none or it may not be opened."""
         hid = require("hid", "devices", "--input spacemouse")
         if not hasattr(hid, "device"):
-            raise InputError("--input spacemouse needs hidapi's 'hid' module (pip install "
+            raise InputError("`input` spacemouse needs hidapi's 'hid' module (pip install "
                              "hidapi); another package named 'hid' is installed")
         found = [d for d in hid.enumerate() if (d["vendor_id"], d["product_id"]) in MODELS]
         if path is not None:
