@@ -28,6 +28,7 @@ from fuzzyarm.fuzzy import (
     Sigmoid,
     Singleton,
     Term,
+    Trapezoid,
     Triangle,
     dumps_fis,
     load,
@@ -52,9 +53,9 @@ def test_mamdani_file_with_or_dont_care_negation_and_weights():
     )
     assert ctl.outputs[0].defuzzifier == "cog"
     assert ctl.inputs[0].terms[0].mf == Gaussian(0.0, 1.5)  # gaussmf is [sigma c]
-    # trapmf [0 0 1 3] starts flat at the range's lower end: a left shoulder on the range
-    assert ctl.inputs[1].terms[0].mf == LeftShoulder(1.0, 3.0)
-    assert ctl.inputs[1].terms[1].mf == RightShoulder(7.0, 9.0)
+    # trapmf [0 0 1 3] stays a trapezoid: MATLAB evaluates inputs below 0 as given (degree 0)
+    assert ctl.inputs[1].terms[0].mf == Trapezoid(0.0, 0.0, 1.0, 3.0)
+    assert ctl.inputs[1].terms[1].mf == Trapezoid(7.0, 9.0, 10.0, 10.0)
     s, f = "service", "food"
     assert ctl.rules == (
         Rule(Or(Is(s, "poor"), Is(f, "rancid")), (("tip", "cheap"),)),
@@ -115,9 +116,14 @@ def test_report_controllers_convert_to_fis_and_evaluate_identically(stem):
     x = {v.name: rng.uniform(*v.range, size=200) for v in ctl.inputs}
     for name in ctl.output_names:
         np.testing.assert_allclose(fis.evaluate(x)[name], ctl.evaluate(x)[name], atol=1e-15)
-    # equal controllers apart from what the format has no field for (the rule block name)
-    assert fis.inputs == ctl.inputs and fis.outputs == ctl.outputs
-    assert fis.rules == ctl.rules
+    # equal controllers apart from what the format has no field for (the rule block name) and
+    # the shoulders, which MATLAB's trapmf holds on the range only (it is 0 beyond the foot)
+    assert fis.outputs == ctl.outputs and fis.rules == ctl.rules
+    for a, b in zip(fis.inputs, ctl.inputs, strict=True):
+        xs = np.linspace(*b.range, 1001)
+        assert a.range == b.range and a.term_names == b.term_names
+        for s, t in zip(a.terms, b.terms, strict=True):
+            np.testing.assert_array_equal(s.mf.degrees(xs), t.mf.degrees(xs))
 
 
 def test_writer_output_is_matlab_shaped():

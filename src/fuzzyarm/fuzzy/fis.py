@@ -247,11 +247,10 @@ class _Reader:
                 )
         if "NumRules" in system and self.integer(system["NumRules"]) != len(self.rules):
             item = system["NumRules"]
-            raise self.error(
-                f"NumRules={item.value} but [Rules] has {len(self.rules)} rules",
-                item.line,
-                item.column,
-            )
+            message = f"NumRules={item.value} but [Rules] has {len(self.rules)} rules"
+            if self.integer(item) > len(self.rules):  # a file cut short
+                raise self.error(message, item.line, item.column)
+            self.warn(f"{message}; all {len(self.rules)} are read", item.line, item.column)
         outs = [_Output(v.name, list(v.terms), v.defuzzifier in _WEIGHTED, {}) for v in outputs]
         rules = [(self.rule(text, line, inputs, outs), block) for text, line, block in self.rules]
         outputs = [
@@ -313,7 +312,7 @@ class _Reader:
                 rng_item.line,
                 rng_item.column,
             )
-        terms = self.terms(items, where, sline, name, tuple(rng), skind == "Output", kind)
+        terms = self.terms(items, where, sline, name, skind == "Output", kind)
         try:
             if skind == "Input":
                 return InputVariable(name, tuple(rng), tuple(terms))
@@ -321,7 +320,7 @@ class _Reader:
         except DefinitionError as exc:
             raise self.error(str(exc), sline) from None
 
-    def terms(self, items, where, sline, var: str, rng, output: bool, kind: str) -> list[Term]:
+    def terms(self, items, where, sline, var: str, output: bool, kind: str) -> list[Term]:
         count = self.integer(self.get(items, "NumMFs", where, sline))
         terms: list[Term] = []
         for i in range(1, count + 1):
@@ -343,7 +342,7 @@ class _Reader:
                     raise DefinitionError("Sugeno outputs need constant or linear terms")
                 if mf_type in CRISP[:2] and not (output and kind != "mamdani"):
                     raise DefinitionError(f"{mf_type} terms are only valid for Sugeno outputs")
-                mf = read_term(mf_type, params, rng)
+                mf = read_term(mf_type, params)
                 taken = {t.name for t in terms}
                 unique = self._unique(tname, taken, f"{var!r}: term", item.line, item.column)
                 terms.append(Term(unique, mf))

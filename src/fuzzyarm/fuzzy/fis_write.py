@@ -33,17 +33,19 @@ def _vec(values) -> str:
     return "[" + " ".join(_num(v) for v in values) + "]"
 
 
+def _negated(var, term) -> bool:
+    """``term`` is the complement of another term of output ``var``: a negative rule index."""
+    return (
+        isinstance(var, OutputVariable)
+        and isinstance(term.mf, Complement)
+        and any(t.mf == term.mf.base for t in var.terms)
+    )
+
+
 def _listed(var) -> list:
-    """The terms of ``var`` a .fis file lists (a complement of a listed term is a negative
-    rule index instead)."""
-    base = [t for t in var.terms if not isinstance(t.mf, Complement)]
-    for t in var.terms:
-        if isinstance(t.mf, Complement) and all(b.mf != t.mf.base for b in base):
-            raise DefinitionError(
-                f"variable {var.name!r}, term {t.name!r}: a complement of a set that is not a "
-                "term of the output has no .fis equivalent"
-            )
-    return base
+    """The terms of ``var`` a .fis file lists (a complement of another term of an output is a
+    negative rule index instead)."""
+    return [t for t in var.terms if not _negated(var, t)]
 
 
 def _indices(var) -> dict[str, int]:
@@ -51,7 +53,7 @@ def _indices(var) -> dict[str, int]:
     listed = _listed(var)
     out = {t.name: k for k, t in enumerate(listed, start=1)}
     for t in var.terms:
-        if isinstance(t.mf, Complement):
+        if _negated(var, t):
             out[t.name] = -next(k for k, b in enumerate(listed, 1) if b.mf == t.mf.base)
     return out
 
@@ -63,7 +65,7 @@ def _mf_fis(var, term, sugeno: bool) -> tuple[str, list[float]]:
     mf_type, params = fis_spec(var, term, point_set=not (output and sugeno))
     where = f"variable {var.name!r}, term {term.name!r}"
     try:
-        back = read_term(mf_type, params, var.range)
+        back = read_term(mf_type, params)
     except DefinitionError as exc:
         raise DefinitionError(
             f"{where}: {type(term.mf).__name__} becomes {mf_type} {_vec(params)} in .fis, which "

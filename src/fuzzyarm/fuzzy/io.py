@@ -55,8 +55,7 @@ def _decode(data: bytes, path: Path, encoding: str | None) -> str:
     column = error.start - (data.rfind(b"\n", 0, error.start) + 1) + 1
     tried = encoding or "UTF-8 nor Windows-1252"
     raise ParseError(
-        f"not {tried} text (byte 0x{data[error.start]:02x}); give the file's encoding "
-        "(`encoding`)",
+        f"not {tried} text (byte 0x{data[error.start]:02x}); give the file's encoding (`encoding`)",
         str(path),
         line,
         column,

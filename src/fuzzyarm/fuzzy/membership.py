@@ -37,6 +37,7 @@ __all__ = [
     "MembershipFunction",
     "PiShape",
     "PiecewiseLinear",
+    "Product",
     "Ramp",
     "Rectangle",
     "RightShoulder",
@@ -673,6 +674,23 @@ class Complement(MembershipFunction):
 
     def degrees(self, x: np.ndarray) -> np.ndarray:
         return 1.0 - self.base.degrees(x)
+
+
+@dataclass(frozen=True)
+class Product(MembershipFunction):
+    """``left``(x) · ``right``(x): MATLAB's ``pimf`` whose rising or falling side has no width
+    (a step), which the smooth ``PiShape`` cannot hold."""
+
+    left: MembershipFunction
+    right: MembershipFunction
+
+    def __post_init__(self):
+        for mf in (self.left, self.right):
+            if not isinstance(mf, MembershipFunction):
+                raise DefinitionError(f"a product needs membership functions, got {mf!r}")
+
+    def degrees(self, x: np.ndarray) -> np.ndarray:
+        return self.left.degrees(x) * self.right.degrees(x)
 
 
 @dataclass(frozen=True)

@@ -40,6 +40,7 @@ from fuzzyarm.fuzzy.membership import (
     LeftShoulder,
     Linear,
     MembershipFunction,
+    Product,
     RightShoulder,
     Singleton,
     Triangle,
@@ -321,10 +322,14 @@ def refuse_fis_only(var, fmt: str) -> None:
     writers of format ``fmt``): singletons beside fuzzy sets (zero-width triangles) or the
     complement of a term (a NOT consequent)."""
     for t in var.terms:
-        if isinstance(t.mf, Complement):
+        if isinstance(t.mf, Complement | Product):
+            what = (
+                "complement of a term (a .fis rule's NOT consequent"
+                if isinstance(t.mf, Complement)
+                else "pi-shape with a step side (MATLAB's pimf [a a c d]"
+            )
             raise DefinitionError(
-                f"variable {var.name!r}, term {t.name!r}: {fmt} has no complement of a term "
-                "(a .fis rule's NOT consequent; write it to .fis)"
+                f"variable {var.name!r}, term {t.name!r}: {fmt} has no {what}; write it to .fis)"
             )
     if isinstance(var, OutputVariable) and var.mixes_points:
         raise DefinitionError(
