@@ -108,7 +108,7 @@ def fetch(manifest: Path, cache: Path) -> Path:
         if not target.exists():
             url = f"https://raw.githubusercontent.com/{repo}/{commit}/{urllib.parse.quote(path)}"
             target.parent.mkdir(parents=True, exist_ok=True)
-            with urllib.request.urlopen(url, timeout=60) as response:  # noqa: S310 (https)
+            with urllib.request.urlopen(url, timeout=60) as response:
                 target.write_bytes(response.read())
     return cache
 
