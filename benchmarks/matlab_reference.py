@@ -10,12 +10,17 @@ range, implied (min/prod), aggregated (max/sum/probor) and defuzzified on the sa
 (centroid Σ xμ/Σ μ, bisector the first sample where the running sum reaches half, mean /
 smallest / largest of the samples of the largest degree); Sugeno outputs are the weighted
 average (``wtaver``) or sum (``wtsum``) of their rules; an output no rule reaches (zero
-strength, or zero sampled area) is the middle of its range; inputs are used as given.
+strength, or zero sampled area) is the middle of its range (or the ``Default=`` that
+fuzzylite's and fuzzyarm's writers add, which MATLAB's files do not have); inputs are used as
+given.
 
-``flavour="octave"`` gives instead what GNU Octave's fuzzy-logic-toolkit 0.4.6 computes, with its
-known departures from MATLAB: centroids by ``trapz``, the bisector as a sample index from its
-halving search, smallest/largest of maximum without MATLAB's zero-area rule, and NaN where
-MATLAB returns the middle of the range.
+``departures`` reproduce GNU Octave's fuzzy-logic-toolkit 0.4.6 instead, one known difference
+from MATLAB each (``OCTAVE`` holds them all): ``"no_default"`` — no middle of the range when
+no rule fires, the empty set is defuzzified as it is (a centroid or weighted average 0/0 = NaN,
+the mean of maximum the middle, the smallest/largest of maximum the range ends);
+``"trapz"`` — centroids by ``trapz``; ``"bisector_index"`` — the bisector is the sample index
+its halving search stops at; ``"merge_locations"`` — Sugeno rules with the same output value
+are first merged with ``AggMethod`` (``max`` in most files) rather than each weighted.
 
 ``evaluate(text, rows)`` → outputs (N, outputs) for input rows (N, inputs);
 ``UnsupportedFis`` for what the reference does not implement (custom functions …).
@@ -23,12 +28,15 @@ MATLAB returns the middle of the range.
 
 from __future__ import annotations
 
+import itertools
 import math
 import re
 
 import numpy as np
 
-__all__ = ["UnsupportedFis", "evaluate", "parse"]
+__all__ = ["OCTAVE", "UnsupportedFis", "evaluate", "parse"]
+
+OCTAVE = ("no_default", "trapz", "bisector_index", "merge_locations")
 
 
 class UnsupportedFis(ValueError):
@@ -60,7 +68,8 @@ def parse(text: str) -> dict:
             m = re.fullmatch(r"'?[^']*'?\s*:\s*'?([^',]*)'?\s*,\s*\[(.*)\]", items[f"MF{k}"])
             params = [float(v) for v in m.group(2).replace(",", " ").split()]
             mfs.append((m.group(1).strip().lower(), params))
-        return {"range": (lo, hi), "mfs": mfs}
+        default = float(items["Default"]) if "Default" in items else (lo + hi) / 2
+        return {"range": (lo, hi), "mfs": mfs, "default": default}
 
     inputs = [variable(s[1]) for s in sections if s[0] == "input"]
     outputs = [variable(s[1]) for s in sections if s[0] == "output"]
@@ -175,27 +184,18 @@ def _strengths(fis: dict, x: list[float]) -> list[float]:
     return out
 
 
-def _defuzz(kind: str, z: np.ndarray, s: np.ndarray, mid: float, flavour: str) -> float:
-    if flavour == "octave":
-        area = _trapz(s, z)
-        if kind == "centroid":
-            return float(_trapz(z * s, z) / area) if area > 0 else math.nan
-        if kind == "bisector":
-            return _octave_bisector(z, s)
-        top = s == s.max()
-        picks = z[top] if kind != "mom" else None
-        if kind == "som":
-            return float(picks.min())
-        if kind == "lom":
-            return float(picks.max())
-        return float(z[top].mean())
-    total = s.sum()
-    if total == 0:
+def _defuzz(kind: str, z: np.ndarray, s: np.ndarray, mid: float, departures) -> float:
+    if s.sum() == 0 and "no_default" not in departures:
         return mid
     if kind == "centroid":
-        return float((z * s).sum() / total)
+        if "trapz" in departures:
+            area = _trapz(s, z)
+            return _trapz(z * s, z) / area if area > 0 else math.nan
+        return float((z * s).sum() / s.sum()) if s.sum() > 0 else math.nan
     if kind == "bisector":
-        return float(z[np.argmax(np.cumsum(s) >= total / 2)])
+        if "bisector_index" in departures:
+            return _octave_bisector(z, s)
+        return float(z[np.argmax(np.cumsum(s) >= s.sum() / 2)])
     top = z[s == s.max()]
     return float({"mom": top.mean, "som": top.min, "lom": top.max}[kind]())
 
@@ -220,8 +220,9 @@ def _octave_bisector(z: np.ndarray, s: np.ndarray) -> float:
     return float(midpoint)
 
 
-def evaluate(text: str, rows: np.ndarray, points: int = 101, flavour: str = "matlab") -> np.ndarray:
-    """Outputs (N, outputs) of the ``.fis`` ``text`` for input ``rows`` (N, inputs)."""
+def evaluate(text: str, rows: np.ndarray, points: int = 101, departures=()) -> np.ndarray:
+    """Outputs (N, outputs) of the ``.fis`` ``text`` for input ``rows`` (N, inputs), as
+    MATLAB computes them (or with Octave's ``departures``)."""
     fis = parse(text)
     system = fis["system"]
     kind = system.get("Type", "mamdani").lower()
@@ -233,10 +234,11 @@ def evaluate(text: str, rows: np.ndarray, points: int = 101, flavour: str = "mat
         w = _strengths(fis, list(x))
         for i, var in enumerate(fis["outputs"]):
             lo, hi = var["range"]
-            mid = math.nan if flavour == "octave" else (lo + hi) / 2
+            mid = var["default"]
             used = [(r, c[i]) for r, (_, c, _, _) in enumerate(fis["rules"]) if c[i] != 0]
             if kind == "sugeno":
-                out[n, i] = _sugeno(var, used, w, list(x), defuzz, mid)
+                agg = system.get("AggMethod", "sum") if "merge_locations" in departures else ""
+                out[n, i] = _sugeno(var, used, w, list(x), defuzz, mid, agg, departures)
                 continue
             z = np.linspace(lo, hi, points)
             s = np.zeros(points)
@@ -255,21 +257,31 @@ def evaluate(text: str, rows: np.ndarray, points: int = 101, flavour: str = "mat
                     s = s + implied - s * implied
                 else:
                     raise UnsupportedFis(f"AggMethod {agg!r}")
-            fired = any(w[r] > 0 for r, _ in used)
-            out[n, i] = _defuzz(defuzz, z, s, mid, flavour) if fired else mid
+            fired = any(w[r] > 0 for r, _ in used) or "no_default" in departures
+            out[n, i] = _defuzz(defuzz, z, s, mid, departures) if fired else mid
     return out
 
 
-def _sugeno(var, used, w, x, defuzz: str, mid: float) -> float:
-    num = den = 0.0
+def _sugeno(var, used, w, x, defuzz: str, mid: float, merge: str, departures) -> float:
+    """The weighted average (sum) of the rules' values; ``merge``: Octave's merging of the
+    rules with equal values by that aggregation first."""
+    pairs = []
     for r, index in used:
         if index < 0:
             raise UnsupportedFis("NOT in a Sugeno consequent")
         kind, p = var["mfs"][int(index) - 1]
         z = p[0] if kind == "constant" else float(np.dot(p[:-1], x) + p[-1])
-        num, den = num + w[r] * z, den + w[r]
+        if w[r] != 0 or not merge:
+            pairs.append([z, w[r]])
+    if merge:
+        pairs.sort(key=lambda pair: pair[0])
+        for a, b in itertools.pairwise(pairs):
+            if a[0] == b[0]:
+                b[1] = {"sum": a[1] + b[1], "max": max(a[1], b[1]),
+                        "probor": a[1] + b[1] - a[1] * b[1]}[merge]  # fmt: skip
+                a[1] = 0.0
+    num = sum(z * h for z, h in pairs)
+    den = sum(h for _, h in pairs)
     if den == 0:
-        return mid
-    if defuzz == "wtsum":
-        return num
-    return num / den
+        return math.nan if "no_default" in departures else mid
+    return num if defuzz == "wtsum" else num / den
