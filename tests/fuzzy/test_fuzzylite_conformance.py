@@ -36,6 +36,6 @@ def test_fuzzylite_examples_load_and_reproduce_their_tables():
     failed = [r for r in results if not r.reproduced and r.name not in conf.KNOWN]
     assert not failed, [(r.name, r.error or f"{r.bad_rows}/{r.rows} rows") for r in failed]
     assert sum(r.reproduced for r in results) >= 60
-    # exports that read back (measured 52 FCL, 41 FIS) and reproduce the table (51, 41)
-    assert sum(r.fcl == "" for r in results) >= 52 and sum(r.fis == "" for r in results) >= 41
-    assert sum(r.fcl_rows for r in results) >= 51 and sum(r.fis_rows for r in results) >= 41
+    # exports that read back (measured 60 FCL, 42 FIS) and reproduce the table (59, 42)
+    assert sum(r.fcl == "" for r in results) >= 60 and sum(r.fis == "" for r in results) >= 42
+    assert sum(r.fcl_rows for r in results) >= 59 and sum(r.fis_rows for r in results) >= 42

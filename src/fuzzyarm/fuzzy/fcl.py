@@ -598,8 +598,9 @@ class _Parser:
         try:
             if not var.output:
                 return InputVariable(name, rng, tuple(terms))
-            tsk = any(isinstance(mf, Constant | Linear | Function) for _, mf in var.terms)
             method = var.method or "wa"
+            crisp = (Constant, Linear, Function) if method in ("wa", "ws") else (Constant, Linear)
+            tsk = any(isinstance(mf, crisp) for _, mf in var.terms)  # else formulas of x
             if tsk and method not in ("wa", "ws"):
                 raise DefinitionError("Constant/Linear/Function (TSK) terms need METHOD : COGS")
             if method == "wa" and self.fuzzylite and _monotonic(terms):  # fuzzylite's COGS
