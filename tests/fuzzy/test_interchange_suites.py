@@ -170,8 +170,8 @@ def test_published_matlab_files_load_and_agree_with_matlabs_semantics():
     if root is None:
         pytest.skip("the published .fis files are not available (set FUZZYARM_FIS_CORPUS)")
     outcomes = corpus.run(root)
-    assert len(outcomes) >= 49
+    assert len(outcomes) >= 85
     loaded = [o for o in outcomes if o.loaded]
-    assert len(loaded) >= 42  # measured 42 of 49; the 7 refused are listed in the docs
+    assert len(loaded) >= 74  # measured 74 of 85; the 11 refused are classed in the docs
     rows = sum(o.rows for o in loaded)
     assert rows - sum(o.bad_rows for o in loaded) >= 0.995 * rows
