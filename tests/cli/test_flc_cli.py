@@ -63,7 +63,7 @@ def test_convert_round_trip_preserves_behaviour(tmp_path, capsys):
     assert "Type='sugeno'" in fis.read_text()
     original, again = load(JOINT1), load(back)
     assert again.outputs == original.outputs and again.rules == original.rules
-    xs = np.linspace(*original.inputs[0].range, 1001)  # shoulders: MATLAB trapmf on the range
+    xs = np.linspace(*original.inputs[0].range, 1001)  # shoulders read back as ramps
     for s, t in zip(again.inputs[0].terms, original.inputs[0].terms, strict=True):
         np.testing.assert_array_equal(s.mf.degrees(xs), t.mf.degrees(xs))
     for e in (-0.3, -0.01, 0.0, 0.001, 0.0026, 0.05):

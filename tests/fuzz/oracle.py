@@ -38,8 +38,8 @@ class Crash(Exception):
 
 
 def seeds() -> list[tuple[str, str, str]]:
-    """(name, format, text) of the shipped controllers, the test data, the FLL seeds written
-    for the fuzzer (``seeds/``) and the FLL conversion of every FCL/FIS one."""
+    """(name, format, text) of the shipped controllers, the test data, the seeds written for
+    the fuzzer (``seeds/``) and the FLL conversion of every FCL/FIS one FLL can hold."""
     out = []
     for folder in SEED_DIRS:
         for path in sorted(folder.rglob("*")):
@@ -47,7 +47,10 @@ def seeds() -> list[tuple[str, str, str]]:
                 out.append((path.name, path.suffix[1:], path.read_text(encoding="utf-8")))
     for name, fmt, text in list(out):
         if fmt != "fll":
-            out.append((f"{name}.fll", "fll", dumps_fll(READERS[fmt](text, file=name))))
+            try:
+                out.append((f"{name}.fll", "fll", dumps_fll(READERS[fmt](text, file=name))))
+            except FuzzyarmError:  # what only .fis holds (complements, names with blanks …)
+                pass
     return out
 
 

@@ -117,7 +117,7 @@ def test_report_controllers_convert_to_fis_and_evaluate_identically(stem):
     for name in ctl.output_names:
         np.testing.assert_allclose(fis.evaluate(x)[name], ctl.evaluate(x)[name], atol=1e-15)
     # equal controllers apart from what the format has no field for (the rule block name) and
-    # the shoulders, which MATLAB's trapmf holds on the range only (it is 0 beyond the foot)
+    # the shoulders' class (MATLAB's linzmf/linsmf read back as the ramps they are)
     assert fis.outputs == ctl.outputs and fis.rules == ctl.rules
     for a, b in zip(fis.inputs, ctl.inputs, strict=True):
         xs = np.linspace(*b.range, 1001)
@@ -129,7 +129,7 @@ def test_report_controllers_convert_to_fis_and_evaluate_identically(stem):
 def test_writer_output_is_matlab_shaped():
     text = dumps_fis(load(EXAMPLES / "joint1_error_only.fcl"))
     assert "Type='sugeno'" in text and "DefuzzMethod='wtaver'" in text
-    assert "MF1='NB':'trapmf',[-0.5 -0.5 -0.0873 -0.0175]" in text
+    assert "MF1='NB':'linzmf',[-0.0873 -0.0175]" in text  # a shoulder, exact beyond the range
     assert "MF4='ZE':'trimf',[-0.0025 0 0.0026]" in text
     assert "MF2='NM':'constant',[-0.667]" in text
     assert "\n1, 1 (1) : 1\n" in text

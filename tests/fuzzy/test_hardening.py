@@ -191,7 +191,7 @@ def _controller(input_term):
     [
         (Singleton(0.5), "'trimf',[0.5 0.5 0.5]"),
         (Rectangle(0.5, 0.5), "'trapmf',[0.5 0.5 0.5 0.5]"),
-        (PiecewiseLinear(((0.0, 1.0), (0.0, 0.0))), "'trapmf',[0 0 0 0]"),  # 1 only at 0
+        (PiecewiseLinear(((0.0, 1.0), (0.0, 0.0))), "'zmf',[0 0]"),  # a step down at 0
     ],
 )
 def test_point_sets_convert_to_fis_as_zero_width_shapes(term, written):

@@ -146,7 +146,7 @@ def fis_spec(var, term, point_set: bool) -> tuple[str, list[float]]:
     """The MATLAB type and parameters of ``term`` of variable ``var`` (``point_set``: an input
     or a Mamdani output, where a singleton is a zero-width triangle, not a Sugeno constant);
     ``DefinitionError`` if MATLAB has no name for it."""
-    mf, (lo, hi) = _written(term.mf), var.range
+    mf = _written(term.mf)
     if isinstance(mf, Product) and _side(mf.left) and _side(mf.right):
         return "pimf", [*_side(mf.left), *_side(mf.right)]
     if isinstance(mf, Complement) and isinstance(mf.base, Bell):
@@ -155,12 +155,11 @@ def fis_spec(var, term, point_set: bool) -> tuple[str, list[float]]:
         return "trimf", [mf.value] * 3
     if isinstance(mf, Rectangle):
         return "trapmf", [mf.a, mf.a, mf.b, mf.b]
-    if isinstance(mf, LeftShoulder):
-        x0 = min(lo, mf.a)
-        return "trapmf", [x0, x0, mf.a, mf.b]
-    if isinstance(mf, RightShoulder):
-        x1 = max(hi, mf.b)
-        return "trapmf", [mf.a, mf.b, x1, x1]
+    if isinstance(mf, LeftShoulder | RightShoulder):  # exact beyond the range too
+        left = isinstance(mf, LeftShoulder)
+        if mf.a == mf.b:  # a step: MATLAB's zmf/smf of no width
+            return ("zmf" if left else "smf"), [mf.a, mf.a]
+        return ("linzmf" if left else "linsmf"), [mf.a, mf.b]
     shape = NAMES["linzmf"] if isinstance(mf, Ramp) and mf.start > mf.end else spelling("fis", mf)
     if shape is None:
         matlab = ", ".join(n for n, s in NAMES.items() if not s.read_only)
