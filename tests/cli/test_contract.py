@@ -15,9 +15,8 @@ BIG = "9" * 5000
 UNWRITABLE = "{file}/out"  # below a regular file: no one can create it, root included
 
 # (command words, arguments); placeholders: {missing} {folder} {binary} {latin1} {empty}
-# {file} (a text file) {single} (an FCL controller with a singleton
-# input term) {csv} (a good flc eval batch) and the robot files {latin1_yaml} {ctrl} {deep}
-# {digits} {deep_json} {digits_json}
+# {file} (a text file) {csv} (a good flc eval batch) and the robot files {latin1_yaml} {ctrl}
+# {deep} {digits} {deep_json} {digits_json}
 CASES = [
     ("flc eval", "{missing}.fcl --input e=0"),
     ("flc eval", "{folder}/c.fcl --input e=0"),
@@ -41,7 +40,6 @@ CASES = [
     ("flc compile", "joint1_error_only --resolution -1"),
     ("flc compile", "joint1_error_only --resolution 1e3"),
     ("flc compile", "{folder}/x.fis"),
-    ("flc convert", "{single} {folder}/b.fis"),
     ("flc convert", "joint1_error_only {folder}"),
     ("flc convert", "joint1_error_only " + UNWRITABLE + ".fis"),
     ("flc convert", "joint1_error_only {folder}/b.txt"),
@@ -52,6 +50,19 @@ CASES = [
     ("flc plot", "joint1_error_only --output nosuch -o {folder}/x.png"),
     ("flc examples", "--copy {file}"),
     ("flc examples", "--copy " + UNWRITABLE),
+    ("flc export", "joint1_error_only --target c98 --out {folder}/x"),
+    ("flc export", "joint1_error_only --target c99"),
+    ("flc export", "joint1_error_only --target c99 --out {file}"),
+    ("flc export", "joint1_error_only --target c99 --out " + UNWRITABLE),
+    ("flc export", "joint1_error_only --target c99 --out {folder}/x --name 9lives"),
+    ("flc export", "joint1_error_only --target c99 --out {folder}/x --name int"),
+    ("flc export", "joint1_error_only --target c99 --out {folder}/x --bits 16"),
+    ("flc export", "joint1_error_only --target c99-fixed --out {folder}/x --bits 12"),
+    ("flc export", "joint1_error_only --target c99-fixed --out {folder}/x --bits 8"),
+    ("flc export", "joint1_error_only --target c99 --out {folder}/x --resolution 1"),
+    ("flc export", "joint1_error_only --target c99 --out {folder}/x --verify -3"),
+    ("flc export", "{binary} --target c99 --out {folder}/x"),
+    ("flc export", "{missing} --target c99 --out {folder}/x"),
     ("friction run", "--controller pd --payload 1e308"),
     ("friction run", "--controller pd --payload nan"),
     ("friction run", "--controller pd --payload -1"),
@@ -64,6 +75,14 @@ CASES = [
     ("friction run", "--controller pd --tuned {binary}"),
     ("friction run", "--controller pd --plot {folder}"),
     ("friction run", "--controller nosuch"),
+    ("friction export", "--controller nosuch --out {folder}/x"),
+    ("friction export", "--controller fuzzy-e --joint 4 --out {folder}/x"),
+    ("friction export", "--controller fuzzy-e --out {file}"),
+    ("friction export", "--controller fuzzy-e --out " + UNWRITABLE),
+    ("friction export", "--controller fuzzy-e --out {folder}/x --name 2x"),
+    ("friction export", "--controller fuzzy-e --out {folder}/x --verify -1"),
+    ("friction export", "--controller fuzzy-e --out {folder}/x --tuned {missing}.json"),
+    ("friction export", "--controller fuzzy-e --out {folder}/x --tuned {binary}"),
     ("friction study", "--out {file}"),
     ("friction study", "--out " + UNWRITABLE),
     ("friction study", "--hold nan --out {folder}/s"),
@@ -99,6 +118,20 @@ CASES = [
     ("ik simulate", "--params {missing}.json"),
     ("ik simulate", "--params {latin1}"),
     ("ik simulate", "--option nosuch=1"),
+    ("ik simulate", "--robot panda --target 0.4,0.2,0.3 --quat 0,0,0,0"),
+    ("ik simulate", "--robot panda --target 0.4,0.2,0.3 --rpy 1,2"),
+    ("ik simulate", "--robot panda --tip nosuch"),
+    ("ik fk", "--robot panda --q 0,0,0"),
+    ("ik fk", "--robot panda --q 0,nan,0,0,0,0,0"),
+    ("ik fk", "--robot {missing}.yaml --q 0"),
+    ("ik fk", "--robot {latin1_yaml} --q 0"),
+    ("ik fk", "--robot panda"),
+    ("ik bench", "--robot sm2"),
+    ("ik bench", "--robot panda --poses 0"),
+    ("ik bench", "--robot panda --method nosuch"),
+    ("ik bench", "--robot panda --method dls:nosuch=1"),
+    ("ik bench", "--robot panda --tol nan"),
+    ("ik bench", "--robot panda --iterations 0"),
     ("ik study", "nosuch"),
     ("ik study", "fikm --out {file}"),
     ("ik study", "fikm --params {missing}.json --out {folder}/s"),
@@ -129,6 +162,12 @@ CASES = [
     ("teleop", "--log " + UNWRITABLE + ".csv --headless --duration 1 --no-realtime"),
     ("teleop", "--watchdog -1 --headless --duration 1 --no-realtime"),
     ("teleop", "--max-joint-speed inf --headless --duration 1 --no-realtime"),
+    ("ui", "--port -5"),
+    ("ui", "--port 70000"),
+    ("ui", "--port abc"),
+    ("ui", "--workdir {missing}"),
+    ("ui", "--workdir {file}"),
+    ("ui", "--host nosuch.invalid --port 0"),
     ("teleop plot", "{missing}.csv"),
     ("teleop plot", "{folder}"),
     ("teleop plot", "{latin1}"),
@@ -178,6 +217,20 @@ def files(tmp_path_factory):
 
 def _argv(command: str, args: str, files: dict[str, str]) -> list[str]:
     return command.split() + [part.format(**files) for part in args.split()]
+
+
+def test_a_singleton_input_term_converts_to_fis_as_a_zero_width_triangle(files, tmp_path):
+    """MATLAB reads ``trimf [a a a]`` (1 at a, 0 elsewhere), so FCL's singleton input term has
+    an exact FIS form: the conversion succeeds and the FIS file evaluates as the FCL one."""
+    from fuzzyarm.fuzzy import load
+
+    target = tmp_path / "single.fis"
+    code, err = _run(["flc", "convert", str(files["single"]), str(target)])
+    assert code == 0, err
+    assert "'ZE':'trimf',[0 0 0]" in target.read_text()
+    original, converted = load(files["single"]), load(target)
+    for e in (-0.004, -0.0001, 0.0, 0.0001, 0.003):
+        assert converted.evaluate({"e": e}) == pytest.approx(original.evaluate({"e": e}))
 
 
 def _run(argv: list[str]) -> tuple[int, str]:

@@ -148,10 +148,16 @@ def random_trajectory(robot, rng: np.random.Generator, three_point: bool, t_set:
                 return q
         return robot.q_home.copy()
 
+    min_move = 0.0254 if robot.unit == "m" else 1.0  # 1 in, in the robot's unit
     for _ in range(100):
         q0, qv, qg = configuration(), configuration(), configuration()
         start, via, goal = robot.fk(q0), robot.fk(qv), robot.fk(qg)
-        if np.linalg.norm(goal[rows] - start[rows]) < 1.0:
+        if robot.rotation:  # the goal's rotation vector nearest the start's: a short turn
+            from fuzzyarm.kinematics.rotations import unwrap
+
+            rot = list(robot.rotation_rows)
+            goal[rot] = unwrap(goal[rot], start[rot])
+        if np.linalg.norm(goal[rows] - start[rows]) < min_move:
             continue
         try:
             reference = (ellipse3(start, via[rows], goal, t_set, position_rows=robot.position_rows)
@@ -221,7 +227,7 @@ DIRECTION_LABELS = {"N1->N2": "n1n2", "N2->N1": "n2n1"}
 
 def parse_param(text: str) -> tuple[str, tuple]:
     """``"NAME=LO:HI:N"`` (N values, evenly spaced) or ``"NAME=V1,V2,…"`` → (name, values)."""
-    from fuzzyarm.friction.plant import JointPlant
+    from fuzzyarm.plants.joint import JointPlant
 
     name, sep, values = text.partition("=")
     name = name.strip()
@@ -263,7 +269,7 @@ def plant_at(point: dict):
     from dataclasses import replace
 
     from fuzzyarm.friction.models import sm2_friction
-    from fuzzyarm.friction.plant import JointPlant
+    from fuzzyarm.plants.joint import JointPlant
 
     plant = JointPlant()
     changes = {}
@@ -341,11 +347,10 @@ def friction_task(spec: FrictionSweep, key: str, g: int, controller: str) -> dic
     from fuzzyarm.friction.tuning import (
         TuningSetup,
         feasible,
-        load_tuned,
         tune_all,
-        tuned_configs,
         with_stiffness,
     )
+    from fuzzyarm.plants.gains import load_tuned, tuned_configs
 
     point = spec.points()[g]
     plant = plant_at(point)

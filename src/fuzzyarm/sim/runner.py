@@ -4,7 +4,8 @@ Mode 2 (default): a controller at ``rate`` f_c [Hz] runs N = t_end·f_c cycles; 
 executes the commanded increments ideally (θ_{k+1} = θ_k + dθ_k) and keeps servoing to the
 target after t_set. Mode 1: the path is divided into ``steps`` equal time steps over t_set.
 Closed loop by default, dx_k = x_ref(t_{k+1}) − f(θ_k); ``closed_loop=False`` feeds the
-open-loop path increments dx_k = x_ref(t_{k+1}) − x_ref(t_k) instead.
+open-loop path increments dx_k = x_ref(t_{k+1}) − x_ref(t_k) instead. On the rotation rows of
+a pose task the "difference" is the rotation error (``Robot.task_error``).
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from numpy.typing import ArrayLike
 from fuzzyarm.ik.base import IKSolver
 from fuzzyarm.infra.errors import InputError
 from fuzzyarm.kinematics import Robot
+from fuzzyarm.sim.metrics import INCH
 from fuzzyarm.sim.result import SimResult
 
 STUCK_RATIO = 0.05
@@ -59,7 +61,8 @@ def simulate(robot: Robot, solver: IKSolver, trajectory: Callable[[np.ndarray], 
 
     ``t_set`` [s] defaults to the trajectory's; ``rate`` [Hz] and ``t_end`` [s] apply to
     mode 2, ``steps`` to mode 1. Never raises for workspace, limit or NaN trouble: the run
-    stops at a non-finite dq (status "nan"), clips at joint limits ("joint-limit"), and
+    stops at a non-finite dq (status "nan"), clips at joint limits ("joint-limit"; the
+    cycles clipped are counted in ``config["limit_clamps"]``), and
     reports targets beyond reach ("unreachable") in ``SimResult.status``.
     """
     q = np.array(q0, dtype=float).reshape(-1)
@@ -81,11 +84,15 @@ def simulate(robot: Robot, solver: IKSolver, trajectory: Callable[[np.ndarray], 
     diags: list[dict] = []
     solver.reset(q.copy())
     status_nan = limit_hit = False
+    clamps = 0
     done = N
     for k in range(N):
         x = robot.fk_jacobian(q)[0]
         xs[k], qs[k] = x, q
-        dx = x_ref[k + 1] - (x if closed_loop else x_ref[k])
+        if robot.rotation:  # rotation rows: the rotation vector of R_ref·Rᵀ, not a difference
+            dx = robot.task_error(x_ref[k + 1], x if closed_loop else x_ref[k])
+        else:
+            dx = x_ref[k + 1] - (x if closed_loop else x_ref[k])
         q_in = q.copy()  # the solver may keep or modify its argument
         start = time.perf_counter_ns()
         dq = np.asarray(solver.step(q_in, dx), dtype=float)
@@ -101,6 +108,7 @@ def simulate(robot: Robot, solver: IKSolver, trajectory: Callable[[np.ndarray], 
         q_next = q + dq
         if not robot.within_limits(q_next):
             limit_hit = True
+            clamps += 1
             q_next = np.clip(q_next, robot.q_min, robot.q_max)
         q = q_next
     if status_nan:  # keep the cycles up to the bad command; last state = the pose it saw
@@ -114,14 +122,19 @@ def simulate(robot: Robot, solver: IKSolver, trajectory: Callable[[np.ndarray], 
 
     if status_nan:
         status = "nan"
-    elif _unreachable(robot, x_ref, xs, qs[-1]):
+    elif _unreachable(robot, x_ref, xs, qs[-1], 1e-2 * INCH.get(robot.unit, 1.0)):
         status = "unreachable"
     else:
         status = "joint-limit" if limit_hit else "ok"
     config = {"rate": N / t_set if mode == 1 else float(rate),
               "t_set": float(t_set), "t_end": float(t[-1]), "mode": int(mode), "steps": N,
               "position_rows": list(robot.position_rows), "l_max": robot.l_max,
-              "trajectory": type(trajectory).__name__, "closed_loop": bool(closed_loop)}
+              "trajectory": type(trajectory).__name__, "closed_loop": bool(closed_loop),
+              "limit_clamps": clamps}
+    if robot.rotation:
+        config["rotation_rows"] = list(robot.rotation_rows)
+    if robot.unit != "in":  # the report's robots keep their saved configs as they were
+        config["unit"] = robot.unit
     return SimResult(t=t, x_ref=x_ref, x=xs, q=qs, dx=dxs, dq=dqs, diagnostics=diagnostics,
                      status=status, robot_name=robot.name,
                      method=str(getattr(solver, "name", type(solver).__name__)), config=config)

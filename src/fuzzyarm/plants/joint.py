@@ -26,12 +26,15 @@ exact stops for the set-valued models).
 from __future__ import annotations
 
 import math
+import types
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
 from numba import njit
 
+from fuzzyarm.friction import controllers as _controllers
+from fuzzyarm.friction import models as _models
 from fuzzyarm.friction.controllers import JointController, control_law
 from fuzzyarm.friction.models import (
     SM2_PEAK_TORQUE,
@@ -41,6 +44,8 @@ from fuzzyarm.friction.models import (
     load_multiplier,
     model_code,
 )
+from fuzzyarm.fuzzy import kernels as _kernels
+from fuzzyarm.infra.checks import bounded, check_fields, one_of
 from fuzzyarm.infra.errors import InputError
 from fuzzyarm.infra.jitcache import guard
 
@@ -54,7 +59,7 @@ NOMINAL_PAYLOAD = 2.0
 class JointPlant:
     """Joints 1–3 of SM² as independent single-joint plants (arrays of shape (n,)).
 
-    Defaults match the MuJoCo arm (:mod:`fuzzyarm.friction.mujoco_arm`) between nodes N1 and
+    Defaults match the MuJoCo arm (:mod:`fuzzyarm.plants.mujoco_arm`) between nodes N1 and
     N2: link inertia about each joint plus 0.5 kg·m² of reflected rotor inertia, and the
     tip's distance from each joint axis as payload radius.
 
@@ -82,20 +87,22 @@ class JointPlant:
     peak_torque: tuple = SM2_PEAK_TORQUE
     friction: JointFriction = field(default_factory=JointFriction)
     encoder_counts: int = 2**18
-    encoder_noise: float = 1.0
+    encoder_noise: float = bounded(1.0, at_least=0.0, unit="counts")
     noise_seed: int = 0
     velocity_filter: float = 0.005
-    payload: float = NOMINAL_PAYLOAD
-    friction_scale: float = 1.0
+    payload: float = bounded(NOMINAL_PAYLOAD, at_least=0.0, unit="kg")
+    friction_scale: float = bounded(1.0, at_least=0.0)
     flexible: bool = True
-    flex_frequency: float = 3.0
-    flex_damping: float = 0.02
-    delay_cycles: int = 1
+    flex_frequency: float = bounded(3.0, above=0.0, unit="Hz")
+    flex_damping: float = bounded(0.02, at_least=0.0, below=1.0)
+    delay_cycles: int = bounded(1, integer=True, at_least=0, at_most=100)
     physics_rate: float = 5000.0
     control_rate: float = 500.0
     sensor: str = "motor"
 
     def __post_init__(self):
+        check_fields(self, "plant")
+        one_of(self.sensor, "sensor", ("motor", "link"), "plant")
         n = len(self.inertia)
         for name in ("payload_radius", "peak_torque", "rotor_inertia"):
             if len(getattr(self, name)) != n:
@@ -105,27 +112,12 @@ class JointPlant:
         substeps = self.physics_rate / self.control_rate
         if self.control_rate <= 0 or substeps < 1 or abs(substeps - round(substeps)) > 1e-9:
             raise InputError("plant: physics_rate must be an integer multiple of control_rate")
-        if not (np.isfinite(self.payload) and self.payload >= 0):
-            raise InputError(f"plant: payload must be >= 0 kg, got {self.payload}")
-        if not (np.isfinite(self.friction_scale) and self.friction_scale >= 0):
-            raise InputError(f"plant: friction scale must be >= 0, got {self.friction_scale}")
         if not all(0 < r < i for r, i in zip(self.rotor_inertia, self.inertia, strict=True)):
             raise InputError("plant: rotor_inertia must be > 0 and below the total inertia")
-        if not (np.isfinite(self.flex_frequency) and self.flex_frequency > 0
-                and 0 <= self.flex_damping < 1):
-            raise InputError("plant: flex_frequency must be > 0 Hz and flex_damping in [0, 1)")
         if self.flexible and 2 * math.pi * max(self.natural_frequency(j) for j in range(n)) \
                 / self.physics_rate > 0.2:
             raise InputError("plant: physics_rate too low for the flexible mode "
                              "(need > 30 steps per period)")
-        if self.sensor not in ("motor", "link"):
-            raise InputError(f"plant: sensor must be 'motor' or 'link', got {self.sensor!r}")
-        if not (isinstance(self.delay_cycles, int) and 0 <= self.delay_cycles <= 100):
-            raise InputError(f"plant: delay_cycles must be an integer 0..100, got "
-                             f"{self.delay_cycles!r}")
-        if not (np.isfinite(self.encoder_noise) and self.encoder_noise >= 0):
-            raise InputError(f"plant: encoder_noise must be >= 0 counts, got "
-                             f"{self.encoder_noise}")
 
     @property
     def n(self) -> int:
@@ -212,25 +204,28 @@ def _physics_step(model, fp, var, gc, mech, payload, h, tau, st):
 
 @njit(cache=True)
 def _closed_loop(model, fp, var, gc, mech, peak, q_res, v_filter, payload, h, substeps,
-                 q_ref, v_ref, a_ref, noise, delay, sensed, st, kind, cp, g0, g1, tab, state, log):
-    """Run one joint: control at every row of q_ref (period substeps·h), physics in between.
+                 q_ref, v_ref, a_ref, noise, delay, sensed, st, kind, cp, g0, g1, tab, state,
+                 k0, meas, pending, log):
+    """Run one joint: control at every row of q_ref (period substeps·h), physics in between;
+    the rows are cycles k0, k0 + 1, … of a run (a run may go in pieces).
 
     sensed: the index in ``st`` the encoder reads (0 motor side, 4 link side).
     noise: encoder jitter [rad] per cycle; delay: cycles between computing and applying a
-    torque; st: initial physics state (see :func:`_physics_step`). log rows: t, q, q_meas,
-    v, v_meas, tau (commanded, saturated), mean friction, mean GC torque, q_link, v_link.
+    torque; st: physics state (see :func:`_physics_step`), meas: [measured q [rad], its
+    filtered velocity [rad/s]], pending: the ring buffer of commanded torques (delay + 1)
+    [N·m] — all three updated in place (start a run with meas and pending zero). log rows:
+    t, q, q_meas, v, v_meas, tau (commanded, saturated), mean friction, mean GC torque,
+    q_link, v_link.
     """
     dt = h * substeps
-    q_meas = np.round((st[sensed] + noise[0]) / q_res) * q_res
-    v_meas = 0.0
     alpha = dt / (v_filter + dt)
-    pending = np.zeros(delay + 1)  # ring buffer of commanded torques
-    for k in range(q_ref.shape[0]):
-        q_new_meas = np.round((st[sensed] + noise[k]) / q_res) * q_res
-        v_meas += alpha * ((q_new_meas - q_meas) / dt - v_meas) if k > 0 else 0.0
-        q_meas = q_new_meas
-        tau = control_law(kind, cp, g0, g1, tab, state, q_ref[k] - q_meas, v_meas, v_ref[k],
-                          a_ref[k], dt)
+    for i in range(q_ref.shape[0]):
+        k = k0 + i
+        q_new_meas = np.round((st[sensed] + noise[i]) / q_res) * q_res
+        meas[1] += alpha * ((q_new_meas - meas[0]) / dt - meas[1]) if k > 0 else 0.0
+        meas[0] = q_new_meas
+        tau = control_law(kind, cp, g0, g1, tab, state, q_ref[i] - meas[0], meas[1], v_ref[i],
+                          a_ref[i], dt)
         tau = min(peak, max(-peak, tau))
         pending[k % (delay + 1)] = tau
         applied = pending[(k + 1) % (delay + 1)] if k >= delay else 0.0
@@ -239,22 +234,21 @@ def _closed_loop(model, fp, var, gc, mech, peak, q_res, v_filter, payload, h, su
             f, tgc = _physics_step(model, fp, var, gc, mech, payload, h, applied, st)
             f_sum += f
             g_sum += tgc
-        log[k, 0] = k * dt
-        log[k, 1] = st[0]
-        log[k, 2] = q_meas
-        log[k, 3] = st[1]
-        log[k, 4] = v_meas
-        log[k, 5] = tau
-        log[k, 6] = f_sum / substeps
-        log[k, 7] = g_sum / substeps
-        log[k, 8] = st[4]
-        log[k, 9] = st[5]
+        log[i, 0] = k * dt
+        log[i, 1] = st[0]
+        log[i, 2] = meas[0]
+        log[i, 3] = st[1]
+        log[i, 4] = meas[1]
+        log[i, 5] = tau
+        log[i, 6] = f_sum / substeps
+        log[i, 7] = g_sum / substeps
+        log[i, 8] = st[4]
+        log[i, 9] = st[5]
 
 
 #: source files whose njit code each cached kernel here inlines (see fuzzyarm.infra.jitcache)
-_HERE = Path(__file__).resolve().parent
-_PHYSICS_SOURCES = (_HERE / "models.py",)
-_LOOP_SOURCES = (*_PHYSICS_SOURCES, _HERE / "controllers.py", _HERE.parent / "fuzzy" / "kernels.py")
+_PHYSICS_SOURCES = (Path(_models.__file__),)
+_LOOP_SOURCES = (*_PHYSICS_SOURCES, Path(_controllers.__file__), Path(_kernels.__file__))
 guard(_physics_step, _PHYSICS_SOURCES)
 guard(_closed_loop, _LOOP_SOURCES)
 
@@ -270,16 +264,28 @@ def _initial_state(plant: JointPlant, joint: int, q0: float, hyst0: float) -> np
     return np.array([q0, 0.0, 0.0, hyst0, ql, 0.0])
 
 
+def _loop_with(law):
+    """:func:`_closed_loop` calling ``law`` (an njit function with ``control_law``'s signature,
+    e.g. exported C through ctypes: :func:`fuzzyarm.deploy.law.numba_law`) in place of
+    ``control_law``: the same code with that one name rebound; compiled per law, not cached."""
+    loop = _closed_loop.py_func
+    rebound = types.FunctionType(loop.__code__, {**loop.__globals__, "control_law": law},
+                                 loop.__name__)
+    return njit(rebound)
+
+
 def simulate_joint(plant: JointPlant, joint: int, controller: JointController,
                    q_ref: np.ndarray, v_ref: np.ndarray, a_ref: np.ndarray,
-                   q0: float | None = None, hyst0: float = 0.0) -> dict[str, np.ndarray]:
+                   q0: float | None = None, hyst0: float = 0.0,
+                   law=None) -> dict[str, np.ndarray]:
     """Closed-loop run of joint ``joint`` (0-based) along a reference sampled at the control rate.
 
     q_ref [rad], v_ref [rad/s], a_ref [rad/s²]: arrays of equal length (one per control
     cycle); q0 initial position [rad] (default q_ref[0], at rest); hyst0 ∈ [−1, 1] initial
     GC direction memory (−1 after a motion in −q). Returns a dict of arrays named by
     :data:`LOG_FIELDS` (q/q_meas [rad], v [rad/s], torques [N·m]).
-    The controller is reset first and keeps its final state.
+    The controller is reset first and keeps its final state. ``law``: another control law in
+    place of the numba one (see :func:`_loop_with`); the controller still supplies its state.
     """
     q_ref, v_ref, a_ref = (np.ascontiguousarray(a, dtype=float) for a in (q_ref, v_ref, a_ref))
     if not (q_ref.shape == v_ref.shape == a_ref.shape) or q_ref.ndim != 1:
@@ -289,23 +295,53 @@ def simulate_joint(plant: JointPlant, joint: int, controller: JointController,
         raise InputError("simulate_joint: reference contains NaN/inf")
     if not 0 <= joint < plant.n:
         raise InputError(f"simulate_joint: joint index {joint} outside 0..{plant.n - 1}")
-    fr = plant.friction
-    params = fr.params.scaled(plant.friction_scale)
-    controller.reset()
-    log = np.zeros((len(q_ref), len(LOG_FIELDS)))
-    q_res = 2 * np.pi / plant.encoder_counts
-    rng = np.random.default_rng((plant.noise_seed, joint))
-    noise = rng.normal(0.0, plant.encoder_noise * q_res, len(q_ref))
-    st = _initial_state(plant, joint, float(q_ref[0] if q0 is None else q0), float(hyst0))
-    _closed_loop(model_code(params.model), params.as_array()[joint],
-                 fr.variation.as_array()[joint], fr.gravity.as_array()[joint],
-                 plant.drive(joint), float(plant.peak_torque[joint]), q_res,
-                 plant.velocity_filter, plant.payload, 1.0 / plant.physics_rate, plant.substeps,
-                 q_ref, v_ref, a_ref, noise, plant.delay_cycles, plant.sensed_index, st,
-                 controller.kind,
-                 controller.params, controller.grid0, controller.grid1, controller.table,
-                 controller.state, log)
+    servo = JointServo(plant, joint, controller, float(q_ref[0] if q0 is None else q0), hyst0,
+                       law)
+    log = servo.run(q_ref, v_ref, a_ref)
     return {name: log[:, i].copy() for i, name in enumerate(LOG_FIELDS)}
+
+
+class JointServo:
+    """Joint ``joint`` (0-based) of ``plant`` under ``controller``, run a block of control
+    cycles at a time: a run in blocks is the run in one piece (same arithmetic, same encoder
+    jitter stream). Starts at rest at q0 [rad] (GC direction memory hyst0 ∈ [−1, 1]) with the
+    controller reset; ``cycles`` counts the control cycles run. ``law``: another control law in
+    place of the numba one (:func:`_loop_with`); the controller still supplies its state."""
+
+    def __init__(self, plant: JointPlant, joint: int, controller: JointController, q0: float,
+                 hyst0: float = 0.0, law=None) -> None:
+        fr = plant.friction
+        params = fr.params.scaled(plant.friction_scale)
+        q_res = 2 * np.pi / plant.encoder_counts
+        self._physics = (model_code(params.model), params.as_array()[joint],
+                         fr.variation.as_array()[joint], fr.gravity.as_array()[joint],
+                         plant.drive(joint), float(plant.peak_torque[joint]), q_res,
+                         plant.velocity_filter, plant.payload, 1.0 / plant.physics_rate,
+                         plant.substeps)
+        self._delay, self._sensed = plant.delay_cycles, plant.sensed_index
+        self._rng = np.random.default_rng((plant.noise_seed, joint))
+        self._sigma = plant.encoder_noise * q_res
+        self.controller = controller
+        controller.reset()
+        self.state = _initial_state(plant, joint, float(q0), float(hyst0))
+        """Physics state [q_motor, v_motor, z, hyst, q_link, v_link] (rad, rad/s)."""
+        self.meas = np.zeros(2)
+        """[measured angle [rad], its filtered velocity [rad/s]] of the last cycle."""
+        self._pending = np.zeros(plant.delay_cycles + 1)
+        self._loop = _closed_loop if law is None else _loop_with(law)
+        self.cycles = 0
+
+    def run(self, q_ref: np.ndarray, v_ref: np.ndarray, a_ref: np.ndarray) -> np.ndarray:
+        """The next len(q_ref) cycles along the reference [rad, rad/s, rad/s²]; their log rows
+        (columns :data:`LOG_FIELDS`)."""
+        noise = self._rng.normal(0.0, self._sigma, len(q_ref))
+        log = np.zeros((len(q_ref), len(LOG_FIELDS)))
+        c = self.controller
+        self._loop(*self._physics, q_ref, v_ref, a_ref, noise, self._delay, self._sensed,
+                   self.state, c.kind, c.params, c.grid0, c.grid1, c.table, c.state,
+                   self.cycles, self.meas, self._pending, log)
+        self.cycles += len(q_ref)
+        return log
 
 
 @njit(cache=True)
