@@ -4,14 +4,14 @@ from __future__ import annotations
 
 import argparse
 
+from fuzzyarm.cli._util import add_controller_file, load_controller
+
 COMMAND = ("flc", "export")
 HELP = "export a controller as standalone C99 (NAME.h, NAME.c, NAME_main.c), double or fixed point"
 
 
 def register(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("file", metavar="FILE",
-                        help="controller file (.fcl, .fis, .fll), or a shipped controller's name "
-                             "(fuzzyarm flc examples)")
+    add_controller_file(parser)
     parser.add_argument("--target", required=True, choices=("c99", "c99-fixed"),
                         help="c99: double arithmetic; c99-fixed: integer Q-formats only, with a "
                              "proven error bound")
@@ -34,10 +34,8 @@ def register(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from fuzzyarm.deploy import export_controller, verify
-    from fuzzyarm.fuzzy import load
     from fuzzyarm.infra.errors import InputError
     from fuzzyarm.infra.files import dumps_json
-    from fuzzyarm.infra.shipped import controller_file
 
     if args.bits is not None and args.target != "c99-fixed":
         raise InputError("--bits applies to --target c99-fixed only")
@@ -45,7 +43,7 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"--resolution must be at least 2, got {args.resolution}")
     if args.verify < 0:
         raise InputError(f"--verify needs a number of points >= 0, got {args.verify}")
-    ctl = load(controller_file(args.file))
+    ctl = load_controller(args.file, args)
     export = export_controller(ctl, args.target, name=args.name, bits=args.bits or 16,
                                resolution=args.resolution)
     paths = export.write(args.out)
