@@ -5,32 +5,7 @@ from __future__ import annotations
 import subprocess
 import sys
 import textwrap
-
-from fuzzyarm.infra.jitcache import guard
-
-
-def test_cache_guard_flushes_when_an_inlined_source_changes(tmp_path):
-    from numba import njit
-
-    calls = []
-
-    class Cache:
-        _cache_path = str(tmp_path)
-
-        def flush(self):
-            calls.append("flush")
-
-    @njit
-    def kernel(x):
-        return x
-
-    kernel._cache = Cache()
-    source = tmp_path / "callee.py"
-    source.write_text("a = 1\n")
-    assert guard(kernel, [source]) and calls == ["flush"]     # no stamp yet
-    assert not guard(kernel, [source]) and calls == ["flush"]  # unchanged source
-    source.write_text("a = 2\n")
-    assert guard(kernel, [source]) and calls == ["flush", "flush"]
+import time
 
 
 def _run(folder) -> str:
@@ -41,7 +16,7 @@ def _run(folder) -> str:
     return out.stdout.strip()
 
 
-def test_guard_module_recompiles_after_a_callee_module_changes(tmp_path):
+def _write_modules(tmp_path):
     callee = tmp_path / "callee.py"
     callee.write_text("from numba import njit\n\n@njit(cache=True)\ndef k(x):\n    return x\n")
     (tmp_path / "user.py").write_text(
@@ -59,7 +34,31 @@ def test_guard_module_recompiles_after_a_callee_module_changes(tmp_path):
             """
         )
     )
+    return callee
+
+
+def test_guard_module_recompiles_after_a_callee_module_changes(tmp_path):
+    callee = _write_modules(tmp_path)
     assert _run(tmp_path) == "2.0"
     assert _run(tmp_path) == "2.0"  # from the cache
     callee.write_text(callee.read_text().replace("return x", "return 10.0 * x"))
     assert _run(tmp_path) == "20.0"  # numba alone would still print 2.0 (user.py unchanged)
+
+
+def test_a_process_started_before_the_edit_cannot_leave_its_old_code_in_the_cache(tmp_path):
+    callee = _write_modules(tmp_path)
+    go = tmp_path / "go"
+    old = subprocess.Popen(  # imports the old callee, compiles and saves only after the edit
+        [sys.executable, "-c", "import pathlib, time, user\n"
+         "pathlib.Path('ready').touch()\n"
+         "while not pathlib.Path('go').exists(): time.sleep(0.01)\n"
+         "print(user.twice(1.0))"],
+        cwd=tmp_path, stdout=subprocess.PIPE, text=True)
+    while not (tmp_path / "ready").exists():
+        assert old.poll() is None
+        time.sleep(0.01)
+    callee.write_text(callee.read_text().replace("return x", "return 10.0 * x"))
+    assert _run(tmp_path) == "20.0"
+    go.touch()
+    assert old.communicate(timeout=120)[0].strip() == "2.0"  # its old code, saved last
+    assert _run(tmp_path) == "20.0"  # never loaded by a process that has the new callee

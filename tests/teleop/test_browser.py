@@ -108,13 +108,16 @@ def test_page_drives_the_arm_holds_on_estop_and_on_a_lost_client(page_session):
                      "the loop")
     time.sleep(2.0)  # let the page draw the gizmo
 
-    # drag the gizmo's x arrow with the mouse (the page's camera is fixed at connection)
+    # drag the gizmo's x arrow with the mouse; the page places the camera at connection, and
+    # a loaded client may report it late: wait until the camera the server sees is that one
     camera = next(iter(page.server.get_clients().values())).camera
-    centre = np.asarray(page._gizmo.position, dtype=float)
+    wait_for(lambda: np.allclose(camera.position, (1.6, -2.6, 1.3), atol=1e-3), 30,
+             lambda: f"the client's camera at the page's position (at {camera.position})")
     x0 = page.source.pose[0]
-    a = screen_point(camera, centre + np.array([0.15, 0.0, 0.0]), 1280, 800)
-    b = screen_point(camera, centre + np.array([0.35, 0.0, 0.0]), 1280, 800)
     for _ in range(6):  # software WebGL under load may not have drawn the gizmo yet: drag again
+        centre = np.asarray(page._gizmo.position, dtype=float)
+        a = screen_point(camera, centre + np.array([0.15, 0.0, 0.0]), 1280, 800)
+        b = screen_point(camera, centre + np.array([0.35, 0.0, 0.0]), 1280, 800)
         tab.mouse.move(*a)
         tab.mouse.down()
         for k in range(1, 21):
