@@ -51,6 +51,8 @@ import numpy as np
 
 from fuzzyarm.friction.controllers import CONTROLLERS, TUNABLE, ControllerConfig
 from fuzzyarm.friction.experiment import DIRECTIONS, peak_speeds, run_joint
+from fuzzyarm.friction.params import LIMITS, PARAM_SETS, ParamSet, param_set
+from fuzzyarm.infra.errors import InputError
 from fuzzyarm.infra.executor import Executor, executor_of
 from fuzzyarm.plants.gains import JOINTS, TUNED_PATH, servo_config
 from fuzzyarm.plants.joint import JointPlant
@@ -128,20 +130,39 @@ def with_stiffness(rows: list[dict], config: ControllerConfig, plant: JointPlant
     return [{**r, "rest_stiffness": k, "stiffness_ratio": ratio} for r in rows]
 
 
-def violation(rows: list[dict], peak: float) -> float:
+def violation(rows: list[dict], peak: float, limits: Sequence[str] = LIMITS) -> float:
     """How far a set of runs breaks the feasibility rule (0 = feasible): per run, the
     relative ripple excess over ``MAX_RIPPLE``·peak [N·m], plus 1 for hunting, plus the
     relative excess of the rest stiffness over its limit (rows' ``stiffness_ratio``, see
-    :func:`with_stiffness`; rows without it are not judged on stiffness), averaged."""
-    return float(np.mean([max(0.0, r["torque_ripple"] / (MAX_RIPPLE * peak) - 1.0)
-                          + (1.0 if r["hunting"] else 0.0)
-                          + max(0.0, r.get("stiffness_ratio", 0.0) - 1.0) for r in rows]))
+    :func:`with_stiffness`; rows without it are not judged on stiffness), averaged.
+    ``limits``: the limits judged (default all three; a parameter set may drop some)."""
+    hunt, ripple, stiff = (name in limits for name in LIMITS)
+    return float(np.mean([(max(0.0, r["torque_ripple"] / (MAX_RIPPLE * peak) - 1.0)
+                           if ripple else 0.0)
+                          + (1.0 if hunt and r["hunting"] else 0.0)
+                          + (max(0.0, r.get("stiffness_ratio", 0.0) - 1.0) if stiff else 0.0)
+                          for r in rows]))
 
 
-def feasible(rows: list[dict], peak: float) -> bool:
+def feasible(rows: list[dict], peak: float, limits: Sequence[str] = LIMITS) -> bool:
     """True when no run hunts, no run's torque ripple exceeds ``MAX_RIPPLE``·peak and the
-    rest stiffness is within its limit."""
-    return violation(rows, peak) == 0.0
+    rest stiffness is within its limit (only the ``limits`` named)."""
+    return violation(rows, peak, limits) == 0.0
+
+
+def limit_report(rows: list[dict], peak: float) -> dict:
+    """Each feasibility limit of a set of runs, judged whether or not a parameter set
+    enforces it: ``ripple`` (worst run) [N·m] and ``ripple_limit`` = ``MAX_RIPPLE``·peak,
+    ``rest_stiffness`` [N·m/rad] and ``stiffness_limit`` (rows of :func:`with_stiffness`),
+    ``hunting``, and ``broken``: the names of the limits broken (of :data:`LIMITS`)."""
+    ripple = max(r["torque_ripple"] for r in rows)
+    out = {"ripple": ripple, "ripple_limit": MAX_RIPPLE * peak,
+           "hunting": any(r["hunting"] for r in rows)}
+    if all("rest_stiffness" in r for r in rows):
+        out["rest_stiffness"] = rows[0]["rest_stiffness"]
+        out["stiffness_limit"] = rows[0]["rest_stiffness"] / rows[0]["stiffness_ratio"]
+    out["broken"] = [name for name in LIMITS if violation(rows, peak, (name,)) > 0.0]
+    return out
 
 
 def performance(rows: list[dict]) -> float:
@@ -150,25 +171,35 @@ def performance(rows: list[dict]) -> float:
                           + 0.05 * r["max_error_deg"] for r in rows]))
 
 
-def cost(rows: list[dict], peak: float) -> float:
+def cost(rows: list[dict], peak: float, limits: Sequence[str] = LIMITS) -> float:
     """Tuning cost of a set of runs (degrees; see the module docstring); peak torque [N·m].
-    Infeasible settings cost ``INFEASIBLE`` + 100·violation more."""
+    Infeasible settings (by the ``limits`` enforced) cost ``INFEASIBLE`` + 100·violation
+    more."""
     perf = performance(rows)
-    bad = violation(rows, peak)
+    bad = violation(rows, peak, limits)
     return perf if bad == 0.0 else perf + INFEASIBLE + 100.0 * bad
 
 
 def tune_joint(name: str, joint: int, plant: JointPlant | None = None,
-               setup: TuningSetup = TuningSetup(), **config_changes) -> dict:
+               setup: TuningSetup = TuningSetup(), params: str | ParamSet = "default",
+               **config_changes) -> dict:
     """Tune one controller on one joint; returns gains, cost, the evaluation count and the
     costs of the Sobol samples (``sobol_costs``: how forgiving the parameters are).
 
+    ``params``: the parameter set (:mod:`fuzzyarm.friction.params`): the gains it holds
+    stay at their values (never searched), only its enforced limits enter the cost, and a
+    set that would move a LEGIBLE value it does not list is refused.
     ``config_changes`` are fixed ControllerConfig fields (e.g. compensation="reference")."""
     from scipy.optimize import minimize
     from scipy.stats import qmc
 
     plant = JointPlant() if plant is None else plant
-    space = search_space(name, joint, plant, setup.bandwidth_hz)
+    params = param_set(params)
+    held = params.held_gains(name)
+    searched = params.searched(name)
+    limits = params.limits_of(name)
+    space = [s for s in search_space(name, joint, plant, setup.bandwidth_hz)
+             if s[0] in searched]
     lo = np.log([s[1] for s in space])
     hi = np.log([s[2] for s in space])
     v_max = peak_speeds(setup.duration)
@@ -176,7 +207,10 @@ def tune_joint(name: str, joint: int, plant: JointPlant | None = None,
 
     def gains_of(u):
         x = np.exp(lo + np.clip(u, 0.0, 1.0) * (hi - lo))
-        return {p: float(v) for (p, _, _), v in zip(space, x, strict=True)}
+        found = {p: float(v) for (p, _, _), v in zip(space, x, strict=True)}
+        if not held:
+            return found
+        return {p: float(held[p]) if p in held else found[p] for p in TUNABLE[name]}
 
     def objective(u):
         if len(evaluations) >= setup.budget:
@@ -185,7 +219,7 @@ def tune_joint(name: str, joint: int, plant: JointPlant | None = None,
         rows = with_stiffness([run_joint(plant, joint, config, d, setup.duration,
                                          hold=setup.hold)
                                for d in DIRECTIONS], config, plant, joint, setup.bandwidth_hz)
-        value = cost(rows, float(plant.peak_torque[joint]))
+        value = cost(rows, float(plant.peak_torque[joint]), limits)
         evaluations.append(value)
         return value
 
@@ -220,31 +254,57 @@ VARIANTS = {"pd-vref": ("pd", {"compensation": "reference"}),
             "pid-vref": ("pid", {"compensation": "reference"})}
 
 
-def _tune_entry(name: str, joint: int, plant: JointPlant, setup: TuningSetup) -> dict:
-    """One stored tuning entry: controller (or variant) ``name`` on joint ``joint`` (0-based)."""
+def _tune_entry(name: str, joint: int, plant: JointPlant, setup: TuningSetup,
+                params: str = "default") -> dict:
+    """One stored tuning entry: controller (or variant) ``name`` on joint ``joint`` (0-based)
+    under the parameter set ``params``."""
     base, changes = VARIANTS.get(name, (name, {}))
     return {"controller": base, "config": changes,
-            **tune_joint(base, joint, plant, setup, **changes)}
+            **tune_joint(base, joint, plant, setup, params, **changes)}
 
 
 def tune_all(controllers: Sequence[str] = (*CONTROLLERS, *VARIANTS),
              plant: JointPlant | None = None, setup: TuningSetup = TuningSetup(),
              progress: Callable[[str, int], None] | None = None,
-             jobs: int | Executor | None = 1) -> dict:
+             jobs: int | Executor | None = 1, params: str | ParamSet = "default",
+             reuse: dict | None = None) -> dict:
     """Tune every controller (and variant) on joints 1–3: the data stored in ``tuned.json``.
 
     ``jobs``: worker processes (None: one per CPU; 1: in this process) or an open
     :class:`~fuzzyarm.infra.executor.Executor`; the result does not depend on it.
     ``progress(name, joint)`` is called as each (controller, joint) tuning finishes, in
-    finishing order."""
+    finishing order. ``params``: the parameter set (:mod:`fuzzyarm.friction.params`); a
+    set other than ``default`` is named in the result (``"params"``). ``reuse``: a default-
+    set tuning with the same plant and setup whose entries are copied for the controllers
+    that ``params`` tunes exactly as the default set does (the same numbers, not re-run)."""
+    from fuzzyarm.friction.params import DEFAULT
+
     plant = JointPlant() if plant is None else plant
-    tasks = [(name, j, plant, setup) for name in controllers for j in JOINTS]
+    params = param_set(params)
+    for name in controllers:
+        params.check(VARIANTS.get(name, (name,))[0])
+    copied = {} if reuse is None else {
+        name: reuse["controllers"][name] for name in controllers
+        if name in reuse["controllers"]
+        and params.same_tuning_as(DEFAULT, VARIANTS.get(name, (name,))[0])}
+    if copied and reuse["setup"] != setup.__dict__:
+        raise InputError("reuse: the tuning to copy was made with another setup "
+                         f"({reuse['setup']} vs {setup.__dict__})")
+    tasks = [(name, j, plant, setup, params.name) for name in controllers if name not in copied
+             for j in JOINTS]
+    if params.name not in PARAM_SETS:
+        raise InputError(f"parameter set {params.name!r} is not registered in PARAM_SETS "
+                         "(worker processes look sets up by name)")
     with executor(jobs) as ex:
         entries = ex.map(_tune_entry, tasks, done=None if progress is None
                          else lambda i, _: progress(*tasks[i][:2]))
     it = iter(entries)
-    return {"setup": setup.__dict__,
-            "controllers": {name: [next(it) for _ in JOINTS] for name in controllers}}
+    out = {"setup": setup.__dict__,
+           "controllers": {name: copied[name] if name in copied else [next(it) for _ in JOINTS]
+                           for name in controllers}}
+    if params.name != "default":
+        out["params"] = params.name
+    return out
 
 
 def executor(jobs: int | Executor | None) -> Executor:
@@ -272,14 +332,24 @@ def warm_up() -> None:
         run_joint(plant, 0, servo_config(name, 0, plant, gains), DIRECTIONS[0], 5.0)
 
 
-def main() -> None:
-    """Regenerate ``tuned.json`` next to this module (``python -m fuzzyarm.friction.tuning``)."""
-    from fuzzyarm.infra.files import atomic_write
+def main(argv: Sequence[str] | None = None) -> None:
+    """Regenerate the committed tuning of a parameter set (``python -m
+    fuzzyarm.friction.tuning [--params report]``): ``tuned.json`` for ``default``,
+    ``tuned_report.json`` for ``report`` (whose controllers tuned as in the default set are
+    copied from ``tuned.json``)."""
+    import argparse
 
+    from fuzzyarm.infra.files import atomic_write
+    from fuzzyarm.plants.gains import load_tuned
+
+    parser = argparse.ArgumentParser(prog="python -m fuzzyarm.friction.tuning")
+    parser.add_argument("--params", default="default", choices=tuple(PARAM_SETS))
+    params = param_set(parser.parse_args(argv).params)
+    reuse = None if params.name == "default" else load_tuned(TUNED_PATH)
     data = tune_all(progress=lambda name, j: print(f"tuned {name} joint {j + 1}", flush=True),
-                    jobs=None)
-    atomic_write(TUNED_PATH, json.dumps(data, indent=1) + "\n")
-    print(f"wrote {TUNED_PATH}")
+                    jobs=None, params=params, reuse=reuse)
+    atomic_write(params.tuned, json.dumps(data, indent=1) + "\n")
+    print(f"wrote {params.tuned}")
 
 
 if __name__ == "__main__":
