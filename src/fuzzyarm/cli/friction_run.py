@@ -33,7 +33,13 @@ def register(parser: argparse.ArgumentParser) -> None:
                         help="MuJoCo arm: lumped spring-damper flexibility in links 2 and 3")
     parser.add_argument("--driven", type=int, default=3, choices=(3, 7),
                         help="MuJoCo arm: drive joints 1-3 (others held) or all 7")
-    parser.add_argument("--tuned", default=None, help="tuning file (default: the committed one)")
+    parser.add_argument("--params", default="default",
+                        choices=("default", "report", "report-no-ripple"),
+                        help="parameter set whose committed tuning is used: default (equal "
+                             "rules, every gain tuned), report (the report's K_j, Figure 9 "
+                             "and Table 1 held; kp/kd tuned) or report-no-ripple")
+    parser.add_argument("--tuned", default=None,
+                        help="tuning file (default: the committed one of --params)")
     parser.add_argument("--json", action="store_true", help="print JSON instead of a table")
     parser.add_argument("--plot", default=None, metavar="OUT.png",
                         help="save the joint errors against time")
@@ -87,8 +93,10 @@ def run(args: argparse.Namespace) -> int:
                           friction_scale=args.friction_scale, payload=args.payload,
                           tuned_path=args.tuned, keep_log=args.plot is not None,
                           flexible=args.flexible, driven=args.driven, hold=args.hold,
-                          friction_model=args.friction_model, sensor=args.sensor)
+                          friction_model=args.friction_model, sensor=args.sensor,
+                          params=args.params)
     averaged = average_directions(rows)
+    limits = _limits(rows)
     metrics = ("steady_state_error_deg", "dynamic_error", "max_error_deg")
     if not all(math.isfinite(r[k]) for r in rows for k in metrics):
         raise InputError("the simulation diverged (non-finite errors) for these settings; "
@@ -105,17 +113,21 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         keys = ("joint", "steady_state_error_deg", "dynamic_error", "max_error_deg", "hunting",
                 "hunting_amplitude_deg", "slips", "effort", "chattering")
+        extra = ("torque_ripple", "rest_stiffness")
         print(dumps_json({"controller": args.controller, "duration": args.duration,
                           "plant": args.plant, "friction_scale": args.friction_scale,
                           "friction_model": args.friction_model or "lugre",
                           "sensor": args.sensor, "hold": args.hold,
-                          "joints": [{k: a[k] for k in keys} for a in averaged],
-                          "runs": [{k: r[k] for k in (*keys, "direction")
-                                    if not hasattr(r[k], "shape")} for r in rows]}))
+                          "joints": [{**{k: a[k] for k in (*keys, *extra)}, **lim}
+                                     for a, lim in zip(averaged, limits, strict=True)],
+                          "runs": [{k: r[k] for k in (*keys, "direction", *extra)
+                                    if not hasattr(r[k], "shape")} for r in rows],
+                          "params": args.params}))
         return 0
     print(f"{args.controller}, {args.duration:g}-s node-to-node motion, {args.plant} plant, "
           f"{args.friction_model or 'lugre'} friction x{args.friction_scale:g}, "
-          f"{args.sensor}-side encoder, {args.hold:g}-s runs")
+          f"{args.sensor}-side encoder, {args.hold:g}-s runs"
+          + ("" if args.params == "default" else f", {args.params} parameter set"))
     print(f"{'joint':>5} {'direction':>9} {'ss err [deg]':>12} {'int|e| [deg s]':>14} "
           f"{'max [deg]':>9} {'hunting':>14}")
     for r in [*rows, *({**a, "direction": "average"} for a in averaged)]:
@@ -124,4 +136,26 @@ def run(args: argparse.Namespace) -> int:
                 else ("yes" if r["hunting"] else "no"))
         print(f"{r['joint']:>5} {r['direction']:>9} {r['steady_state_error_deg']:>12.4f} "
               f"{r['dynamic_error']:>14.4f} {r['max_error_deg']:>9.4f} {hunt:>14}")
+    print("feasibility limits (worst direction; enforced by the tuner or not, see --params):")
+    for a, lim in zip(averaged, limits, strict=True):
+        broken = ", ".join(lim["limits_broken"]) or "none"
+        print(f"{a['joint']:>5} ripple {lim['ripple_worst']:.2f} N·m (limit "
+              f"{lim['ripple_limit']:.2f}), rest stiffness {a['rest_stiffness']:.0f} N·m/rad "
+              f"(limit {lim['stiffness_limit']:.0f}); broken: {broken}")
     return 0
+
+
+def _limits(rows: list[dict]) -> list[dict]:
+    """Per joint (1-3), the feasibility limits of its runs: ``ripple_worst`` [N·m] (of both
+    directions), ``ripple_limit`` [N·m], ``stiffness_limit`` [N·m/rad] and ``limits_broken``
+    (of hunting, ripple, stiffness), as :func:`fuzzyarm.friction.tuning.limit_report`."""
+    from fuzzyarm.friction.tuning import limit_report
+    from fuzzyarm.plants.joint import JointPlant
+
+    peak = JointPlant().peak_torque
+    out = []
+    for joint in sorted({r["joint"] for r in rows}):
+        rep = limit_report([r for r in rows if r["joint"] == joint], float(peak[joint - 1]))
+        out.append({"ripple_worst": rep["ripple"], "ripple_limit": rep["ripple_limit"],
+                    "stiffness_limit": rep["stiffness_limit"], "limits_broken": rep["broken"]})
+    return out

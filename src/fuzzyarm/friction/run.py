@@ -13,19 +13,25 @@ def run_controller(name: str, duration: float = 5.0, plant: str = "joint",
                    friction_scale: float = 1.0, payload: float | None = None,
                    tuned_path: str | Path | None = None, keep_log: bool = False,
                    flexible: bool = False, driven: int = 3, hold: float = 15.0,
-                   friction_model: str | None = None, sensor: str = "motor") -> list[dict]:
-    """Both directions of the standard experiment with the tuned controller ``name``.
+                   friction_model: str | None = None, sensor: str = "motor",
+                   params: str = "default") -> list[dict]:
+    """Both directions of the standard experiment with the tuned controller ``name``; each
+    row also carries the controller's ``rest_stiffness`` [N·m/rad] and ``stiffness_ratio``
+    (to its limit, :func:`fuzzyarm.friction.tuning.with_stiffness`).
 
     plant: "joint" (single-joint plants) or "mujoco" (the SM² arm; ``flexible`` and
     ``driven`` = 3 or 7 apply there); friction_scale multiplies every friction level,
     payload [kg] replaces the nominal one, friction_model (default: LuGre) and sensor
     ("motor" or "link" side encoder, joint plant) change the plant, with the controllers
     left as tuned; hold [s]: the runs' end (≥ 15 s, the report's protocol; longer holds let
-    slow hunting show).
+    slow hunting show); params: the parameter set whose committed tuning is used
+    (:mod:`fuzzyarm.friction.params`; ``tuned_path`` overrides its file).
     """
     from dataclasses import replace
 
     from fuzzyarm.friction.models import sm2_friction
+    from fuzzyarm.friction.params import param_set
+    from fuzzyarm.friction.tuning import with_stiffness
 
     nominal = JointPlant()
     changes = {"friction_scale": float(friction_scale), "sensor": sensor}
@@ -34,12 +40,15 @@ def run_controller(name: str, duration: float = 5.0, plant: str = "joint",
     if friction_model is not None:
         changes["friction"] = replace(nominal.friction, params=sm2_friction(friction_model))
     joint_plant = nominal.with_(**changes)
-    tuned = load_tuned() if tuned_path is None else load_tuned(tuned_path)
+    tuned = load_tuned(param_set(params).tuned if tuned_path is None else tuned_path)
     configs = tuned_configs(name, tuned=tuned)
     if plant == "mujoco":
         from fuzzyarm.plants.mujoco_arm import ArmConfig, MujocoArm
 
         arm = MujocoArm(ArmConfig(joint=joint_plant, flexible=flexible, driven=driven))
-        return [row for d in DIRECTIONS
+        rows = [row for d in DIRECTIONS
                 for row in run_arm_direction(arm, configs, d, duration, keep_log, hold)]
-    return run_experiment(joint_plant, configs, duration, keep_log, hold)
+    else:
+        rows = run_experiment(joint_plant, configs, duration, keep_log, hold)
+    return [with_stiffness([r], configs[r["joint"] - 1], nominal, r["joint"] - 1)[0]
+            for r in rows]
