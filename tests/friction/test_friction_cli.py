@@ -75,3 +75,23 @@ def test_bad_tuning_file_is_a_one_line_error(capsys, tmp_path, text, message):
     assert main(["friction", "run", "--controller", "pd", "--tuned", str(path)]) == 2
     err = capsys.readouterr().err
     assert message in err and err.count("\n") == 1
+
+
+def test_report_parameter_set_runs_its_tuning_and_reports_the_limits(capsys):
+    data = run_json(capsys, "--controller", "fuzzy-e", "--params", "report")
+    default = run_json(capsys, "--controller", "fuzzy-e")
+    assert data["params"] == "report" and default["params"] == "default"
+    assert data["joints"] != default["joints"]
+    for joint in (*data["joints"], *default["joints"]):
+        for key in ("torque_ripple", "ripple_worst", "ripple_limit", "rest_stiffness",
+                    "stiffness_limit"):
+            assert joint[key] > 0.0
+        assert set(joint["limits_broken"]) <= {"hunting", "ripple", "stiffness"}
+        assert ("stiffness" in joint["limits_broken"]) == (
+            joint["rest_stiffness"] > joint["stiffness_limit"])
+    # K_j held at the report's value: the rest stiffness is far beyond the cap, and said so
+    assert all("stiffness" in j["limits_broken"] for j in data["joints"])
+    assert all(j["limits_broken"] == [] for j in default["joints"])
+    assert all("rest_stiffness" in r and "torque_ripple" in r for r in data["runs"])
+    assert main(["friction", "run", "--controller", "pd", "--params", "report"]) == 0
+    assert "broken: none" in capsys.readouterr().out
