@@ -27,6 +27,10 @@ def register(parser: argparse.ArgumentParser) -> None:
                              "committed map)")
     parser.add_argument("--default-only", action="store_true",
                         help="skip the rerun at the map's most consistent set")
+    parser.add_argument("--params", default=None, choices=("default", "report"),
+                        help="run the study at this parameter set only (default: the default "
+                             "set, the most consistent set and the report set, K_j, Figure 9 "
+                             "and Table 1 held)")
     add_executor_options(parser)
 
 
@@ -44,6 +48,9 @@ def run(args: argparse.Namespace) -> int:
         executor = executor_of(args.jobs)
     else:
         executor = executor_from(args)
+    if args.params is not None:
+        with executor, results_folder(args.out) as target:
+            return _one_set(args, target, executor)
     with executor, results_folder(args.out) as target:  # fails before the runs, not after
         result = run_all(target, quick=args.quick, progress=not args.no_progress,
                          jobs=executor, hold=args.hold, map_path=args.map,
@@ -81,6 +88,8 @@ def run(args: argparse.Namespace) -> int:
     print()
     names = list(by_set)
     at = {n: {c.base_id: c for c in result.judged_at(f"{n} set")} for n in names}
+    print()
+    print(result.data["limit_costs"])
     for name in names:
         ok = sum(c.reproduced for c in at[name].values())
         print(f"Claims at the {name} set: {ok}/{len(at[name])} reproduced")
@@ -89,7 +98,37 @@ def run(args: argparse.Namespace) -> int:
         marks = " | ".join(("yes" if at[n][key].reproduced else "NO ").ljust(7) for n in names)
         print(f"  [{marks}] {c.statement}: {c.measured}")
     print(f"files in {args.out} (friction_study.md, runs.csv, tuned.json, PNGs; map/, "
-          f"consistent/); {result.seconds:.1f} s")
+          f"consistent/, report/); {result.seconds:.1f} s")
+    return 0
+
+
+def _one_set(args: argparse.Namespace, target, executor) -> int:
+    """``--params NAME``: the study at one parameter set (default plant) into ``target``;
+    with ``--quick`` and the 15-s hold its committed tuning, else tuned afresh."""
+    from fuzzyarm.experiments.friction import map as fmap
+    from fuzzyarm.experiments.friction.study import run_set
+    from fuzzyarm.friction.params import param_set
+    from fuzzyarm.plants.gains import load_tuned
+
+    params = param_set(args.params)
+    stored = args.quick and args.hold == 15.0
+    result = run_set(target, args.quick, not args.no_progress, executor, args.hold,
+                     fmap.plant_of(fmap.DEFAULT_SET), f"the {params.name} set ({params.summary})",
+                     tuned=load_tuned(params.tuned) if stored else None, name=params.name,
+                     params=params.name,
+                     reuse=None if params.name == "default" or stored else load_tuned())
+    print(f"Parameter set {params.name}: {params.summary}")
+    for key, title in (("table3", "Table 3 - steady-state error [deg], 5 s (report in brackets)"),
+                       ("limits", "Errors beside the feasibility limits (5 s)")):
+        print(title)
+        print(result.tables[key])
+        print()
+    ok = sum(c.reproduced for c in result.claims)
+    print(f"Claims at the {params.name} set: {ok}/{len(result.claims)} reproduced")
+    for c in result.claims:
+        print(f"  [{'yes' if c.reproduced else 'NO '}] {c.statement}: {c.measured}")
+    print(f"files in {args.out} (friction_study.md, runs.csv, tuned.json, summary.json); "
+          f"{result.seconds:.1f} s")
     return 0
 
 

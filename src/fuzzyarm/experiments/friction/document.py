@@ -113,13 +113,81 @@ def side_by_side(runs: dict[str, StudyResult]) -> str:
                        f"{len(runs[n].claims)} at {runs[n].config['set']}" for n in names)
     parts = ["## Claims at each parameter set", "", f"Reproduced: {totals}.", "",
              markdown_table(head, body), ""]
-    if len(names) > 1:
-        other = runs[names[1]]
+    for other in (runs[n] for n in names[1:]):
         parts += [f"### Table 3 at {other.config['set']}", "", other.tables["table3"], "",
                   f"### Table 4 at {other.config['set']}", "", other.tables["table4"], "",
                   f"Full study at that set: `{Path(other.files[0]).parent}/friction_study.md`.",
                   ""]
     return "\n".join(parts)
+
+
+def _limit_cell(r: dict) -> str:
+    """ss [deg] / ripple [N·m] / rest stiffness as a multiple of its limit, broken limits
+    in bold."""
+    broken = r["broken"]
+    ripple = f"{r['ripple']:.2f}" + (" **R**" if "ripple" in broken else "")
+    stiff = (f"×{r['rest_stiffness'] / r['stiffness_limit']:.2f}"
+             + (" **S**" if "stiffness" in broken else ""))
+    return (f"{r['steady_state_error_deg']:.3f} / {ripple} / {stiff}"
+            + (" **H**" if "hunting" in broken else ""))
+
+
+def format_limits(limits: list[dict]) -> str:
+    """Per controller and joint (5 s): the errors beside the ripple and the rest stiffness,
+    each against its limit, and which limits are broken (rows of
+    :func:`~fuzzyarm.experiments.friction.runs.limit_rows`)."""
+    head = ["Controller", "joint", "ss [deg]", "∫|e| [deg·s]", "max [deg]",
+            "ripple / limit [N·m]", "rest stiffness / limit [N·m/rad]", "hunting",
+            "limits broken"]
+    body = [[LABELS.get(r["controller"], r["controller"]), str(r["joint"]),
+             f"{r['steady_state_error_deg']:.3f}", f"{r['dynamic_error']:.3f}",
+             f"{r['max_error_deg']:.3f}", f"{r['ripple']:.2f} / {r['ripple_limit']:.2f}",
+             f"{r['rest_stiffness']:.0f} / {r['stiffness_limit']:.0f}",
+             "yes" if r["hunting"] else "no",
+             ", ".join(f"**{b}**" for b in r["broken"]) or "none"] for r in limits]
+    return markdown_table(head, body)
+
+
+def limits_note(limits: list[dict], params: str) -> str:
+    """One sentence for the claims of parameter set ``params``: what it holds and which
+    limits each controller breaks at 5 s (rows of
+    :func:`~fuzzyarm.experiments.friction.runs.limit_rows`), with the rest stiffness as a
+    multiple of its limit and the worst ripple [N·m]."""
+    from fuzzyarm.friction.params import param_set
+
+    parts = []
+    for c in dict.fromkeys(r["controller"] for r in limits):
+        mine = select(limits, controller=c)
+        for limit in ("hunting", "ripple", "stiffness"):
+            joints = [r for r in mine if limit in r["broken"]]
+            if not joints:
+                continue
+            values = ", ".join(
+                f"J{r['joint']}" + (f" ×{r['rest_stiffness'] / r['stiffness_limit']:.1f}"
+                                    if limit == "stiffness" else
+                                    f" {r['ripple']:.2f}/{r['ripple_limit']:.2f} N·m"
+                                    if limit == "ripple" else "")
+                for r in joints)
+            parts.append(f"{c} {limit} ({values})")
+    return (f"At the {params} set ({param_set(params).summary}), limits broken at 5 s: "
+            + ("; ".join(parts) or "none") + ".")
+
+
+def format_limit_costs(by_set: dict[str, list[dict]],
+                       controllers: Sequence[str] = ("fuzzy-e", "fuzzy-evd", "fuzzy-ev",
+                                                     "fuzzy-ee", "pd", "pid")) -> str:
+    """What each limit costs: per controller and joint (5 s), "ss [deg] / ripple [N·m] /
+    rest stiffness ×limit" at each parameter set (``by_set``: set name → rows of
+    :func:`~fuzzyarm.experiments.friction.runs.limit_rows`); bold R, S, H: the ripple,
+    stiffness or hunting limit broken."""
+    names = list(by_set)
+    body = []
+    for c in controllers:
+        for j in (1, 2, 3):
+            cells = [select(by_set[n], controller=c, joint=j) for n in names]
+            if all(cells):
+                body.append([LABELS.get(c, c), str(j), *(_limit_cell(x[0]) for x in cells)])
+    return markdown_table(["Controller", "joint", *(f"{n} set" for n in names)], body)
 
 
 def format_ablation(rows: list[dict]) -> str:
@@ -268,6 +336,8 @@ def markdown(result: StudyResult) -> str:
              "## Table 5 — ratios of averages, 5 s", "", t["table5"], "",
              "## Table 6 — ratios of averages, 10 s", "", t["table6"], "",
              "## Every controller (averages over both directions)", "", t["all"], "",
+             *(["## Errors beside the feasibility limits (5 s; every limit judged, enforced "
+                "by the tuner or not)", "", t["limits"], ""] if "limits" in t else []),
              "## Tunability (random settings in the common search box; ±10 % changes)", "",
              t["tuning"], "",
              "## Plant fidelity ablation (joint 1, 5 s, controllers as tuned)", "",

@@ -107,32 +107,36 @@ def tunability(tuned: dict, names: Sequence[str] = CONTROLLERS) -> list[dict]:
 
 def sensitivity(tuned: dict, names: Sequence[str] = CONTROLLERS, joint: int = 0,
                 rel: float = 0.1, jobs: int | Executor | None = 1,
-                plant: JointPlant | None = None) -> list[dict]:
+                plant: JointPlant | None = None, params: str = "default") -> list[dict]:
     """What a ±``rel`` change of each tuned parameter does (joint 1, 5-s experiment): the
     report's "performance changes significantly for small parameter changes".
 
     Per controller: the accuracy cost of the tuned setting, the worst performance ratio over
     the feasible changes, how many changes make the setting infeasible, and the share of
     changes that are significant (infeasible, or more than 1.5× the accuracy cost).
+    Feasible: by the limits the parameter set ``params`` enforces for the controller.
     """
     from fuzzyarm.friction.tuning import executor
 
     with executor(jobs) as ex:
-        return ex.map(_sensitivity_of, [(name, tuned, joint, rel, plant) for name in names])
+        return ex.map(_sensitivity_of, [(name, tuned, joint, rel, plant, params)
+                                        for name in names])
 
 
 def _sensitivity_of(name: str, tuned: dict, joint: int, rel: float,
-                    plant: JointPlant | None = None) -> dict:
+                    plant: JointPlant | None = None, params: str = "default") -> dict:
     """One controller's row of :func:`sensitivity`."""
     from dataclasses import replace
 
     from fuzzyarm.friction.experiment import run_joint
+    from fuzzyarm.friction.params import param_set
     from fuzzyarm.friction.tuning import feasible, performance, with_stiffness
     from fuzzyarm.plants.gains import tuned_configs
     from fuzzyarm.plants.joint import JointPlant
 
     plant = JointPlant() if plant is None else plant
     peak = float(plant.peak_torque[joint])
+    limits = param_set(params).limits_of(name)
     config = tuned_configs(name, tuned=tuned, nominal=plant)[joint]
 
     def runs(c):
@@ -145,7 +149,7 @@ def _sensitivity_of(name: str, tuned: dict, joint: int, rel: float,
         for f in (1 - rel, 1 + rel):
             rows = runs(replace(config, gains={**config.gains, param: v * f}))
             changes += 1
-            if not feasible(rows, peak):
+            if not feasible(rows, peak, limits):
                 infeasible += 1
                 significant += 1
                 continue
@@ -237,14 +241,17 @@ def simulated_ratios(rows: list[dict], duration: float) -> dict:
     return out
 
 
-def feasible_everywhere(rows: list[dict], controller: str, duration: float) -> bool:
-    """The tuner's feasibility rule on every joint of one controller's runs."""
+def feasible_everywhere(rows: list[dict], controller: str, duration: float,
+                        limits: Sequence[str] | None = None) -> bool:
+    """The tuner's feasibility rule on every joint of one controller's runs (``limits``:
+    the limits judged, default all)."""
+    from fuzzyarm.friction.params import LIMITS
     from fuzzyarm.friction.tuning import feasible
     from fuzzyarm.plants.joint import JointPlant
 
     peak = JointPlant().peak_torque
     return all(feasible(select(rows, controller=controller, duration=duration, joint=j),
-                        peak[j - 1]) for j in (1, 2, 3))
+                        peak[j - 1], LIMITS if limits is None else limits) for j in (1, 2, 3))
 
 
 STUDY_NAMES = (*CONTROLLERS, "pd-vref", "pid-vref", "fuzzy-e-fit")
@@ -323,3 +330,27 @@ def long_hold(tuned: dict, names: Sequence[str] = ("pd", "pid", "fuzzy-e"),
     keys = ("joint", "direction", "hunting", "hunting_period_s", "slips")
     return [{"controller": name, "friction_model": m, **{k: r[k] for k in keys}}
             for (m, name), rows in zip(cases, runs, strict=True) for r in rows]
+
+
+def limit_rows(rows: list[dict], plant: JointPlant | None = None,
+               duration: float = 5.0) -> list[dict]:
+    """Per controller and joint at ``duration``: the errors (averages of both directions,
+    degrees; ∫|e| in deg·s) beside each feasibility limit, judged whether or not the set's
+    tuner enforced it (:func:`fuzzyarm.friction.tuning.limit_report`): worst ripple and its
+    limit [N·m], rest stiffness and its limit [N·m/rad], hunting, and the limits broken."""
+    from fuzzyarm.friction.tuning import limit_report
+    from fuzzyarm.plants.joint import JointPlant
+
+    peak = (JointPlant() if plant is None else plant).peak_torque
+    out = []
+    for c in dict.fromkeys(r["controller"] for r in rows):
+        for j in (1, 2, 3):
+            mine = select(rows, controller=c, duration=duration, joint=j)
+            if not mine:
+                continue
+            a = averages(rows, c, duration, j)
+            out.append({"controller": c, "joint": j,
+                        **{k: a[k] for k in ("steady_state_error_deg", "dynamic_error",
+                                             "max_error_deg")},
+                        **limit_report(mine, float(peak[j - 1]))})
+    return out

@@ -64,9 +64,10 @@ def _change(new: float, old: float) -> float:
 
 def claims(rows: list[dict], sweep: list[dict], integrity: list[str],
            tunable: list[dict] | None = None, sensitive: list[dict] | None = None,
-           plant: JointPlant | None = None) -> list[Claim]:
+           plant: JointPlant | None = None, params: str = "default") -> list[Claim]:
     """Verdict per claim of the report (and a few beyond it), each with its criterion;
-    ``plant``: the nominal plant the rows ran on (its encoder count sets significance).
+    ``plant``: the nominal plant the rows ran on (its encoder count sets significance);
+    ``params``: the parameter set, whose enforced limits judge "feasible".
     Ids ``friction.<topic>…`` without a parameter set (:meth:`Claim.at` adds it)."""
     from fuzzyarm.plants.joint import JointPlant
 
@@ -183,14 +184,16 @@ def claims(rows: list[dict], sweep: list[dict], integrity: list[str],
         f"{len(hunting)} of 12 PID runs show a limit cycle" if hunting
         else "no limit cycle detected in the 12 PID runs")
     if any(r["controller"] == "fuzzy-e-fit" for r in rows):
+        from fuzzyarm.friction.params import param_set
+
         fit = averages(rows, "fuzzy-e-fit")["steady_state_error_deg"]
+        ok = feasible_everywhere(rows, "fuzzy-e-fit", 5.0, param_set(params).limits_of("fuzzy-e"))
         add("fit_consequents",
             "Beyond the report: consequents fitted from logged data match Table 1 (joint 1 "
             "steady state within ×2, and feasible)",
-            fit <= 2 * base["fuzzy-e"]["steady_state_error_deg"]
-            and feasible_everywhere(rows, "fuzzy-e-fit", 5.0),
+            fit <= 2 * base["fuzzy-e"]["steady_state_error_deg"] and ok,
             f"fitted {fit:.3f}° vs Table 1 {base['fuzzy-e']['steady_state_error_deg']:.3f}°, "
-            f"{'feasible' if feasible_everywhere(rows, 'fuzzy-e-fit', 5.0) else 'infeasible'}",
+            f"{'feasible' if ok else 'infeasible'}",
             (fit, base["fuzzy-e"]["steady_state_error_deg"]))
     return out
 
