@@ -116,11 +116,16 @@ def test_quick_study_end_to_end(tmp_path):
     assert summary["claims"] == {c.id: c.to_json() for c in result.claims}  # keyed by id
     assert all({"claim", "reproduced", "detail", "reason"} <= set(c)
                for c in summary["claims"].values())
-    for name, slug in study.SETS.items():  # every claim judged at both sets, and says which
+    sets = len(study.SETS)
+    for name, slug in study.SETS.items():  # every claim judged at every set, and says which
         claim = result.claim(f"friction.integrity@{slug}")
         assert claim.reproduced and claim.text.endswith(f"[{name} set]")
-        assert len(result.judged_at(f"{name} set")) == len(result.claims) // 2
-        assert len(summary["by_set"][name]["claims"]) == len(result.claims) // 2
+        assert len(result.judged_at(f"{name} set")) == len(result.claims) // sets
+        assert len(summary["by_set"][name]["claims"]) == len(result.claims) // sets
+    report = result.claim("friction.ordering.j1.5s@report")
+    assert "limits broken at 5 s" in report.depends_on and "fuzzy-e stiffness" in report.depends_on
+    assert "What each limit costs" in summary["limit_costs"]
+    assert "ripple / limit" in summary["by_set"]["report"]["tables"]["limits"]
     assert "(5.929)" in summary["tables"]["table3"]
     best = summary["sets"]["most consistent"]
     consistent = json.loads((tmp_path / "consistent" / "summary.json").read_text())
@@ -145,4 +150,32 @@ def test_quick_study_uses_the_stored_tuning_and_the_default_set_only(tmp_path, m
 
     monkeypatch.setattr(tuning, "tune_all", no_tuning)
     result = study.run_all(tmp_path, quick=True, progress=False)
-    assert list(result.data["by_set"]) == ["default"] and not (tmp_path / "consistent").exists()
+    assert list(result.data["by_set"]) == ["default", "report"]  # the report set: stored too
+    assert not (tmp_path / "consistent").exists()
+    default = {c.base_id: c for c in result.judged_at("default set")}
+    assert {c.base_id for c in result.judged_at("report set")} == set(default)
+
+
+def test_limit_table_and_note_name_what_each_controller_breaks():
+    from fuzzyarm.experiments.friction import document
+
+    def run(controller, joint, ripple, stiffness, hunting=False):
+        return {"controller": controller, "joint": joint, "duration": 5.0,
+                "direction": "N1->N2", "steady_state_error_deg": 0.02, "dynamic_error": 1.0,
+                "max_error_deg": 0.2, "torque_ripple": ripple, "hunting": hunting,
+                "rest_stiffness": stiffness, "stiffness_ratio": stiffness / 1000.0}
+
+    rows = [run("fuzzy-e", j, 1.0, 5000.0) for j in (1, 2, 3)]
+    rows += [run("pd", j, 3.0 if j == 1 else 0.5, 900.0, hunting=j == 3) for j in (1, 2, 3)]
+    limits = runs.limit_rows(rows)
+    by = {(r["controller"], r["joint"]): r for r in limits}
+    assert by[("fuzzy-e", 1)]["broken"] == ["stiffness"]
+    assert by[("pd", 1)]["broken"] == ["ripple"] and by[("pd", 3)]["broken"] == ["hunting"]
+    assert by[("pd", 2)]["stiffness_limit"] == pytest.approx(1000.0)
+    text = document.format_limits(limits)
+    assert "5000 / 1000" in text and "**stiffness**" in text
+    note = document.limits_note(limits, "report")
+    assert "fuzzy-e stiffness (J1 ×5.0, J2 ×5.0, J3 ×5.0)" in note
+    assert "pd ripple (J1 3.00/2.25 N·m)" in note and "pd hunting (J3)" in note
+    costs = document.format_limit_costs({"default": limits, "report": limits})
+    assert "0.020 / 1.00 / ×5.00 **S**" in costs
