@@ -175,7 +175,7 @@ def limits_note(limits: list[dict], params: str) -> str:
 
 def format_limit_costs(by_set: dict[str, list[dict]],
                        controllers: Sequence[str] = ("fuzzy-e", "fuzzy-evd", "fuzzy-ev",
-                                                     "fuzzy-ee", "pd", "pid")) -> str:
+                                                     "fuzzy-ee")) -> str:
     """What each limit costs: per controller and joint (5 s), "ss [deg] / ripple [N·m] /
     rest stiffness ×limit" at each parameter set (``by_set``: set name → rows of
     :func:`~fuzzyarm.experiments.friction.runs.limit_rows`); bold R, S, H: the ripple,

@@ -230,8 +230,8 @@ def run_all(out_dir: str | os.PathLike, quick: bool = False, progress: bool = Tr
 def _report_sets(out: Path, quick: bool, progress: bool, workers: Executor, hold: float,
                  default: StudyResult) -> tuple[StudyResult, str]:
     """The report's parameter set: :func:`run_set` into ``out/report`` (claims ``…@report``)
-    and the Markdown section "What each limit costs": the K-held fuzzy schemes (and PD, PID)
-    at the default set, the report set and the report set without the ripple limit
+    and the Markdown section "What each limit costs": the K-held fuzzy schemes at the
+    default set, the report set and the report set without the ripple limit
     (``report-no-ripple``, the K-held schemes only, 5 s). With ``quick`` and the 15-s hold
     the committed tunings are used; otherwise both sets are tuned (copying the default
     set's entries where a set tunes alike)."""
@@ -264,6 +264,7 @@ def _report_sets(out: Path, quick: bool, progress: bool, workers: Executor, hold
         "limit where kp and kd can, the stiffness limit nowhere (K_j alone exceeds it); "
         "report-no-ripple drops the ripple limit too (hunting only). Default → report: what "
         "the stiffness limit costs; report → report-no-ripple: what the ripple limit costs. "
-        "PD and PID are tuned alike in all three.", "",
+        "PD, PID and fuzzy-tuning PD are tuned alike in every set (their errors and limits: "
+        "each set's table \"Errors beside the feasibility limits\").", "",
         document.format_limit_costs(by_set), ""])
     return report, text
