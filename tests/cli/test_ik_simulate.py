@@ -100,6 +100,30 @@ def test_mode_1_fixed_number_of_steps(capsys):
     assert doc["rate"] == pytest.approx(10.0)
 
 
+def test_the_ramp_time_shapes_the_velocity_profile(capsys, tmp_path):
+    """--t-ramp: a longer ramp reaches the same target with a slower start (the reference
+    at t = 0.5 s has moved less), for the Cartesian, three-point and joint paths."""
+    for extra in ([], ["--via", "60,0", "--trajectory", "ellipse3"],
+                  ["--interp", "joint", "--target-q", "-1.0,1.5"]):
+        moved = []
+        for ramp in ("0.2", "2.0"):
+            saved = tmp_path / f"run{ramp}.npz"
+            doc = run_json(capsys, ["ik", "simulate", "--robot", "planar2", "--q0=-2.0,2.2",
+                                    *(["--target", "30,30"] if not extra else []), *extra,
+                                    "--t-ramp", ramp, "--save", str(saved)])
+            assert doc["status"] == "ok"
+            run = SimResult.load(saved)
+            k = int(np.searchsorted(run.t, 0.5))
+            moved.append(np.linalg.norm(run.x_ref[k] - run.x_ref[0]))
+        assert moved[1] < 0.5 * moved[0]
+
+
+@pytest.mark.parametrize("ramp", ["3", "-1", "nan"])
+def test_a_ramp_beyond_half_the_motion_time_is_refused(capsys, ramp):
+    assert main(["ik", "simulate", "--robot", "planar2", "--t-ramp", ramp]) == 2
+    assert "t_ramp must be in [0, t_set/2]" in capsys.readouterr().err
+
+
 def test_a_saved_run_is_re_evaluated_and_re_plotted(capsys, tmp_path):
     saved = tmp_path / "run.npz"
     fresh = run_json(capsys, [*EXAMPLE, "--method", "fikm", "--save", str(saved)])

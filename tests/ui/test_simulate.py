@@ -39,6 +39,9 @@ def same_metrics(a: dict, b: dict) -> None:
                  options="damping=0.5"),
      ["--trajectory", "linear", "--target", "50,20", "--q0=-1.2,1.9", "--option",
       "damping=0.5"]),
+    (sim.SimForm(trajectory="linear-profile", target="50, 20", t_ramp=2.0),
+     ["--trajectory", "linear-profile", "--target", "50,20", "--t-ramp", "2"]),
+    (sim.SimForm(method="fikm", steps=40), ["--method", "fikm", "--steps", "40"]),
 ])
 def test_a_run_has_the_metrics_of_ik_simulate_json(form, argv):
     run = sim.run(form)
@@ -104,6 +107,62 @@ def test_uploaded_robot_description():
                           ("a.yaml", b"type: planar\nlengths: [1, 2]\nwheels: 3\n")]:
         with pytest.raises(FuzzyarmError):
             sim.robot_from_upload(name, content)
+
+
+def test_mode_1_steps_and_refused_step_counts():
+    assert sim.cycles(sim.SimForm(steps=40)) == 40 and sim.cycles(sim.SimForm()) == 280
+    for bad in (-1, 2.5, float("nan"), "x"):
+        with pytest.raises((FuzzyarmError, ValueError)):
+            sim.cycles(sim.SimForm(steps=bad))
+
+
+TWO_LINK_URDF = b"""<?xml version="1.0"?>
+<robot name="two_link">
+  <link name="base"/><link name="upper"/><link name="fore"/><link name="tool"/>
+  <joint name="shoulder" type="revolute">
+    <parent link="base"/><child link="upper"/><origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/>
+  </joint>
+  <joint name="elbow" type="continuous">
+    <parent link="upper"/><child link="fore"/><origin xyz="40 0 0" rpy="0 0 0"/>
+    <axis xyz="0 0 1"/>
+  </joint>
+  <joint name="flange" type="fixed">
+    <parent link="fore"/><child link="tool"/><origin xyz="40 0 0" rpy="0 0 0"/>
+  </joint>
+</robot>
+"""
+
+
+def test_an_uploaded_urdf_runs_like_the_planar_arm_it_describes():
+    pytest.importorskip("yourdfpy")
+    robot = sim.robot_from_upload("two.urdf", TWO_LINK_URDF)
+    assert robot.name == "two_link" and robot.n == 2
+    run = sim.run(sim.SimForm(robot=sim.FILE, q0="-2.0, 2.2", target="30, 30, 0",
+                              trajectory="linear"), uploaded=robot)
+    assert run.summary["status"] == "ok"
+    np.testing.assert_allclose(run.result.x[-1][:2], [30.0, 30.0], atol=1e-3)
+    with pytest.raises(FuzzyarmError, match=r"broken\.urdf"):
+        sim.robot_from_upload("broken.urdf", b"<robot name='x'><joint></robot>")
+
+
+def test_an_uploaded_fikm_parameter_set_runs_as_the_same_file_does(tmp_path):
+    content = json.dumps({"name": "mine", "params": {"c_rho": 0.5, "s": 1.5}}).encode()
+    params = sim.params_from_upload("mine.json", content)
+    assert params == {"c_rho": 0.5, "s": 1.5}
+    path = tmp_path / "mine.json"
+    path.write_bytes(content)
+    form = sim.SimForm(robot="planar3", method="fikm", params=sim.FILE)
+    run = sim.run(form, uploaded_params=params)
+    same_metrics(run.summary, cli_json(["ik", "simulate", "--json", "--robot", "planar3",
+                                        "--method", "fikm", "--params", str(path)]))
+    with pytest.raises(FuzzyarmError, match="upload a FIKM parameter set"):
+        sim.run(form)
+    for name, content in [("a.json", b"{"), ("a.json", b'{"params": {"c_small": 0.5}}'),
+                          ("a.json", b'{"params": {"nope": 1}}'), ("a.yaml", b"params: {}"),
+                          ("a.json", b'[1]')]:
+        with pytest.raises(FuzzyarmError):
+            sim.params_from_upload(name, content)
 
 
 def test_recording_keeps_every_kth_cycle_and_chosen_diagnostics(tmp_path):

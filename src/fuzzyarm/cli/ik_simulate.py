@@ -79,6 +79,9 @@ def register(parser: argparse.ArgumentParser) -> None:
                         default=5.0, help="time to reach the target [s] (default 5)")
     parser.add_argument("--t-end", type=float,
                         default=7.0, help="end of the simulation [s] (default 7)")
+    parser.add_argument("--t-ramp", type=float, default=1.0, metavar="S",
+                        help="acceleration and deceleration time of the velocity profile "
+                             "(linear-profile, ellipse3, joint) [s], 0 … t_set/2 (default 1)")
     parser.add_argument("--steps", type=int, metavar="N",
                         help="mode 1: N equal steps over t_set instead of a controller at "
                              "--rate until --t-end")
@@ -202,7 +205,8 @@ def build_trajectory(robot, args, demo: dict):
         if qf is None:
             raise InputError("--interp joint needs the final joint angles [rad] as --target-q "
                              "(or --target)")
-        return joint_linear(robot, q0, qf, args.t_set, profile=kind == "linear-profile"), q0, kind
+        return (joint_linear(robot, q0, qf, args.t_set, profile=kind == "linear-profile",
+                             t_ramp=args.t_ramp), q0, kind)
     if qf is not None:
         target = robot.fk(qf)
     elif args.target:
@@ -219,12 +223,12 @@ def build_trajectory(robot, args, demo: dict):
     if kind == "linear":
         return linear(start, xf, args.t_set), q0, kind
     if kind == "linear-profile":
-        return linear_profile(start, xf, args.t_set), q0, kind
+        return linear_profile(start, xf, args.t_set, args.t_ramp), q0, kind
     via = parse_vector(args.via, "via") if args.via else demo.get("via")
     if via is None:
         raise InputError("--trajectory ellipse3 needs --via X,Y[,...] (intermediate position)")
     via = _task_target(robot, via, start, "via")[list(robot.position_rows)]
-    traj = ellipse3(start, via, xf, args.t_set, position_rows=robot.position_rows)
+    traj = ellipse3(start, via, xf, args.t_set, args.t_ramp, position_rows=robot.position_rows)
     return traj, q0, kind
 
 

@@ -94,11 +94,12 @@ def save_params(params: dict, path: str | Path, name: str, description: str = ""
                                                 "params": checked}, indent=1) + "\n")
 
 
-def with_params(options: dict, params: str | None, method: str = "fikm") -> dict:
+def with_params(options: dict, params: str | dict | None, method: str = "fikm") -> dict:
     """Solver ``options`` with a parameter set's values underneath (explicit options win);
-    ``params`` applies to the FIKM only."""
+    ``params`` (a shipped set's name, a file, or overrides already validated by
+    :func:`check`) applies to the FIKM only."""
     if params is None:
         return dict(options)
     if method != "fikm":
         raise InputError("`params` applies to `method` fikm only")
-    return {**load_params(params), **options}
+    return {**(params if isinstance(params, dict) else load_params(params)), **options}

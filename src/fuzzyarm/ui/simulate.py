@@ -36,7 +36,7 @@ DEMO = "demo"
 TRAJECTORIES = (DEMO, *ik_simulate.TRAJECTORIES)
 METHODS = ik_simulate.METHODS
 RUN_SUFFIXES = (".csv", ".json", ".npz")
-ROBOT_SUFFIXES = (".yaml", ".yml", ".json")
+ROBOT_SUFFIXES = (".yaml", ".yml", ".json", ".urdf")
 SPEEDS = (0.1, 0.25, 0.5, 1.0, 2.0, 4.0)
 """Playback speeds (× real time)."""
 
@@ -47,7 +47,9 @@ class Cancelled(FuzzyarmError):
 
 @dataclass
 class SimForm:
-    """The Simulate panel's fields, as typed (vectors as comma lists, "" = the default)."""
+    """The Simulate panel's fields, as typed (vectors as comma lists, "" = the default;
+    ``params`` a shipped set's name or :data:`FILE` for the uploaded one; ``t_ramp`` [s] the
+    velocity profile's ramps; ``steps`` > 0: mode 1, that many equal steps over t_set)."""
 
     robot: str = "planar2"
     lengths: str = "40, 40"
@@ -64,6 +66,8 @@ class SimForm:
     rate: float = 40.0
     t_set: float = 5.0
     t_end: float = 7.0
+    t_ramp: float = 1.0
+    steps: int = 0
     closed_loop: bool = True
 
 
@@ -89,9 +93,13 @@ def robot_of(form: SimForm, uploaded: Robot | None) -> Robot:
     raise InputError(f"unknown robot {form.robot!r} (choices: {', '.join(ROBOTS)})")
 
 
-def namespace(form: SimForm, robot: Robot) -> argparse.Namespace:
-    """The ``ik simulate`` options of the form (``robot`` names the preset demo, if any); the
-    options the form does not show keep the command's defaults."""
+def namespace(form: SimForm, robot: Robot,
+              uploaded_params: dict | None = None) -> argparse.Namespace:
+    """The ``ik simulate`` options of the form (``robot`` names the preset demo, if any;
+    ``uploaded_params`` the FIKM overrides of an uploaded parameter set); the options the
+    form does not show keep the command's defaults."""
+    if form.method == "fikm" and form.params == FILE and uploaded_params is None:
+        raise InputError("upload a FIKM parameter set (.json) first")
     fikm = form.method == "fikm"
     args = _command_defaults()
     vars(args).update(
@@ -101,10 +109,22 @@ def namespace(form: SimForm, robot: Robot) -> argparse.Namespace:
         trajectory=None if form.trajectory == DEMO else form.trajectory,
         interp=form.interp, method=form.method,
         scheme=form.scheme if fikm else None, option=_options(form.options),
-        params=form.params if fikm else None, rate=float(form.rate),
-        t_set=float(form.t_set), t_end=float(form.t_end), steps=None,
+        params=(uploaded_params if form.params == FILE else form.params) if fikm else None,
+        rate=float(form.rate), t_set=float(form.t_set), t_end=float(form.t_end),
+        t_ramp=float(form.t_ramp), steps=_steps(form.steps),
         closed_loop=bool(form.closed_loop))
     return args
+
+
+def _steps(value) -> int | None:
+    """The form's step count: 0 (or empty) is mode 2, the controller at its rate."""
+    if value in (None, "", 0):
+        return None
+    number = float(value)
+    if not (number.is_integer() and 1 <= number <= 1_000_000):
+        raise InputError(f"steps: a whole number of steps in 1 … 1000000 (0: the controller "
+                         f"at its rate), got {value!r}")
+    return int(number)
 
 
 def _command_defaults() -> argparse.Namespace:
@@ -149,17 +169,20 @@ class _Watched:
 
 
 def cycles(form: SimForm) -> int:
-    """Cycles the run will take (t_end · rate), for the progress bar."""
-    return max(1, round(float(form.t_end) * float(form.rate)))
+    """Cycles the run will take (the steps of mode 1, else t_end · rate), for the progress
+    bar."""
+    steps = _steps(form.steps)
+    return steps if steps else max(1, round(float(form.t_end) * float(form.rate)))
 
 
 def run(form: SimForm, uploaded: Robot | None = None,
         progress: Callable[[int], None] = lambda k: None,
-        cancel: threading.Event | None = None) -> Run:
+        cancel: threading.Event | None = None, uploaded_params: dict | None = None) -> Run:
     """Simulate what the form says, as ``ik simulate`` would; ``progress(k)`` is called every
-    64 cycles, ``cancel`` stops the run (:class:`Cancelled`)."""
+    64 cycles, ``cancel`` stops the run (:class:`Cancelled`); ``uploaded_params``: the FIKM
+    parameter set uploaded to the page (used when ``form.params`` is :data:`FILE`)."""
     robot = robot_of(form, uploaded)
-    args = namespace(form, robot)
+    args = namespace(form, robot, uploaded_params)
     robot, solver, trajectory, q0, head = ik_simulate.prepare(args, robot)
     watched = _Watched(solver, progress, cancel or threading.Event())
     result = simulate(robot, watched, trajectory, q0, **ik_simulate.simulate_options(args))
@@ -168,10 +191,21 @@ def run(form: SimForm, uploaded: Robot | None = None,
 
 
 def robot_from_upload(name: str, content: bytes) -> Robot:
-    """A robot description (YAML or JSON, see :mod:`fuzzyarm.kinematics.description`) from an
-    upload, parsed in memory."""
+    """A robot description (YAML or JSON, see :mod:`fuzzyarm.kinematics.description`, parsed
+    in memory; or a URDF, its chain from the root to the only leaf link, read by yourdfpy
+    from a private temporary folder removed at once) from an upload."""
     suffix = check_upload(name, content, ROBOT_SUFFIXES, MAX_TEXT_UPLOAD)
     text = text_of(name, content)
+    if suffix == ".urdf":
+        from fuzzyarm.kinematics import load_robot
+
+        with tempfile.TemporaryDirectory(prefix="fuzzyarm-ui-") as folder:
+            path = Path(folder) / "upload.urdf"
+            path.write_text(text, encoding="utf-8")
+            try:
+                return load_robot(path)
+            except FuzzyarmError as exc:
+                raise InputError(f"{name}: {exc}".replace(str(path), name)) from None
     try:
         if suffix == ".json":
             import json
@@ -188,6 +222,25 @@ def robot_from_upload(name: str, content: bytes) -> Robot:
     except Exception as exc:  # yaml.YAMLError and its relatives
         raise InputError(f"{name}: not valid YAML ({' '.join(str(exc).split())})") from None
     return robot_from_mapping(data, name)
+
+
+def params_from_upload(name: str, content: bytes) -> dict:
+    """The FIKM overrides of an uploaded parameter-set file (the JSON of ``--params FILE``,
+    :mod:`fuzzyarm.ik.params`), parsed in memory and validated like the file."""
+    import json
+
+    from fuzzyarm.ik.params import check
+
+    check_upload(name, content, (".json",), MAX_TEXT_UPLOAD)
+    try:
+        data = json.loads(text_of(name, content))
+    except RecursionError:
+        raise InputError(f"{name}: lists or mappings nested too deeply") from None
+    except ValueError as exc:
+        raise InputError(f"{name}: not valid JSON ({exc})") from None
+    if not isinstance(data, dict) or "params" not in data:
+        raise InputError(f"{name}: not a FIKM parameter set (no 'params')")
+    return check(data["params"], name)
 
 
 # ---- saved runs: the files of `ik simulate --save/--load` ------------------------------------

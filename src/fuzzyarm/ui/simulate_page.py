@@ -122,6 +122,7 @@ class SimulatePage:
         self.ghost: sim.Run | None = None
         self.playback = sim.Playback()
         self.uploaded_robot = None
+        self.uploaded_params: dict | None = None
         self.running = False
         self._cancel = threading.Event()
         self._worker: threading.Thread | None = None
@@ -140,7 +141,8 @@ class SimulatePage:
             self.robot = gui.add_dropdown("Robot", sim.ROBOTS, initial_value=form.robot)
             self.lengths = gui.add_text("Link lengths [in]", form.lengths,
                                         hint="planar arm, for Robot = link lengths")
-            self.robot_file = gui.add_upload_button("Robot file (.yaml/.json)", icon="upload")
+            self.robot_file = gui.add_upload_button("Robot file (.yaml/.json/.urdf)",
+                                                    icon="upload")
             self.trajectory = gui.add_dropdown("Trajectory", sim.TRAJECTORIES,
                                                initial_value=form.trajectory)
             self.interp = gui.add_dropdown("Interpolation", ("cartesian", "joint"),
@@ -157,13 +159,19 @@ class SimulatePage:
                                            initial_value="default")
             from fuzzyarm.ik.params import available
 
-            self.params = gui.add_dropdown("FIKM parameters", available(),
+            self.params = gui.add_dropdown("FIKM parameters", (*available(), sim.FILE),
                                            initial_value="spec")
+            self.params_file = gui.add_upload_button("FIKM parameter file (.json)",
+                                                     icon="upload")
             self.options = gui.add_text("Options", "", hint="KEY=VALUE; KEY=VALUE (e.g. "
                                                             "damping=0.5)")
             self.rate = gui.add_number("Rate [Hz]", form.rate, min=0.1, step=1.0)
             self.t_set = gui.add_number("t_set [s]", form.t_set, min=0.01, step=0.5)
             self.t_end = gui.add_number("t_end [s]", form.t_end, min=0.01, step=0.5)
+            self.t_ramp = gui.add_number("t_ramp [s]", form.t_ramp, min=0.0, step=0.1,
+                                         hint="ramps of the velocity profile, ≤ t_set/2")
+            self.steps = gui.add_number("Steps (mode 1)", form.steps, min=0, step=1,
+                                        hint="0: the controller at its rate until t_end")
             self.closed = gui.add_checkbox("Closed loop", form.closed_loop)
         self.run_button = gui.add_button("Run", color="green", icon="player-play")
         self.cancel_button = gui.add_button("Cancel", color="red", disabled=True)
@@ -195,6 +203,7 @@ class SimulatePage:
         self.robot.on_update(self._on_robot)
         self.lengths.on_update(self._on_robot)
         self.robot_file.on_upload(self._on_robot_file)
+        self.params_file.on_upload(self._on_params_file)
         for field in (self.q0, self.via, self.target):
             field.on_update(self._on_point_field)
         self.drag.on_update(lambda _: self._place_gizmos())
@@ -241,7 +250,8 @@ class SimulatePage:
             method=self.method.value, scheme=None if scheme == "default" else int(scheme),
             options=self.options.value, params=self.params.value,
             rate=float(self.rate.value), t_set=float(self.t_set.value),
-            t_end=float(self.t_end.value), closed_loop=bool(self.closed.value))
+            t_end=float(self.t_end.value), t_ramp=float(self.t_ramp.value),
+            steps=self.steps.value, closed_loop=bool(self.closed.value))
 
     def _robot(self):
         return sim.robot_of(self.form(), self.uploaded_robot)
@@ -261,6 +271,16 @@ class SimulatePage:
         self.robot.value = sim.FILE
         notify(event.client, "Robot loaded", f"{robot.name}: {robot.n} joints", "green")
         self._preview()
+
+    def _on_params_file(self, event) -> None:
+        params = read_upload(event, sim.params_from_upload, "FIKM parameter file")
+        if params is None:
+            return
+        with self.lock:
+            self.uploaded_params = params
+        self.params.value = sim.FILE
+        shown = ", ".join(f"{k}={v}" for k, v in params.items()) or "no overrides"
+        notify(event.client, "FIKM parameters loaded", shown, "green")
 
     def _preview(self) -> None:
         """Without a run to show: the arm at the form's start pose and the drag handles."""
@@ -385,7 +405,8 @@ class SimulatePage:
                 self.progress.value = float(percent)
 
         try:
-            result = sim.run(form, self.uploaded_robot, progress, self._cancel)
+            result = sim.run(form, self.uploaded_robot, progress, self._cancel,
+                             self.uploaded_params)
         except sim.Cancelled:
             self.status.content = "cancelled; the previous run is still shown"
             notify(client, "Run", "cancelled", "yellow")
