@@ -277,9 +277,14 @@ def load_stream(path: str | os.PathLike) -> tuple[np.ndarray, np.ndarray]:
     columns ignored) or a teleoperation session log (its input samples ``in_t``, ``in_x`` …).
     Values may be ``nan`` (a sample the loop will reject); anything else that is not a
     number, a missing column, or times that are not finite and increasing is a ParseError
-    naming the line and column.
+    naming the line and column. A ``.parquet`` session log is read by
+    :func:`fuzzyarm.teleop.recording.load_stream_parquet`.
     """
     path = Path(path)
+    if path.suffix.lower() == ".parquet":
+        from fuzzyarm.teleop.recording import load_stream_parquet
+
+        return load_stream_parquet(path)
     try:
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:

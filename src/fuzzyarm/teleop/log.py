@@ -9,7 +9,10 @@ the actual task vector ``tip_<row>`` (positions of the true tip), ``error`` (pos
 ``input_us`` (reading the input source: the device emulator's work), ``arm_us`` (arm
 simulation), ``missed`` (deadlines skipped after the cycle), the flags
 ``watchdog``, ``estop``, ``limit``, the singularity ``scale``, ``status`` (a ``STATUSES`` name
-in CSV), and the FIKM's ``rho`` and ``oscillating`` (NaN for other solvers).
+in CSV), and the FIKM's ``rho`` and ``oscillating`` (NaN for other solvers). Sessions with the
+operator front end add ``operator`` (its state's code in ``teleop.operator.STATES``) and
+``glitches`` (jump-rejected samples so far); sessions with setpoint smoothing add ``sp1`` …
+``spN`` (the smoothed setpoint the arm last received [rad]).
 
 A log is an input stream too (:func:`fuzzyarm.teleop.inputs.load_stream` reads ``in_*``), so a
 session replays exactly from its own log.
@@ -34,13 +37,19 @@ from fuzzyarm.teleop.workspace import POSE_FIELDS
 _TAG = "# fuzzyarm-teleop "
 
 
-def log_columns(task_names, n: int) -> list[str]:
-    """Column names of a log for a robot with task rows ``task_names`` and n joints."""
+def log_columns(task_names, n: int, operator: bool = False,
+                setpoints: bool = False) -> list[str]:
+    """Column names of a log for a robot with task rows ``task_names`` and n joints; with
+    ``operator`` the operator front end's ``operator`` (an ``operator.STATES`` code) and
+    ``glitches`` (cumulative), with ``setpoints`` the smoothed setpoints ``sp1`` … ``spN``
+    [rad] the arm received (both appended at the end)."""
+    extra = (["operator", "glitches"] if operator else []) + \
+        ([f"sp{j + 1}" for j in range(n)] if setpoints else [])
     return ["t", "t_wall", "in_t", *(f"in_{f}" for f in POSE_FIELDS),
             *(f"target_{r}" for r in task_names), *(f"q{j + 1}" for j in range(n)),
             *(f"qm{j + 1}" for j in range(n)), *(f"tip_{r}" for r in task_names), "error",
             "compute_us", "jitter_us", "input_us", "arm_us", "missed", "watchdog", "estop", "limit",
-            "scale", "status", "rho", "oscillating"]
+            "scale", "status", "rho", "oscillating", *extra]
 
 
 @dataclass(eq=False)
@@ -112,6 +121,13 @@ class SessionLog:
             "samples_rejected": meta.get("samples_rejected", 0),
             "samples_clamped": meta.get("samples_clamped", 0),
             "nonfinite_holds": counts.get("non-finite", 0),
+            "samples_glitched": meta.get("samples_glitched", 0),
+            "reacquisitions": meta.get("reacquisitions", 0),
+            "operator_holds": meta.get("operator_holds", 0),
+            "clutch_engagements": meta.get("clutch_engagements", 0),
+            "ik_substeps": meta.get("ik_substeps", 1),
+            "smoothing": meta.get("smoothing", "off"),
+            "operator": meta.get("operator"), "device": meta.get("device"),
             "status_counts": counts,
             "status": "fault" if meta.get("fault") else (STATUSES[codes[-1]] if n else "ok"),
             "fault": meta.get("fault"),
@@ -119,17 +135,21 @@ class SessionLog:
 
     # ---- persistence -----------------------------------------------------------------------
     def save(self, path: str | os.PathLike) -> Path:
-        """Write the log atomically as ``.csv`` (status by name, a JSON header line) or
-        ``.npz``."""
+        """Write the log atomically as ``.csv`` (status by name, a JSON header line),
+        ``.npz`` or ``.parquet`` (:mod:`fuzzyarm.teleop.recording`)."""
         path = Path(path)
         suffix = path.suffix.lower()
+        if suffix == ".parquet":
+            from fuzzyarm.teleop.recording import save_parquet
+
+            return save_parquet(self, path)
         if suffix == ".npz":
             buffer = io.BytesIO()
             np.savez_compressed(buffer, data=self.data, columns=np.array(self.columns),
                                 meta=np.array(dumps_json(self.meta)))
             return atomic_write(path, buffer.getvalue())
         if suffix != ".csv":
-            raise InputError(f"log {path}: use a .csv or .npz file name")
+            raise InputError(f"log {path}: use a .csv, .npz or .parquet file name")
         out = io.StringIO()
         out.write(_TAG + dumps_json(self.meta) + "\n")
         writer = csv.writer(out, lineterminator="\n")
@@ -145,6 +165,10 @@ class SessionLog:
     def load(cls, path: str | os.PathLike) -> SessionLog:
         """Read a log written by :meth:`save`; malformed files name the line."""
         path = Path(path)
+        if path.suffix.lower() == ".parquet":
+            from fuzzyarm.teleop.recording import load_parquet
+
+            return load_parquet(path)
         try:
             if path.suffix.lower() == ".npz":
                 with np.load(path, allow_pickle=False) as z:

@@ -7,7 +7,9 @@ passes it through the safety layer (non-finite → hold; singularity slow-down; 
 setpoint step scaled to the joint speed limits; joints stopped at their bounds), then commands
 the arm and simulates it to t_{k+1}. The arm holds (its setpoint unchanged) while the watchdog
 sees stale input, after an emergency stop until :meth:`TeleopLoop.reset`, and after a
-non-finite step; when tracking resumes the solver restarts from the held pose, so nothing jumps.
+non-finite step, and while an operator front end (a source with ``motion_enabled``, see
+:mod:`fuzzyarm.teleop.operator`) holds for its clutch or a released deadman; when tracking
+resumes the solver restarts from the held pose, so nothing jumps.
 
 On a wall clock a cycle that overruns its period skips the deadlines it missed (counted) and
 the next cycle starts at the next future deadline; nothing bursts to catch up. On the
@@ -33,6 +35,7 @@ from fuzzyarm.plants.base import Plant
 from fuzzyarm.teleop.clock import Clock, SimulatedClock
 from fuzzyarm.teleop.inputs import InputSource, Sample
 from fuzzyarm.teleop.log import Recorder, SessionLog, log_columns
+from fuzzyarm.teleop.operator import STATES
 from fuzzyarm.teleop.safety import (
     STATUS_CODE,
     SafetyConfig,
@@ -44,6 +47,8 @@ from fuzzyarm.teleop.safety import (
 )
 from fuzzyarm.teleop.workspace import InputMap, TaskMap
 
+OPERATOR_CODE = {name: k for k, name in enumerate(STATES)}
+"""Log code of each state of the operator front end."""
 MAX_RATE = 20000.0
 """Highest loop rate accepted [Hz]."""
 FEEDBACK = ("commanded", "measured")
@@ -111,7 +116,11 @@ class TeleopLoop:
         self._recent: deque = deque(maxlen=600)
         self._initial_rate = self.rate
         self._rows = list(robot.position_rows)
-        self._columns = log_columns(self.task_map.names, robot.n)
+        self._operator = source if hasattr(source, "motion_enabled") else None
+        self._setpoints = hasattr(arm, "setpoint")
+        self._columns = log_columns(self.task_map.names, robot.n,
+                                    operator=self._operator is not None,
+                                    setpoints=self._setpoints)
 
     # ---- controls (any thread) -------------------------------------------------------------
     def estop(self) -> None:
@@ -160,17 +169,20 @@ class TeleopLoop:
 
     # ---- the session -------------------------------------------------------------------------
     def run(self, duration: float | None = None, stop: threading.Event | None = None,
-            on_cycle: Callable[[dict], None] | None = None) -> SessionLog:
+            on_cycle: Callable[[dict], None] | None = None,
+            recorder: Callable[[list[str]], Recorder] | None = None) -> SessionLog:
         """Run until ``duration`` [s] of session time (None: until ``stop`` is set or Ctrl-C).
 
         Cycles run at deadlines before ``duration``; the arm is then simulated to it. A
         KeyboardInterrupt ends the session cleanly (the log so far is returned), so does an
         arm fault (``meta["fault"]``). ``on_cycle(snapshot)`` is called after every cycle
-        (keep it short).
+        (keep it short). ``recorder(columns)`` makes the log's recorder (default the in-memory
+        :class:`~fuzzyarm.teleop.log.Recorder`; a long session passes a
+        :class:`~fuzzyarm.teleop.recording.StreamingRecorder`).
         """
         if duration is not None:
             number(duration, "duration", above=0.0, unit="s")
-        s = self._begin()
+        s = self._begin(recorder)
         end_time = math.inf if duration is None else duration
         try:
             while s.deadline < end_time - 1e-9 * self.period and not (stop is not None
@@ -184,9 +196,12 @@ class TeleopLoop:
             self.clock.stop()
         return self._finish(s, duration)
 
-    def _begin(self) -> _Session:
+    def _begin(self, recorder: Callable[[list[str]], Recorder] | None = None) -> _Session:
         """Warm up, put the arm and the solver at q0, then start the clock (deadline 0)."""
-        s = _Session(self.robot, self._columns, self.q0)
+        s = _Session(self.robot, self._columns, self.q0,
+                     Recorder(self._columns) if recorder is None else recorder(self._columns))
+        if self._operator is not None:
+            s.counters.update(operator_holds=0, clutch_engagements=0)
         self._warm_up()
         s.q_meas = np.asarray(self.arm.reset(self.q0, self.period), dtype=float)
         self.solver.reset(s.q_cmd.copy())
@@ -207,8 +222,10 @@ class TeleopLoop:
         raw = self.source.latest(c.now)
         c.p0 = clock.perf()
         c.holding = self._read_input(s, raw, c.now)
+        c.operator = self._operator_hold(s)
         q_fb = self._feedback(s, pending, cleared)
-        c.status, c.scale, c.limited, c.diag = self._step(s, q_fb, c.estop, homing, c.holding)
+        c.status, c.scale, c.limited, c.diag = self._step(s, q_fb, c.estop, homing, c.holding,
+                                                          c.operator)
         self.arm.command(s.q_cmd)
         c.p1 = clock.perf()
         self._advance_arm(s, c)
@@ -258,26 +275,46 @@ class TeleopLoop:
             s.sample = raw  # a held input (the browser's target) confirmed again
         return self.watchdog.check(now, None if s.sample is None else s.sample.t)
 
+    def _operator_hold(self, s: _Session) -> str | None:
+        """The operator front end's hold after this cycle's read: "clutch" or "deadman" (the
+        arm holds), else None; counts clutch engagements and notes a resumption."""
+        op = self._operator
+        if op is None:
+            return None
+        state = op.state
+        hold = state if state in ("clutch", "deadman") else None
+        if state == "clutch" and s.op_state != "clutch":
+            s.counters["clutch_engagements"] += 1
+        s.op_resumed = s.op_state in ("clutch", "deadman") and hold is None
+        s.op_state = state
+        return hold
+
     def _feedback(self, s: _Session, pending: dict, cleared: bool) -> np.ndarray:
         """The joint angles the IK starts from (commanded or measured); a new solver, any
-        pending change, a cleared e-stop or resumed tracking restarts the solver there."""
+        pending change, a cleared e-stop or resumed tracking (watchdog, operator) restarts
+        the solver there."""
         q_fb = s.q_cmd if self.feedback == "commanded" else s.q_meas
         if "solver" in pending:
             self.solver = pending["solver"]
-        if pending or cleared or self.watchdog.resumed:
+        if pending or cleared or self.watchdog.resumed or s.op_resumed:
             self.solver.reset(q_fb.copy())
         return q_fb
 
     def _step(self, s: _Session, q_fb: np.ndarray, estop: bool, homing: bool,
-              holding: bool) -> tuple[str, float, bool, dict | None]:
-        """The new commanded pose ``s.q_cmd``: held (e-stop, watchdog), homing, or an IK step
-        through the safety layer. Returns (status, singularity scale, limited, diagnostics)."""
+              holding: bool, operator: str | None = None
+              ) -> tuple[str, float, bool, dict | None]:
+        """The new commanded pose ``s.q_cmd``: held (e-stop, watchdog, the operator's clutch
+        or deadman), homing, or an IK step through the safety layer. Returns (status,
+        singularity scale, limited, diagnostics)."""
         if estop:
             return "e-stop", 1.0, False, None
         if homing:
             return "homing", 1.0, self._home_step(s), None
         if holding or s.target is None:
             return "watchdog", 1.0, False, None
+        if operator is not None:
+            s.counters["operator_holds"] += 1
+            return operator, 1.0, False, None
         dq, diag = self._ik_step(s, q_fb)
         if dq is None:
             return "non-finite", 1.0, False, diag
@@ -357,6 +394,11 @@ class TeleopLoop:
         if c.diag:
             row[ix["rho"]] = c.diag.get("rho_filtered", np.nan)
             row[ix["oscillating"]] = c.diag.get("oscillating", np.nan)
+        if self._operator is not None:
+            row[ix["operator"]] = OPERATOR_CODE.get(self._operator.state, np.nan)
+            row[ix["glitches"]] = self._operator.counters.get("glitches", 0)
+        if self._setpoints:
+            row[s.c_sp] = getattr(self.arm, "setpoint", np.nan)
 
     def _pace(self, s: _Session, row: np.ndarray) -> None:
         """Deadline accounting: skip the deadlines this cycle overran (counted), never burst."""
@@ -376,7 +418,12 @@ class TeleopLoop:
                 "error": row[ix["error"]], "compute_us": row[ix["compute_us"]],
                 "watchdog": c.holding, "estop": c.estop, "rho": row[ix["rho"]],
                 "oscillating": row[ix["oscillating"]], "limit": c.limited,
-                "rate": self.rate, "cycles": s.rec.rows, "trips": self.watchdog.trips}
+                "rate": self.rate, "cycles": s.rec.rows, "trips": self.watchdog.trips,
+                "ik_substeps": getattr(self.solver, "substeps", 1),
+                "smoothing": getattr(self.arm, "backend", "off")}
+        if self._operator is not None:
+            snap["operator"] = self._operator.state
+            snap["glitches"] = self._operator.counters.get("glitches", 0)
         with self._lock:
             self._snapshot = snap
             self._recent.append((c.now, row[ix["compute_us"]], row[ix["error"]]))
@@ -397,6 +444,11 @@ class TeleopLoop:
                 x_end[self._rows] = self.task_map.position(tip_p)
             final_error = float(np.linalg.norm(s.target[self._rows] - x_end[self._rows]))
         self.q_cmd, self.q_meas = s.q_cmd, s.q_meas
+        if self._operator is not None:  # dropped and counted, like a non-finite sample
+            glitches = int(self._operator.counters.get("glitches", 0))
+            s.counters.update(samples_glitched=glitches,
+                              reacquisitions=int(self._operator.counters.get("reacquired", 0)))
+            s.counters["samples_rejected"] += glitches
         meta = {**self.meta, "robot": robot.name, "rate": self._initial_rate,
                 "realtime": bool(self.clock.realtime), "duration": duration,
                 "feedback": self.feedback, "q0": self.q0.tolist(),
@@ -459,13 +511,15 @@ class _Session:
     """What one session carries from cycle to cycle (see :meth:`TeleopLoop.run`): the log,
     its column slices, the kinematics buffers, the joints, the input and the deadlines."""
 
-    def __init__(self, robot: Robot, columns: list[str], q0: np.ndarray) -> None:
-        self.rec = Recorder(columns)
+    def __init__(self, robot: Robot, columns: list[str], q0: np.ndarray,
+                 recorder: Recorder) -> None:
+        self.rec = recorder
         ix, n, m = self.rec.index, robot.n, robot.m
         self.c_in = slice(ix["in_t"], ix["in_t"] + 6)
         self.c_target = slice(ix["in_gamma"] + 1, ix["q1"])
         self.c_q, self.c_qm = slice(ix["q1"], ix["q1"] + n), slice(ix["qm1"], ix["qm1"] + n)
         self.c_tip = slice(ix["qm1"] + n, ix["qm1"] + n + m)
+        self.c_sp = slice(ix["sp1"], ix["sp1"] + n) if "sp1" in ix else None
         self.counters = {"samples_received": 0, "samples_rejected": 0, "samples_clamped": 0}
         self.ending: dict = {}  # how the session ended, if not by its duration
         self.kernel, self.kargs = robot.kernel, robot.kernel_args()  # FK + Jacobian
@@ -480,6 +534,8 @@ class _Session:
         self.target: np.ndarray | None = None  # its clamped task target
         self.t_base, self.k = 0.0, 0  # deadline of cycle k: t_base + k·T (rebased by a new rate)
         self.deadline = 0.0
+        self.op_state: str | None = None  # the operator front end's state the cycle before
+        self.op_resumed = False  # its clutch/deadman hold ended this cycle
 
 
 @dataclass(slots=True)
@@ -493,6 +549,7 @@ class _Cycle:
     scale: float = 1.0
     limited: bool = False
     diag: dict | None = None
+    operator: str | None = None
     tip: np.ndarray | None = None
     x_meas: np.ndarray | None = None
     q_meas: np.ndarray | None = None

@@ -22,10 +22,12 @@ from fuzzyarm.infra.errors import InputError
 from fuzzyarm.kinematics import Robot
 
 STATUSES = ("ok", "decelerating", "singularity", "joint-bound", "watchdog", "e-stop",
-            "non-finite", "homing")
+            "non-finite", "homing", "clutch", "deadman")
 """Status codes of a cycle: tracking normally; slowing for an approaching singularity; halted
 at one; a joint at its position bound; holding for stale input; holding after an emergency
-stop (latched until reset); holding after a non-finite solver output; moving to the home pose."""
+stop (latched until reset); holding after a non-finite solver output; moving to the home pose;
+holding while the operator's clutch is held; holding while the operator's deadman is released
+(appended: the codes of older logs stay valid)."""
 STATUS_CODE = {name: k for k, name in enumerate(STATUSES)}
 
 DEFAULT_JOINT_RANGE = math.pi

@@ -14,13 +14,21 @@ import numpy as np
 from fuzzyarm.infra.errors import InputError
 from fuzzyarm.teleop.inputs import BirdConfig, BirdEmulator, InputSource, ReplaySource
 from fuzzyarm.teleop.loop import TeleopLoop
+from fuzzyarm.teleop.operator import OperatorConfig, OperatorSource, workspace_limit
 from fuzzyarm.teleop.safety import SafetyConfig, joint_limits
+from fuzzyarm.teleop.setpoints import SmoothedArm, SmoothingLimits
+from fuzzyarm.teleop.substeps import SubstepSolver, substeps_for
 from fuzzyarm.teleop.workspace import InputMap, TaskMap
 
 ROBOTS = ("sm2", "sm2-planar3", "planar2", "planar3")
 """Robot presets that can be teleoperated (the report's are sm2 and sm2-planar3)."""
 ARMS = ("kinematic", "mujoco")
-INPUTS = ("bird", "replay", "browser", "program")
+INPUTS = ("bird", "replay", "browser", "program", "spacemouse", "gamepad")
+DEVICE_CLUTCH = {"spacemouse": "b1", "gamepad": "rb"}
+"""Default clutch button of each operator device (the CLI's ``--clutch``)."""
+RECOMMENDED_IK_RATE = 320.0
+"""IK steps per second that meet the issue's 6-D tracking figures at 40 Hz (8 substeps;
+docs/teleop.md) — ``ik_rate`` to pass for responsive tracking (the default stays one step)."""
 
 
 @dataclass(frozen=True)
@@ -34,6 +42,16 @@ class SessionConfig:
     origin at the home tip pose, identity for the others). ``arm``: "kinematic" or "mujoco"
     (``servo``, ``servo_rate``, ``flexible`` booms). ``feedback``: the IK sees "commanded" or
     "measured" joint angles. ``q0``: start pose (None: the robot's home pose).
+
+    Operator devices: ``input`` "spacemouse" or "gamepad" (``device_path`` a hidraw or
+    ``/dev/input/event*`` node, None: the first found) always run through the operator front
+    end in velocity mode; ``operator`` (an :class:`OperatorConfig`, None: none) puts it in
+    front of the other inputs too, in absolute mode (clutch, deadman, device frame, scale,
+    glitch rejection). ``ik_substeps`` IK steps per cycle, or ``ik_rate`` [Hz] IK steps per
+    second (N = ``substeps_for(rate, ik_rate)``); both None: one step per cycle.
+    ``smoothing`` "off", "fir", "ruckig" or "auto" jerk-limited setpoints between the IK and
+    the arm (``smoothing_limits``; None: 1 rad/s or the safety's joint speed limit, 40 rad/s²,
+    1600 rad/s³). The defaults are today's session, unchanged.
     """
 
     robot: str = "sm2"
@@ -56,6 +74,12 @@ class SessionConfig:
     safety: SafetyConfig = field(default_factory=SafetyConfig)
     q0: tuple | None = None
     projection: str = "radial"
+    device_path: str | None = None
+    operator: OperatorConfig | None = None
+    ik_substeps: int | None = None
+    ik_rate: float | None = None
+    smoothing: str = "off"
+    smoothing_limits: SmoothingLimits | None = None
 
     def with_(self, **changes) -> SessionConfig:
         return replace(self, **changes)
@@ -81,6 +105,22 @@ def make_ik(config: SessionConfig, robot):
     return make_solver(config.method, robot, **options)
 
 
+def ik_substeps(config: SessionConfig) -> int:
+    """IK steps per loop cycle of ``config`` (``ik_substeps``, else from ``ik_rate``, else 1)."""
+    if config.ik_substeps is not None and config.ik_rate is not None:
+        raise InputError("give `ik_substeps` or `ik_rate`, not both")
+    if config.ik_substeps is not None:
+        return config.ik_substeps
+    return 1 if config.ik_rate is None else substeps_for(config.rate, config.ik_rate)
+
+
+def session_ik(config: SessionConfig, robot):
+    """The session's IK solver with its substeps (:class:`SubstepSolver` when N > 1)."""
+    solver = make_ik(config, robot)
+    n = ik_substeps(config)
+    return solver if n == 1 else SubstepSolver(solver, robot, n)
+
+
 def make_arm(config: SessionConfig, robot):
     from fuzzyarm.plants.arms import KinematicArm, MujocoTeleopArm
 
@@ -90,6 +130,45 @@ def make_arm(config: SessionConfig, robot):
         return MujocoTeleopArm(robot, servo=config.servo, servo_rate=config.servo_rate,
                                flexible=config.flexible)
     raise InputError(f"arm {config.arm!r}; valid: {', '.join(ARMS)}")
+
+
+def session_arm(config: SessionConfig, robot):
+    """The session's arm behind its setpoint smoothing (:class:`SmoothedArm`) unless "off"."""
+    arm = make_arm(config, robot)
+    if config.smoothing == "off":
+        return arm
+    limits = config.smoothing_limits
+    if limits is None:
+        limits = SmoothingLimits(velocity=config.safety.max_joint_speed)
+    return SmoothedArm(arm, limits, 1000.0, config.smoothing)
+
+
+def operator_source(config: SessionConfig, task_map: TaskMap, q0: np.ndarray,
+                    input_map: InputMap, source: InputSource | None) -> InputSource:
+    """The operator front end of a session: a device in velocity mode from the start pose's
+    tip, or ``source`` in absolute mode with the input map's scale and origin folded in."""
+    from fuzzyarm.teleop.devices import open_device
+
+    limit = workspace_limit(task_map)
+    if config.input in DEVICE_CLUTCH:
+        operator = config.operator or OperatorConfig(mode="velocity",
+                                                     clutch=DEVICE_CLUTCH[config.input])
+        if operator.mode != "velocity":
+            raise InputError(f"input {config.input!r} is a velocity device: `operator` mode "
+                             f"must be 'velocity'")
+        device = open_device(config.input, config.device_path)
+        return OperatorSource(device, operator, origin=task_map.pose(task_map.robot.fk(q0)),
+                              limit=limit)
+    operator = config.operator
+    if operator.mode != "absolute":
+        raise InputError(f"input {config.input!r} gives poses: `operator` mode must be "
+                         f"'absolute'")
+    scale = np.ones(6)
+    scale[:3] = np.broadcast_to(np.asarray(input_map.scale, dtype=float), (3,))
+    scale *= np.broadcast_to(np.asarray(operator.scale, dtype=float).reshape(-1), (6,))
+    operator = replace(operator, scale=tuple(scale))
+    return OperatorSource(source, operator, origin=np.array(input_map.offset, dtype=float),
+                          limit=limit)
 
 
 def default_input_map(config: SessionConfig, task_map: TaskMap, q0: np.ndarray) -> InputMap:
@@ -120,7 +199,7 @@ def build_loop(config: SessionConfig, source: InputSource | None = None,
 
     robot, task_map, q0 = geometry(config)
     input_map = default_input_map(config, task_map, q0)
-    if source is None:
+    if source is None and config.input not in DEVICE_CLUTCH:
         if config.input == "bird":
             source = BirdEmulator(task_map, config.bird, input_map, seed=config.seed,
                                   q_start=q0,
@@ -131,6 +210,11 @@ def build_loop(config: SessionConfig, source: InputSource | None = None,
             source = ReplaySource.from_file(config.replay)
         else:
             raise InputError(f"input {config.input!r} needs a source object")
+    operator = None
+    if config.operator is not None or config.input in DEVICE_CLUTCH:
+        source = operator_source(config, task_map, q0, input_map, source)
+        operator, input_map = source.config.mode, InputMap()  # targets in the robot frame
+    solver, arm = session_ik(config, robot), session_arm(config, robot)
     if clock is None:
         clock = WallClock(priority=config.priority) if config.realtime else SimulatedClock()
     meta = {"method": config.method,
@@ -138,8 +222,11 @@ def build_loop(config: SessionConfig, source: InputSource | None = None,
             if config.method == "fikm" else None,
             "arm": config.arm, "servo": config.servo if config.arm == "mujoco" else None,
             "servo_rate": config.servo_rate if config.arm == "mujoco" else None,
-            "input": config.input, "seed": config.seed}
-    return TeleopLoop(robot, make_ik(config, robot), source, make_arm(config, robot),
+            "input": config.input, "seed": config.seed,
+            "ik_substeps": getattr(solver, "substeps", 1),
+            "smoothing": getattr(arm, "backend", "off"), "operator": operator,
+            "device": config.input if config.input in DEVICE_CLUTCH else None}
+    return TeleopLoop(robot, solver, source, arm,
                       rate=config.rate, clock=clock, input_map=input_map, task_map=task_map,
                       safety=config.safety, feedback=config.feedback, q0=q0, meta=meta)
 

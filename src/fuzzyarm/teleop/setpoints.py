@@ -250,3 +250,9 @@ class SmoothedArm:
 
     def tip(self):
         return self.inner.tip()
+
+    def warm_up(self) -> None:
+        """The inner arm's warm-up, where it has one (the loop calls this before its clock)."""
+        warm_up = getattr(self.inner, "warm_up", None)
+        if warm_up is not None:
+            warm_up()
