@@ -9,7 +9,10 @@ transform gizmo (the bird's 5 DOF: β locked; in-plane axes only for planar arms
 or a replay the gizmo shows the emulated target and cannot be dragged), trails of the tip and
 the target, and a panel: method and scheme, loop rate, arm kind, live readouts (achieved
 rate, compute p50/p99, error, ρ and the oscillation flag, watchdog and limit state, status),
-a plot of the tracking error, E-STOP (latched), RESET, HOME and numeric target fields.
+a plot of the tracking error, E-STOP (latched), RESET, HOME and numeric target fields. With the
+operator front end (``--clutch``/``--deadman``, or a SpaceMouse or gamepad) the panel has
+CLUTCH and DEADMAN checkboxes (held while ticked, pressing the configured button's name, on
+top of the device's own buttons) and shows the operator's state and glitch count.
 
 The scene is refreshed by its own thread at about 30 Hz, each refresh one atomic update,
 independent of the loop's rate. Target updates arrive from viser's callback threads and go
@@ -33,7 +36,7 @@ from fuzzyarm.infra.errors import InputError
 from fuzzyarm.infra.optional import require
 from fuzzyarm.plants.arms import have_mujoco
 from fuzzyarm.teleop.inputs import Sample
-from fuzzyarm.teleop.session import SessionConfig, build_loop, geometry, make_arm, make_ik
+from fuzzyarm.teleop.session import SessionConfig, build_loop, geometry, session_arm, session_ik
 
 SCENE_SCALE = 0.0254
 """Scene units (metres) per inch."""
@@ -254,6 +257,14 @@ class TeleopPage:
         self.reset.on_click(lambda _: self.loop.reset())
         self.home = gui.add_button("HOME")
         self.home.on_click(self._on_home)
+        self.operator_buttons = {}
+        operator = getattr(self.loop.source, "config", None)
+        for role in ("clutch", "deadman"):
+            name = getattr(operator, role, None)
+            if name is not None and hasattr(self.loop.source, "buttons"):
+                box = gui.add_checkbox(f"{role.upper()} ({name})", initial_value=False)
+                box.on_update(self._on_operator_button(name, box))
+                self.operator_buttons[role] = box
         with gui.add_folder("Target (robot frame)"):
             self.fields = [gui.add_number(label, float(v), step=0.01) for label, v in zip(
                 ("x [in]", "y [in]", "z [in]", "α [rad]", "γ [rad]"), self._home_pose,
@@ -354,25 +365,37 @@ class TeleopPage:
             self._placed = tuple(self._scene_point(self.task_map.task(pose)))
             self._gizmo.position = self._placed
 
+    def _on_operator_button(self, name: str, box):
+        """The callback of a CLUTCH/DEADMAN checkbox: held while ticked."""
+        def update(_event) -> None:
+            buttons = self.loop.source.buttons
+            (buttons.press if box.value else buttons.release)(name)
+        return update
+
     def _on_method(self, event) -> None:
         if self.method.value not in METHODS:
             return
         method, scheme = METHODS[self.method.value]
         try:
-            self.loop.set_solver(make_ik(self.config.with_(method=method, scheme=scheme),
-                                         self.robot))
+            config = self.config.with_(method=method, scheme=scheme)
+            self.loop.set_solver(session_ik(config, self.robot))  # with its IK substeps
+            self.config = config
         except InputError as exc:
             self._notify(event.client, "Method", str(exc))
 
     def _on_rate(self, event) -> None:
         try:
-            self.loop.set_rate(float(self.rate.value))
+            rate = float(self.rate.value)
+            self.loop.set_rate(rate)
+            self.config = self.config.with_(rate=rate)
+            if self.config.ik_rate is not None:  # N substeps = ceil(ik_rate / rate)
+                self.loop.set_solver(session_ik(self.config, self.robot))
         except (InputError, TypeError, ValueError) as exc:
             self._notify(event.client, "Loop rate", str(exc))
 
     def _on_arm(self, event) -> None:
         try:
-            self.loop.set_arm(make_arm(self.config.with_(arm=self.arm.value), self.robot))
+            self.loop.set_arm(session_arm(self.config.with_(arm=self.arm.value), self.robot))
         except InputError as exc:
             self._notify(event.client, "Arm", str(exc))
 
@@ -436,7 +459,11 @@ class TeleopPage:
             f"error {error_text}, ρ {rho_text}, oscillation {flag}  \n"
             f"watchdog {'HOLD' if snap['watchdog'] else 'ok'} (trips {snap['trips']}), "
             f"limits {'active' if snap['limit'] else 'clear'}, "
-            f"e-stop {'LATCHED' if snap['estop'] else 'off'}")
+            f"e-stop {'LATCHED' if snap['estop'] else 'off'}"
+            + (f"  \noperator `{snap['operator']}`, glitches {snap['glitches']}"
+               if "operator" in snap else "")
+            + f"  \nIK steps per cycle {snap.get('ik_substeps', 1)}, smoothing "
+              f"{snap.get('smoothing', 'off')}")
         shown = recent[recent[:, 0] >= recent[-1, 0] - PLOT_SECONDS] if len(recent) else recent
         if len(shown) > 1:
             self.plot.data = (shown[:, 0], np.nan_to_num(shown[:, 2]))
