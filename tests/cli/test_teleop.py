@@ -172,3 +172,124 @@ def test_study_quick_writes_claims_and_figures(tmp_path, capsys):
     assert len(claims) == 7 and all(k.startswith("teleop.") for k in claims)
     assert (tmp_path / "teleop_planar_kinematic.png").is_file()
     assert (tmp_path / "teleop_study.md").read_text().startswith("# Teleoperation study")
+
+
+# ---- operator devices and features (issue #23) ----------------------------------------------
+@pytest.fixture
+def fake_module(monkeypatch):
+    """``fake_module(name, **attrs)``: an importable stand-in for hid or evdev."""
+    import sys
+    import types
+
+    def install(name, **attrs):
+        module = types.ModuleType(name)
+        module.__dict__.update(attrs)
+        monkeypatch.setitem(sys.modules, name, module)
+        return module
+    return install
+
+
+def one_line_error(capsys, *argv):
+    code = main(["teleop", "--headless", "--no-realtime", "--duration", "1", *argv])
+    err = capsys.readouterr().err
+    assert code == 2 and "Traceback" not in err, err
+    assert len(err.strip().splitlines()) == 1, err
+    return err
+
+
+def test_no_device_or_no_permission_is_one_line_with_the_fix(capsys, fake_module,
+                                                              monkeypatch):
+    import sys
+
+    from fuzzyarm.teleop.devices import gamepad, spacemouse
+
+    monkeypatch.setitem(sys.modules, "hid", None)  # hidapi not installed
+    assert "pip install 'fuzzyarm[devices]'" in one_line_error(capsys, "--input", "spacemouse")
+    fake_module("hid", enumerate=lambda: [], device=object)
+    assert "lsusb" in one_line_error(capsys, "--input", "spacemouse")
+
+    class Denied:
+        def open_path(self, path):
+            raise OSError("open failed")
+
+    info = {"vendor_id": 0x256F, "product_id": 0xC635, "path": b"/dev/hidraw7",
+            "usage_page": 1, "usage": 8}
+    fake_module("hid", enumerate=lambda: [info], device=Denied)
+    monkeypatch.setattr(spacemouse.os, "access", lambda path, mode: False)
+    err = one_line_error(capsys, "--input", "spacemouse")
+    assert "permission denied" in err and "udev" in err
+
+    def denied(path):
+        raise PermissionError(13, "Permission denied")
+
+    fake_module("evdev", InputDevice=denied)
+    monkeypatch.setattr(gamepad.glob, "glob", lambda pattern: ["/dev/input/event3"])
+    err = one_line_error(capsys, "--input", "gamepad")
+    assert "permission denied on /dev/input/event3" in err and "udev rule" in err
+    monkeypatch.setattr(gamepad.glob, "glob", lambda pattern: [])
+    assert "no gamepad found" in one_line_error(capsys, "--input", "gamepad")
+
+
+def test_gamepad_session_from_a_recorded_sequence(capsys, monkeypatch):
+    from fuzzyarm.teleop.devices import Gamepad, RecordedTransport
+    from fuzzyarm.teleop.devices import gamepad as gp
+
+    events = [(0.2, (gp.EV_ABS, gp.ABS_X, 32767)), (1.0, (gp.EV_KEY, 0x137, 1)),  # rb: clutch
+              (1.5, (gp.EV_KEY, 0x137, 0)), (2.0, (gp.EV_ABS, gp.ABS_X, 0))]
+    paths = []
+
+    def open_device(kind, path):
+        paths.append((kind, path))
+        return Gamepad(RecordedTransport(events))
+
+    monkeypatch.setattr("fuzzyarm.teleop.devices.open_device", open_device)
+    out = run_json(capsys, "--headless", "--no-realtime", "--duration", "3", "--input",
+                   "gamepad", "/dev/input/event5", "--speed", "4,0.5", "--ik-substeps", "4")
+    assert paths == [("gamepad", "/dev/input/event5")]
+    assert out["input"] == "gamepad" and out["device"] == "gamepad"
+    assert out["operator"] == "velocity" and out["ik_substeps"] == 4
+    assert out["clutch_engagements"] == 1 and out["operator_holds"] == 20
+    assert out["status"] == "ok" and out["watchdog_trips"] == 0
+
+
+def test_operator_flags_on_the_bird_and_a_parquet_log_replays(tmp_path, capsys):
+    pytest.importorskip("pyarrow")
+    log_path = tmp_path / "bird.parquet"
+    first = run_json(capsys, "--headless", "--no-realtime", "--duration", "3", "--max-jump",
+                     "2,0.4", "--device-frame", "0,0,0", "--scale", "1,1,1,1,1,1",
+                     "--ik-rate", "320", "--smoothing", "fir", "--log", str(log_path))
+    assert first["operator"] == "absolute" and first["ik_substeps"] == 8
+    assert first["smoothing"] == "fir" and first["samples_glitched"] == 0
+    log = SessionLog.load(log_path)
+    assert log.meta["smoothing"] == "fir" and "sp7" in log.columns
+    again = run_json(capsys, "--headless", "--no-realtime", "--duration", "3", "--input",
+                     "replay", str(log_path), "--ik-rate", "320", "--smoothing", "fir")
+    assert again["max_error"] == pytest.approx(first["max_error"], abs=1e-9)
+    text = tmp_path / "bird.csv"
+    assert main(["teleop", "--headless", "--no-realtime", "--duration", "3", "--input",
+                 "replay", str(log_path), "--log", str(text)]) == 0
+    assert "operator" not in SessionLog.load(text).columns
+
+
+@pytest.mark.parametrize("argv,message", [
+    (["--speed", "1,1"], "--speed applies to --input spacemouse or gamepad only"),
+    (["--axes", "x"], "--axes applies to"),
+    (["--scale", "1,1,1,1"], "--scale takes 1, 3 or 6 factors"),
+    (["--scale", "1,1,1,1,0,1"], "non-zero"),
+    (["--device-frame", "1,2"], "--device-frame takes three angles"),
+    (["--max-jump", "3"], "--max-jump takes two bounds"),
+    (["--smoothing-limits", "1,40,1600"], "--smoothing-limits needs --smoothing"),
+    (["--smoothing", "fir", "--smoothing-limits", "1,40"], "three bounds"),
+    (["--ik-substeps", "0"], "--ik-substeps must be a whole number"),
+    (["--ik-rate", "-1"], "--ik-rate must be a positive"),
+    (["--input", "gamepad", "a", "b"], "at most one device PATH"),
+    (["--input", "gamepad", "--offset", "0,0,0,0,0"], "--offset applies to bird"),
+])
+def test_operator_mistakes_are_one_line_errors(capsys, argv, message):
+    assert message in one_line_error(capsys, *argv)
+
+
+def test_ik_substeps_and_ik_rate_exclude_each_other(capsys):
+    with pytest.raises(SystemExit) as exit_:
+        main(["teleop", "--headless", "--ik-substeps", "2", "--ik-rate", "320"])
+    assert exit_.value.code == 2 and "not allowed with" in capsys.readouterr().err

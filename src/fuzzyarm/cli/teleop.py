@@ -136,8 +136,8 @@ def _input(args) -> tuple[str, str | None]:
     words = args.input or (["bird"] if args.headless else ["browser"])
     kind, rest = words[0], words[1:]
     if kind not in ("bird", "replay", "browser", *DEVICES):
-        raise InputError(f"--input {kind!r}: use bird, replay FILE, browser, spacemouse [PATH] "
-                         f"or gamepad [PATH]")
+        raise InputError(f"--input {kind!r}: use bird, replay FILE or browser, or a device: "
+                         f"spacemouse [PATH], gamepad [PATH]")
     if kind == "replay":
         if len(rest) != 1:
             raise InputError("--input replay needs exactly one FILE")
@@ -241,7 +241,8 @@ def session_config(args):
                                 or (args.scale is not None and len(scale) < 6)):
         offset = parse_vector(args.offset, "offset") if args.offset else [0.0] * 5
         if len(offset) != 5:
-            raise InputError("--offset takes 5 values (x, y, z [in], alpha, gamma [rad])")
+            raise InputError("--scale takes 1, 3 or 6 factors and --offset 5 values "
+                             "(x, y, z [in], alpha, gamma [rad])")
         input_map = InputMap(scale=tuple(map_scale), offset=tuple(offset))
     operator = operator_config(args, kind, scale)
     singularity = None
@@ -323,7 +324,7 @@ def run(args: argparse.Namespace) -> int:
     config = session_config(args)
     duration = args.duration
     if args.log and not args.log.lower().endswith((".csv", ".npz", ".parquet")):
-        raise InputError(f"--log {args.log}: use a .csv, .npz or .parquet file name")
+        raise InputError(f"--log {args.log}: use a .parquet, .csv or .npz file name")
     if config.input == "browser":
         from fuzzyarm.teleop.browser import serve
 

@@ -149,7 +149,7 @@ class SessionLog:
                                 meta=np.array(dumps_json(self.meta)))
             return atomic_write(path, buffer.getvalue())
         if suffix != ".csv":
-            raise InputError(f"log {path}: use a .csv, .npz or .parquet file name")
+            raise InputError(f"log {path}: use a .parquet, .csv or .npz file name")
         out = io.StringIO()
         out.write(_TAG + dumps_json(self.meta) + "\n")
         writer = csv.writer(out, lineterminator="\n")
