@@ -13,10 +13,8 @@ from __future__ import annotations
 import argparse
 import json
 from pathlib import Path
-from unittest import mock
 
 from fuzzyarm.teleop import SessionConfig, build_loop
-from fuzzyarm.teleop import loop as loop_module
 from fuzzyarm.teleop.recording import StreamingRecorder
 from fuzzyarm.teleop.soak import RssMonitor, soak_summary
 
@@ -25,11 +23,8 @@ def soak(minutes: float, rate: float, path: Path, robot: str = "sm2") -> dict:
     """Run the soak; its figures."""
     loop = build_loop(SessionConfig(robot=robot, rate=rate, realtime=True))
     monitor = RssMonitor(every=1.0)
-    # the loop builds its own Recorder: give it the streaming one (a `recorder` argument of
-    # TeleopLoop.run replaces this once the loop takes one)
-    with mock.patch.object(loop_module, "Recorder",
-                           lambda columns: StreamingRecorder(columns, path)):
-        loop.run(60.0 * minutes, on_cycle=monitor)
+    loop.run(60.0 * minutes, on_cycle=monitor,
+             recorder=lambda columns: StreamingRecorder(columns, path))
     return {"robot": robot, "rate_hz": rate, "minutes": minutes,
             **soak_summary(path, monitor.samples)}
 
