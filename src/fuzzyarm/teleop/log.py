@@ -1,4 +1,5 @@
-"""The session log: one row per loop cycle, saved as CSV or NPZ, reloaded, replayed, summarised.
+"""The session log: one row per loop cycle, saved as CSV, NPZ or Parquet, reloaded, replayed,
+summarised.
 
 Columns (units: s, in, rad, µs; flags 0/1): ``t`` (scheduled cycle time), ``t_wall`` (when
 the cycle started), the input sample the cycle used in the robot frame ``in_t``, ``in_x`` …
@@ -31,6 +32,7 @@ import numpy as np
 
 from fuzzyarm.infra.errors import FuzzyarmError, InputError, ParseError
 from fuzzyarm.infra.files import atomic_write, dumps_json
+from fuzzyarm.infra.optional import require
 from fuzzyarm.teleop.safety import STATUS_CODE, STATUSES
 from fuzzyarm.teleop.workspace import POSE_FIELDS
 
@@ -140,8 +142,6 @@ class SessionLog:
         path = Path(path)
         suffix = path.suffix.lower()
         if suffix == ".parquet":
-            from fuzzyarm.teleop.recording import save_parquet
-
             return save_parquet(self, path)
         if suffix == ".npz":
             buffer = io.BytesIO()
@@ -166,8 +166,6 @@ class SessionLog:
         """Read a log written by :meth:`save`; malformed files name the line."""
         path = Path(path)
         if path.suffix.lower() == ".parquet":
-            from fuzzyarm.teleop.recording import load_parquet
-
             return load_parquet(path)
         try:
             if path.suffix.lower() == ".npz":
@@ -248,3 +246,71 @@ class Recorder:
         data = (np.concatenate(self._chunks)[:self.rows] if self._chunks
                 else np.zeros((0, len(self.columns))))
         return SessionLog(list(self.columns), data, dict(meta))
+
+
+# ---- Parquet (``--log FILE.parquet``; :mod:`fuzzyarm.teleop.recording` streams it) ------
+META_KEY = b"fuzzyarm-teleop"
+
+
+def pyarrow_modules():
+    """(pyarrow, pyarrow.parquet), or an InputError naming the extra to install."""
+    require("pyarrow", "dask", "a Parquet session log")
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    return pa, pq
+
+
+def arrow_table(columns: list[str], data: np.ndarray, meta: dict | None):
+    """The Arrow table of log rows ``data`` (status by name), ``meta`` in its schema."""
+    pa, _ = pyarrow_modules()
+    arrays = []
+    for k, name in enumerate(columns):
+        if name == "status":
+            names = np.array(STATUSES, dtype=object)[data[:, k].astype(int)]
+            arrays.append(pa.array(names, type=pa.string()).dictionary_encode())
+        else:
+            arrays.append(pa.array(np.ascontiguousarray(data[:, k]), type=pa.float64()))
+    table = pa.Table.from_arrays(arrays, names=list(columns))
+    if meta is not None:
+        table = table.replace_schema_metadata({META_KEY: dumps_json(meta).encode()})
+    return table
+
+
+def save_parquet(log: SessionLog, path: str | os.PathLike) -> Path:
+    """Write ``log`` as a Parquet file, atomically (the metadata in the file's key-value
+    metadata and the Arrow schema's)."""
+    _, pq = pyarrow_modules()
+    buffer = io.BytesIO()
+    table = arrow_table(log.columns, log.data, log.meta)
+    with pq.ParquetWriter(buffer, table.schema) as writer:
+        writer.write_table(table)
+        writer.add_key_value_metadata({META_KEY: dumps_json(log.meta).encode()})
+    return atomic_write(Path(path), buffer.getvalue())
+
+
+def load_parquet(path: str | os.PathLike) -> SessionLog:
+    """A log written by :func:`save_parquet` or :class:`StreamingRecorder`."""
+    _, pq = pyarrow_modules()
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(f"{path}: no such log file")
+    try:
+        table = pq.read_table(path)
+        raw = (pq.read_metadata(path).metadata or {}).get(META_KEY)
+    except Exception as exc:  # pyarrow raises many types for a damaged file
+        raise ParseError(f"not a Parquet table ({exc})", str(path), 1, 1) from None
+    if raw is None or "status" not in table.column_names:
+        raise ParseError("not a teleoperation log (no 'fuzzyarm-teleop' metadata or no "
+                         "status column)", str(path), 1, 1)
+    data = np.empty((table.num_rows, table.num_columns))
+    for k, name in enumerate(table.column_names):
+        column = table.column(name)
+        if name == "status":
+            try:
+                data[:, k] = [STATUS_CODE[s] for s in column.to_pylist()]
+            except KeyError as exc:
+                raise ParseError(f"unknown status {exc.args[0]!r}", str(path), 1, 1) from None
+        else:
+            data[:, k] = column.to_numpy(zero_copy_only=False)
+    return SessionLog(list(table.column_names), data, json.loads(raw))

@@ -4,13 +4,13 @@ that streams rows to disk so an hours-long session keeps a flat memory footprint
 A Parquet log has one row per cycle with the columns of the CSV/NPZ log (float64; ``status``
 as its name, a dictionary-encoded string) and the session's metadata as JSON under the schema
 metadata key ``fuzzyarm-teleop`` — ``pandas.read_parquet`` reads it as a table, pyarrow gives
-the metadata too. Needs pyarrow (``pip install 'fuzzyarm[dask]'``).
+the metadata too. Needs pyarrow (``pip install 'fuzzyarm[dask]'``). ``save_parquet`` and
+``load_parquet`` live in :mod:`fuzzyarm.teleop.log` (``SessionLog.save``/``load`` use them)
+and are re-exported here.
 """
 
 from __future__ import annotations
 
-import io
-import json
 import math
 import os
 import queue
@@ -20,75 +20,19 @@ from pathlib import Path
 import numpy as np
 
 from fuzzyarm.infra.errors import InputError, ParseError
-from fuzzyarm.infra.files import atomic_write, dumps_json
-from fuzzyarm.infra.optional import require
-from fuzzyarm.teleop.log import SessionLog
-from fuzzyarm.teleop.safety import STATUS_CODE, STATUSES
+from fuzzyarm.infra.files import dumps_json
+from fuzzyarm.teleop.log import (
+    META_KEY,
+    SessionLog,
+    arrow_table,
+    load_parquet,
+    pyarrow_modules,
+    save_parquet,
+)
 from fuzzyarm.teleop.workspace import POSE_FIELDS
 
-META_KEY = b"fuzzyarm-teleop"
-
-
-def _pyarrow():
-    require("pyarrow", "dask", "a Parquet session log")
-    import pyarrow as pa
-    import pyarrow.parquet as pq
-
-    return pa, pq
-
-
-def _table(columns: list[str], data: np.ndarray, meta: dict | None):
-    pa, _ = _pyarrow()
-    arrays = []
-    for k, name in enumerate(columns):
-        if name == "status":
-            names = np.array(STATUSES, dtype=object)[data[:, k].astype(int)]
-            arrays.append(pa.array(names, type=pa.string()).dictionary_encode())
-        else:
-            arrays.append(pa.array(np.ascontiguousarray(data[:, k]), type=pa.float64()))
-    table = pa.Table.from_arrays(arrays, names=list(columns))
-    if meta is not None:
-        table = table.replace_schema_metadata({META_KEY: dumps_json(meta).encode()})
-    return table
-
-
-def save_parquet(log: SessionLog, path: str | os.PathLike) -> Path:
-    """Write ``log`` as a Parquet file, atomically (the metadata in the file's key-value
-    metadata and the Arrow schema's)."""
-    _, pq = _pyarrow()
-    buffer = io.BytesIO()
-    table = _table(log.columns, log.data, log.meta)
-    with pq.ParquetWriter(buffer, table.schema) as writer:
-        writer.write_table(table)
-        writer.add_key_value_metadata({META_KEY: dumps_json(log.meta).encode()})
-    return atomic_write(Path(path), buffer.getvalue())
-
-
-def load_parquet(path: str | os.PathLike) -> SessionLog:
-    """A log written by :func:`save_parquet` or :class:`StreamingRecorder`."""
-    _, pq = _pyarrow()
-    path = Path(path)
-    if not path.is_file():
-        raise InputError(f"{path}: no such log file")
-    try:
-        table = pq.read_table(path)
-        raw = (pq.read_metadata(path).metadata or {}).get(META_KEY)
-    except Exception as exc:  # pyarrow raises many types for a damaged file
-        raise ParseError(f"not a Parquet table ({exc})", str(path), 1, 1) from None
-    if raw is None or "status" not in table.column_names:
-        raise ParseError("not a teleoperation log (no 'fuzzyarm-teleop' metadata or no "
-                         "status column)", str(path), 1, 1)
-    data = np.empty((table.num_rows, table.num_columns))
-    for k, name in enumerate(table.column_names):
-        column = table.column(name)
-        if name == "status":
-            try:
-                data[:, k] = [STATUS_CODE[s] for s in column.to_pylist()]
-            except KeyError as exc:
-                raise ParseError(f"unknown status {exc.args[0]!r}", str(path), 1, 1) from None
-        else:
-            data[:, k] = column.to_numpy(zero_copy_only=False)
-    return SessionLog(list(table.column_names), data, json.loads(raw))
+__all__ = ["META_KEY", "StreamingRecorder", "load_parquet", "load_stream_parquet",
+           "save_parquet"]
 
 
 def load_stream_parquet(path: str | os.PathLike) -> tuple[np.ndarray, np.ndarray]:
@@ -117,7 +61,7 @@ class StreamingRecorder:
     CHUNK = 4096
 
     def __init__(self, columns: list[str], path: str | os.PathLike, keep: int = 4096) -> None:
-        _, pq = _pyarrow()
+        _, pq = pyarrow_modules()
         self.columns, self.path, self.keep = list(columns), Path(path), int(keep)
         self.index = {name: k for k, name in enumerate(self.columns)}
         self.rows = 0
@@ -125,7 +69,7 @@ class StreamingRecorder:
         self._used = 0
         self._tail: list[np.ndarray] = []
         self._partial = self.path.with_name(self.path.name + ".partial")
-        schema = _table(self.columns, np.zeros((0, len(self.columns))), None).schema
+        schema = arrow_table(self.columns, np.zeros((0, len(self.columns))), None).schema
         try:
             self._writer = pq.ParquetWriter(self._partial, schema)
         except OSError as exc:
@@ -138,7 +82,7 @@ class StreamingRecorder:
     def _write(self) -> None:
         while (chunk := self._queue.get()) is not None:
             try:
-                self._writer.write_table(_table(self.columns, chunk, None))
+                self._writer.write_table(arrow_table(self.columns, chunk, None))
             except Exception as exc:  # reported by log()
                 self._error = exc
 
