@@ -195,3 +195,29 @@ def test_a_streaming_recorder_writes_every_row(tmp_path):
         5.0, recorder=lambda columns: StreamingRecorder(columns, path, keep=100))
     assert log.cycles == 100 and log.meta["rows_on_disk"] == 5000
     assert load_parquet(path).cycles == 5000
+
+
+def test_the_page_binds_clutch_and_deadman_and_keeps_the_ik_rate():
+    pytest.importorskip("viser")
+    from fuzzyarm.teleop.browser import TeleopPage
+
+    page = TeleopPage(SessionConfig(input="browser", ik_rate=320.0,
+                                    operator=OperatorConfig(clutch="c", deadman="d")))
+    try:
+        assert set(page.operator_buttons) == {"clutch", "deadman"}
+        held = page.loop.source.buttons.held
+        page.operator_buttons["clutch"].value = True  # (server-side, like a click)
+        page.operator_buttons["deadman"].value = True
+        assert held() == {"c", "d"}
+        page.operator_buttons["clutch"].value = False
+        assert held() == {"d"}
+        assert page.loop.solver.substeps == 8
+        page.rate.value = 80.0  # 320 IK steps per second: 4 per cycle at 80 Hz
+        assert page.loop._pending["solver"].substeps == 4
+    finally:
+        page.server.stop()
+    plain = TeleopPage(SessionConfig(input="browser"))
+    try:
+        assert plain.operator_buttons == {}
+    finally:
+        plain.server.stop()
