@@ -1,4 +1,5 @@
-"""The session log: one row per loop cycle, saved as CSV or NPZ, reloaded, replayed, summarised.
+"""The session log: one row per loop cycle, saved as CSV, NPZ or Parquet, reloaded, replayed,
+summarised.
 
 Columns (units: s, in, rad, µs; flags 0/1): ``t`` (scheduled cycle time), ``t_wall`` (when
 the cycle started), the input sample the cycle used in the robot frame ``in_t``, ``in_x`` …
@@ -9,7 +10,10 @@ the actual task vector ``tip_<row>`` (positions of the true tip), ``error`` (pos
 ``input_us`` (reading the input source: the device emulator's work), ``arm_us`` (arm
 simulation), ``missed`` (deadlines skipped after the cycle), the flags
 ``watchdog``, ``estop``, ``limit``, the singularity ``scale``, ``status`` (a ``STATUSES`` name
-in CSV), and the FIKM's ``rho`` and ``oscillating`` (NaN for other solvers).
+in CSV), and the FIKM's ``rho`` and ``oscillating`` (NaN for other solvers). Sessions with the
+operator front end add ``operator`` (its state's code in ``teleop.operator.STATES``) and
+``glitches`` (jump-rejected samples so far); sessions with setpoint smoothing add ``sp1`` …
+``spN`` (the smoothed setpoint the arm last received [rad]).
 
 A log is an input stream too (:func:`fuzzyarm.teleop.inputs.load_stream` reads ``in_*``), so a
 session replays exactly from its own log.
@@ -28,19 +32,26 @@ import numpy as np
 
 from fuzzyarm.infra.errors import FuzzyarmError, InputError, ParseError
 from fuzzyarm.infra.files import atomic_write, dumps_json
+from fuzzyarm.infra.optional import require
 from fuzzyarm.teleop.safety import STATUS_CODE, STATUSES
 from fuzzyarm.teleop.workspace import POSE_FIELDS
 
 _TAG = "# fuzzyarm-teleop "
 
 
-def log_columns(task_names, n: int) -> list[str]:
-    """Column names of a log for a robot with task rows ``task_names`` and n joints."""
+def log_columns(task_names, n: int, operator: bool = False,
+                setpoints: bool = False) -> list[str]:
+    """Column names of a log for a robot with task rows ``task_names`` and n joints; with
+    ``operator`` the operator front end's ``operator`` (an ``operator.STATES`` code) and
+    ``glitches`` (cumulative), with ``setpoints`` the smoothed setpoints ``sp1`` … ``spN``
+    [rad] the arm received (both appended at the end)."""
+    extra = (["operator", "glitches"] if operator else []) + \
+        ([f"sp{j + 1}" for j in range(n)] if setpoints else [])
     return ["t", "t_wall", "in_t", *(f"in_{f}" for f in POSE_FIELDS),
             *(f"target_{r}" for r in task_names), *(f"q{j + 1}" for j in range(n)),
             *(f"qm{j + 1}" for j in range(n)), *(f"tip_{r}" for r in task_names), "error",
             "compute_us", "jitter_us", "input_us", "arm_us", "missed", "watchdog", "estop", "limit",
-            "scale", "status", "rho", "oscillating"]
+            "scale", "status", "rho", "oscillating", *extra]
 
 
 @dataclass(eq=False)
@@ -112,6 +123,13 @@ class SessionLog:
             "samples_rejected": meta.get("samples_rejected", 0),
             "samples_clamped": meta.get("samples_clamped", 0),
             "nonfinite_holds": counts.get("non-finite", 0),
+            "samples_glitched": meta.get("samples_glitched", 0),
+            "reacquisitions": meta.get("reacquisitions", 0),
+            "operator_holds": meta.get("operator_holds", 0),
+            "clutch_engagements": meta.get("clutch_engagements", 0),
+            "ik_substeps": meta.get("ik_substeps", 1),
+            "smoothing": meta.get("smoothing", "off"),
+            "operator": meta.get("operator"), "device": meta.get("device"),
             "status_counts": counts,
             "status": "fault" if meta.get("fault") else (STATUSES[codes[-1]] if n else "ok"),
             "fault": meta.get("fault"),
@@ -119,17 +137,19 @@ class SessionLog:
 
     # ---- persistence -----------------------------------------------------------------------
     def save(self, path: str | os.PathLike) -> Path:
-        """Write the log atomically as ``.csv`` (status by name, a JSON header line) or
-        ``.npz``."""
+        """Write the log atomically as ``.csv`` (status by name, a JSON header line),
+        ``.npz`` or ``.parquet`` (:mod:`fuzzyarm.teleop.recording`)."""
         path = Path(path)
         suffix = path.suffix.lower()
+        if suffix == ".parquet":
+            return save_parquet(self, path)
         if suffix == ".npz":
             buffer = io.BytesIO()
             np.savez_compressed(buffer, data=self.data, columns=np.array(self.columns),
                                 meta=np.array(dumps_json(self.meta)))
             return atomic_write(path, buffer.getvalue())
         if suffix != ".csv":
-            raise InputError(f"log {path}: use a .csv or .npz file name")
+            raise InputError(f"log {path}: use a .parquet, .csv or .npz file name")
         out = io.StringIO()
         out.write(_TAG + dumps_json(self.meta) + "\n")
         writer = csv.writer(out, lineterminator="\n")
@@ -145,6 +165,8 @@ class SessionLog:
     def load(cls, path: str | os.PathLike) -> SessionLog:
         """Read a log written by :meth:`save`; malformed files name the line."""
         path = Path(path)
+        if path.suffix.lower() == ".parquet":
+            return load_parquet(path)
         try:
             if path.suffix.lower() == ".npz":
                 with np.load(path, allow_pickle=False) as z:
@@ -224,3 +246,71 @@ class Recorder:
         data = (np.concatenate(self._chunks)[:self.rows] if self._chunks
                 else np.zeros((0, len(self.columns))))
         return SessionLog(list(self.columns), data, dict(meta))
+
+
+# ---- Parquet (``--log FILE.parquet``; :mod:`fuzzyarm.teleop.recording` streams it) ------
+META_KEY = b"fuzzyarm-teleop"
+
+
+def pyarrow_modules():
+    """(pyarrow, pyarrow.parquet), or an InputError naming the extra to install."""
+    require("pyarrow", "dask", "a Parquet session log")
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    return pa, pq
+
+
+def arrow_table(columns: list[str], data: np.ndarray, meta: dict | None):
+    """The Arrow table of log rows ``data`` (status by name), ``meta`` in its schema."""
+    pa, _ = pyarrow_modules()
+    arrays = []
+    for k, name in enumerate(columns):
+        if name == "status":
+            names = np.array(STATUSES, dtype=object)[data[:, k].astype(int)]
+            arrays.append(pa.array(names, type=pa.string()).dictionary_encode())
+        else:
+            arrays.append(pa.array(np.ascontiguousarray(data[:, k]), type=pa.float64()))
+    table = pa.Table.from_arrays(arrays, names=list(columns))
+    if meta is not None:
+        table = table.replace_schema_metadata({META_KEY: dumps_json(meta).encode()})
+    return table
+
+
+def save_parquet(log: SessionLog, path: str | os.PathLike) -> Path:
+    """Write ``log`` as a Parquet file, atomically (the metadata in the file's key-value
+    metadata and the Arrow schema's)."""
+    _, pq = pyarrow_modules()
+    buffer = io.BytesIO()
+    table = arrow_table(log.columns, log.data, log.meta)
+    with pq.ParquetWriter(buffer, table.schema) as writer:
+        writer.write_table(table)
+        writer.add_key_value_metadata({META_KEY: dumps_json(log.meta).encode()})
+    return atomic_write(Path(path), buffer.getvalue())
+
+
+def load_parquet(path: str | os.PathLike) -> SessionLog:
+    """A log written by :func:`save_parquet` or :class:`StreamingRecorder`."""
+    _, pq = pyarrow_modules()
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(f"{path}: no such log file")
+    try:
+        table = pq.read_table(path)
+        raw = (pq.read_metadata(path).metadata or {}).get(META_KEY)
+    except Exception as exc:  # pyarrow raises many types for a damaged file
+        raise ParseError(f"not a Parquet table ({exc})", str(path), 1, 1) from None
+    if raw is None or "status" not in table.column_names:
+        raise ParseError("not a teleoperation log (no 'fuzzyarm-teleop' metadata or no "
+                         "status column)", str(path), 1, 1)
+    data = np.empty((table.num_rows, table.num_columns))
+    for k, name in enumerate(table.column_names):
+        column = table.column(name)
+        if name == "status":
+            try:
+                data[:, k] = [STATUS_CODE[s] for s in column.to_pylist()]
+            except KeyError as exc:
+                raise ParseError(f"unknown status {exc.args[0]!r}", str(path), 1, 1) from None
+        else:
+            data[:, k] = column.to_numpy(zero_copy_only=False)
+    return SessionLog(list(table.column_names), data, json.loads(raw))
