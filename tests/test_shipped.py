@@ -1,5 +1,7 @@
 """Shipped data: every controller, golden table and the tuning file are package resources."""
 
+import pytest
+
 from fuzzyarm import __version__, shipped
 from fuzzyarm.cli import main
 
@@ -44,3 +46,42 @@ def test_the_version_has_one_source(capsys):
     with pytest.raises(SystemExit):
         main(["--version"])
     assert capsys.readouterr().out.strip() == f"fuzzyarm {__version__}"
+
+
+TABLE_7 = {  # SPEC §4.2, rows c, columns dx NB NS ZE PS PB
+    "NM": ("PB", "PS", "ZE", "NS", "NB"), "NS": ("PVB", "PM", "ZE", "NM", "NVB"),
+    "ZE": ("ZE",) * 5, "PS": ("NVB", "NM", "ZE", "PM", "PVB"),
+    "PM": ("NB", "NS", "ZE", "PS", "PB"),
+}
+
+
+def test_table7_is_the_reports_one_link_rule_base():
+    from fuzzyarm.fuzzy import load
+
+    ctl = load(shipped.controller("table7"))
+    cells = {}
+    for rule in ctl.rules:
+        words = str(rule).split()  # IF c IS .. AND dx IS .. THEN dtheta IS ..
+        c, dx, out = words[words.index("c") + 2], words[words.index("dx") + 2], words[-1]
+        cells[(c, dx)] = out
+    assert len(cells) == 25
+    for row, outs in TABLE_7.items():
+        for dx, out in zip(("NB", "NS", "ZE", "PS", "PB"), outs, strict=True):
+            assert cells[(row, dx)] == out
+    # at the centroids |dθ| = |dx| / |c| exactly, with sign(dθ) = sign(dx)·sign(c)
+    for c in (-0.8, -0.3, 0.3, 0.8):
+        for dx in (-0.04, -0.01, 0.01, 0.04):
+            assert ctl.evaluate({"c": c, "dx": dx})["dtheta"] == pytest.approx(dx / c)
+    assert ctl.evaluate({"c": 0.0, "dx": 0.04})["dtheta"] == 0.0
+
+
+def test_the_one_link_demo_converges():
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).parents[1] / "examples" / "fikm_one_link.py"
+    spec = importlib.util.spec_from_file_location("fikm_one_link", path)
+    demo = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(demo)
+    rows = demo.one_link(1.2, 10.0, cycles=12)
+    assert abs(rows[-1][3]) < 1e-4 and abs(rows[0][3]) > 4

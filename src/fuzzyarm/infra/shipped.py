@@ -24,6 +24,7 @@ CONTROLLERS = {
     "speed": "speed.fcl",
     "joint1_error_only": "joint1_error_only.fcl",
     "fikm_element": "fikm_element.fcl",
+    "table7": "table7.fcl",
     "amplification": "amplification.fcl",
     "friction/error_velocity": "friction/error_velocity.fcl",
     "friction/error_velocity_error": "friction/error_velocity_error.fcl",
