@@ -68,7 +68,7 @@ def test_pose_options_need_a_pose_task(capsys):
     assert "give --target too" in capsys.readouterr().err
 
 
-@pytest.mark.parametrize("method", list(SOLVERS))
+@pytest.mark.parametrize("method", [m for m in SOLVERS if m != "analytic"])  # 2-link only
 def test_every_solver_tracks_a_pose_path_on_the_panda(method):
     """Position and orientation reach the target (a 0.15-m move with a 0.3-rad turn)."""
     robot = preset("panda")

@@ -8,7 +8,8 @@ from fuzzyarm.kinematics import preset
 
 
 def test_registered_methods():
-    assert set(SOLVERS) == {"pinv", "dls", "dls-adaptive", "sdls", "transpose", "fikm"}
+    assert set(SOLVERS) == {"pinv", "dls", "dls-adaptive", "sdls", "transpose", "fikm",
+                            "analytic"}
     assert SOLVERS["fikm"] == "fuzzyarm.ik.fikm:FIKM"
 
 

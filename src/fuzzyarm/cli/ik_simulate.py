@@ -9,7 +9,7 @@ from fuzzyarm.cli._util import add_solver_options
 COMMAND = ("ik", "simulate")
 HELP = "simulate an IK solver in closed loop along a trajectory and print tracking metrics"
 
-METHODS = ("pinv", "dls", "dls-adaptive", "sdls", "transpose", "fikm")
+METHODS = ("pinv", "dls", "dls-adaptive", "sdls", "transpose", "fikm", "analytic")
 TRAJECTORIES = ("linear", "linear-profile", "ellipse3")
 
 DEMOS = {
@@ -72,6 +72,9 @@ def register(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--scheme", type=int, choices=(1, 2, 3), default=None,
                         help="FIKM scheme (1 amplification, 2 + oscillation detection, "
                              "3 + dx filter); --method fikm only")
+    parser.add_argument("--elbow", choices=("up", "down"), default=None,
+                        help="arm configuration of --method analytic (closed-form 2-link IK, "
+                             "EQ 3-4; planar2): down θ2 ≥ 0 (default), up θ2 ≤ 0")
     add_solver_options(parser, "damping=0.5")
     parser.add_argument("--rate", type=float,
                         default=40.0, help="controller rate f_c [Hz] (default 40)")
@@ -233,6 +236,8 @@ def prepare(args: argparse.Namespace, robot=None):
     (the browser workbench passes the same attributes, and a ``robot`` it built itself from
     link lengths or an upload); ``simulate_options(args)`` gives the runner's keyword
     arguments."""
+    import numpy as np
+
     from fuzzyarm.ik import make_solver
     from fuzzyarm.ik.params import with_params
     from fuzzyarm.infra.errors import InputError
@@ -245,7 +250,17 @@ def prepare(args: argparse.Namespace, robot=None):
         if args.method != "fikm":
             raise InputError("--scheme applies to --method fikm only")
         options["scheme"] = args.scheme
+    elbow = getattr(args, "elbow", None)
+    if elbow is not None:
+        if args.method != "analytic":
+            raise InputError("--elbow applies to --method analytic only")
+        options["elbow"] = elbow
     solver = make_solver(args.method, robot, **options)
+    if args.method == "analytic":  # every reference point, the target last, must be reachable
+        from fuzzyarm.ik.analytic import check_path
+
+        samples = np.linspace(0.0, args.t_set, max(2, int(args.rate * args.t_set) + 1))
+        check_path(robot, trajectory(samples))
     if args.steps is None and args.t_end < args.t_set:
         raise InputError(f"--t-end ({args.t_end} s) must not be before --t-set ({args.t_set} s)")
     head = {"robot": robot.name, "method": args.method, "trajectory": kind,

@@ -23,6 +23,7 @@ SOLVERS: dict[str, str] = {
     "sdls": "fuzzyarm.ik.baselines:SelectivelyDampedLeastSquares",
     "transpose": "fuzzyarm.ik.baselines:JacobianTranspose",
     "fikm": "fuzzyarm.ik.fikm:FIKM",
+    "analytic": "fuzzyarm.ik.analytic:AnalyticTwoLink",
 }
 """Method name → ``"module:Class"``; every class is called as ``Class(robot, **options)``."""
 
