@@ -159,3 +159,53 @@ def test_run_all_quick_writes_tables_figures_and_verdicts(tmp_path):
     assert result.claim("fikm.steady_state.zero").reproduced
     header = (tmp_path / "tables_10_11.csv").read_text().splitlines()[0]
     assert "max_error" in header and "oscillation" in header
+
+
+def _threshold_rows(changed: float):
+    """Synthetic threshold rows: 4 runs, threshold 3 and 5 change both errors by ``changed``."""
+    return [{"robot": "planar2", "trajectory": t, "scheme": 2, "threshold": k,
+             "max_error": 1.0 + (k != 4) * changed, "integral_error": 2.0,
+             "mid_count_share": 0.1 * t}
+            for t in range(4) for k in data.THRESHOLDS]
+
+
+def test_threshold_verdict_uses_the_stated_tolerance():
+    from fuzzyarm.experiments.fikm.verdicts import study_verdicts
+
+    same = _claim(study_verdicts({"thresholds": _threshold_rows(0.05)}),
+                  "fikm.threshold.not_critical")
+    assert same.reproduced and "4/4" in same.measured and "10%" in same.measured
+    apart = _claim(study_verdicts({"thresholds": _threshold_rows(0.2)}),
+                   "fikm.threshold.not_critical")
+    assert not apart.reproduced and apart.margin < 0
+    assert "up to 30%" in apart.measured
+
+
+def test_p12_averages_to_zero_over_the_workspace_with_a_wide_spread():
+    from fuzzyarm.experiments.fikm.verdicts import study_verdicts
+
+    rows = runs.p12_workspace(samples=4000)
+    assert [r["robot"] for r in rows] == ["planar2", "planar3"]
+    for r in rows:
+        assert abs(r["p12_mean"]) < 4 * r["p12_se"] and r["p12_std"] > 0.2
+        assert 0 <= r["p11_min"] <= r["p11_max"] <= 1
+    claim = _claim(study_verdicts({"p12": rows}), "fikm.p12.average_zero")
+    assert claim.reproduced == all(abs(r["p12_mean"]) <= 3 * r["p12_se"] for r in rows)
+    biased = [{**rows[0], "p12_mean": 0.1}]
+    assert not _claim(study_verdicts({"p12": biased}), "fikm.p12.average_zero").reproduced
+
+
+def test_the_new_claims_have_ids_outside_the_recovery():
+    from fuzzyarm.experiments.fikm import recovery
+
+    assert set(data.STUDY_CLAIMS).isdisjoint(data.CLAIMS)
+    assert set(data.STUDY_CLAIMS).isdisjoint(recovery.FIT + recovery.CHECK)
+    assert {"threshold", "p12"} <= set(study.STUDY_NAMES)
+
+
+def test_p12_study_writes_its_table_and_claim(tmp_path):
+    result = study.run("p12", tmp_path)
+    assert (tmp_path / "p12.csv").is_file()
+    saved = json.loads((tmp_path / "claims.json").read_text())
+    assert list(saved) == ["fikm.p12.average_zero"]
+    assert result.claim("fikm.p12.average_zero").reproduced

@@ -8,11 +8,11 @@ import argparse
 from fuzzyarm.cli._util import add_cached, add_executor_options, add_no_progress, add_params
 
 COMMAND = ("ik", "study")
-HELP = ("run a FIKM study (Tables 10-13, steady state, JDN, baselines, 7-DOF) and judge "
-        "claims, or recover the lost FIKM parameters")
+HELP = ("run a FIKM study (Tables 10-13, steady state, JDN, baselines, 7-DOF, oscillation "
+        "threshold, p12) and judge claims, or recover the lost FIKM parameters")
 
 NAMES = ("tables-10-11", "tables-12-13", "steady-state", "parity", "jdn", "baselines",
-         "link-compensation", "spatial", "all", "recovery")
+         "link-compensation", "spatial", "threshold", "p12", "all", "recovery")
 """Mirror of ``fuzzyarm.experiments.fikm.study.STUDY_NAMES`` + "recovery" (kept here for a
 fast --help)."""
 

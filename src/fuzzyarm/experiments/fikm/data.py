@@ -187,3 +187,28 @@ CLAIMS: dict[str, ClaimSpec] = {
         "(§4.7.5)", "check",
         "Depends on the reconstructed error partition and ρ cells (SPEC §8 items 3–4)."),
 }
+
+
+THRESHOLDS = (3, 4, 5)
+"""Oscillation thresholds (set flags of the 10-entry ring) compared by the threshold study
+(§4.6.2: "any value from 3 to 5 gives virtually the same results")."""
+THRESHOLD_TOL = 0.10
+"""Relative tolerance of "virtually the same": a run's max and integral error at threshold 3
+and 5 within 10 % of threshold 4's."""
+P12_SAMPLES = 20_000
+"""Uniform joint-space samples (θ_j ∈ [−π, π)) of the p12 workspace average (§4.5)."""
+
+#: claims the study judges besides :data:`CLAIMS`: not part of the parameter recovery (its
+#: committed table has one column per entry of CLAIMS), judged with the SPEC reconstruction
+STUDY_CLAIMS: dict[str, ClaimSpec] = {
+    "fikm.threshold.not_critical": ClaimSpec(
+        "The oscillation threshold is not critical: any value from 3 to 5 gives virtually "
+        "the same results (§4.6.2)", "study",
+        "Depends on the reconstructed ρ partition and Table 9 cells (SPEC §8 items 3-4); "
+        "'virtually the same' is read as within 10 % (THRESHOLD_TOL)."),
+    "fikm.p12.average_zero": ClaimSpec(
+        "p12·dx2 may be positive or negative; over the whole workspace its average "
+        "contribution is zero (§4.5, EQ 3-26)", "study",
+        "Exact EQ 3-26 under the ideal mapping; 'the whole workspace' is read as joint angles "
+        "uniform in [−π, π) (P12_SAMPLES samples)."),
+}

@@ -13,6 +13,8 @@ seconds, rad/s):
 - ``link_compensation``: the per-link normalisation option against the default (§4.3.1).
 - ``spatial``: the SM² 7-DOF arm with 6-D targets at 15 and 40 Hz (§6.4), FIKM vs DLS.
 - ``aligned_links``: the aligned-links case (§4.7.2).
+- ``thresholds``: schemes 2 and 3 at oscillation thresholds 3, 4, 5 (§4.6.2).
+- ``p12_workspace``: the EQ 3-26 cross term p12 sampled over the 2- and 3-link workspaces.
 
 ``params``: FIKM parameters (``FIKMConfig`` names) for every FIKM run (default: the SPEC
 reconstruction).
@@ -26,6 +28,7 @@ from fuzzyarm.experiments.fikm.data import (
     BASELINE_METHODS,
     BENCHMARKS,
     ORIENTATION_TOL,
+    P12_SAMPLES,
     RATE,
     SETTLE_TOL,
     SPATIAL_TARGETS,
@@ -33,6 +36,7 @@ from fuzzyarm.experiments.fikm.data import (
     T_END,
     T_END_LONG,
     T_SET,
+    THRESHOLDS,
     UNREACHABLE,
     Benchmark,
     benchmarks,
@@ -343,3 +347,48 @@ def aligned_links(params: dict | None = None) -> dict:
     dithered = FIKM(robot, **{**(params or {}), "dither": True}).step(q, dx)
     return {"dq_norm": float(np.linalg.norm(plain)),
             "dq_norm_dither": float(np.linalg.norm(dithered))}
+
+
+def thresholds(quick: bool = False, bar=None, params: dict | None = None) -> list[dict]:
+    """Schemes 2 and 3 (detection on) on every benchmark at each oscillation threshold of
+    ``THRESHOLDS`` (§4.6.2), with ``mid_count_share``: the share of cycles whose flag count
+    lay in 3…5 (the report: such counts "rarely persist")."""
+    rows = []
+    for bench in benchmarks(quick=quick):
+        for scheme in (2, 3):
+            for threshold in THRESHOLDS:
+                result = simulate_benchmark(bench, scheme=scheme,
+                                            **{**(params or {}), "osc_threshold": threshold})
+                flags = np.asarray(result.diagnostics.get("n_flags", ()), dtype=float)
+                row = _row(bench, result, scheme=scheme, threshold=threshold)
+                row["mid_count_share"] = (float(np.mean((flags >= 3) & (flags <= 5)))
+                                          if flags.size else 0.0)
+                rows.append(row)
+                _tick(bar)
+    return rows
+
+
+def p12_workspace(samples: int = P12_SAMPLES, seed: int = 1995) -> list[dict]:
+    """The EQ 3-26 cross term p12 (dx̂_1 = p11·dx_1 + p12·dx_2, ideal mapping) at joint angles
+    drawn uniformly from [−π, π) for ``planar2`` and ``planar3``: one summary row per robot
+    (mean, standard error, standard deviation, mean |p12|, 5th/95th percentile, share > 0;
+    and p11's range, SPEC §4.5)."""
+    from fuzzyarm.ik.analysis import p_matrix
+    from fuzzyarm.kinematics import preset
+
+    rng = np.random.default_rng(seed)
+    rows = []
+    for name in ("planar2", "planar3"):
+        robot = preset(name)
+        q = rng.uniform(-np.pi, np.pi, size=(samples, robot.n))
+        P = p_matrix(robot.jacobian(q))
+        p12, p11 = P[:, 0, 1], P[:, 0, 0]
+        rows.append({
+            "robot": name, "samples": samples, "p12_mean": float(p12.mean()),
+            "p12_se": float(p12.std(ddof=1) / np.sqrt(samples)),
+            "p12_std": float(p12.std(ddof=1)), "p12_abs_mean": float(np.abs(p12).mean()),
+            "p12_p05": float(np.percentile(p12, 5)), "p12_p95": float(np.percentile(p12, 95)),
+            "p12_positive": float(np.mean(p12 > 0)), "p11_min": float(p11.min()),
+            "p11_max": float(p11.max()),
+        })
+    return rows

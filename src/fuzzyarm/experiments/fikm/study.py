@@ -28,6 +28,7 @@ from fuzzyarm.experiments.fikm.runs import (
     baselines,
     jdn_study,
     link_compensation,
+    p12_workspace,
     paired_rows,
     parity,
     parity_pairs,
@@ -36,8 +37,9 @@ from fuzzyarm.experiments.fikm.runs import (
     steady_state,
     tables_10_11,
     tables_12_13,
+    thresholds,
 )
-from fuzzyarm.experiments.fikm.verdicts import verdicts
+from fuzzyarm.experiments.fikm.verdicts import study_verdicts, verdicts
 from fuzzyarm.experiments.results import StudyResult
 from fuzzyarm.infra.errors import InputError
 
@@ -56,12 +58,12 @@ def _example_results(out: Path, params: dict | None = None, quick: bool = False)
 
 
 STUDY_NAMES = ("tables-10-11", "tables-12-13", "steady-state", "parity", "jdn", "baselines",
-               "link-compensation", "spatial", "all")
+               "link-compensation", "spatial", "threshold", "p12", "all")
 _NEEDS = {
     "tables-10-11": ("tables_10_11",), "steady-state": ("tables_10_11",),
     "parity": ("tables_10_11",), "tables-12-13": ("tables_12_13",), "jdn": ("jdn",),
     "baselines": ("baselines",), "link-compensation": ("link_compensation",),
-    "spatial": ("spatial",),
+    "spatial": ("spatial",), "threshold": ("thresholds",), "p12": ("p12",),
 }
 
 
@@ -71,7 +73,8 @@ def plan_size(name: str, quick: bool = False) -> int:
     sizes = {"tables_10_11": 3 * nb, "tables_12_13": 6 * nb, "jdn": 2 if quick else 3,
              "baselines": 5 * (nb + len(UNREACHABLE)),
              "link_compensation": 2 * len(benchmarks("planar3", quick=quick)),
-             "spatial": 8 * (2 if quick else len(SPATIAL_TARGETS))}
+             "spatial": 8 * (2 if quick else len(SPATIAL_TARGETS)),
+             "thresholds": 6 * nb, "p12": 0}
     parts = set(sizes) if name == "all" else set(_NEEDS[name])
     return sum(sizes[p] for p in parts)
 
@@ -155,7 +158,13 @@ def _run(name: str, out: Path, quick: bool, bar, params: dict) -> StudyResult:
         data["spatial"] = spatial(quick, bar, fikm_options=params)
         files += [write_file(out, "spatial.csv", data["spatial"])]
         files += figs.spatial_figure(data["spatial"], out / "fikm_spatial.png")
-    claims = verdicts(data)
+    if "thresholds" in needs:
+        data["thresholds"] = thresholds(quick, bar, params)
+        files += [write_file(out, "thresholds.csv", data["thresholds"])]
+    if "p12" in needs:
+        data["p12"] = p12_workspace()
+        files += [write_file(out, "p12.csv", data["p12"])]
+    claims = verdicts(data) + study_verdicts(data)
     files.append(write_file(out, "claims.json", {c.id: c.to_json() for c in claims}))
     return StudyResult("fikm", claims, figures=[f for f in files if f.suffix == ".png"],
                        files=files, config={"study": name, "quick": quick, "params": params})

@@ -16,9 +16,12 @@ from fuzzyarm.experiments.fikm.data import (
     ORIENTATION_TOL,
     SETTLE_TOL,
     STEADY_TOL,
+    STUDY_CLAIMS,
     T_END,
     T_END_LONG,
     T_SET,
+    THRESHOLD_TOL,
+    THRESHOLDS,
 )
 from fuzzyarm.experiments.fikm.runs import paired_rows
 from fuzzyarm.experiments.results import Claim
@@ -30,11 +33,12 @@ def _share(flags: Iterable[bool]) -> tuple[int, int]:
 
 
 def _verdict(claim_id: str, ok: bool, detail: str, margin: float) -> Claim:
-    """The verdict of the claim ``claim_id`` (:data:`~.data.CLAIMS`); ``margin``: how far it
+    """The verdict of the claim ``claim_id`` (:data:`~.data.CLAIMS` or
+    :data:`~.data.STUDY_CLAIMS`); ``margin``: how far it
     is from flipping, > 0 when it holds and < 0 when not (a share above its threshold, a log
     ratio to its bound, …; see :func:`verdicts`), for the parameter recovery's objective."""
     margin = float(margin) if math.isfinite(margin) else (1.0 if ok else -1.0)
-    spec = CLAIMS[claim_id]
+    spec = CLAIMS.get(claim_id) or STUDY_CLAIMS[claim_id]
     return Claim(claim_id, spec.statement, detail, bool(ok), spec.depends_on, margin=margin)
 
 
@@ -245,3 +249,52 @@ def _spatial_verdict(rows: list[dict]) -> Claim:
     return _verdict(
         "fikm.spatial.works_15hz", len(good) == len(runs) > 0, detail,
         margin)
+
+
+def study_verdicts(data: dict) -> list[Claim]:
+    """The verdicts of :data:`~.data.STUDY_CLAIMS` that ``data`` can judge (``thresholds``,
+    ``p12`` rows): the claims outside the parameter recovery."""
+    out = []
+    rows = data.get("thresholds")
+    if rows:
+        out.append(_threshold_verdict(rows))
+    p12 = data.get("p12")
+    if p12:
+        ok = all(abs(r["p12_mean"]) <= 3 * r["p12_se"] for r in p12)
+        out.append(_verdict(
+            "fikm.p12.average_zero", ok,
+            "; ".join(f"{r['robot']}: mean p12 {r['p12_mean']:+.4f} ± {r['p12_se']:.4f} (SE, "
+                      f"{r['samples']} uniform joint samples), spread σ {r['p12_std']:.3f}, "
+                      f"mean |p12| {r['p12_abs_mean']:.3f}, 5–95 % {r['p12_p05']:+.2f} … "
+                      f"{r['p12_p95']:+.2f}, positive in {r['p12_positive']:.1%}" for r in p12)
+            + "; zero = |mean| ≤ 3 SE",
+            min(1.0 - abs(r["p12_mean"]) / (3 * r["p12_se"]) for r in p12)))
+    return out
+
+
+def _threshold_verdict(rows: list[dict]) -> Claim:
+    """Thresholds 3 and 5 against 4: the share of runs with both errors within
+    ``THRESHOLD_TOL`` (holds at ≥ 3/4 of the runs)."""
+    lo, mid, hi = THRESHOLDS
+    table: dict = {}
+    for r in rows:
+        table.setdefault((r["robot"], r["trajectory"], r["scheme"]), {})[r["threshold"]] = r
+    changes, within = [], []
+    for by in table.values():
+        if not set(THRESHOLDS) <= set(by):
+            continue
+        rel = [abs(by[t][k] / by[mid][k] - 1.0) if by[mid][k] > 0 else 0.0
+               for t in (lo, hi) for k in ("max_error", "integral_error")]
+        changes.append(max(rel))
+        within.append(max(rel) <= THRESHOLD_TOL)
+    k, n = _share(within)
+    share = float(np.mean([r["mid_count_share"] for r in rows]))
+    worst = max(rows, key=lambda r: r["mid_count_share"])
+    return _verdict(
+        "fikm.threshold.not_critical", n > 0 and k >= 0.75 * n,
+        f"thresholds {lo} and {hi} keep max and integral error within "
+        f"{THRESHOLD_TOL:.0%} of threshold {mid}'s on {k}/{n} scheme-2/3 runs (median largest "
+        f"change {np.median(changes):.1%}, worst {max(changes):.1%}); flag counts 3–5 on "
+        f"{share:.1%} of the cycles on average (up to {worst['mid_count_share']:.0%}, "
+        f"{worst['robot']} #{worst['trajectory']} scheme {worst['scheme']})",
+        k / n - 0.75 if n else -1.0)
