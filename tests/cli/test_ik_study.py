@@ -12,7 +12,7 @@ from fuzzyarm.experiments.fikm.study import STUDY_NAMES
 
 
 def test_names_mirror_the_study_module():
-    assert NAMES == (*STUDY_NAMES, "recovery")
+    assert NAMES == (*STUDY_NAMES, "recovery", "profile")
 
 
 def test_parity_study_writes_files_and_prints_verdicts(capsys, tmp_path):

@@ -12,9 +12,9 @@ HELP = ("run a FIKM study (Tables 10-13, steady state, JDN, baselines, 7-DOF, os
         "threshold, p12) and judge claims, or recover the lost FIKM parameters")
 
 NAMES = ("tables-10-11", "tables-12-13", "steady-state", "parity", "jdn", "baselines",
-         "link-compensation", "spatial", "threshold", "p12", "all", "recovery")
-"""Mirror of ``fuzzyarm.experiments.fikm.study.STUDY_NAMES`` + "recovery" (kept here for a
-fast --help)."""
+         "link-compensation", "spatial", "threshold", "p12", "all", "recovery", "profile")
+"""Mirror of ``fuzzyarm.experiments.fikm.study.STUDY_NAMES`` + "recovery" + "profile" (kept
+here for a fast --help)."""
 
 
 def register(parser: argparse.ArgumentParser) -> None:
@@ -36,6 +36,11 @@ def register(parser: argparse.ArgumentParser) -> None:
     add_cached(parser, "search", "recovery: ")
     parser.add_argument("--resume", action="store_true",
                         help="recovery: continue from the evaluations saved in --out")
+    parser.add_argument("--robot", choices=("sm2", "planar3"), default=None,
+                        help="profile: the 7-DOF arm (default sm2) or the 3-link model")
+    parser.add_argument("--json", action="store_true",
+                        help='profile: print only {"interpreted": {"flc", '
+                             '"jacobian_weighting", "other"}, "compiled": {...}} (shares)')
     add_executor_options(parser)
     add_no_progress(parser)
 
@@ -44,6 +49,11 @@ def run(args: argparse.Namespace) -> int:
     from fuzzyarm.cli._util import print_claims, results_folder
     from fuzzyarm.infra.errors import InputError
 
+    if args.name == "profile":
+        return _profile(args)
+    for option in ("robot", "json"):
+        if getattr(args, option) not in (None, False):
+            raise InputError(f"--{option} applies to the profile study only")
     if args.name == "recovery":
         return _recovery(args)
     for option in ("budget", "sobol", "cached", "resume"):
@@ -85,4 +95,22 @@ def _recovery(args: argparse.Namespace) -> int:
                                   progress=not args.no_progress)
     print(result["markdown"])
     print(f"files: {', '.join(result['files'])}")
+    return 0
+
+
+def _profile(args: argparse.Namespace) -> int:
+    """The share of the FIKM cycle in the FLC, the Jacobian + weighting and the rest (§6.3)."""
+    from fuzzyarm.experiments.fikm import profile as prof
+    from fuzzyarm.infra.errors import InputError
+    from fuzzyarm.infra.files import dumps_json
+
+    for option in ("budget", "sobol", "cached", "resume", "params", "out"):
+        if getattr(args, option) not in (None, False):
+            raise InputError(f"--{option} does not apply to the profile study")
+    robot = args.robot or "sm2"
+    result = prof.profile(robot)
+    if args.json:
+        print(dumps_json(prof.shares_json(result)))
+        return 0
+    print(prof.table(result, robot))
     return 0
