@@ -2,19 +2,21 @@
 the rest < 5 % in the report's C code on SM²'s 3-link model).
 
 The cycle of :class:`fuzzyarm.ik.fikm.FIKM` is split into three parts, each timed alone in
-the same process (``calls`` cycles per round, median of ``repeats`` rounds, µs per cycle):
+the same process (``calls`` cycles per round, the parts in turn within each round, median of
+``repeats`` rounds, µs per cycle):
 
 - ``flc``: the m·n element mappings FM(c̃_ij, dx̃_i) and the ρ FLC (Table 9) — either
   *interpreted* (the engine's :meth:`fuzzyarm.fuzzy.Controller.evaluate` on the arrays, one
   call per controller and cycle) or *compiled* (the compiled tables, one numba
   ``interp2`` per element as in the fused cycle);
-- ``jacobian_weighting``: FK + Jacobian (the robot's numba kernel) and the EQ 3-22 weighting
-  w²/(wcsum·wjsum) applied to the element results;
+- ``jacobian_weighting``: FK + Jacobian (the robot's numba kernel, with its sin/cos) and the
+  EQ 3-22 weighting w²/(wcsum·wjsum) applied to the element results, in one numba call;
 - ``other``: the rest of the cycle — the error of the last move, ρ's low-pass filter, the
   amplification and dx filter, and the oscillation ring.
 
-Each part is one call from Python, so each carries one call overhead (≈ 0.2–1 µs); the shares
-are of the sum of the three medians and sum to 1.
+The compiled parts loop over their cycles inside numba (no Python call per cycle; the fused
+cycle of ``FIKM.step`` makes one call for all three); the shares are of the sum of the three
+medians and sum to 1.
 """
 
 from __future__ import annotations
@@ -26,6 +28,8 @@ from numba import njit
 
 from fuzzyarm.fuzzy import interp2
 from fuzzyarm.ik.oscillation import push_sign_flag
+from fuzzyarm.infra.jitcache import guard_module
+from fuzzyarm.kinematics.kernels import chain_fk_jac, planar_fk_jac
 
 ROBOTS = ("sm2", "planar3")
 """The report's 7-DOF arm and 3-link model (``--robot``)."""
@@ -35,13 +39,17 @@ PARTS = ("flc", "jacobian_weighting", "other")
 
 
 @njit(cache=True)
-def _flc_compiled(C, dx, s, c_grid, dx_grid, table, e_grid, n_grid, rtable, err, count, fm):
-    """Element results fm (m, n) [rad] and ρ from the compiled tables."""
+def _flc_compiled(C, dx, s, c_grid, dx_grid, table, e_grid, n_grid, rtable, err, count, fm,
+                  reps):
+    """``reps`` times: element results fm (m, n) [rad] and ρ from the compiled tables."""
     m, n = C.shape
-    for i in range(m):
-        for j in range(n):
-            fm[i, j] = interp2(c_grid, dx_grid, table, C[i, j] * s, dx[i] * s)
-    return interp2(e_grid, n_grid, rtable, err * s, count)
+    rho = 0.0
+    for _ in range(reps):
+        for i in range(m):
+            for j in range(n):
+                fm[i, j] = interp2(c_grid, dx_grid, table, C[i, j] * s, dx[i] * s)
+        rho += interp2(e_grid, n_grid, rtable, err * s, count)
+    return rho
 
 
 @njit(cache=True)
@@ -66,37 +74,61 @@ def _weighting(C, fm, row_sum, dq):
 
 
 @njit(cache=True)
-def _other(x, x_prev, dx, dx_prev, app, dxs, dq, signs, ring, state, rho, c_rho, c_dx, band):
-    """Error of the last move, ρ filter, amplification, dx filter and the oscillation ring."""
+def _jw_planar(lengths, offsets, q, x, J, fm, row_sum, dq, reps):
+    """``reps`` times: FK + Jacobian of a planar arm, then the weighting."""
+    for _ in range(reps):
+        planar_fk_jac(lengths, offsets, q, x, J)
+        _weighting(J, fm, row_sum, dq)
+
+
+@njit(cache=True)
+def _jw_chain(frames, axes, codes, linear, q, x, J, fm, row_sum, dq, reps):
+    """``reps`` times: FK + Jacobian of a serial chain, then the weighting."""
+    for _ in range(reps):
+        chain_fk_jac(frames, axes, codes, linear, q, x, J)
+        _weighting(J, fm, row_sum, dq)
+
+
+@njit(cache=True)
+def _other(x, x_prev, dx, dx_prev, app, dxs, dq, signs, ring, state, rho, c_rho, c_dx, band,
+           reps):
+    """``reps`` times: error of the last move, ρ filter, amplification, dx filter and the
+    oscillation ring."""
     m = x.shape[0]
-    err = 0.0
-    for i in range(m):
-        d = x_prev[i] + dx_prev[i] - x[i]
-        err += d * d
-    state[0] = c_rho * rho + (1.0 - c_rho) * state[0]
-    for i in range(m):
-        app[i] = c_dx * state[0] * dx[i] + (1.0 - c_dx) * app[i]
-        dxs[i] = app[i]
-        x_prev[i] = x[i]
-        dx_prev[i] = dx[i]
-    _, nxt, _ = push_sign_flag(dq, signs, ring, int(state[1]), band)
-    state[1] = nxt
-    return np.sqrt(err)
+    total = 0.0
+    for _ in range(reps):
+        err = 0.0
+        for i in range(m):
+            d = x_prev[i] + dx_prev[i] - x[i]
+            err += d * d
+        state[0] = c_rho * rho + (1.0 - c_rho) * state[0]
+        for i in range(m):
+            app[i] = c_dx * state[0] * dx[i] + (1.0 - c_dx) * app[i]
+            dxs[i] = app[i]
+            x_prev[i] = x[i]
+            dx_prev[i] = dx[i]
+        _, nxt, _ = push_sign_flag(dq, signs, ring, int(state[1]), band)
+        state[1] = nxt
+        total += np.sqrt(err)
+    return total
 
 
-def _median_us(fn, calls: int, repeats: int) -> float:
-    """Median over ``repeats`` rounds of the mean time of ``fn()`` [µs] (one discarded round)."""
-    times = []
+def _median_us(parts: dict, calls: dict, repeats: int) -> dict[str, float]:
+    """Per part: the median over ``repeats`` rounds of the time of one cycle [µs]
+    (``parts[name]()`` runs ``calls[name]`` cycles); the parts are timed in turn within each
+    round (one discarded round first), so that load from other processes falls on every part
+    alike."""
+    times: dict[str, list[float]] = {name: [] for name in parts}
     for round_ in range(repeats + 1):
-        start = time.perf_counter()
-        for _ in range(calls):
+        for name, fn in parts.items():
+            start = time.perf_counter()
             fn()
-        if round_:
-            times.append((time.perf_counter() - start) / calls)
-    return float(np.median(times)) * 1e6
+            if round_:
+                times[name].append((time.perf_counter() - start) / calls[name])
+    return {name: float(np.median(t)) * 1e6 for name, t in times.items()}
 
 
-def profile(robot_name: str = "sm2", calls: int = 300, repeats: int = 7,
+def profile(robot_name: str = "sm2", calls: int = 2000, repeats: int = 9,
             seed: int = 6) -> dict:
     """µs per cycle and shares of each part for the interpreted and the compiled FLC:
     ``{"interpreted": {"flc": share, …}, "compiled": {…}, "us": {variant: {part: µs}}}``
@@ -122,28 +154,41 @@ def profile(robot_name: str = "sm2", calls: int = 300, repeats: int = 7,
     x_prev, dx_prev, app, dxs = x + 0.01, dx.copy(), dx.copy(), dx.copy()
     signs, ring, state = np.ones(n), np.zeros(10, dtype=np.int64), np.array([1.0, 0.0])
 
+    few = max(calls // 100, 10)
+
     def flc_interpreted():
+        for _ in range(few):
+            flc_interpreted_once()
+
+    def flc_interpreted_once():
         element.evaluate({"c": J * s, "dx": (dx * s)[:, None] + 0.0 * J})
         amplifier.evaluate({"error": 0.001, "oscillation": 1.0})
 
     def flc_compiled():
-        _flc_compiled(J, dx, s, c_grid, dx_grid, table, e_grid, n_grid, rtable, 0.05, 1.0, fm)
+        _flc_compiled(J, dx, s, c_grid, dx_grid, table, e_grid, n_grid, rtable, 0.05, 1.0, fm,
+                      calls)
+
+    jw, args = (_jw_planar if robot.planar else _jw_chain), robot.kernel_args()
+    x_now, J_now = np.empty(m), np.empty((m, n))
 
     def jacobian_weighting():
-        _, J_now = robot.fk_jacobian(q)
-        _weighting(J_now, fm, row_sum, dq)
+        jw(*args, q, x_now, J_now, fm, row_sum, dq, calls)
 
     def other():
-        _other(x, x_prev, dx, dx_prev, app, dxs, dq, signs, ring, state, 1.0, 0.4, 0.4, 1e-9)
+        _other(x, x_prev, dx, dx_prev, app, dxs, dq, signs, ring, state, 1.0, 0.4, 0.4, 1e-9,
+               calls)
 
-    flc_compiled()
-    us = {"interpreted": {"flc": _median_us(flc_interpreted, max(calls // 20, 20), repeats)},
-          "compiled": {"flc": _median_us(flc_compiled, calls, repeats)}}
-    shared = {"jacobian_weighting": _median_us(jacobian_weighting, calls, repeats),
-              "other": _median_us(other, calls, repeats)}
+    for part in (flc_compiled, jacobian_weighting, other):
+        part()  # compile
+    timed = _median_us(
+        {"interpreted": flc_interpreted, "compiled": flc_compiled,
+         "jacobian_weighting": jacobian_weighting, "other": other},
+        {"interpreted": few, "compiled": calls, "jacobian_weighting": calls,
+         "other": calls}, repeats)
+    shared = {p: timed[p] for p in ("jacobian_weighting", "other")}
+    us = {v: {"flc": timed[v], **shared} for v in ("interpreted", "compiled")}
     out: dict = {}
     for variant, parts in us.items():
-        parts.update(shared)
         total = sum(parts.values())
         out[variant] = {p: parts[p] / total for p in PARTS}
     out["us"] = us
@@ -166,3 +211,7 @@ def table(result: dict, robot_name: str) -> str:
         report = f"{'<' if p == 'other' else '≈'}{REPORT_SHARES[p]:.0%}"
         lines.append(f"{p:<20}{cells[0]:>22}{cells[1]:>22}{report:>14}")
     return "\n".join(lines)
+
+
+# the cached kernels above inline these other modules' njit code (see fuzzyarm.infra.jitcache)
+guard_module(__name__, [interp2, push_sign_flag, chain_fk_jac, planar_fk_jac])
