@@ -21,7 +21,8 @@ def test_the_spec_point_is_exactly_todays_study(tmp_path):
     assert rec.params_of(rec.spec_values()) == {}
     claims, _ = rec.claims_at({}, quick=True)
     study = fikm_study.run("all", tmp_path, quick=True).claims
-    assert claims == list(study)
+    # the study judges the recovery's claims first, then its own (STUDY_CLAIMS)
+    assert claims == list(study)[:len(CLAIMS)]
     # the recovery table's claim01… columns are the study's claims in this order
     assert [c.id for c in claims] == list(CLAIMS)
     # every margin has the verdict's sign, and every claim belongs to exactly one half

@@ -147,12 +147,14 @@ def test_run_all_quick_writes_tables_figures_and_verdicts(tmp_path):
                  "jdn.csv", "jdn_summary.json", "baselines.csv", "claims.json", "spatial.csv",
                  "summary.json", "fikm_tables_10_11.png", "fikm_baselines.png",
                  "fikm_jdn_ratio.png", "fikm_planar2_7_s3_path.png", "fikm_steady_state.png",
-                 "fikm_parity.png", "fikm_link_compensation.png", "fikm_spatial.png"):
+                 "fikm_parity.png", "fikm_link_compensation.png", "fikm_spatial.png",
+                 "thresholds.csv", "p12.csv"):
         assert (tmp_path / name).stat().st_size > 0, name
     claims = json.loads((tmp_path / "claims.json").read_text())  # keyed by id
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert claims == summary["claims"] == {c.id: c.to_json() for c in result.claims}
-    assert list(claims) == list(data.CLAIMS) and len(claims) >= 12  # quick: the SPEC set only
+    # quick: the SPEC set only, the recovery's claims then the study-only ones
+    assert list(claims) == [*data.CLAIMS, *data.STUDY_CLAIMS] and len(claims) >= 14
     assert all(set(c) == {"id", "claim", "statement", "parameters", "reproduced", "detail",
                           "reason", "margin"} for c in claims.values())
     assert all((c["margin"] > 0) == c["reproduced"] for c in claims.values())

@@ -297,4 +297,4 @@ def _threshold_verdict(rows: list[dict]) -> Claim:
         f"change {np.median(changes):.1%}, worst {max(changes):.1%}); flag counts 3–5 on "
         f"{share:.1%} of the cycles on average (up to {worst['mid_count_share']:.0%}, "
         f"{worst['robot']} #{worst['trajectory']} scheme {worst['scheme']})",
-        k / n - 0.75 if n else -1.0)
+        k / n - 0.75 + 1e-9 if n else -1.0)
