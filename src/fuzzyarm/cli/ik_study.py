@@ -104,7 +104,7 @@ def _profile(args: argparse.Namespace) -> int:
     from fuzzyarm.infra.errors import InputError
     from fuzzyarm.infra.files import dumps_json
 
-    for option in ("budget", "sobol", "cached", "resume", "params", "out"):
+    for option in ("budget", "sobol", "cached", "resume", "params", "out", "quick"):
         if getattr(args, option) not in (None, False):
             raise InputError(f"--{option} does not apply to the profile study")
     robot = args.robot or "sm2"
