@@ -169,7 +169,8 @@ def test_study_quick_writes_claims_and_figures(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "3-link teleoperation" in out and "7-DOF teleoperation" in out
     claims = json.loads((tmp_path / "claims.json").read_text())  # keyed by id
-    assert len(claims) == 7 and all(k.startswith("teleop.") for k in claims)
+    assert len(claims) == 8 and all(k.startswith("teleop.") for k in claims)
+    assert "teleop.spatial.works_15hz.seeded" in claims
     assert (tmp_path / "teleop_planar_kinematic.png").is_file()
     assert (tmp_path / "teleop_study.md").read_text().startswith("# Teleoperation study")
 

@@ -32,16 +32,16 @@ def gamepad(monkeypatch):
     return install
 
 
-def test_the_default_session_has_none_of_the_operator_parts():
+def test_the_default_session_has_none_of_the_operator_parts_and_eight_ik_steps():
     loop = build_loop(SessionConfig())
-    assert not isinstance(loop.solver, SubstepSolver)
+    assert loop.solver.substeps == 8  # RECOMMENDED_IK_RATE at 40 Hz: responsive 6-D tracking
     assert not isinstance(loop.arm, SmoothedArm)
     assert not isinstance(loop.source, OperatorSource)
     log = loop.run(1.0)
     assert "operator" not in log.columns and "sp1" not in log.columns
     assert log.columns[-1] == "oscillating"
     s = log.summary()
-    assert (s["ik_substeps"], s["smoothing"], s["operator"], s["device"]) == (1, "off", None,
+    assert (s["ik_substeps"], s["smoothing"], s["operator"], s["device"]) == (8, "off", None,
                                                                               None)
     assert s["samples_glitched"] == s["operator_holds"] == s["clutch_engagements"] == 0
 
@@ -140,12 +140,12 @@ def test_ik_substeps_from_the_count_or_the_ik_rate():
     assert build_loop(SessionConfig(rate=15.0, ik_rate=320.0)).solver.substeps == 22
     assert build_loop(SessionConfig(ik_substeps=4)).solver.substeps == 4
     assert not isinstance(build_loop(SessionConfig(ik_rate=40.0)).solver, SubstepSolver)
-    with pytest.raises(InputError, match="`ik_substeps` or `ik_rate`, not both"):
-        build_loop(SessionConfig(ik_substeps=2, ik_rate=320.0))
+    assert not isinstance(build_loop(SessionConfig(ik_rate=None)).solver, SubstepSolver)
+    assert build_loop(SessionConfig(ik_substeps=2)).solver.substeps == 2  # wins over the rate
     with pytest.raises(InputError, match="`ik_substeps` must be a whole number"):
         build_loop(SessionConfig(ik_substeps=0))
-    one = run_session(SessionConfig(), 3.0).summary()
-    eight = run_session(SessionConfig(ik_rate=320.0), 3.0).summary()
+    one = run_session(SessionConfig(ik_rate=None), 3.0).summary()
+    eight = run_session(SessionConfig(), 3.0).summary()
     assert eight["ik_substeps"] == 8 and eight["max_error"] < one["max_error"]
 
 

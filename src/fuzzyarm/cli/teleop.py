@@ -113,10 +113,11 @@ def register(parser: argparse.ArgumentParser) -> None:
                          "than IN or an angle more than RAD from the last one (default 3,0.5)")
     ik = parser.add_mutually_exclusive_group()
     ik.add_argument("--ik-substeps", type=int, default=None, metavar="N",
-                    help="IK steps per loop cycle on the commanded model (default 1)")
+                    help="IK steps per loop cycle on the commanded model (1: the report's "
+                         "configuration; default: from --ik-rate)")
     ik.add_argument("--ik-rate", type=float, default=None, metavar="HZ",
-                    help="IK steps per second: N = ceil(HZ / --rate) per cycle (320 meets the "
-                         "6-D tracking figures at 40 Hz; default: one step per cycle)")
+                    help="IK steps per second: N = ceil(HZ / --rate) per cycle (default 320: "
+                         "8 steps at 40 Hz, which meet the 6-D tracking figures)")
     parser.add_argument("--smoothing", choices=SMOOTHING, default="off",
                         help="jerk-limited setpoints between the IK and the arm: fir (two moving "
                              "averages), ruckig (pip install ruckig), auto (ruckig if installed, "
@@ -219,6 +220,7 @@ def session_config(args):
     from fuzzyarm.infra.errors import InputError
     from fuzzyarm.teleop import InputMap, SafetyConfig, SessionConfig
     from fuzzyarm.teleop.inputs import bird_config
+    from fuzzyarm.teleop.session import RECOMMENDED_IK_RATE
     from fuzzyarm.teleop.setpoints import SmoothingLimits
 
     kind, replay = _input(args)
@@ -276,7 +278,9 @@ def session_config(args):
         flexible=not args.rigid, feedback=args.feedback, realtime=not args.no_realtime,
         priority=args.rt_priority, safety=safety, q0=q0, projection=args.projection,
         device_path=replay if kind in DEVICES else None, operator=operator,
-        ik_substeps=args.ik_substeps, ik_rate=args.ik_rate, smoothing=args.smoothing,
+        ik_substeps=args.ik_substeps,
+        ik_rate=RECOMMENDED_IK_RATE if args.ik_rate is None else args.ik_rate,
+        smoothing=args.smoothing,
         smoothing_limits=smoothing_limits)
 
 

@@ -45,6 +45,8 @@ REFRESH_HZ = 30.0
 TRAIL = 300
 """Points in the tip and target trails."""
 PLOT_SECONDS = 10.0
+NOTICE_SECONDS = 4.0
+"""s a notice stays on screen (the same notice is not repeated meanwhile)."""
 METHODS = {"FIKM scheme 1": ("fikm", 1), "FIKM scheme 2": ("fikm", 2),
            "FIKM scheme 3": ("fikm", 3), "DLS": ("dls", None), "pinv": ("pinv", None)}
 
@@ -162,6 +164,7 @@ class TeleopPage:
         self._driver: int | None = None
         self._placed: tuple | None = None  # where the page last put the gizmo (scene units)
         self._clients: list[int] = []
+        self._notified: dict[tuple, float] = {}
         self._stop = threading.Event()
         self._tip_trail: deque = deque(maxlen=TRAIL)
         self._target_trail: deque = deque(maxlen=TRAIL)
@@ -302,8 +305,15 @@ class TeleopPage:
                 self.source.connected(False)
 
     def _notify(self, client, title: str, body: str) -> None:
-        if client is not None:
-            client.add_notification(title, body, auto_close_seconds=4.0, color="yellow")
+        """A notice to ``client``; the same one again within its 4 s on screen is not repeated
+        (a drag beyond reach sends dozens of clamped targets a second)."""
+        if client is None:
+            return
+        now, key = time.monotonic(), (client.client_id, title, body)
+        if now - self._notified.get(key, -math.inf) < NOTICE_SECONDS:
+            return
+        self._notified[key] = now
+        client.add_notification(title, body, auto_close_seconds=NOTICE_SECONDS, color="yellow")
 
     def _offer(self, pose: np.ndarray, client, stamp: float) -> bool:
         """Validate a pose from the page (robot frame) and hand it to the loop; True if

@@ -27,8 +27,10 @@ INPUTS = ("bird", "replay", "browser", "program", "spacemouse", "gamepad")
 DEVICE_CLUTCH = {"spacemouse": "b1", "gamepad": "rb"}
 """Default clutch button of each operator device (the CLI's ``--clutch``)."""
 RECOMMENDED_IK_RATE = 320.0
-"""IK steps per second that meet the issue's 6-D tracking figures at 40 Hz (8 substeps;
-docs/teleop.md) — ``ik_rate`` to pass for responsive tracking (the default stays one step)."""
+"""IK steps per second of a default session [Hz]: 8 steps per cycle at 40 Hz, which meet the
+6-D tracking figures (≤ 10 % of the largest move, ≤ 0.05 in after a 2-s rest) on seeded brisk
+operator streams (docs/teleop.md); one step per cycle from 320 Hz up. The report's own
+configuration (one step per cycle) is ``ik_rate=None``."""
 
 
 @dataclass(frozen=True)
@@ -48,10 +50,11 @@ class SessionConfig:
     end in velocity mode; ``operator`` (an :class:`OperatorConfig`, None: none) puts it in
     front of the other inputs too, in absolute mode (clutch, deadman, device frame, scale,
     glitch rejection). ``ik_substeps`` IK steps per cycle, or ``ik_rate`` [Hz] IK steps per
-    second (N = ``substeps_for(rate, ik_rate)``); both None: one step per cycle.
+    second (N = ``substeps_for(rate, ik_rate)``, default :data:`RECOMMENDED_IK_RATE`); both
+    None: one step per cycle, the report's configuration.
     ``smoothing`` "off", "fir", "ruckig" or "auto" jerk-limited setpoints between the IK and
     the arm (``smoothing_limits``; None: 1 rad/s or the safety's joint speed limit, 40 rad/s²,
-    1600 rad/s³). The defaults are today's session, unchanged.
+    1600 rad/s³).
     """
 
     robot: str = "sm2"
@@ -77,7 +80,7 @@ class SessionConfig:
     device_path: str | None = None
     operator: OperatorConfig | None = None
     ik_substeps: int | None = None
-    ik_rate: float | None = None
+    ik_rate: float | None = RECOMMENDED_IK_RATE
     smoothing: str = "off"
     smoothing_limits: SmoothingLimits | None = None
 
@@ -107,9 +110,7 @@ def make_ik(config: SessionConfig, robot):
 
 def ik_substeps(config: SessionConfig) -> int:
     """IK steps per loop cycle of ``config`` (``ik_substeps``, else from ``ik_rate``, else 1)."""
-    if config.ik_substeps is not None and config.ik_rate is not None:
-        raise InputError("give `ik_substeps` or `ik_rate`, not both")
-    if config.ik_substeps is not None:
+    if config.ik_substeps is not None:  # a step count given wins over the default rate
         return config.ik_substeps
     return 1 if config.ik_rate is None else substeps_for(config.rate, config.ik_rate)
 

@@ -27,6 +27,10 @@ STRETCH_NEAR = 0.99
 STRETCH_FRACTIONS = (0.90, 0.97, 1.00, 1.05)
 RATES = (15.0, 30.0, 60.0, 120.0, 240.0)
 REALTIME_RATES = (40.0, 250.0, 1000.0, 2000.0, 4000.0)
+SEEDED_STREAMS, SEEDED_STREAMS_QUICK = 10, 3
+"""Seeded brisk 6-D operator streams (:mod:`.streams`) the 7-DOF claim is judged on too."""
+SEEDED_SHARE = 0.8
+"""Share of the seeded streams that must work for the 7-DOF claim to hold on them."""
 RESAMPLE = 100.0
 """Hz: the tip is resampled at this rate before differentiating (rate-independent roughness)."""
 
@@ -49,6 +53,13 @@ CLAIMS: dict[str, tuple[str, str]] = {
         "The FIKM's 6-row EQ 3-22 weighting has a small per-cycle gain under the "
         "reconstruction (λ_min 0.04–0.13): at 15 Hz it lags a moving operator "
         "(docs/teleop.md)."),
+    "teleop.spatial.works_15hz.seeded": (
+        "7-DOF teleoperation in 6-D works at 15 Hz (§6.4), judged on seeded brisk 6-D "
+        "operator streams as well",
+        "The streams are the project's (random reachable poses near home, 10–30-in moves in "
+        "3 s); the report shows two examples. Also measured: the default session (40 Hz, "
+        "8 IK steps per cycle) against the tracking figures ≤ 10 % of the largest move and "
+        "≤ 0.05 in after a 2-s rest."),
     "teleop.axes.x_better": (
         "x-direction tracking is significantly better than y and z, from the GC (§6.5)",
         "x is the FIKM's slow direction on the SM²; the simulated arm's own share of the "

@@ -21,7 +21,7 @@ def csv_text(rows: list[dict]) -> str:
 
 
 def markdown(claims: Sequence[Claim], data: dict) -> str:
-    """``teleop_study.md``: every claim's verdict, then the planar and spatial runs."""
+    """``teleop_study.md``: every claim's verdict, then the planar, spatial and seeded runs."""
     lines = ["# Teleoperation study (SPEC §6.3–6.5)", "",
              "| claim | reproduced | detail |", "|---|---|---|"]
     lines += [f"| {c.text} | {'yes' if c.reproduced else '**no**'} | {c.measured} |"
@@ -37,4 +37,14 @@ def markdown(claims: Sequence[Claim], data: dict) -> str:
                 lines.append(f"| {r['example']} | {r['arm']} | {r['method']} | {r['rate']:g} | "
                              f"{r['max_error']:.2f} | {r['max_error_share']:.0%} | "
                              f"{r['rms_error']:.2f} | {settle} | {'yes' if r['works'] else 'no'} |")
+    seeded = data.get("seeded") or []
+    if seeded:
+        lines += ["", "## seeded brisk 6-D streams (sm2, FIKM scheme 3, kinematic arm)", "",
+                  "| stream | rate | IK steps per cycle | max error [in] | share of move | "
+                  "worst rest [in] | works | meets 10 % / 0.05 in |",
+                  "|---|---|---|---|---|---|---|---|"]
+        lines += [f"| {r['stream']} | {r['rate']:g} | {r['ik_steps']} | {r['max_error']:.2f} | "
+                  f"{r['max_error_share']:.1%} | {r['worst_rest_error']:.3f} | "
+                  f"{'yes' if r['works'] else 'no'} | {'yes' if r['meets'] else 'no'} |"
+                  for r in seeded]
     return "\n".join(lines) + "\n"

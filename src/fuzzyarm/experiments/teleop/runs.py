@@ -34,6 +34,8 @@ from fuzzyarm.experiments.teleop.data import (
     RESAMPLE,
     REST_TIME,
     REST_TOL,
+    SEEDED_STREAMS,
+    SEEDED_STREAMS_QUICK,
     SETTLE_LIMIT,
     SPATIAL_EXAMPLES,
     STRETCH_FRACTIONS,
@@ -90,7 +92,8 @@ def session(robot: str, moves=None, waypoints=None, duration=None, **config):
     if moves is not None:
         waypoints, windows, duration = script(robot, moves)
     bird = replace(config.pop("bird", BirdConfig()), waypoints=waypoints)
-    cfg = SessionConfig(robot=robot, bird=bird, **config)
+    cfg = SessionConfig(robot=robot, bird=bird, **{"ik_rate": None, **config})  # one IK
+    # step per cycle: the report's configuration, unless the study's run says otherwise
     if cfg.method != "fikm":
         cfg = cfg.with_(scheme=None)
     elif FIKM_PARAMS.get():
@@ -284,8 +287,24 @@ def rates(variant: str, rate: float) -> dict:
                     "peak_joint_speed": smoothness(log)["peak_joint_speed"]}}
 
 
+def seeded(seed: int, rate: float, ik_rate: float | None) -> dict:
+    """FIKM scheme 3 on the kinematic arm following seeded brisk 6-D stream ``seed``
+    (:mod:`.streams`) at ``rate`` [Hz]; ``ik_rate`` None: one IK step per cycle (the report's
+    configuration), else a default session's IK steps per second. The 'works' criteria and
+    the issue's tracking figures (``meets``)."""
+    from fuzzyarm.experiments.teleop.streams import MAX_SHARE, REST_ERROR, brisk_moves
+
+    log, windows = session("sm2", brisk_moves(seed), method="fikm", rate=rate,
+                           arm="kinematic", ik_rate=ik_rate)
+    row = tracking(log, windows, "kinematic")
+    row["meets"] = bool(row["max_error_share"] <= MAX_SHARE
+                        and row["worst_rest_error"] <= REST_ERROR)
+    return {"row": {"robot": "sm2", "stream": seed, "rate": rate,
+                    "ik_steps": log.meta.get("ik_substeps", 1), **row}}
+
+
 PARTS = {"planar": planar, "spatial": spatial, "stretched": stretched,
-         "full_stretch": full_stretch, "rates": rates}
+         "full_stretch": full_stretch, "rates": rates, "seeded": seeded}
 
 
 def study_task(part: str, params: dict, fikm_params: dict | None = None) -> dict:
@@ -300,12 +319,17 @@ def study_task(part: str, params: dict, fikm_params: dict | None = None) -> dict
 
 def plan(quick: bool = False) -> list[tuple[str, dict]]:
     """Every simulated session of the study as (part, parameters)."""
+    from fuzzyarm.teleop.session import RECOMMENDED_IK_RATE
+
     tasks = [("planar", {"arm": arm, "method": method}) for arm in _arms()
              for method in (("fikm",) if quick else ("fikm", "dls"))]
     runs = [("fikm", 15.0)] if quick else [("fikm", 15.0), ("dls", 15.0), ("fikm", 40.0)]
     tasks += [("spatial", {"example": example, "arm": arm, "method": m, "rate": r})
               for example in ((1,) if quick else (1, 2)) for arm in _arms()
               for m, r in runs]
+    tasks += [("seeded", {"seed": seed, "rate": rate, "ik_rate": ik_rate})
+              for seed in range(SEEDED_STREAMS_QUICK if quick else SEEDED_STREAMS)
+              for rate, ik_rate in ((15.0, None), (40.0, RECOMMENDED_IK_RATE))]
     tasks += [("stretched", {"method": m})
               for m in (("fikm", "pinv") if quick else ("fikm", "pinv", "dls"))]
     if have_mujoco():
@@ -324,8 +348,8 @@ def warm_up() -> None:
     for arm in _arms():
         for method in ("fikm", "dls", "pinv"):
             _session(SessionConfig(robot="sm2-planar3", method=method,
-                                      scheme=3 if method == "fikm" else None, arm=arm),
-                        0.2)
+                                      scheme=3 if method == "fikm" else None, arm=arm,
+                                      ik_rate=None), 0.2)
 
 
 def realtime(quick: bool = False, seconds: float | None = None,
@@ -337,7 +361,7 @@ def realtime(quick: bool = False, seconds: float | None = None,
     seconds = (1.0 if quick else 2.0) if seconds is None else seconds
     rows = []
     for rate in (40.0, 1000.0) if quick else REALTIME_RATES:
-        log = _session(SessionConfig(robot="sm2", rate=rate, realtime=True,
+        log = _session(SessionConfig(robot="sm2", rate=rate, realtime=True, ik_rate=None,
                                         solver_options=dict(fikm_params or {})), seconds)
         s = log.summary()
         rows.append({"rate": rate, "seconds": seconds, "cycles": s["cycles"],

@@ -66,7 +66,7 @@ def run_all(out_dir, quick: bool = False, progress: bool = True, jobs=None,
     data["full_stretch"] = {"rows": data["full_stretch"],
                             "traces": traces.get("full_stretch", {})}
     files = []
-    for name in ("planar", "spatial", "rates", "realtime"):
+    for name in ("planar", "spatial", "seeded", "rates", "realtime"):
         if data[name]:
             files.append(atomic_write(out / f"{name}.csv", csv_text(data[name])))
     for name in ("stretched", "full_stretch"):

@@ -17,6 +17,7 @@ from fuzzyarm.experiments.teleop.data import (
     CLAIMS,
     MAX_ERROR_SHARE,
     NOT_RUN,
+    SEEDED_SHARE,
     SETTLE_LIMIT,
     STRETCH_NEAR,
 )
@@ -62,6 +63,26 @@ def _works_verdict(claim: str, rows: list[dict], faster: list[dict]) -> Claim:
                     f"{SETTLE_LIMIT:g} s on the kinematic arm)")
 
 
+def _seeded_verdict(rows: list[dict]) -> Claim:
+    """The 7-DOF claim on the seeded streams: the share that works at 15 Hz with one IK step
+    per cycle (the report's configuration), beside the default session's tracking figures."""
+    report = [r for r in rows if r["rate"] == 15.0 and r["ik_steps"] == 1]
+    default = [r for r in rows if r["rate"] == 40.0]
+    works = sum(r["works"] for r in report)
+    share = works / len(report)
+    detail = (f"{works} of {len(report)} seeded streams work at 15 Hz, one IK step per cycle "
+              f"({share:.0%}; criterion ≥ {SEEDED_SHARE:.0%}); max error up to "
+              f"{max(r['max_error_share'] for r in report):.0%} of the largest move")
+    if default:
+        meets = sum(r["meets"] for r in default)
+        detail += (f"; the default session (40 Hz, {default[0]['ik_steps']} IK steps per "
+                   f"cycle) meets ≤ 10 % of the largest move and ≤ 0.05 in after each rest on "
+                   f"{meets} of {len(default)} (max error up to "
+                   f"{max(r['max_error_share'] for r in default):.1%}, rests up to "
+                   f"{max(r['worst_rest_error'] for r in default):.3f} in)")
+    return _verdict("teleop.spatial.works_15hz.seeded", share >= SEEDED_SHARE, detail)
+
+
 def spearman(x, y) -> float:
     """Spearman rank correlation of two sequences (no ties expected)."""
     rx, ry = np.argsort(np.argsort(x)), np.argsort(np.argsort(y))
@@ -77,6 +98,9 @@ def verdicts(data: dict) -> list[Claim]:
         rows = [r for r in data.get(name, []) if r["rate"] == rate]
         if rows:
             out.append(_works_verdict(claim, rows, [r for r in data[name] if r["rate"] != rate]))
+    seeded = data.get("seeded", [])
+    if seeded:
+        out.append(_seeded_verdict(seeded))
     spatial_rows = [r for r in data.get("spatial", []) if r["example"] == 1
                     and r["rate"] == 15.0]
     dyn = next((r for r in spatial_rows if r["arm"] == "mujoco" and r["method"] == "fikm"),
