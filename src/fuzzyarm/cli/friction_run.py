@@ -6,7 +6,8 @@ import argparse
 
 COMMAND = ("friction", "run")
 HELP = "run one tuned friction controller on the standard node-to-node experiment"
-CONTROLLERS = ("pd", "pid", "fuzzy-e", "fuzzy-evd", "fuzzy-ev", "fuzzy-ee", "fuzzy-tune")
+CONTROLLERS = ("pd", "pid", "fuzzy-e", "fuzzy-evd", "fuzzy-ev", "fuzzy-ee", "fuzzy-tune",
+               "fuzzy-pid")
 
 
 def register(parser: argparse.ArgumentParser) -> None:
@@ -40,6 +41,13 @@ def register(parser: argparse.ArgumentParser) -> None:
                              "and Table 1 held; kp/kd tuned) or report-no-ripple")
     parser.add_argument("--tuned", default=None,
                         help="tuning file (default: the committed one of --params)")
+    parser.add_argument("--fcl", action="append", default=[], metavar="JOINT=FILE",
+                        help="joint JOINT (1-3) uses the membership functions of FILE (an FCL "
+                             "file or a shipped name, e.g. 1=joint1_error_only_alt); "
+                             "repeatable, fuzzy controllers only")
+    parser.add_argument("--symmetric", action="store_true",
+                        help="Figure 9's breakpoints symmetric: -0.0026/+0.0026 rad instead "
+                             "of -0.0025/+0.0026 as read (fuzzy controllers)")
     parser.add_argument("--json", action="store_true", help="print JSON instead of a table")
     parser.add_argument("--plot", default=None, metavar="OUT.png",
                         help="save the joint errors against time")
@@ -81,6 +89,7 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"--hold must be a positive time [s], got {args.hold}")
     if args.plot:
         _check_plot_path(args.plot)
+    fcl = parse_fcl(args.fcl)
     if args.plant == "mujoco" and (args.friction_model not in (None, "lugre")
                                    or args.sensor != "motor"):
         raise InputError("--plant mujoco: only the LuGre model and the motor-side sensor")
@@ -94,7 +103,7 @@ def run(args: argparse.Namespace) -> int:
                           tuned_path=args.tuned, keep_log=args.plot is not None,
                           flexible=args.flexible, driven=args.driven, hold=args.hold,
                           friction_model=args.friction_model, sensor=args.sensor,
-                          params=args.params)
+                          params=args.params, fcl=fcl, symmetric=args.symmetric)
     averaged = average_directions(rows)
     limits = _limits(rows)
     metrics = ("steady_state_error_deg", "dynamic_error", "max_error_deg")
@@ -122,12 +131,15 @@ def run(args: argparse.Namespace) -> int:
                                      for a, lim in zip(averaged, limits, strict=True)],
                           "runs": [{k: r[k] for k in (*keys, "direction", *extra)
                                     if not hasattr(r[k], "shape")} for r in rows],
-                          "params": args.params}))
+                          "params": args.params, "symmetric": args.symmetric,
+                          "fcl": {str(j): f for j, f in fcl.items()}}))
         return 0
     print(f"{args.controller}, {args.duration:g}-s node-to-node motion, {args.plant} plant, "
           f"{args.friction_model or 'lugre'} friction x{args.friction_scale:g}, "
           f"{args.sensor}-side encoder, {args.hold:g}-s runs"
-          + ("" if args.params == "default" else f", {args.params} parameter set"))
+          + ("" if args.params == "default" else f", {args.params} parameter set")
+          + (", symmetric Figure 9 breakpoints" if args.symmetric else "")
+          + "".join(f", joint {j}: {f}" for j, f in sorted(fcl.items())))
     print(f"{'joint':>5} {'direction':>9} {'ss err [deg]':>12} {'int|e| [deg s]':>14} "
           f"{'max [deg]':>9} {'hunting':>14}")
     for r in [*rows, *({**a, "direction": "average"} for a in averaged)]:
@@ -143,6 +155,25 @@ def run(args: argparse.Namespace) -> int:
               f"{lim['ripple_limit']:.2f}), rest stiffness {a['rest_stiffness']:.0f} N·m/rad "
               f"(limit {lim['stiffness_limit']:.0f}); broken: {broken}")
     return 0
+
+
+def parse_fcl(items: list[str]) -> dict[int, str]:
+    """``--fcl JOINT=FILE`` items → {joint (1-3): FILE}; InputError on a malformed item, a
+    joint outside 1-3 or a joint given twice."""
+    from fuzzyarm.infra.errors import InputError
+
+    out: dict[int, str] = {}
+    for item in items:
+        joint, sep, path = item.partition("=")
+        if not sep or not path or not joint.strip().isdigit():
+            raise InputError(f"--fcl {item!r}: expected JOINT=FILE with JOINT 1, 2 or 3")
+        number = int(joint)
+        if number not in (1, 2, 3):
+            raise InputError(f"--fcl {item!r}: joint must be 1, 2 or 3 (the compensated joints)")
+        if number in out:
+            raise InputError(f"--fcl: joint {number} given twice")
+        out[number] = path
+    return out
 
 
 def _limits(rows: list[dict]) -> list[dict]:

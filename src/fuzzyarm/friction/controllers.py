@@ -13,7 +13,12 @@ name           law                                                              
 ``fuzzy-ev``   … + K·FLC(e, v/v_max)                     measured velocity               §3.3.2
 ``fuzzy-ee``   … + K·FLC(e, ė/v_max)                     velocity error                  §3.3.2
 ``fuzzy-tune`` (1 − r)·kp(|e|)·e + r·kv·sgn(ė)·(c + |ė|) + τ_ID, kp and r from an FLC   §3.4
+``fuzzy-pid``  kp·e + ki·∫e + kd·ė + τ_ID + K·FLC(e)     (joint1_error_only.fcl)       §3.3
 =============  =====================================================================  ========
+
+``fuzzy-pid`` is the combination §3.3 says "was investigated, but led to weaker performance,
+especially as far as the steady state error is concerned": the error-only FLC added to PID
+(without the constant compensation) instead of PD.
 
 τ_FC is the constant compensation torque, two parameters τ0 [N·m] and ε [rad]:
 τ0·sgn(e) for |e| > ε, τ0·e/ε inside the band (SPEC §3.2); with ``compensation="reference"``
@@ -49,9 +54,13 @@ from fuzzyarm.infra import shipped
 from fuzzyarm.infra.errors import DefinitionError, InputError
 from fuzzyarm.infra.jitcache import guard
 
-CONTROLLERS = ("pd", "pid", "fuzzy-e", "fuzzy-evd", "fuzzy-ev", "fuzzy-ee", "fuzzy-tune")
+CONTROLLERS = ("pd", "pid", "fuzzy-e", "fuzzy-evd", "fuzzy-ev", "fuzzy-ee", "fuzzy-tune",
+               "fuzzy-pid")
 KIND = {"pd": 0, "pid": 1, "fuzzy-e": 2, "fuzzy-evd": 3, "fuzzy-ev": 3, "fuzzy-ee": 3,
-        "fuzzy-tune": 4}
+        "fuzzy-tune": 4, "fuzzy-pid": 5}
+#: number of FLC inputs each fuzzy controller needs (a file given with ``fcl`` is checked)
+FLC_INPUTS = {"fuzzy-e": 1, "fuzzy-evd": 2, "fuzzy-ev": 2, "fuzzy-ee": 2, "fuzzy-tune": 2,
+              "fuzzy-pid": 1}
 #: second FLC input of the 2-input hybrid schemes: 0 reference velocity, 1 measured, 2 error
 SECOND_INPUT = {"fuzzy-evd": 0.0, "fuzzy-ev": 1.0, "fuzzy-ee": 2.0}
 #: tunable parameters of each controller (the search space is in fuzzyarm.friction.tuning)
@@ -63,6 +72,7 @@ TUNABLE: dict[str, tuple[str, ...]] = {
     "fuzzy-ev": ("kp", "kd", "k_scale"),
     "fuzzy-ee": ("kp", "kd", "k_scale"),
     "fuzzy-tune": ("kp", "kv", "tau0"),
+    "fuzzy-pid": ("kp", "kd", "ki", "k_scale"),
 }
 
 #: shipped FCL files of the fuzzy parts (:mod:`fuzzyarm.infra.shipped`)
@@ -72,6 +82,7 @@ FCL_FILES = {
     "fuzzy-ev": shipped.controller("friction/error_velocity"),
     "fuzzy-ee": shipped.controller("friction/error_velocity_error"),
     "fuzzy-tune": shipped.controller("friction/pd_tuning"),
+    "fuzzy-pid": shipped.controller("joint1_error_only"),
 }
 #: number of words of controller state: [∫e dt] (only PID integrates; the rest are static)
 STATE_SIZE = 1
@@ -90,7 +101,7 @@ def control_law(kind, p, g0, g1, tab, state, e, v, v_ref, a_ref, dt):
     p (see :meth:`ControllerConfig.packed`): [kp, kd, J_nom, tau0, eps (e1 for fuzzy-tune),
     ki, K (kv for fuzzy-tune), v_max, second input, c_v, compensation (1 = sgn(v_ref))].
     g0, g1, tab: compiled FLC grids and tables (tab shape (outputs, n0, n1); 1-input FLCs
-    use n1 = 1). state: [∫e dt [rad·s]].
+    use n1 = 1). state: [∫e dt [rad·s]] (pid, fuzzy-pid).
     """
     kp, kd, j_nom = p[0], p[1], p[2]
     edot = v_ref - v
@@ -104,12 +115,15 @@ def control_law(kind, p, g0, g1, tab, state, e, v, v_ref, a_ref, dt):
         if kind == 1:
             state[0] += e * dt
             tau += p[5] * state[0]
-    elif kind == 2:
+    elif kind == 2 or kind == 5:
         tau += kp * e + kd * edot + p[6] * interp1(g0, tab[0, :, 0], e)
+        if kind == 5:
+            state[0] += e * dt
+            tau += p[5] * state[0]
     elif kind == 3:
         second = v_ref if p[8] == 0.0 else (v if p[8] == 1.0 else edot)
         tau += kp * e + kd * edot + p[6] * interp2(g0, g1, tab[0], e, second / p[7])
-    else:
+    elif kind == 4:
         ae, vn = abs(e), abs(v_ref) / p[7]
         gain = max(kp, p[3] / p[4] * interp2(g0, g1, tab[0], ae, vn))
         r = interp2(g0, g1, tab[1], ae, vn)
@@ -129,13 +143,42 @@ class FuzzyTables:
     tables: np.ndarray
 
 
-def _compile_fcl(path: Path, outputs: tuple[str, ...], resolution: int = 201) -> FuzzyTables:
-    from fuzzyarm.fuzzy import load
+#: Figure 9's asymmetric breakpoint as read (−0.0025 rad) and its mirror (SPEC §3.3.1)
+AS_READ, MIRRORED = "-0.0025", "-0.0026"
+
+
+def symmetric_text(text: str, source: str) -> str:
+    """FCL ``text`` with Figure 9's breakpoints made symmetric: every −0.0025 rad breakpoint
+    becomes −0.0026 (±0.0026 rad, SPEC §3.3.1 ``symmetric``); InputError if it has none."""
+    import re
+
+    pattern = r"(?<![\d.])" + re.escape(AS_READ) + r"(?![\d])"
+    out, count = re.subn(pattern, MIRRORED, text)
+    if not count:
+        raise InputError(f"--symmetric: {source} has no Figure 9 breakpoint {AS_READ} to "
+                         "mirror")
+    return out
+
+
+def _compile_fcl(path: Path, outputs: tuple[str, ...], resolution: int = 201,
+                 inputs: int | None = None, symmetric: bool = False) -> FuzzyTables:
+    from fuzzyarm.fuzzy import load, loads_fcl
 
     if not path.exists():
         raise DefinitionError(f"{path}: fuzzy controller file not found")
-    compiled = load(path).compile(resolution=resolution)
+    if symmetric:
+        try:
+            text = path.read_text(encoding="utf-8")
+        except (OSError, UnicodeDecodeError) as exc:
+            raise InputError(f"{path}: cannot read as FCL text ({exc})") from None
+        controller = loads_fcl(symmetric_text(text, str(path)), str(path))
+    else:
+        controller = load(path)
+    compiled = controller.compile(resolution=resolution)
     grids = compiled.grids
+    if inputs is not None and len(grids) != inputs:
+        raise DefinitionError(f"{path}: this controller needs a {inputs}-input FLC, the file "
+                              f"has {len(grids)} input(s)")
     missing = [name for name in outputs if name not in compiled.tables]
     if missing:
         raise DefinitionError(f"{path}: output {missing[0]!r} not defined")
@@ -147,16 +190,19 @@ def _compile_fcl(path: Path, outputs: tuple[str, ...], resolution: int = 201) ->
     return FuzzyTables(np.asarray(grids[0], float), np.asarray(grids[1], float), stacked)
 
 
-_TABLE_CACHE: dict[tuple[str, tuple[str, ...]], FuzzyTables] = {}
+_TABLE_CACHE: dict[tuple[str, tuple[str, ...], bool], FuzzyTables] = {}
 
 
-def fuzzy_tables(name: str, path: Path | None = None) -> FuzzyTables:
-    """Compiled tables of a controller's FLC (``path`` overrides the default FCL file)."""
+def fuzzy_tables(name: str, path: Path | str | None = None,
+                 symmetric: bool = False) -> FuzzyTables:
+    """Compiled tables of a controller's FLC (``path`` overrides the default FCL file: a file
+    or a shipped controller name; ``symmetric``: Figure 9's breakpoints at ±0.0026 rad)."""
     outputs = ("kp", "r") if name == "fuzzy-tune" else ("u",)
-    path = Path(path) if path is not None else FCL_FILES[name]
-    key = (str(path), outputs)
+    path = FCL_FILES[name] if path is None else shipped.controller_file(str(path))
+    key = (str(path), outputs, symmetric)
     if key not in _TABLE_CACHE:
-        _TABLE_CACHE[key] = _compile_fcl(path, outputs)
+        _TABLE_CACHE[key] = _compile_fcl(path, outputs, inputs=FLC_INPUTS[name],
+                                         symmetric=symmetric)
     return _TABLE_CACHE[key]
 
 
@@ -173,7 +219,9 @@ class ControllerConfig:
     v_max: normalisation of the FLC velocity input [rad/s]; c_v: the constant of
     kv·sgn(ė)·(c + |ė|) [rad/s] (the report's "2", units unstated; 2 deg/s here);
     e1: fuzzy-tune's large-error threshold [rad] (the FCL's L peak); compensation:
-    "error" (τ0·sgn(e) with band ε) or "reference" (τ0·sgn(v_ref)) for pd/pid.
+    "error" (τ0·sgn(e) with band ε) or "reference" (τ0·sgn(v_ref)) for pd/pid; fcl: the
+    FLC file (or shipped controller name) instead of the default one; symmetric: Figure 9's
+    breakpoints at ±0.0026 rad instead of −0.0025/+0.0026 as read (SPEC §3.3.1).
     """
 
     name: str
@@ -185,6 +233,7 @@ class ControllerConfig:
     fcl: str | None = None
     e1: float = 0.005
     compensation: str = "error"
+    symmetric: bool = False
 
     def __post_init__(self):
         if self.compensation not in ("error", "reference"):
@@ -217,7 +266,7 @@ class ControllerConfig:
         """The compiled FLC of a fuzzy controller (empty tables for pd/pid)."""
         if not self.name.startswith("fuzzy"):
             return _EMPTY
-        return fuzzy_tables(self.name, None if self.fcl is None else Path(self.fcl))
+        return fuzzy_tables(self.name, self.fcl, self.symmetric)
 
 
 class JointController:

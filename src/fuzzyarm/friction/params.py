@@ -45,7 +45,7 @@ LIMITS = ("hunting", "ripple", "stiffness")
 #: the LEGIBLE values among each controller's tunable parameters (SPEC §3.3.1: K_j)
 LEGIBLE: dict[str, tuple[str, ...]] = {
     "fuzzy-e": ("k_scale",), "fuzzy-evd": ("k_scale",), "fuzzy-ev": ("k_scale",),
-    "fuzzy-ee": ("k_scale",),
+    "fuzzy-ee": ("k_scale",), "fuzzy-pid": ("k_scale",),
 }
 #: the report's output scales K_j of joints 1–3 [SM² command units] (SPEC §3.3.1)
 REPORT_K_UNITS = (4500.0, 2800.0, 2800.0)

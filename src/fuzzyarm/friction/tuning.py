@@ -334,9 +334,11 @@ def warm_up() -> None:
 
 def main(argv: Sequence[str] | None = None) -> None:
     """Regenerate the committed tuning of a parameter set (``python -m
-    fuzzyarm.friction.tuning [--params report]``): ``tuned.json`` for ``default``,
-    ``tuned_report.json`` for ``report`` (whose controllers tuned as in the default set are
-    copied from ``tuned.json``)."""
+    fuzzyarm.friction.tuning [--params report] [--only NAME ...]``): ``tuned.json`` for
+    ``default``, ``tuned_report.json`` for ``report`` (whose controllers tuned as in the
+    default set are copied from ``tuned.json``). ``--only``: tune just these controllers (or
+    variants) with the file's own setup and merge them into the committed file, every other
+    entry left as it is."""
     import argparse
 
     from fuzzyarm.infra.files import atomic_write
@@ -344,10 +346,23 @@ def main(argv: Sequence[str] | None = None) -> None:
 
     parser = argparse.ArgumentParser(prog="python -m fuzzyarm.friction.tuning")
     parser.add_argument("--params", default="default", choices=tuple(PARAM_SETS))
-    params = param_set(parser.parse_args(argv).params)
+    parser.add_argument("--only", action="append", default=None,
+                        choices=(*CONTROLLERS, *VARIANTS), metavar="NAME",
+                        help="tune only this controller (repeatable) and merge it in")
+    args = parser.parse_args(argv)
+    params = param_set(args.params)
     reuse = None if params.name == "default" else load_tuned(TUNED_PATH)
-    data = tune_all(progress=lambda name, j: print(f"tuned {name} joint {j + 1}", flush=True),
-                    jobs=None, params=params, reuse=reuse)
+
+    def progress(name: str, j: int) -> None:
+        print(f"tuned {name} joint {j + 1}", flush=True)
+
+    if args.only:
+        data = load_tuned(params.tuned)
+        new = tune_all(tuple(args.only), setup=TuningSetup(**data["setup"]), progress=progress,
+                       jobs=None, params=params, reuse=reuse)
+        data["controllers"].update(new["controllers"])
+    else:
+        data = tune_all(progress=progress, jobs=None, params=params, reuse=reuse)
     atomic_write(params.tuned, json.dumps(data, indent=1) + "\n")
     print(f"wrote {params.tuned}")
 

@@ -23,6 +23,7 @@ DATA = Path(str(files("fuzzyarm") / "data"))
 CONTROLLERS = {
     "speed": "speed.fcl",
     "joint1_error_only": "joint1_error_only.fcl",
+    "joint1_error_only_alt": "joint1_error_only_alt.fcl",
     "fikm_element": "fikm_element.fcl",
     "amplification": "amplification.fcl",
     "friction/error_velocity": "friction/error_velocity.fcl",

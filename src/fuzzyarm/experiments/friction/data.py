@@ -44,7 +44,8 @@ KNOWN_ROUNDING = {(10.0, "pd", 1): "6.446 vs computed 6.450 (report averaged unr
 LABELS = {"pd": "PD", "pid": "PID", "fuzzy-e": "Fuzzy error-only (FFC)",
           "fuzzy-evd": "Fuzzy e + v_ref", "fuzzy-ev": "Fuzzy e + v", "fuzzy-ee": "Fuzzy e + ė",
           "fuzzy-tune": "Fuzzy-tuning PD", "pd-vref": "PD, τ0·sgn(v_ref)",
-          "pid-vref": "PID, τ0·sgn(v_ref)", "fuzzy-e-fit": "Fuzzy e, fitted consequents"}
+          "pid-vref": "PID, τ0·sgn(v_ref)", "fuzzy-e-fit": "Fuzzy e, fitted consequents",
+          "fuzzy-pid": "Fuzzy e + PID", "fuzzy-e-alt": "Fuzzy e, singletons 0.5-1"}
 
 
 #: why a claim may not reproduce: (regex on the claim, what it depends on); read by the

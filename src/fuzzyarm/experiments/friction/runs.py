@@ -254,7 +254,18 @@ def feasible_everywhere(rows: list[dict], controller: str, duration: float,
                         peak[j - 1], LIMITS if limits is None else limits) for j in (1, 2, 3))
 
 
-STUDY_NAMES = (*CONTROLLERS, "pd-vref", "pid-vref", "fuzzy-e-fit")
+STUDY_NAMES = (*CONTROLLERS, "pd-vref", "pid-vref", "fuzzy-e-fit", "fuzzy-e-alt")
+#: shipped FLC of the error-only scheme with the alternative output set (SPEC §3.3.1)
+ALT_FCL = "joint1_error_only_alt"
+
+
+def alternative_outputs(tuned: dict) -> dict:
+    """The tuning entries of "fuzzy-e-alt": fuzzy error-only with its tuned gains and the
+    alternative singletons ±0.5/±0.75/±1 (:data:`ALT_FCL`, SPEC §3.3.1 "or between 0.5 and
+    1 for some experiments") on every joint, so the two output sets differ in nothing else."""
+    return {"controllers": {"fuzzy-e-alt": [
+        {**entry, "controller": "fuzzy-e", "config": {**entry.get("config", {}), "fcl": ALT_FCL}}
+        for entry in tuned["controllers"]["fuzzy-e"]]}}
 
 
 def plant_summary(plant: JointPlant) -> dict:

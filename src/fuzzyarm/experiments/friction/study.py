@@ -23,6 +23,7 @@ from fuzzyarm.experiments.friction.runs import (
     LONG_HOLD,
     STUDY_NAMES,
     ablation,
+    alternative_outputs,
     evaluate,
     fit_from_log,
     limit_rows,
@@ -43,7 +44,7 @@ if TYPE_CHECKING:
 #: the parameter sets of :func:`run_all`: name → the suffix of its claims' ids
 SETS = {"default": "default", "most consistent": "consistent", "report": "report"}
 #: the K-held fuzzy schemes whose limits the report sets leave unenforced (cost table)
-K_HELD = ("fuzzy-e", "fuzzy-evd", "fuzzy-ev", "fuzzy-ee")
+K_HELD = ("fuzzy-e", "fuzzy-evd", "fuzzy-ev", "fuzzy-ee", "fuzzy-pid")
 
 
 def run_set(out_dir: str | os.PathLike, quick: bool = False, progress: bool = True,
@@ -101,6 +102,7 @@ def run_set(out_dir: str | os.PathLike, quick: bool = False, progress: bool = Tr
             bar.update(len(names) * 3)
         fitted, _ = fit_from_log(tuned, out, plant)
         tuned["controllers"].update(fitted["controllers"])
+        tuned["controllers"].update(alternative_outputs(tuned)["controllers"])
         atomic_write(out / "tuned.json", dumps_json(tuned, indent=1))
         rows = [r for runs in workers.map(evaluate, [(n, tuned, plant, (5.0, 10.0), False, hold)
                                                      for n in STUDY_NAMES])

@@ -43,7 +43,7 @@ DEPENDS_ON = {
                    "on the unmeasured encoder resolution and servo rate (see the map).",
     "change": _SECOND_ORDER, "tune_better_than_evd": _SECOND_ORDER,
     "robustness": _SECOND_ORDER, "ee_not_promising": _SECOND_ORDER,
-    "tune_more_consistent": _SECOND_ORDER,
+    "tune_more_consistent": _SECOND_ORDER, "fuzzy_pid_weaker": _SECOND_ORDER,
     "tunability": _FEASIBILITY, "sensitivity": _FEASIBILITY,
     "pid_hunts": "Beyond the report: hunting over the hold depends on the friction model "
                  "(stick-slip hunts more than LuGre).",
@@ -114,7 +114,8 @@ def claims(rows: list[dict], sweep: list[dict], integrity: list[str],
         "Joint 1, 5 s: fuzzy error-only, e + v_ref and fuzzy-tuning PD under 0.5°",
         max(limit.values()) < LIMIT_DEG,
         ", ".join(f"{c} {v:.3f}°" for c, v in limit.items()))
-    base = {c: averages(rows, c) for c in CONTROLLERS}
+    present = {r["controller"] for r in rows}
+    base = {c: averages(rows, c) for c in CONTROLLERS if c in present}
     for (scheme, ref), changes in REPORT_CHANGES.items():
         sim = {m: _change(base[scheme][m], base[ref][m]) for m in changes}
         ok = all(np.sign(sim[m]) == np.sign(v) for m, v in changes.items())
@@ -146,6 +147,17 @@ def claims(rows: list[dict], sweep: list[dict], integrity: list[str],
         "Fuzzy-tuning PD steady state more consistent than e + v_ref (std over the sweep)",
         tune["std"] < evd["std"], f"std {tune['std']:.4f}° vs {evd['std']:.4f}°",
         (tune["std"], evd["std"]))
+    if "fuzzy-pid" in base:
+        fp, fe = base["fuzzy-pid"], base["fuzzy-e"]
+        add("fuzzy_pid_weaker.j1.5s",
+            "Joint 1, 5 s: the FLC added to PID instead of PD performs weaker, especially in "
+            "steady state (criterion: fuzzy + PID steady-state error above fuzzy error-only's)",
+            fp["steady_state_error_deg"] > fe["steady_state_error_deg"],
+            f"fuzzy + PID ss {fp['steady_state_error_deg']:.3f}°, ∫|e| "
+            f"{fp['dynamic_error']:.3f} deg·s, max {fp['max_error_deg']:.3f}°; fuzzy + PD ss "
+            f"{fe['steady_state_error_deg']:.3f}°, ∫|e| {fe['dynamic_error']:.3f} deg·s, max "
+            f"{fe['max_error_deg']:.3f}°",
+            (fp["steady_state_error_deg"], fe["steady_state_error_deg"]))
     ffc = table(rows, "fuzzy-e", 5.0)
     add("ffc.j1_smallest.5s",
         "FFC: joint 1 has the smallest steady-state error of joints 1–3 (5 s)",
