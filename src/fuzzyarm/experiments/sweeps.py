@@ -222,6 +222,17 @@ PLANT_PARAMS = {
     "flex_frequency": "joint/boom first mode [Hz]",
 }
 """Grid parameters of a friction sweep (any other numeric JointPlant field works too)."""
+POLICY_PARAMS = {
+    "ripple_limit": "the tuner's torque-ripple limit × this factor (none: no ripple limit)",
+    "stiffness_limit": "the tuner's rest-stiffness limit × this factor (none: hunting check "
+                       "alone)",
+    "compensation": "PD/PID constant compensation: band (τ0·sgn(e), band ε) or reference "
+                    "(τ0·sgn(v_ref))",
+}
+"""Grid parameters of a retuned friction sweep that change the tuner or the controllers, not
+the plant (values: factors of today's limits, ``math.inf`` for none; band/reference)."""
+#: today's values of :data:`POLICY_PARAMS` (the study's tuner)
+POLICY_TODAY = {"ripple_limit": 1.0, "stiffness_limit": 1.0, "compensation": "band"}
 DIRECTION_LABELS = {"N1->N2": "n1n2", "N2->N1": "n2n1"}
 
 
@@ -234,6 +245,8 @@ def parse_param(text: str) -> tuple[str, tuple]:
     fields = set(JointPlant.__dataclass_fields__)
     if not sep or not name:
         raise InputError(f"`param`: expected NAME=LO:HI:N or NAME=V1,V2,..., got {text!r}")
+    if name in POLICY_PARAMS:
+        return name, _policy_values(name, values)
     if name not in PLANT_PARAMS and name not in fields:
         raise InputError(f"`param` {name!r}: valid names: {', '.join(PLANT_PARAMS)} (or a "
                          f"JointPlant field)")
@@ -262,6 +275,31 @@ def parse_param(text: str) -> tuple[str, tuple]:
     if not grid or not all(math.isfinite(v) for v in grid):
         raise InputError(f"`param` {name}: values must be finite numbers, got {values!r}")
     return name, grid
+
+
+def _policy_values(name: str, values: str) -> tuple:
+    """Values of a :data:`POLICY_PARAMS` axis: band/reference, or positive factors and
+    ``none`` (→ ``math.inf``)."""
+    words = tuple(v.strip() for v in values.split(",") if v.strip())
+    if name == "compensation":
+        bad = [w for w in words if w not in ("band", "reference")]
+        if not words or bad:
+            raise InputError(f"`param` compensation: {bad[0] if bad else values!r} is not "
+                             "valid; valid: band, reference")
+        return words
+    try:
+        out = tuple(math.inf if w == "none" else float(w) for w in words)
+    except ValueError:
+        out = ()
+    if not out or not all(v > 0 for v in out):
+        raise InputError(f"`param` {name}: expected factors > 0 or none, got {values!r}")
+    return out
+
+
+def split_point(point: dict) -> tuple[dict, dict]:
+    """A grid point as (plant parameters, :data:`POLICY_PARAMS` with today's values filled)."""
+    plant = {k: v for k, v in point.items() if k not in POLICY_PARAMS}
+    return plant, {**POLICY_TODAY, **{k: v for k, v in point.items() if k in POLICY_PARAMS}}
 
 
 def plant_at(point: dict):
@@ -353,12 +391,18 @@ def friction_task(spec: FrictionSweep, key: str, g: int, controller: str) -> dic
     from fuzzyarm.plants.gains import load_tuned, tuned_configs
 
     point = spec.points()[g]
-    plant = plant_at(point)
+    plant_point, policy = split_point(point)
+    plant = plant_at(plant_point)
+    scales = (float(policy["ripple_limit"]), float(policy["stiffness_limit"]))
     if spec.retune:
         setup = TuningSetup(budget=spec.budget, sobol=max(2, 2 * spec.budget // 3),
                             duration=spec.duration)
-        tuned = tune_all((controller,), plant=plant, setup=setup, jobs=1)
-        configs = tuned_configs(controller, tuned=tuned, nominal=plant)
+        name = (f"{controller}-vref" if policy["compensation"] == "reference"
+                and controller in ("pd", "pid") else controller)
+        tuned = tune_all((name,), plant=plant, setup=setup, jobs=1, scales=scales)
+        configs = tuned_configs(name, tuned=tuned, nominal=plant)
+    elif policy != POLICY_TODAY:
+        raise InputError(f"friction sweep: {', '.join(POLICY_PARAMS)} need retune=True")
     else:
         tuned = spec.tuned or load_tuned()
         configs = tuned_configs(controller, tuned=tuned)
@@ -379,7 +423,8 @@ def friction_task(spec: FrictionSweep, key: str, g: int, controller: str) -> dic
             mine = [r for r in rows if r["joint"] == j]
             out[f"ss_deg_j{j}{suffix}"] = float(np.mean([r["steady_state_error_deg"]
                                                          for r in mine]))
-            out[f"feasible_j{j}{suffix}"] = feasible(mine, float(plant.peak_torque[j - 1]))
+            out[f"feasible_j{j}{suffix}"] = feasible(mine, float(plant.peak_torque[j - 1]),
+                                                     scales=scales)
             if not suffix:
                 out[f"stiffness_ratio_j{j}"] = mine[0]["stiffness_ratio"]
         out[f"hunting{suffix}"] = any(r["hunting"] for r in rows)

@@ -190,7 +190,7 @@ def _compile_fcl(path: Path, outputs: tuple[str, ...], resolution: int = 201,
     return FuzzyTables(np.asarray(grids[0], float), np.asarray(grids[1], float), stacked)
 
 
-_TABLE_CACHE: dict[tuple[str, tuple[str, ...], bool], FuzzyTables] = {}
+_TABLE_CACHE: dict[tuple[str, tuple[str, ...], bool, int], FuzzyTables] = {}
 
 
 def fuzzy_tables(name: str, path: Path | str | None = None,
@@ -199,7 +199,7 @@ def fuzzy_tables(name: str, path: Path | str | None = None,
     or a shipped controller name; ``symmetric``: Figure 9's breakpoints at ±0.0026 rad)."""
     outputs = ("kp", "r") if name == "fuzzy-tune" else ("u",)
     path = FCL_FILES[name] if path is None else shipped.controller_file(str(path))
-    key = (str(path), outputs, symmetric)
+    key = (str(path), outputs, symmetric, FLC_INPUTS[name])
     if key not in _TABLE_CACHE:
         _TABLE_CACHE[key] = _compile_fcl(path, outputs, inputs=FLC_INPUTS[name],
                                          symmetric=symmetric)

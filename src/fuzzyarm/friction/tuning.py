@@ -130,24 +130,31 @@ def with_stiffness(rows: list[dict], config: ControllerConfig, plant: JointPlant
     return [{**r, "rest_stiffness": k, "stiffness_ratio": ratio} for r in rows]
 
 
-def violation(rows: list[dict], peak: float, limits: Sequence[str] = LIMITS) -> float:
+def violation(rows: list[dict], peak: float, limits: Sequence[str] = LIMITS,
+              scales: tuple[float, float] = (1.0, 1.0)) -> float:
     """How far a set of runs breaks the feasibility rule (0 = feasible): per run, the
     relative ripple excess over ``MAX_RIPPLE``·peak [N·m], plus 1 for hunting, plus the
     relative excess of the rest stiffness over its limit (rows' ``stiffness_ratio``, see
     :func:`with_stiffness`; rows without it are not judged on stiffness), averaged.
-    ``limits``: the limits judged (default all three; a parameter set may drop some)."""
+    ``limits``: the limits judged (default all three; a parameter set may drop some);
+    ``scales``: (ripple, stiffness) limits × these factors (``math.inf``: no limit; the
+    friction map's axes)."""
     hunt, ripple, stiff = (name in limits for name in LIMITS)
-    return float(np.mean([(max(0.0, r["torque_ripple"] / (MAX_RIPPLE * peak) - 1.0)
+    ripple_limit = MAX_RIPPLE * peak * scales[0]
+    return float(np.mean([(max(0.0, r["torque_ripple"] / ripple_limit - 1.0)
                            if ripple else 0.0)
                           + (1.0 if hunt and r["hunting"] else 0.0)
-                          + (max(0.0, r.get("stiffness_ratio", 0.0) - 1.0) if stiff else 0.0)
+                          + (max(0.0, r.get("stiffness_ratio", 0.0) / scales[1] - 1.0)
+                             if stiff else 0.0)
                           for r in rows]))
 
 
-def feasible(rows: list[dict], peak: float, limits: Sequence[str] = LIMITS) -> bool:
+def feasible(rows: list[dict], peak: float, limits: Sequence[str] = LIMITS,
+             scales: tuple[float, float] = (1.0, 1.0)) -> bool:
     """True when no run hunts, no run's torque ripple exceeds ``MAX_RIPPLE``·peak and the
-    rest stiffness is within its limit (only the ``limits`` named)."""
-    return violation(rows, peak, limits) == 0.0
+    rest stiffness is within its limit (only the ``limits`` named, each ripple/stiffness
+    limit × ``scales``)."""
+    return violation(rows, peak, limits, scales) == 0.0
 
 
 def limit_report(rows: list[dict], peak: float) -> dict:
@@ -171,24 +178,26 @@ def performance(rows: list[dict]) -> float:
                           + 0.05 * r["max_error_deg"] for r in rows]))
 
 
-def cost(rows: list[dict], peak: float, limits: Sequence[str] = LIMITS) -> float:
+def cost(rows: list[dict], peak: float, limits: Sequence[str] = LIMITS,
+         scales: tuple[float, float] = (1.0, 1.0)) -> float:
     """Tuning cost of a set of runs (degrees; see the module docstring); peak torque [N·m].
-    Infeasible settings (by the ``limits`` enforced) cost ``INFEASIBLE`` + 100·violation
-    more."""
+    Infeasible settings (by the ``limits`` enforced, × ``scales``) cost ``INFEASIBLE`` +
+    100·violation more."""
     perf = performance(rows)
-    bad = violation(rows, peak, limits)
+    bad = violation(rows, peak, limits, scales)
     return perf if bad == 0.0 else perf + INFEASIBLE + 100.0 * bad
 
 
 def tune_joint(name: str, joint: int, plant: JointPlant | None = None,
                setup: TuningSetup = TuningSetup(), params: str | ParamSet = "default",
-               **config_changes) -> dict:
+               scales: tuple[float, float] = (1.0, 1.0), **config_changes) -> dict:
     """Tune one controller on one joint; returns gains, cost, the evaluation count and the
     costs of the Sobol samples (``sobol_costs``: how forgiving the parameters are).
 
     ``params``: the parameter set (:mod:`fuzzyarm.friction.params`): the gains it holds
     stay at their values (never searched), only its enforced limits enter the cost, and a
-    set that would move a LEGIBLE value it does not list is refused.
+    set that would move a LEGIBLE value it does not list is refused. ``scales``: the
+    (ripple, stiffness) limits × these factors (``math.inf``: none; the friction map's axes).
     ``config_changes`` are fixed ControllerConfig fields (e.g. compensation="reference")."""
     from scipy.optimize import minimize
     from scipy.stats import qmc
@@ -219,7 +228,7 @@ def tune_joint(name: str, joint: int, plant: JointPlant | None = None,
         rows = with_stiffness([run_joint(plant, joint, config, d, setup.duration,
                                          hold=setup.hold)
                                for d in DIRECTIONS], config, plant, joint, setup.bandwidth_hz)
-        value = cost(rows, float(plant.peak_torque[joint]), limits)
+        value = cost(rows, float(plant.peak_torque[joint]), limits, scales)
         evaluations.append(value)
         return value
 
@@ -255,19 +264,19 @@ VARIANTS = {"pd-vref": ("pd", {"compensation": "reference"}),
 
 
 def _tune_entry(name: str, joint: int, plant: JointPlant, setup: TuningSetup,
-                params: str = "default") -> dict:
+                params: str = "default", scales: tuple[float, float] = (1.0, 1.0)) -> dict:
     """One stored tuning entry: controller (or variant) ``name`` on joint ``joint`` (0-based)
-    under the parameter set ``params``."""
+    under the parameter set ``params`` (limits × ``scales``, :func:`tune_joint`)."""
     base, changes = VARIANTS.get(name, (name, {}))
     return {"controller": base, "config": changes,
-            **tune_joint(base, joint, plant, setup, params, **changes)}
+            **tune_joint(base, joint, plant, setup, params, scales, **changes)}
 
 
 def tune_all(controllers: Sequence[str] = (*CONTROLLERS, *VARIANTS),
              plant: JointPlant | None = None, setup: TuningSetup = TuningSetup(),
              progress: Callable[[str, int], None] | None = None,
              jobs: int | Executor | None = 1, params: str | ParamSet = "default",
-             reuse: dict | None = None) -> dict:
+             reuse: dict | None = None, scales: tuple[float, float] = (1.0, 1.0)) -> dict:
     """Tune every controller (and variant) on joints 1–3: the data stored in ``tuned.json``.
 
     ``jobs``: worker processes (None: one per CPU; 1: in this process) or an open
@@ -276,7 +285,9 @@ def tune_all(controllers: Sequence[str] = (*CONTROLLERS, *VARIANTS),
     finishing order. ``params``: the parameter set (:mod:`fuzzyarm.friction.params`); a
     set other than ``default`` is named in the result (``"params"``). ``reuse``: a default-
     set tuning with the same plant and setup whose entries are copied for the controllers
-    that ``params`` tunes exactly as the default set does (the same numbers, not re-run)."""
+    that ``params`` tunes exactly as the default set does (the same numbers, not re-run).
+    ``scales``: the (ripple, stiffness) limits × these factors (the friction map's axes;
+    not with ``reuse``)."""
     from fuzzyarm.friction.params import DEFAULT
 
     plant = JointPlant() if plant is None else plant
@@ -290,8 +301,10 @@ def tune_all(controllers: Sequence[str] = (*CONTROLLERS, *VARIANTS),
     if copied and reuse["setup"] != setup.__dict__:
         raise InputError("reuse: the tuning to copy was made with another setup "
                          f"({reuse['setup']} vs {setup.__dict__})")
-    tasks = [(name, j, plant, setup, params.name) for name in controllers if name not in copied
-             for j in JOINTS]
+    if reuse is not None and tuple(scales) != (1.0, 1.0):
+        raise InputError("reuse: the copied tunings were made with today's limits")
+    tasks = [(name, j, plant, setup, params.name, tuple(scales)) for name in controllers
+             if name not in copied for j in JOINTS]
     if params.name not in PARAM_SETS:
         raise InputError(f"parameter set {params.name!r} is not registered in PARAM_SETS "
                          "(worker processes look sets up by name)")
