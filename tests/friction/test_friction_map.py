@@ -86,8 +86,10 @@ def test_map_tables_that_are_not_maps_are_refused(tmp_path):
 def test_committed_map_covers_the_grid_and_the_default_set():
     rows = fmap.load_map()
     verdicts = fmap.judge(rows)
-    assert len(verdicts) == int(np.prod([len(v) for _, v in fmap.GRID]))
+    assert len(fmap.today(verdicts)) == int(np.prod([len(v) for _, v in fmap.GRID]))
     assert fmap.find(verdicts, fmap.DEFAULT_SET) is not None
+    assert {"ripple_limit", "stiffness_limit", "compensation"} <= set(rows[0])
+    assert len(fmap.at_default_set(verdicts)) > 1
     best = fmap.most_consistent(verdicts)
     assert best["feasible"] and best["score"] == min(v["score"] for v in verdicts
                                                       if v["feasible"])
@@ -101,3 +103,61 @@ def test_map_command_reports_the_committed_map(tmp_path, capsys):
     assert main(["friction", "study", "map", "--param", "payload=1,2",
                  "--out", str(tmp_path)]) == 2
     assert "axes" in capsys.readouterr().err
+
+
+def test_policy_axes_parse_split_and_scale_the_limits():
+    import math
+
+    from fuzzyarm.experiments.sweeps import POLICY_TODAY, parse_param, split_point
+    from fuzzyarm.friction.tuning import violation
+
+    assert parse_param("ripple_limit=1,3,none") == ("ripple_limit", (1.0, 3.0, math.inf))
+    assert parse_param("compensation=band,reference")[1] == ("band", "reference")
+    for bad in ("stiffness_limit=0", "stiffness_limit=x", "compensation=sgn"):
+        with pytest.raises(InputError):
+            parse_param(bad)
+    plant, policy = split_point({"encoder_bits": 12.0, "stiffness_limit": math.inf})
+    assert plant == {"encoder_bits": 12.0}
+    assert policy == {**POLICY_TODAY, "stiffness_limit": math.inf}
+    row = {"torque_ripple": 2.0, "hunting": False, "stiffness_ratio": 2.0}
+    assert violation([row], 20.0) == pytest.approx(1.0 + 1.0)  # ripple 2/1 − 1, stiffness 2 − 1
+    assert violation([row], 20.0, scales=(2.0, 2.0)) == 0.0
+    assert violation([{**row, "hunting": True}], 20.0, scales=(math.inf, math.inf)) == 1.0
+
+
+def test_policy_block_is_judged_apart_from_the_plant_grid(tmp_path):
+    import math
+
+    rows = synthetic_rows(point(12.0, 100.0), dict.fromkeys(fmap.COMPARED, 5.0))
+    base = {**fmap.DEFAULT_SET}
+    for ripple, stiff, comp, scale in ((1.0, 1.0, "band", 10.0), (math.inf, 0.1, "band", 1.0),
+                                       (1.0, math.inf, "reference", 4.0)):
+        rows += synthetic_rows({**base, "ripple_limit": ripple, "stiffness_limit": stiff,
+                                "compensation": comp}, dict.fromkeys(fmap.COMPARED, scale))
+    rows[:3] = [{**r, **dict(zip(("ripple_limit", "stiffness_limit", "compensation"),
+                                 (1.0, 1.0, "band"), strict=True))} for r in rows[:3]]
+    summary = fmap.write_report(rows, tmp_path)
+    assert summary["points"] == 2  # the plant grid at today's limits
+    policy = summary["policy"]
+    assert policy["points"] == 3
+    assert policy["all_within"] == ["no ripple limit, stiffness limit ×0.1, band compensation"]
+    assert policy["best_within"] == 18
+    assert "Limits and compensation form" in summary["markdown"]
+    assert "stiffness none" in summary["markdown"]
+    assert fmap.describe({**base, "compensation": "reference"}).endswith(
+        "τ0·sgn(v_ref) compensation")
+
+
+def test_sweep_task_tunes_with_the_points_limits_and_compensation():
+    import math
+
+    from fuzzyarm.experiments.sweeps import FrictionSweep, friction_task
+
+    spec = FrictionSweep(controllers=("pd",), retune=True, budget=3, params=(
+        ("ripple_limit", (math.inf,)), ("stiffness_limit", (math.inf,)),
+        ("compensation", ("reference",))))
+    row = friction_task(spec, "x", 0, "pd")
+    assert row["compensation"] == "reference" and row["ripple_limit"] == math.inf
+    assert row["feasible"] == (not row["hunting"])  # no ripple or stiffness limit left
+    with pytest.raises(InputError, match="retune"):
+        friction_task(FrictionSweep(params=(("compensation", ("reference",)),)), "x", 0, "pd")

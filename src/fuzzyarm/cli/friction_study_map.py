@@ -26,6 +26,9 @@ def register(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--quick", action="store_true",
                         help="a smoke run: a 2x2x2x2 plant grid (2^12, 2^18; 40, 500 Hz) and "
                              "ripple/stiffness limit 1,none at budget 12")
+    parser.add_argument("--block", default="both", choices=("both", "plant", "limits"),
+                        help="compute the plant grid (at today's limits), the limits and "
+                             "compensation block (at the default plant set) or both (default)")
     add_cached(parser, "map")
     add_sweep_options(parser, "results/friction-map")
 
@@ -49,7 +52,8 @@ def run(args: argparse.Namespace) -> int:
         (policy if name in dict(fmap.POLICY) else plant)[name] = values
     budget = 12 if args.quick and args.budget == 48 else args.budget
     out = out_folder(args.out)
-    blocks = (tuple(plant.items()), tuple(policy.items()))
+    blocks = {"both": (tuple(plant.items()), tuple(policy.items())),
+              "plant": (tuple(plant.items()),), "limits": (tuple(policy.items()),)}[args.block]
     if args.cached:
         if args.param or args.quick:
             raise InputError("--cached reports the committed map: no --param or --quick")
