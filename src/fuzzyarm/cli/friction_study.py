@@ -81,6 +81,12 @@ def run(args: argparse.Namespace) -> int:
           f"fuzzy < PID < PD at {m['order_5s']} (5 s) / {m['order_10s']} (10 s) points; all "
           f"Table 3-4 averages within x3 at {m['all_within']}; most consistent set: "
           f"{_describe(m['best']['set'])} (score {m['best']['score']:.2f})")
+    policy = m.get("policy", {})
+    if policy.get("points", 0) > 1:
+        print(f"  limits and compensation at the default set ({policy['points']} points): "
+              f"ordering at 5 s at {len(policy['order_5s'])}, at 10 s at "
+              f"{len(policy['order_10s'])}, all Table 3-4 averages within x3 at "
+              f"{len(policy['all_within'])} (best {policy['best_within']}/18)")
     if "most consistent" in by_set:
         print()
         print(f"Table 3 at the most consistent set ({_describe(sets['most consistent'])})")
