@@ -385,8 +385,9 @@ def write_report(rows: list[dict], out_dir: str | os.PathLike,
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     if grid is None:  # the values the rows hold, axis by axis
-        grid = tuple((name, tuple(dict.fromkeys(set_of(r)[name] for r in rows)))
-                     for name, _ in AXES)
+        held = {name: tuple(dict.fromkeys(set_of(r)[name] for r in rows)) for name, _ in AXES}
+        grid = tuple((name, tuple(sorted(v)) if all(isinstance(x, float) for x in v) else v)
+                     for name, v in held.items())
     verdicts = judge(rows, grid)
     summary = summarize(verdicts)
     figure = plot_map(today(verdicts), grid, out / "friction_map.png", summary["best"]["set"],
