@@ -23,6 +23,7 @@ DATA = Path(str(files("fuzzyarm") / "data"))
 CONTROLLERS = {
     "speed": "speed.fcl",
     "joint1_error_only": "joint1_error_only.fcl",
+    "joint1_error_only_alt": "joint1_error_only_alt.fcl",
     "fikm_element": "fikm_element.fcl",
     "table7": "table7.fcl",
     "amplification": "amplification.fcl",
