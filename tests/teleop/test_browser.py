@@ -87,15 +87,34 @@ def page_session():
     result = {}
     runner = threading.Thread(target=lambda: result.setdefault("log", page.run(stop=stop)))
     runner.start()
+    # Playwright's mouse actions wait without a time limit for the renderer; should a starved
+    # software renderer never answer, end the browser so that the test fails instead of hanging
+    watchdog = threading.Timer(TEST_LIMIT, _end_browsers)
+    watchdog.daemon = True
     try:
         with sync_playwright() as p:
             browser = p.chromium.launch(executable_path=CHROMIUM, headless=True, args=FLAGS)
+            watchdog.start()
             yield page, browser, result
             if browser.is_connected():
                 browser.close()
     finally:
+        watchdog.cancel()
         stop.set()
         runner.join(timeout=10)
+
+
+TEST_LIMIT = 600.0
+"""s: the browser is ended after this (a hung renderer; the test then fails)."""
+
+
+def _end_browsers() -> None:
+    import psutil
+
+    print(f"test_browser: the browser did not finish within {TEST_LIMIT:g} s; ending it")
+    for child in psutil.Process().children(recursive=True):
+        if "chrom" in child.name():
+            child.kill()
 
 
 def test_page_drives_the_arm_holds_on_estop_and_on_a_lost_client(page_session):
