@@ -144,6 +144,8 @@ def test_policy_block_is_judged_apart_from_the_plant_grid(tmp_path):
     assert policy["best_within"] == 18
     assert "Limits and compensation form" in summary["markdown"]
     assert "stiffness none" in summary["markdown"]
+    limits = tmp_path / "friction_map_limits.png"  # the policy axes' figure, beside the map's
+    assert str(limits) in summary["files"] and limits.stat().st_size > 1000
     assert fmap.describe({**base, "compensation": "reference"}).endswith(
         "τ0·sgn(v_ref) compensation")
 

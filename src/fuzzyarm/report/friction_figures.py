@@ -158,3 +158,56 @@ def plot_map(verdicts: list[dict], grid, path: str | os.PathLike, best: dict | N
     fig.suptitle("Where the report's friction results hold (✓: fuzzy < PID < PD, joint 1, "
                  "5 s; red: most consistent, white: default)", fontsize=9)
     return _save(fig, path, plt)
+
+
+def _factor(value: float) -> str:
+    """A limit factor as a tick label (inf: no limit)."""
+    return "none" if np.isinf(value) else f"×{value:g}"
+
+
+def plot_limits(verdicts: list[dict], path: str | os.PathLike) -> Path:
+    """The map's policy axes at the default plant set: one panel per compensation form
+    (band τ0·sgn(e), reference τ0·sgn(v_ref)), rest-stiffness limit against ripple limit
+    (factors of today's; none: only the hunting check), colour = consistency score (decades
+    off Tables 3–6), the marks say where joint 1's fuzzy < PID < PD holds at 5 s and at 10 s
+    (✓/✗ each), a hatch where a controller is infeasible.
+
+    verdicts: :func:`fuzzyarm.experiments.friction.map.judge` rows at one plant set."""
+    plt = _pyplot()
+    forms = list(dict.fromkeys(v["set"]["compensation"] for v in verdicts))
+    stiffness = sorted({v["set"]["stiffness_limit"] for v in verdicts})
+    ripple = sorted({v["set"]["ripple_limit"] for v in verdicts})
+    scores = [v["score"] for v in verdicts]
+    lo, hi = (min(scores), max(scores)) if scores else (0.0, 1.0)
+    fig, axes = plt.subplots(1, len(forms), squeeze=False,
+                             figsize=(0.9 * len(stiffness) * len(forms) + 2.4,
+                                      0.8 * len(ripple) + 1.6), constrained_layout=True)
+    image = None
+    for c, form in enumerate(forms):
+        ax = axes[0][c]
+        grid_scores = np.full((len(ripple), len(stiffness)), np.nan)
+        for v in verdicts:
+            s = v["set"]
+            if s["compensation"] != form:
+                continue
+            i, k = ripple.index(s["ripple_limit"]), stiffness.index(s["stiffness_limit"])
+            grid_scores[i, k] = v["score"]
+            marks = ("✓" if v["order_5s"] else "✗") + ("✓" if v["order_10s"] else "✗")
+            ax.text(k, i, marks, ha="center", va="center", fontsize=10,
+                    color="white" if v["score"] < (lo + hi) / 2 else "black")
+            if not v["feasible"]:
+                ax.add_patch(plt.Rectangle((k - 0.5, i - 0.5), 1, 1, fill=False, hatch="//",
+                                           lw=0))
+        image = ax.imshow(grid_scores, origin="lower", cmap="viridis", vmin=lo, vmax=hi,
+                          aspect="auto")
+        ax.set_xticks(range(len(stiffness)), [_factor(x) for x in stiffness])
+        ax.set_yticks(range(len(ripple)), [_factor(x) for x in ripple])
+        ax.set_title(f"compensation: {form}", fontsize=9)
+        ax.set_xlabel("rest-stiffness limit")
+        if c == 0:
+            ax.set_ylabel("ripple limit")
+    if image is not None:
+        fig.colorbar(image, ax=axes, label="decades off Tables 3–6", shrink=0.85)
+    fig.suptitle("The limits at the default plant set (marks: fuzzy < PID < PD on joint 1 "
+                 "at 5 s, at 10 s)", fontsize=9)
+    return _save(fig, path, plt)

@@ -376,11 +376,12 @@ def _public(v: dict) -> dict:
 def write_report(rows: list[dict], out_dir: str | os.PathLike,
                  grid: tuple[tuple[str, tuple], ...] | None = None) -> dict:
     """Judge a map's rows (on ``grid``, default: every value of :data:`AXES` they hold);
-    write ``friction_map.md``, ``friction_map.json`` and the heat map ``friction_map.png``
-    into ``out_dir``. Returns the summary (with ``files`` and
+    write ``friction_map.md``, ``friction_map.json``, the heat map ``friction_map.png`` and,
+    where the rows vary the limits or the compensation, ``friction_map_limits.png`` (those
+    axes at the default plant set) into ``out_dir``. Returns the summary (with ``files`` and
     ``markdown``)."""
     from fuzzyarm.infra.files import atomic_write, dumps_json
-    from fuzzyarm.report.friction_figures import plot_map
+    from fuzzyarm.report.friction_figures import plot_limits, plot_map
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -398,6 +399,9 @@ def write_report(rows: list[dict], out_dir: str | os.PathLike,
                           dumps_json({**summary, "verdicts": [_public(v) for v in verdicts]},
                                      indent=1)),
              figure]
+    limits = at_default_set(verdicts)
+    if len(limits) > 1:
+        files.append(plot_limits(limits, out / "friction_map_limits.png"))
     return {**summary, "files": [str(f) for f in files], "markdown": text,
             "verdicts": verdicts}
 
