@@ -155,7 +155,7 @@ def symmetric_text(text: str, source: str) -> str:
     pattern = r"(?<![\d.])" + re.escape(AS_READ) + r"(?![\d])"
     out, count = re.subn(pattern, MIRRORED, text)
     if not count:
-        raise InputError(f"--symmetric: {source} has no Figure 9 breakpoint {AS_READ} to "
+        raise InputError(f"`symmetric`: {source} has no Figure 9 breakpoint {AS_READ} to "
                          "mirror")
     return out
 

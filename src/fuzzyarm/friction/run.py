@@ -73,12 +73,12 @@ def with_fcl(configs: Sequence[ControllerConfig], fcl: Mapping[int, str],
 
     name = configs[0].name
     if (fcl or symmetric) and name not in FLC_INPUTS:
-        flag = "--fcl" if fcl else "--symmetric"
-        raise InputError(f"{flag}: controller {name} has no fuzzy part; use one of "
+        option = "`fcl`" if fcl else "`symmetric`"
+        raise InputError(f"{option}: controller {name} has no fuzzy part; use one of "
                          f"{', '.join(FLC_INPUTS)}")
     for joint in fcl:
         if joint not in (1, 2, 3):
-            raise InputError(f"--fcl {joint}=…: joint must be 1, 2 or 3 (the compensated "
+            raise InputError(f"`fcl` {joint}=…: joint must be 1, 2 or 3 (the compensated "
                              "joints)")
     out = [replace(c, fcl=fcl.get(j + 1, c.fcl), symmetric=symmetric)
            for j, c in enumerate(configs)]
