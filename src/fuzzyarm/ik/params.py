@@ -75,14 +75,25 @@ def load_params(name_or_path: str | Path) -> dict:
         raise InputError(f"`params` {text}: no such file, and not a shipped set "
                          f"({', '.join(available())})")
     try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except json.JSONDecodeError as exc:
-        raise ParseError(exc.msg, str(path), exc.lineno, exc.colno) from None
+        text = path.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
         raise InputError(f"{path}: cannot read the parameter set ({exc})") from None
+    return params_from_text(text, str(path))
+
+
+def params_from_text(text: str, source: str) -> dict:
+    """The FIKMConfig overrides of a parameter set's JSON ``text`` (errors name ``source``)."""
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise ParseError(exc.msg, source, exc.lineno, exc.colno) from None
+    except RecursionError:
+        raise ParseError("lists or mappings nested too deeply", source, 1, 1) from None
+    except ValueError as exc:  # e.g. an integer beyond Python's digit limit
+        raise ParseError(f"cannot read a value: {exc}", source, 1, 1) from None
     if not isinstance(data, dict) or "params" not in data:
-        raise InputError(f"{path}: not a FIKM parameter set (no 'params')")
-    return check(data["params"], str(path))
+        raise InputError(f"{source}: not a FIKM parameter set (no 'params')")
+    return check(data["params"], source)
 
 
 def save_params(params: dict, path: str | Path, name: str, description: str = "") -> Path:

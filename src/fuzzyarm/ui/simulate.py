@@ -227,20 +227,10 @@ def robot_from_upload(name: str, content: bytes) -> Robot:
 def params_from_upload(name: str, content: bytes) -> dict:
     """The FIKM overrides of an uploaded parameter-set file (the JSON of ``--params FILE``,
     :mod:`fuzzyarm.ik.params`), parsed in memory and validated like the file."""
-    import json
-
-    from fuzzyarm.ik.params import check
+    from fuzzyarm.ik.params import params_from_text
 
     check_upload(name, content, (".json",), MAX_TEXT_UPLOAD)
-    try:
-        data = json.loads(text_of(name, content))
-    except RecursionError:
-        raise InputError(f"{name}: lists or mappings nested too deeply") from None
-    except ValueError as exc:
-        raise InputError(f"{name}: not valid JSON ({exc})") from None
-    if not isinstance(data, dict) or "params" not in data:
-        raise InputError(f"{name}: not a FIKM parameter set (no 'params')")
-    return check(data["params"], name)
+    return params_from_text(text_of(name, content), name)
 
 
 # ---- saved runs: the files of `ik simulate --save/--load` ------------------------------------
